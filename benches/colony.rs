@@ -1,0 +1,48 @@
+//! Criterion benchmarks of the engine: one colony run, the exact optimum,
+//! world building, and how an iteration scales with grid size.
+#![expect(missing_docs, reason = "criterion_group! generates an undocumented fn")]
+
+use std::hint::black_box;
+use std::sync::Arc;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use iaca::{Algorithm, Colony, ColonyParams, Scenario, Variant, World, optimal, plan};
+
+fn scaled(side: u32) -> Scenario {
+    let mut s = Scenario::paper();
+    s.space.grid = [side, side];
+    s
+}
+
+fn bench(c: &mut Criterion) {
+    let scenario = Scenario::paper();
+    let world = Arc::new(World::new(&scenario).expect("paper scenario"));
+    let params = ColonyParams::paper_defaults();
+    let heuristic = Arc::new(Colony::build_heuristic(&world, Variant::Iaca, &params));
+
+    c.bench_function("iaca run, paper.toml (50 it × 20 ants)", |b| {
+        let mut seed = 0;
+        b.iter(|| {
+            seed += 1;
+            plan(&world, Algorithm::Colony(Variant::Iaca), &params, seed, Some(&heuristic)).expect("plan")
+        });
+    });
+    c.bench_function("iaca run incl. heuristic table, paper.toml", |b| {
+        b.iter(|| plan(&world, Algorithm::Colony(Variant::Iaca), &params, 1, None).expect("plan"));
+    });
+    c.bench_function("optimal, paper.toml", |b| b.iter(|| optimal::shortest_path(black_box(&world))));
+    c.bench_function("world build, paper.toml", |b| b.iter(|| World::new(black_box(&scenario))));
+
+    let mut group = c.benchmark_group("one iaca iteration (20 ants) by grid side");
+    group.sample_size(10);
+    for side in [50u32, 200, 1000] {
+        let w = Arc::new(World::new(&scaled(side)).expect("scaled world"));
+        let mut colony = Colony::new(w, Variant::Iaca, ColonyParams { iterations: iaca::params::MAX_ITERATIONS, ..params.clone() }, 1)
+            .expect("colony");
+        group.bench_function(format!("{side}x{side}"), |b| b.iter(|| colony.step()));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

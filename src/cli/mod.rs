@@ -1,0 +1,131 @@
+//! Command-line front end (clap + anyhow): argument definitions and dispatch.
+
+mod check;
+mod compare;
+mod plan;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context as _, Result, bail};
+use clap::{Args, Parser, Subcommand};
+use iaca::{ColonyParams, Scenario};
+
+/// IACA Studio: fixed-wing UAV path planning with an improved ant colony algorithm.
+#[derive(Debug, Parser)]
+#[command(name = "iaca", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Plan one path and print a summary (optionally JSON).
+    Plan(plan::PlanArgs),
+    /// The paper's Monte-Carlo experiment: Table 1 for several algorithms.
+    Compare(compare::CompareArgs),
+    /// Validate a scenario file and print what it holds.
+    Check(check::CheckArgs),
+}
+
+/// Overrides of every colony parameter; unset flags keep the scenario's values.
+#[derive(Debug, Clone, Args, Default)]
+pub struct ParamOverrides {
+    /// Iterations per run (I_max).
+    #[arg(long)]
+    iterations: Option<u32>,
+    /// Ants per iteration (N).
+    #[arg(long)]
+    ants: Option<u32>,
+    /// Local pheromone decay ξ, in (0, 1).
+    #[arg(long)]
+    xi: Option<f64>,
+    /// Pheromone volatility ρ, in (0, 1).
+    #[arg(long)]
+    rho: Option<f64>,
+    /// Pheromone strength Q.
+    #[arg(long)]
+    q: Option<f64>,
+    /// Lower pheromone bound.
+    #[arg(long)]
+    tau_min: Option<f64>,
+    /// Upper pheromone bound.
+    #[arg(long)]
+    tau_max: Option<f64>,
+    /// Distance weight w of eq. (7), in (0, 1).
+    #[arg(long)]
+    w: Option<f64>,
+    /// Pheromone importance α.
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Heuristic importance β.
+    #[arg(long)]
+    beta: Option<f64>,
+    /// Exploitation threshold q0, in [0, 1].
+    #[arg(long)]
+    q0: Option<f64>,
+    /// Initial pheromone of every node but the goal.
+    #[arg(long)]
+    tau0: Option<f64>,
+    /// Initial pheromone of the goal node.
+    #[arg(long)]
+    tau_goal: Option<f64>,
+}
+
+impl ParamOverrides {
+    /// The scenario's parameters with these overrides applied and validated.
+    fn apply(&self, base: &ColonyParams) -> Result<ColonyParams> {
+        let mut p = base.clone();
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
+        }
+        set!(
+            iterations, ants, xi, rho, q, tau_min, tau_max, w, alpha, beta, q0, tau0, tau_goal
+        );
+        if let Err(e) = p.validate() {
+            let key = e.0.key.to_string();
+            let flag = key.trim_start_matches("colony.").replace('_', "-");
+            bail!(
+                "--{flag} {}: {} (after applying the command-line overrides)",
+                e.0.value,
+                e.0.reason
+            );
+        }
+        Ok(p)
+    }
+}
+
+/// Parse the command line and run it.
+pub fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Some(Command::Plan(a)) => plan::run(&a),
+        Some(Command::Compare(a)) => compare::run(&a),
+        Some(Command::Check(a)) => check::run(&a),
+        None => {
+            use clap::CommandFactory as _;
+            Cli::command().print_help()?;
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// Load a scenario file; errors carry file, line and column.
+pub fn load_scenario(path: &Path) -> Result<Scenario> {
+    Ok(Scenario::load(path)?)
+}
+
+/// Write `text` to `path`, or to stdout when `path` is `-`.
+pub fn write_output(path: &PathBuf, text: &str) -> Result<()> {
+    if path.as_os_str() == "-" {
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        out.write_all(text.as_bytes())?;
+        out.write_all(b"\n")?;
+        Ok(())
+    } else {
+        std::fs::write(path, format!("{text}\n"))
+            .with_context(|| format!("writing {}", path.display()))
+    }
+}

@@ -1,0 +1,121 @@
+//! `iaca plan`: one run, a short human summary and optional JSON.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::Result;
+use clap::Args;
+use iaca::{Algorithm, World, optimal, plan};
+use serde::Serialize;
+
+use super::{ParamOverrides, load_scenario, write_output};
+
+/// Arguments of `iaca plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Planner: iaca, former-iaca, aca or optimal.
+    #[arg(long, short, default_value = "iaca")]
+    algorithm: Algorithm,
+    /// RNG seed (ignored by optimal).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the result as JSON to this file (`-` for stdout).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    #[command(flatten)]
+    params: ParamOverrides,
+}
+
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    scenario: &'a str,
+    algorithm: &'a str,
+    seed: u64,
+    found: bool,
+    length_km: Option<f64>,
+    length_3d_km: Option<f64>,
+    nodes: Vec<[u32; 2]>,
+    waypoints_km: Vec<[f64; 3]>,
+    best_length_per_iteration_km: &'a [Option<f64>],
+    elapsed_ms: f64,
+}
+
+pub fn run(args: &PlanArgs) -> Result<ExitCode> {
+    let scenario = load_scenario(&args.scenario)?;
+    let params = args.params.apply(&scenario.colony)?;
+    let world = Arc::new(World::new(&scenario)?);
+    let out = plan(&world, args.algorithm, &params, args.seed, None)?;
+
+    if let Some(path) = &args.json {
+        let json = PlanJson {
+            scenario: &scenario.name,
+            algorithm: args.algorithm.name(),
+            seed: args.seed,
+            found: out.found(),
+            length_km: out.length_km,
+            length_3d_km: out.length_3d_km,
+            nodes: out
+                .nodes
+                .iter()
+                .map(|&n| <[u32; 2]>::from(world.node_ij(n)))
+                .collect(),
+            waypoints_km: world.waypoints_km(&out.nodes),
+            best_length_per_iteration_km: &out.best_per_iteration_km,
+            elapsed_ms: out.elapsed_s * 1e3,
+        };
+        write_output(path, &serde_json::to_string_pretty(&json)?)?;
+        if path.as_os_str() == "-" {
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
+
+    let (si, sj) = world.node_ij(world.start());
+    let (gi, gj) = world.node_ij(world.goal());
+    println!(
+        "scenario   {} ({}), {}×{} grid, {} of {} nodes blocked, start node ({si}, {sj}), goal node ({gi}, {gj})",
+        scenario.name,
+        args.scenario.display(),
+        world.nx(),
+        world.ny(),
+        world.blocked_count(),
+        world.node_count()
+    );
+    match args.algorithm {
+        Algorithm::Optimal => println!("algorithm  optimal (A* over node × heading)"),
+        Algorithm::Colony(_) => println!(
+            "algorithm  {}, seed {}, {} iterations × {} ants",
+            args.algorithm, args.seed, params.iterations, params.ants
+        ),
+    }
+    match (out.length_km, out.length_3d_km) {
+        (Some(l), Some(l3)) => {
+            let found_at = out
+                .best_per_iteration_km
+                .iter()
+                .position(|b| *b == Some(l))
+                .map(|i| i + 1);
+            let at = found_at
+                .map(|i| format!(", best found in iteration {i}"))
+                .unwrap_or_default();
+            println!(
+                "path       {l:.2} km horizontal, {l3:.2} km 3D, {} nodes{at}",
+                out.nodes.len()
+            );
+            if args.algorithm != Algorithm::Optimal
+                && let Ok(Some(opt)) = optimal::shortest_path(&world)
+            {
+                println!(
+                    "optimum    {:.2} km (this path is {:+.2} % longer)",
+                    opt.length_km,
+                    iaca::stats::percent_longer(l, opt.length_km)
+                );
+            }
+        }
+        _ => println!("path       none found"),
+    }
+    println!("time       {:.3} ms", out.elapsed_s * 1e3);
+    Ok(ExitCode::SUCCESS)
+}

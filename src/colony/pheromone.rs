@@ -1,0 +1,235 @@
+//! Node pheromone τ_j with lazy evaporation.
+//!
+//! Eq. (3) evaporates every node after every iteration, which would make an
+//! iteration cost O(grid area). Evaporation followed by the lower clamp
+//! composes exactly: after k iterations without a deposit,
+//! τ = max(τ_min, (1−ρ)^k · τ). So each node stores its value, its cached
+//! power τ^α and the epoch (global update count) at which they were current,
+//! and is brought up to date only when an ant reads it or a deposit lands on it.
+//! Per-iteration work is then proportional to the tours, not to the grid.
+
+/// Pheromone of every node, kept lazily (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Pheromone {
+    tau: Vec<f64>,
+    tau_pow: Vec<f64>,
+    epoch: Vec<u32>,
+    now: u32,
+    /// `(1−ρ)^k` for k = 0..=now.
+    decay: Vec<f64>,
+    /// `(1−ρ)^(αk)`.
+    decay_pow: Vec<f64>,
+    alpha: f64,
+    rho: f64,
+    tau_min: f64,
+    tau_max: f64,
+    tau_min_pow: f64,
+}
+
+impl Pheromone {
+    /// Every node at `tau0`, the goal at `tau_goal`; bounds `[tau_min, tau_max]`.
+    pub fn new(
+        nodes: usize,
+        goal: usize,
+        tau0: f64,
+        tau_goal: f64,
+        bounds: [f64; 2],
+        alpha: f64,
+        rho: f64,
+    ) -> Self {
+        let mut tau = vec![tau0; nodes];
+        if let Some(g) = tau.get_mut(goal) {
+            *g = tau_goal;
+        }
+        let tau_pow = tau.iter().map(|t| t.powf(alpha)).collect();
+        Self {
+            tau,
+            tau_pow,
+            epoch: vec![0; nodes],
+            now: 0,
+            decay: vec![1.0],
+            decay_pow: vec![1.0],
+            alpha,
+            rho,
+            tau_min: bounds[0],
+            tau_max: bounds[1],
+            tau_min_pow: bounds[0].powf(alpha),
+        }
+    }
+
+    /// Bring node `j` up to the current epoch.
+    #[inline]
+    fn refresh(&mut self, j: usize) {
+        let k = (self.now - self.epoch[j]) as usize;
+        if k != 0 {
+            let t = self.tau[j] * self.decay[k];
+            if t <= self.tau_min {
+                self.tau[j] = self.tau_min;
+                self.tau_pow[j] = self.tau_min_pow;
+            } else {
+                self.tau[j] = t;
+                self.tau_pow[j] *= self.decay_pow[k];
+            }
+            self.epoch[j] = self.now;
+        }
+    }
+
+    /// τ_j^α, up to date.
+    #[inline]
+    pub fn weight(&mut self, j: usize) -> f64 {
+        self.refresh(j);
+        self.tau_pow[j]
+    }
+
+    /// τ_j, up to date, without changing anything.
+    pub fn value(&self, j: usize) -> f64 {
+        let k = (self.now - self.epoch[j]) as usize;
+        (self.tau[j] * self.decay[k]).max(self.tau_min)
+    }
+
+    /// Every node's τ (O(area); for display and tests).
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.tau.len()).map(|j| self.value(j)).collect()
+    }
+
+    /// Eq. (2): τ_j ← (1−ξ)·τ_j, then clamped to the bounds.
+    #[inline]
+    pub fn local_update(&mut self, j: usize, keep: f64, keep_pow: f64) {
+        self.refresh(j);
+        let t = self.tau[j] * keep;
+        if t <= self.tau_min {
+            self.tau[j] = self.tau_min;
+            self.tau_pow[j] = self.tau_min_pow;
+        } else {
+            self.tau[j] = t;
+            self.tau_pow[j] *= keep_pow;
+        }
+    }
+
+    /// Eq. (3) for every node at once: τ_j ← clamp((1−ρ)·τ_j + scale·Δ_j).
+    /// Nodes outside `touched` (Δ_j = 0) evaporate lazily; `delta` is indexed by node
+    /// and read only at `touched` (each listed once).
+    pub fn global_update(&mut self, touched: &[u32], delta: &[f64], scale: f64) {
+        for &j in touched {
+            let j = j as usize;
+            self.refresh(j);
+            let t = ((1.0 - self.rho) * self.tau[j] + scale * delta[j])
+                .clamp(self.tau_min, self.tau_max);
+            self.tau[j] = t;
+            self.tau_pow[j] = t.powf(self.alpha);
+        }
+        self.now += 1;
+        let k = self.now as usize;
+        if self.decay.len() <= k {
+            self.decay.push((1.0 - self.rho).powi(k as i32));
+            self.decay_pow
+                .push((1.0 - self.rho).powf(self.alpha * k as f64));
+        }
+        for &j in touched {
+            self.epoch[j as usize] = self.now;
+        }
+    }
+
+    /// Change α, ρ or the bounds: every node is brought up to date first (O(area)).
+    pub fn reconfigure(&mut self, alpha: f64, rho: f64, bounds: [f64; 2]) {
+        let values = self.values();
+        self.alpha = alpha;
+        self.rho = rho;
+        self.tau_min = bounds[0];
+        self.tau_max = bounds[1];
+        self.tau_min_pow = bounds[0].powf(alpha);
+        for (j, v) in values.into_iter().enumerate() {
+            let v = v.clamp(bounds[0], bounds[1]);
+            self.tau[j] = v;
+            self.tau_pow[j] = v.powf(alpha);
+            self.epoch[j] = 0;
+        }
+        self.now = 0;
+        self.decay = vec![1.0];
+        self.decay_pow = vec![1.0];
+    }
+
+    /// Replace every node's value (used to carry pheromone over to an edited world).
+    pub fn set_values(&mut self, values: &[f64]) {
+        for (j, v) in values.iter().enumerate().take(self.tau.len()) {
+            let v = v.clamp(self.tau_min, self.tau_max);
+            self.tau[j] = v;
+            self.tau_pow[j] = v.powf(self.alpha);
+            self.epoch[j] = self.now;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p() -> Pheromone {
+        Pheromone::new(4, 3, 1.0, 6.0, [0.4, 6.0], 2.0, 0.3)
+    }
+
+    #[test]
+    fn eq2_local_update_hand_computed() {
+        let mut ph = p();
+        ph.local_update(0, 0.7, 0.49);
+        assert!((ph.value(0) - 0.7).abs() < 1e-12);
+        assert!((ph.weight(0) - 0.49).abs() < 1e-12); // 0.7^2
+        ph.local_update(0, 0.7, 0.49); // 0.49 → 0.49
+        ph.local_update(0, 0.7, 0.49); // 0.343 → clamped to 0.4
+        assert!((ph.value(0) - 0.4).abs() < 1e-12);
+        assert!((ph.weight(0) - 0.16).abs() < 1e-12);
+    }
+
+    #[test]
+    fn eq3_global_update_hand_computed() {
+        let mut ph = p();
+        // node 1: (1 − 0.3)·1 + 0.3·(60/100 + 60/80) = 0.7 + 0.405 = 1.105
+        ph.global_update(&[1], &[0.0, 60.0 / 100.0 + 60.0 / 80.0, 0.0, 0.0], 0.3);
+        assert!((ph.value(1) - 1.105).abs() < 1e-12);
+        assert!((ph.weight(1) - 1.105f64.powi(2)).abs() < 1e-12);
+        // node 0 evaporates only: 0.7
+        assert!((ph.value(0) - 0.7).abs() < 1e-12);
+        // goal: 6 → 4.2
+        assert!((ph.value(3) - 4.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn clamp_to_bounds() {
+        let mut ph = p();
+        ph.global_update(&[1], &[0.0, 100.0, 0.0, 0.0], 1.0);
+        assert!((ph.value(1) - 6.0).abs() < 1e-12, "upper bound");
+        for _ in 0..10 {
+            ph.global_update(&[], &[], 1.0);
+        }
+        assert!(
+            (ph.value(0) - 0.4).abs() < 1e-12,
+            "lower bound after many evaporations"
+        );
+        assert!((ph.weight(0) - 0.16).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lazy_equals_eager() {
+        // Eager reference of eq. (3) with clamp, applied to every node every iteration.
+        let mut lazy = Pheromone::new(3, 2, 1.0, 6.0, [0.4, 6.0], 2.5, 0.3);
+        let mut eager = [1.0f64, 1.0, 6.0];
+        let deposits = [
+            [0.0, 0.9, 0.0],
+            [0.5, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 2.0, 1.0],
+            [0.0, 0.0, 0.0],
+        ];
+        for d in deposits {
+            let touched: Vec<u32> = (0..3u32).filter(|&j| d[j as usize] > 0.0).collect();
+            lazy.global_update(&touched, &d, 1.0);
+            for (j, add) in d.iter().enumerate() {
+                eager[j] = (0.7 * eager[j] + add).clamp(0.4, 6.0);
+            }
+            for (j, e) in eager.iter().enumerate() {
+                assert!((lazy.value(j) - e).abs() < 1e-12, "{j}: {} vs {e}", lazy.value(j));
+                assert!((lazy.weight(j) - e.powf(2.5)).abs() < 1e-9);
+            }
+        }
+    }
+}

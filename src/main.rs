@@ -1,0 +1,16 @@
+//! `iaca`: the IACA Studio binary. With no subcommand it opens the desktop app;
+//! `plan`, `compare`, `check` and `render` are headless.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    match cli::run() {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

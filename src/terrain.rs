@@ -1,0 +1,122 @@
+//! The mountain terrain of eq. (1) and the wind-shear cylinders.
+//!
+//! Coordinates: x east, y north, z up, all in km; the ground plane spans
+//! `[0, X] × [0, Y]`.
+
+use crate::scenario::{Peak, Scenario, WindShear};
+
+/// Terrain altitude z1(x, y) of eq. (1) and the threats above it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terrain {
+    /// z0.
+    pub base_altitude_km: f64,
+    /// The peaks.
+    pub peaks: Vec<Peak>,
+    /// The wind-shear cylinders.
+    pub wind_shears: Vec<WindShear>,
+}
+
+impl Terrain {
+    /// The terrain of a scenario.
+    pub fn new(s: &Scenario) -> Self {
+        Self {
+            base_altitude_km: s.space.base_altitude_km,
+            peaks: s.peaks.clone(),
+            wind_shears: s.wind_shears.clone(),
+        }
+    }
+
+    /// Eq. (1): z1(x, y) = z0 + Σ h_m exp(−((x−x_m)/x_sm)² − ((y−y_m)/y_sm)²).
+    ///
+    /// ```
+    /// # let s = iaca::Scenario::paper();
+    /// let t = iaca::Terrain::new(&s);
+    /// let p = &s.peaks[0];
+    /// let z = t.altitude_km(p.center_km[0], p.center_km[1]);
+    /// assert!(z >= s.space.base_altitude_km + p.height_km);
+    /// ```
+    pub fn altitude_km(&self, x_km: f64, y_km: f64) -> f64 {
+        self.base_altitude_km
+            + self
+                .peaks
+                .iter()
+                .map(|p| {
+                    let dx = (x_km - p.center_km[0]) / p.spread_km[0];
+                    let dy = (y_km - p.center_km[1]) / p.spread_km[1];
+                    p.height_km * (-(dx * dx) - dy * dy).exp()
+                })
+                .sum::<f64>()
+    }
+
+    /// The first wind-shear cylinder that contains the point `(x, y, z)`:
+    /// horizontal distance ≤ r_m and z ≤ h'_m.
+    pub fn wind_shear_at(&self, x_km: f64, y_km: f64, z_km: f64) -> Option<usize> {
+        self.wind_shears.iter().position(|w| {
+            let d = (x_km - w.center_km[0]).hypot(y_km - w.center_km[1]);
+            d <= w.radius_km && z_km <= w.height_km
+        })
+    }
+
+    /// Eq. (8)–(10): the smallest horizontal distance from `(x, y)` to any peak
+    /// centre or wind-shear centre (hf_j). Infinite when there are no threats.
+    pub fn safety_km(&self, x_km: f64, y_km: f64) -> f64 {
+        self.peaks
+            .iter()
+            .map(|p| p.center_km)
+            .chain(self.wind_shears.iter().map(|w| w.center_km))
+            .map(|c| (x_km - c[0]).hypot(y_km - c[1]))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn terrain() -> Terrain {
+        Terrain {
+            base_altitude_km: 0.1,
+            peaks: vec![
+                Peak {
+                    center_km: [10.0, 10.0],
+                    height_km: 2.0,
+                    spread_km: [4.0, 2.0],
+                },
+                Peak {
+                    center_km: [30.0, 0.0],
+                    height_km: 1.0,
+                    spread_km: [5.0, 5.0],
+                },
+            ],
+            wind_shears: vec![WindShear {
+                center_km: [0.0, 0.0],
+                radius_km: 3.0,
+                height_km: 1.5,
+            }],
+        }
+    }
+
+    #[test]
+    fn eq1_hand_computed() {
+        // At (12, 11): peak 1: 2·exp(−(2/4)² − (1/2)²) = 2·exp(−0.5) = 1.2130613;
+        // peak 2: 1·exp(−(18/5)² − (11/5)²) = exp(−12.96 − 4.84) = exp(−17.8) = 1.8554e−8.
+        let z = terrain().altitude_km(12.0, 11.0);
+        let expected = 0.1 + 2.0 * (-0.5f64).exp() + (-17.8f64).exp();
+        assert!((z - expected).abs() < 1e-12, "{z} vs {expected}");
+        assert!((z - 1.313_061_3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn wind_shear_cylinder_contains() {
+        let t = terrain();
+        assert_eq!(t.wind_shear_at(2.0, 2.0, 1.0), Some(0)); // d = 2.83 ≤ 3, z ≤ 1.5
+        assert_eq!(t.wind_shear_at(2.0, 2.0, 1.6), None); // above the top
+        assert_eq!(t.wind_shear_at(3.0, 1.0, 1.0), None); // d = 3.16 > 3
+    }
+
+    #[test]
+    fn eq10_safety_is_min_distance() {
+        // (3, 4) → wind shear at (0, 0): 5; peak (10, 10): √(49 + 36) = 9.22.
+        assert!((terrain().safety_km(3.0, 4.0) - 5.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,544 @@
+//! The planning world: the grid of eq. (1)'s terrain reduced to 2D nodes with
+//! the flight altitude set directly (terrain + clearance), which nodes are
+//! blocked and why, and every leg's feasibility precomputed.
+//!
+//! Node `(i, j)` sits at `(i·X/nx, j·Y/ny)` km; its id is `j·nx + i`.
+//! Directions are numbered counter-clockwise from east: E, NE, N, NW, W, SW, S, SE.
+
+use std::fmt;
+
+use rayon::prelude::*;
+
+use crate::error::{Invalid, KeyPath};
+use crate::scenario::{Scenario, fmt_pair};
+use crate::terrain::Terrain;
+
+/// Index of a grid node: `j·nx + i`.
+pub type NodeId = u32;
+
+/// Grid offsets `(di, dj)` of the eight directions, counter-clockwise from east.
+pub const DIRS: [(i32, i32); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
+
+/// The "heading" of an ant that has not moved yet: every direction is allowed.
+pub const NO_HEADING: u8 = 8;
+
+/// Why a node (or the midpoint of a diagonal leg) cannot be flown through.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BlockReason {
+    /// Terrain + clearance is above the ceiling.
+    AboveCeiling {
+        /// Flight altitude there.
+        altitude_km: f64,
+        /// The ceiling.
+        ceiling_km: f64,
+    },
+    /// Inside a wind-shear cylinder, below its top.
+    WindShear {
+        /// Which cylinder (0-based, as in the file).
+        index: usize,
+        /// Flight altitude there.
+        altitude_km: f64,
+        /// The cylinder's top h'_m.
+        top_km: f64,
+    },
+}
+
+impl fmt::Display for BlockReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::AboveCeiling {
+                altitude_km,
+                ceiling_km,
+            } => write!(
+                f,
+                "flight altitude {altitude_km:.3} km (terrain + clearance) is above the ceiling {ceiling_km:.3} km"
+            ),
+            Self::WindShear {
+                index,
+                altitude_km,
+                top_km,
+            } => write!(
+                f,
+                "inside wind_shear[{index}] at flight altitude {altitude_km:.3} km, at or below its top {top_km:.3} km"
+            ),
+        }
+    }
+}
+
+/// Why a single leg is not flyable (ignoring turn, revisit and range, which depend on the tour).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LegStatus {
+    /// The leg is flyable.
+    Feasible,
+    /// The target lies outside the grid.
+    OutsideGrid,
+    /// The target node is blocked.
+    TargetBlocked(BlockReason),
+    /// The midpoint of a diagonal leg is blocked.
+    MidpointBlocked(BlockReason),
+    /// Climb angle above `max_climb_deg`.
+    TooSteepClimb {
+        /// The leg's climb angle.
+        angle_deg: f64,
+    },
+    /// Dive angle above `max_dive_deg`.
+    TooSteepDive {
+        /// The leg's dive angle (positive).
+        angle_deg: f64,
+    },
+}
+
+/// The immutable planning problem built from a [`Scenario`].
+#[derive(Debug, Clone)]
+pub struct World {
+    scenario: Scenario,
+    terrain: Terrain,
+    nx: u32,
+    ny: u32,
+    pitch_km: [f64; 2],
+    terrain_km: Vec<f64>,
+    altitude_km: Vec<f64>,
+    /// 0 = free, 1 = above ceiling, 2 + k = inside wind shear k.
+    block_code: Vec<u16>,
+    /// Per node, bit d set when the leg in direction d is feasible (see [`LegStatus`]).
+    legal: Vec<u8>,
+    leg_len_km: [f64; 8],
+    turn_ok: [u8; 9],
+    safety_km: Vec<f64>,
+    goal_dist_km: Vec<f64>,
+    start: NodeId,
+    goal: NodeId,
+}
+
+impl World {
+    /// Build the world; fails when the start or goal node is blocked, or both snap to one node.
+    /// The scenario's own ranges are assumed checked ([`Scenario::validate`]).
+    ///
+    /// ```
+    /// let w = iaca::World::new(&iaca::Scenario::paper()).unwrap();
+    /// assert_eq!(w.node_ij(w.start()), (0, 10));
+    /// assert_eq!(w.node_ij(w.goal()), (40, 40));
+    /// ```
+    pub fn new(scenario: &Scenario) -> Result<Self, Invalid> {
+        let s = scenario.clone();
+        let terrain = Terrain::new(&s);
+        let [nx, ny] = s.space.grid;
+        let pitch_km = [
+            s.space.extent_km[0] / f64::from(nx),
+            s.space.extent_km[1] / f64::from(ny),
+        ];
+        let n = nx as usize * ny as usize;
+        let clearance = s.aircraft.clearance_km;
+        let pos = |id: usize| {
+            [
+                (id % nx as usize) as f64 * pitch_km[0],
+                (id / nx as usize) as f64 * pitch_km[1],
+            ]
+        };
+
+        let terrain_km: Vec<f64> = (0..n)
+            .into_par_iter()
+            .map(|id| {
+                let [x, y] = pos(id);
+                terrain.altitude_km(x, y)
+            })
+            .collect();
+        let altitude_km: Vec<f64> = terrain_km.iter().map(|z| z + clearance).collect();
+        let block_code: Vec<u16> = (0..n)
+            .into_par_iter()
+            .map(|id| {
+                let [x, y] = pos(id);
+                block_code_at(&terrain, s.space.ceiling_km, x, y, altitude_km[id])
+            })
+            .collect();
+        // Cell centres: the shared midpoint of the four diagonal legs of a grid cell.
+        let cells_x = nx as usize - 1;
+        let cell_blocked: Vec<bool> = (0..cells_x * (ny as usize - 1))
+            .into_par_iter()
+            .map(|c| {
+                let x = ((c % cells_x) as f64 + 0.5) * pitch_km[0];
+                let y = ((c / cells_x) as f64 + 0.5) * pitch_km[1];
+                let z = terrain.altitude_km(x, y) + clearance;
+                block_code_at(&terrain, s.space.ceiling_km, x, y, z) != 0
+            })
+            .collect();
+
+        let leg_len_km = std::array::from_fn(|d| {
+            let (di, dj) = DIRS[d];
+            (f64::from(di) * pitch_km[0]).hypot(f64::from(dj) * pitch_km[1])
+        });
+        let max_turn = s.aircraft.max_turn_deg.to_radians();
+        let turn_ok = std::array::from_fn(|h| {
+            if h == usize::from(NO_HEADING) {
+                return 0xff;
+            }
+            (0..8).fold(0u8, |m, d| {
+                if turn_angle_rad(pitch_km, h, d) <= max_turn + 1e-9 {
+                    m | 1 << d
+                } else {
+                    m
+                }
+            })
+        });
+        let max_climb_rad = s.aircraft.max_climb_deg.to_radians();
+        let max_dive_rad = s.aircraft.max_dive_deg.to_radians();
+        let legal: Vec<u8> = (0..n)
+            .into_par_iter()
+            .map(|id| {
+                let (i, j) = ((id % nx as usize) as i64, (id / nx as usize) as i64);
+                let mut mask = 0u8;
+                for (d, (di, dj)) in DIRS.iter().enumerate() {
+                    let (ti, tj) = (i + i64::from(*di), j + i64::from(*dj));
+                    if ti < 0 || tj < 0 || ti >= i64::from(nx) || tj >= i64::from(ny) {
+                        continue;
+                    }
+                    let t = (tj * i64::from(nx) + ti) as usize;
+                    if block_code[t] != 0 {
+                        continue;
+                    }
+                    if *di != 0 && *dj != 0 {
+                        let c = (i.min(ti) + j.min(tj) * cells_x as i64) as usize;
+                        if cell_blocked[c] {
+                            continue;
+                        }
+                    }
+                    let angle = ((altitude_km[t] - altitude_km[id]) / leg_len_km[d]).atan();
+                    if angle <= max_climb_rad && angle >= -max_dive_rad {
+                        mask |= 1 << d;
+                    }
+                }
+                mask
+            })
+            .collect();
+
+        let snap = |p: [f64; 2]| -> NodeId {
+            let i = ((p[0] / pitch_km[0]).round() as u32).min(nx - 1);
+            let j = ((p[1] / pitch_km[1]).round() as u32).min(ny - 1);
+            j * nx + i
+        };
+        let start = snap(s.mission.start_km);
+        let goal = snap(s.mission.goal_km);
+        let goal_pos = pos(goal as usize);
+        let safety_km = (0..n)
+            .into_par_iter()
+            .map(|id| {
+                let [x, y] = pos(id);
+                terrain.safety_km(x, y)
+            })
+            .collect();
+        let goal_dist_km = (0..n)
+            .map(|id| {
+                let [x, y] = pos(id);
+                (x - goal_pos[0]).hypot(y - goal_pos[1])
+            })
+            .collect();
+
+        let world = Self {
+            terrain,
+            nx,
+            ny,
+            pitch_km,
+            terrain_km,
+            altitude_km,
+            block_code,
+            legal,
+            leg_len_km,
+            turn_ok,
+            safety_km,
+            goal_dist_km,
+            start,
+            goal,
+            scenario: s,
+        };
+        for (key, node) in [("start_km", start), ("goal_km", goal)] {
+            let p = if key == "start_km" {
+                world.scenario.mission.start_km
+            } else {
+                world.scenario.mission.goal_km
+            };
+            if let Some(reason) = world.block_reason(node) {
+                let (i, j) = world.node_ij(node);
+                let what = if key == "start_km" { "start" } else { "goal" };
+                return Err(Invalid {
+                    key: KeyPath::keys(&["mission", key]),
+                    value: fmt_pair(p),
+                    reason: format!("the {what} node ({i}, {j}) is blocked: {reason}"),
+                });
+            }
+        }
+        if start == goal {
+            return Err(Invalid {
+                key: KeyPath::keys(&["mission", "goal_km"]),
+                value: fmt_pair(world.scenario.mission.goal_km),
+                reason: "snaps to the same node as the start".into(),
+            });
+        }
+        Ok(world)
+    }
+
+    /// The scenario this world was built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// Terrain and threats.
+    pub fn terrain(&self) -> &Terrain {
+        &self.terrain
+    }
+    /// Nodes along x.
+    pub fn nx(&self) -> u32 {
+        self.nx
+    }
+    /// Nodes along y.
+    pub fn ny(&self) -> u32 {
+        self.ny
+    }
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.altitude_km.len()
+    }
+    /// Node spacing `[X/nx, Y/ny]` in km.
+    pub fn pitch_km(&self) -> [f64; 2] {
+        self.pitch_km
+    }
+    /// The start node.
+    pub fn start(&self) -> NodeId {
+        self.start
+    }
+    /// The goal node.
+    pub fn goal(&self) -> NodeId {
+        self.goal
+    }
+    /// `(i, j)` of a node.
+    pub fn node_ij(&self, node: NodeId) -> (u32, u32) {
+        (node % self.nx, node / self.nx)
+    }
+    /// The node at `(i, j)`, if inside the grid.
+    pub fn node_at(&self, i: u32, j: u32) -> Option<NodeId> {
+        (i < self.nx && j < self.ny).then(|| j * self.nx + i)
+    }
+    /// Ground position `[x, y]` of a node in km.
+    pub fn node_pos_km(&self, node: NodeId) -> [f64; 2] {
+        let (i, j) = self.node_ij(node);
+        [
+            f64::from(i) * self.pitch_km[0],
+            f64::from(j) * self.pitch_km[1],
+        ]
+    }
+    /// Terrain altitude z1 at a node, km.
+    pub fn terrain_km(&self, node: NodeId) -> f64 {
+        self.terrain_km[node as usize]
+    }
+    /// Flight altitude at a node (terrain + clearance), km.
+    pub fn altitude_km(&self, node: NodeId) -> f64 {
+        self.altitude_km[node as usize]
+    }
+    /// Whether a node can be flown through.
+    pub fn is_blocked(&self, node: NodeId) -> bool {
+        self.block_code[node as usize] != 0
+    }
+    /// Why a node is blocked, or `None` when it is free.
+    pub fn block_reason(&self, node: NodeId) -> Option<BlockReason> {
+        let alt = self.altitude_km(node);
+        match self.block_code[node as usize] {
+            0 => None,
+            1 => Some(BlockReason::AboveCeiling {
+                altitude_km: alt,
+                ceiling_km: self.scenario.space.ceiling_km,
+            }),
+            c => {
+                let index = usize::from(c - 2);
+                let top_km = self
+                    .terrain
+                    .wind_shears
+                    .get(index)
+                    .map_or(f64::NAN, |w| w.height_km);
+                Some(BlockReason::WindShear {
+                    index,
+                    altitude_km: alt,
+                    top_km,
+                })
+            }
+        }
+    }
+    /// Number of blocked nodes.
+    pub fn blocked_count(&self) -> usize {
+        self.block_code.iter().filter(|&&c| c != 0).count()
+    }
+    /// The neighbour of `node` in direction `dir`, if inside the grid.
+    pub fn neighbor(&self, node: NodeId, dir: u8) -> Option<NodeId> {
+        let (i, j) = self.node_ij(node);
+        let (di, dj) = DIRS[usize::from(dir)];
+        let ti = i.checked_add_signed(di)?;
+        let tj = j.checked_add_signed(dj)?;
+        self.node_at(ti, tj)
+    }
+    /// The direction from `a` to its neighbour `b`, if they are neighbours.
+    pub fn dir_between(&self, a: NodeId, b: NodeId) -> Option<u8> {
+        (0..8u8).find(|&d| self.neighbor(a, d) == Some(b))
+    }
+    /// Bit mask of the feasible legs out of `node` (bit d = direction d).
+    pub fn legal_mask(&self, node: NodeId) -> u8 {
+        self.legal[node as usize]
+    }
+    /// Bit mask of the directions allowed after arriving with `heading` ([`NO_HEADING`] at the start).
+    pub fn turn_mask(&self, heading: u8) -> u8 {
+        self.turn_ok[usize::from(heading)]
+    }
+    /// Horizontal length of a leg in direction `dir`, km.
+    pub fn leg_len_km(&self, dir: u8) -> f64 {
+        self.leg_len_km[usize::from(dir)]
+    }
+    /// 3D length of the leg from `a` to `b` at flight altitude, km.
+    pub fn leg_len_3d_km(&self, a: NodeId, b: NodeId) -> f64 {
+        let [xa, ya] = self.node_pos_km(a);
+        let [xb, yb] = self.node_pos_km(b);
+        let dz = self.altitude_km(b) - self.altitude_km(a);
+        ((xb - xa).powi(2) + (yb - ya).powi(2) + dz * dz).sqrt()
+    }
+    /// hf_j of eq. (10) at a node, km.
+    pub fn safety_km(&self, node: NodeId) -> f64 {
+        self.safety_km[node as usize]
+    }
+    /// d_jG of eq. (7): horizontal distance from a node to the goal node, km.
+    pub fn goal_dist_km(&self, node: NodeId) -> f64 {
+        self.goal_dist_km[node as usize]
+    }
+    /// Why the leg from `node` in direction `dir` is (not) flyable.
+    pub fn leg_status(&self, node: NodeId, dir: u8) -> LegStatus {
+        let Some(t) = self.neighbor(node, dir) else {
+            return LegStatus::OutsideGrid;
+        };
+        if let Some(r) = self.block_reason(t) {
+            return LegStatus::TargetBlocked(r);
+        }
+        let (di, dj) = DIRS[usize::from(dir)];
+        if di != 0 && dj != 0 {
+            let [x, y] = self.node_pos_km(node);
+            let (mx, my) = (
+                x + f64::from(di) * self.pitch_km[0] / 2.0,
+                y + f64::from(dj) * self.pitch_km[1] / 2.0,
+            );
+            let z = self.terrain.altitude_km(mx, my) + self.scenario.aircraft.clearance_km;
+            let code = block_code_at(&self.terrain, self.scenario.space.ceiling_km, mx, my, z);
+            if code == 1 {
+                return LegStatus::MidpointBlocked(BlockReason::AboveCeiling {
+                    altitude_km: z,
+                    ceiling_km: self.scenario.space.ceiling_km,
+                });
+            } else if code > 1 {
+                let index = usize::from(code - 2);
+                let top_km = self
+                    .terrain
+                    .wind_shears
+                    .get(index)
+                    .map_or(f64::NAN, |w| w.height_km);
+                return LegStatus::MidpointBlocked(BlockReason::WindShear {
+                    index,
+                    altitude_km: z,
+                    top_km,
+                });
+            }
+        }
+        let angle_deg = ((self.altitude_km(t) - self.altitude_km(node)) / self.leg_len_km(dir))
+            .atan()
+            .to_degrees();
+        if angle_deg > self.scenario.aircraft.max_climb_deg {
+            LegStatus::TooSteepClimb { angle_deg }
+        } else if angle_deg < -self.scenario.aircraft.max_dive_deg {
+            LegStatus::TooSteepDive {
+                angle_deg: -angle_deg,
+            }
+        } else {
+            LegStatus::Feasible
+        }
+    }
+    /// Horizontal length of a node path, km: the sum of its legs' lengths in order
+    /// (so every planner reports bit-identical lengths for the same path).
+    pub fn path_length_km(&self, nodes: &[NodeId]) -> f64 {
+        nodes
+            .windows(2)
+            .map(|w| {
+                self.dir_between(w[0], w[1])
+                    .map_or(f64::NAN, |d| self.leg_len_km(d))
+            })
+            .sum()
+    }
+    /// 3D length of a node path at flight altitude, km.
+    pub fn path_length_3d_km(&self, nodes: &[NodeId]) -> f64 {
+        nodes
+            .windows(2)
+            .map(|w| self.leg_len_3d_km(w[0], w[1]))
+            .sum()
+    }
+    /// Waypoints `[x, y, z]` of a node path at flight altitude, km.
+    pub fn waypoints_km(&self, nodes: &[NodeId]) -> Vec<[f64; 3]> {
+        nodes
+            .iter()
+            .map(|&n| {
+                let [x, y] = self.node_pos_km(n);
+                [x, y, self.altitude_km(n)]
+            })
+            .collect()
+    }
+}
+
+fn block_code_at(terrain: &Terrain, ceiling_km: f64, x: f64, y: f64, z: f64) -> u16 {
+    if z > ceiling_km {
+        1
+    } else {
+        terrain
+            .wind_shear_at(x, y, z)
+            .map_or(0, |k| 2 + k.min(usize::from(u16::MAX - 2)) as u16)
+    }
+}
+
+/// Angle between the leg directions `a` and `b` on a grid of the given pitch, radians.
+fn turn_angle_rad(pitch_km: [f64; 2], a: usize, b: usize) -> f64 {
+    let v = |d: usize| {
+        (
+            f64::from(DIRS[d].0) * pitch_km[0],
+            f64::from(DIRS[d].1) * pitch_km[1],
+        )
+    };
+    let (ax, ay) = v(a);
+    let (bx, by) = v(b);
+    let cos = (ax * bx + ay * by) / (ax.hypot(ay) * bx.hypot(by));
+    cos.clamp(-1.0, 1.0).acos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn turn_mask_allows_45_degrees_on_a_square_grid() {
+        let w = World::new(&Scenario::paper()).unwrap();
+        // heading E (0): E, NE, SE allowed.
+        assert_eq!(w.turn_mask(0), 0b1000_0011);
+        assert_eq!(w.turn_mask(NO_HEADING), 0xff);
+    }
+
+    #[test]
+    fn legal_mask_agrees_with_leg_status() {
+        let w = World::new(&Scenario::paper()).unwrap();
+        for node in 0..w.node_count() as NodeId {
+            for d in 0..8u8 {
+                let feasible = w.leg_status(node, d) == LegStatus::Feasible;
+                assert_eq!(
+                    w.legal_mask(node) >> d & 1 == 1,
+                    feasible,
+                    "node {node} dir {d}"
+                );
+            }
+        }
+    }
+}
