@@ -2,6 +2,8 @@
 //! `plan`, `compare`, `check` and `render` are headless.
 
 mod cli;
+#[cfg(feature = "gui")]
+mod render;
 
 use std::process::ExitCode;
 
