@@ -24,22 +24,55 @@ fn bench(c: &mut Criterion) {
         let mut seed = 0;
         b.iter(|| {
             seed += 1;
-            plan(&world, Algorithm::Colony(Variant::Iaca), &params, seed, Some(&heuristic)).expect("plan")
+            plan(
+                &world,
+                Algorithm::Colony(Variant::Iaca),
+                &params,
+                seed,
+                Some(&heuristic),
+            )
+            .expect("plan")
         });
     });
     c.bench_function("iaca run incl. heuristic table, paper.toml", |b| {
         b.iter(|| plan(&world, Algorithm::Colony(Variant::Iaca), &params, 1, None).expect("plan"));
     });
-    c.bench_function("optimal, paper.toml", |b| b.iter(|| optimal::shortest_path(black_box(&world))));
-    c.bench_function("world build, paper.toml", |b| b.iter(|| World::new(black_box(&scenario))));
+    c.bench_function("optimal, paper.toml", |b| {
+        b.iter(|| optimal::shortest_path(black_box(&world)))
+    });
+    c.bench_function("world build, paper.toml", |b| {
+        b.iter(|| World::new(black_box(&scenario)))
+    });
 
-    let mut group = c.benchmark_group("one iaca iteration (20 ants) by grid side");
+    let mut group = c.benchmark_group("grid side");
     group.sample_size(10);
     for side in [50u32, 200, 1000] {
-        let w = Arc::new(World::new(&scaled(side)).expect("scaled world"));
-        let mut colony = Colony::new(w, Variant::Iaca, ColonyParams { iterations: iaca::params::MAX_ITERATIONS, ..params.clone() }, 1)
-            .expect("colony");
-        group.bench_function(format!("{side}x{side}"), |b| b.iter(|| colony.step()));
+        let scenario = scaled(side);
+        group.bench_function(format!("world build {side}x{side}"), |b| {
+            b.iter(|| World::new(black_box(&scenario)))
+        });
+        let w = Arc::new(World::new(&scenario).expect("scaled world"));
+        group.bench_function(format!("heuristic table {side}x{side}"), |b| {
+            b.iter(|| Colony::build_heuristic(&w, Variant::Iaca, &params));
+        });
+        let long = ColonyParams {
+            iterations: iaca::params::MAX_ITERATIONS,
+            ..params.clone()
+        };
+        let mut colony = Colony::new(w, Variant::Iaca, long, 1).expect("colony");
+        // Report the work an iteration does here: ant steps, so the time per step can be read off.
+        let mut steps = 0usize;
+        for _ in 0..5 {
+            colony.step();
+            steps += colony.tours().map(|t| t.nodes.len() - 1).sum::<usize>();
+        }
+        eprintln!(
+            "{side}x{side}: {:.0} ant steps per iteration (20 ants)",
+            steps as f64 / 5.0
+        );
+        group.bench_function(format!("one iaca iteration {side}x{side}"), |b| {
+            b.iter(|| colony.step())
+        });
     }
     group.finish();
 }

@@ -158,7 +158,11 @@ fn format_table(
     );
     for t in table {
         let gap = match (t.mean_km, opt) {
-            (Some(m), Some(o)) => format!("{:+.2} %", percent_longer(m, o)),
+            (Some(m), Some(o)) => {
+                // Means of identical lengths can differ from the optimum in the last bit.
+                let g = percent_longer(m, o);
+                format!("{:+.2} %", if g.abs() < 5e-3 { 0.0 } else { g })
+            }
             _ => "—".into(),
         };
         let _ = writeln!(

@@ -227,7 +227,11 @@ mod tests {
                 eager[j] = (0.7 * eager[j] + add).clamp(0.4, 6.0);
             }
             for (j, e) in eager.iter().enumerate() {
-                assert!((lazy.value(j) - e).abs() < 1e-12, "{j}: {} vs {e}", lazy.value(j));
+                assert!(
+                    (lazy.value(j) - e).abs() < 1e-12,
+                    "{j}: {} vs {e}",
+                    lazy.value(j)
+                );
                 assert!((lazy.weight(j) - e.powf(2.5)).abs() < 1e-9);
             }
         }
