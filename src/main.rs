@@ -1,6 +1,8 @@
 //! `iaca`: the IACA Studio binary. With no subcommand it opens the desktop app;
 //! `plan`, `compare`, `check` and `render` are headless.
 
+#[cfg(feature = "gui")]
+mod app;
 mod cli;
 #[cfg(feature = "gui")]
 mod render;

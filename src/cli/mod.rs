@@ -3,6 +3,8 @@
 mod check;
 mod compare;
 mod plan;
+#[cfg(feature = "gui")]
+mod render;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -27,6 +29,20 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// Open the desktop app on a scenario file.
+    #[cfg(feature = "gui")]
+    Open(OpenArgs),
+    /// Run a colony and write the 3D view as a PNG (headless GPU rendering).
+    #[cfg(feature = "gui")]
+    Render(render::RenderArgs),
+}
+
+/// Arguments of `iaca open`.
+#[cfg(feature = "gui")]
+#[derive(Debug, Args)]
+struct OpenArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
 }
 
 /// Overrides of every colony parameter; unset flags keep the scenario's values.
@@ -103,6 +119,20 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Plan(a)) => plan::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        #[cfg(feature = "gui")]
+        Some(Command::Render(a)) => render::run(&a),
+        #[cfg(feature = "gui")]
+        Some(Command::Open(a)) => {
+            let scenario = load_scenario(&a.scenario)?;
+            crate::app::run(scenario, Some(a.scenario))?;
+            Ok(ExitCode::SUCCESS)
+        }
+        #[cfg(feature = "gui")]
+        None => {
+            crate::app::run(Scenario::paper(), None)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        #[cfg(not(feature = "gui"))]
         None => {
             use clap::CommandFactory as _;
             Cli::command().print_help()?;

@@ -1,1 +1,127 @@
 //! GPU renderer of the 3D view (wgpu): terrain, wind-shear cylinders, pheromone heatmap, paths.
+//!
+//! * [`SceneRenderer`] draws a [`World`] plus per-iteration [`Overlays`] seen by an
+//!   [`OrbitCamera`] into its own offscreen `Rgba8Unorm` + `Depth32Float` target (4× MSAA).
+//! * [`install`] / [`paint_view`]: the egui integration (offscreen render in `prepare()`,
+//!   blit in `paint()`), usable in eframe and egui_kittest alike.
+//! * [`headless_device`] / [`render_image`]: the same renderer without a window
+//!   (`iaca render`, the tests).
+//!
+//! Colours are gamma-encoded bytes (egui's convention). Coordinates are km: x east,
+//! y north, z up; the vertical exaggeration only scales z when drawing.
+
+#![allow(
+    dead_code,
+    unused_imports,
+    reason = "the public API serves the desktop app and `iaca render`; not every item is used by both"
+)]
+
+mod camera;
+mod egui_view;
+mod headless;
+mod mesh;
+mod scene;
+#[cfg(test)]
+mod tests;
+
+use iaca::{Colony, NodeId, World};
+
+pub use camera::OrbitCamera;
+pub use egui_view::{FrameInput, install, paint_view};
+pub use headless::{headless_device, render_image, render_image_on};
+pub use mesh::marker_head_km;
+pub use scene::SceneRenderer;
+
+/// Flat colour of the goal pillar (sRGB).
+pub const GOAL_COLOR: [u8; 3] = [255, 196, 0];
+/// Flat colour of the start pillar (sRGB).
+pub const START_COLOR: [u8; 3] = [40, 230, 110];
+
+/// What changes per iteration; every position in km (x, y, z = flight altitude).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overlays {
+    /// Per node (`j·nx + i`, length nx·ny), normalised to 0..=1; `None` = heatmap off.
+    pub pheromone: Option<Vec<f32>>,
+    /// This iteration's ant tours (thin translucent lines).
+    pub tours: Vec<Vec<[f32; 3]>>,
+    /// The best path so far (thick, bright line).
+    pub best: Option<Vec<[f32; 3]>>,
+    /// The exact optimum (dashed cyan).
+    pub optimal: Option<Vec<[f32; 3]>>,
+    /// Ant positions (small bright markers).
+    pub ants: Vec<[f32; 3]>,
+}
+
+/// How the view is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewSettings {
+    /// Vertical exaggeration of z, 1..=20.
+    pub vertical_exaggeration: f32,
+    /// Draw the wind-shear cylinders.
+    pub show_cylinders: bool,
+    /// Tint blocked nodes and above-ceiling terrain red.
+    pub show_blocked: bool,
+}
+
+impl Default for ViewSettings {
+    fn default() -> Self {
+        Self {
+            vertical_exaggeration: 8.0,
+            show_cylinders: true,
+            show_blocked: true,
+        }
+    }
+}
+
+/// A node path as a polyline at flight altitude, km.
+pub fn path_polyline(world: &World, nodes: &[NodeId]) -> Vec<[f32; 3]> {
+    nodes
+        .iter()
+        .map(|&n| {
+            let [x, y] = world.node_pos_km(n);
+            [x as f32, y as f32, world.altitude_km(n) as f32]
+        })
+        .collect()
+}
+
+/// Overlays of a colony's current state: τ normalised to 0..1 over the run's current
+/// range (min..max over every node but the goal, whose τ_goal is artificial; the goal
+/// shows as 1), this iteration's tours, the best path and optionally the exact optimum.
+/// `ants` stays empty (the app animates them along `tours`).
+pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Overlays {
+    let world = colony.world();
+    let tau = colony.pheromone();
+    let goal = world.goal() as usize;
+    let (lo, hi) = tau
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| k != goal)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, &t)| {
+            (lo.min(t), hi.max(t))
+        });
+    let span = hi - lo;
+    let pheromone = tau
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            if k == goal {
+                1.0
+            } else if span > 1e-9 {
+                ((t - lo) / span).clamp(0.0, 1.0) as f32
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Overlays {
+        pheromone: Some(pheromone),
+        tours: colony
+            .tours()
+            .filter(|t| t.nodes.len() >= 2)
+            .map(|t| path_polyline(world, t.nodes))
+            .collect(),
+        best: colony.best().map(|b| path_polyline(world, &b.nodes)),
+        optimal: optimal.map(|n| path_polyline(world, n)),
+        ants: Vec::new(),
+    }
+}

@@ -1,0 +1,204 @@
+//! Files: native dialogs through rfd with a typed-path fallback where no dialog
+//! can be shown, the "new scenario" template, and the modal windows (unsaved
+//! changes, path field, file errors).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui::{Align2, RichText};
+use iaca::Scenario;
+
+use super::{AppCommand, IacaApp, UnsavedChoice};
+
+/// What a dialog gave.
+pub enum Picked {
+    /// A path.
+    Path(PathBuf),
+    /// The user closed the dialog.
+    Cancelled,
+    /// No dialog could be shown (why).
+    Unavailable(String),
+}
+
+/// Whether dialogs are possible at all (a display server, and not switched off).
+fn dialog_blocker() -> Option<String> {
+    if std::env::var_os("IACA_NO_FILE_DIALOG").is_some() {
+        return Some("file dialogs are switched off (IACA_NO_FILE_DIALOG)".into());
+    }
+    if cfg!(target_os = "linux")
+        && std::env::var_os("DISPLAY").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        return Some("no display server for a file dialog".into());
+    }
+    None
+}
+
+/// rfd answers `None` both for "cancelled" and for "no portal and no zenity"; the latter
+/// comes back at once, a person cannot cancel that fast.
+fn interpret(result: Option<PathBuf>, started: Instant) -> Picked {
+    match result {
+        Some(p) => Picked::Path(p),
+        None if started.elapsed() < Duration::from_millis(150) => Picked::Unavailable(
+            "no file dialog could be shown (no desktop portal and no zenity)".into(),
+        ),
+        None => Picked::Cancelled,
+    }
+}
+
+/// Ask for a scenario to open.
+pub fn pick_open() -> Picked {
+    if let Some(why) = dialog_blocker() {
+        return Picked::Unavailable(why);
+    }
+    let t = Instant::now();
+    interpret(
+        rfd::FileDialog::new()
+            .add_filter("Scenario (TOML)", &["toml"])
+            .set_title("Open scenario")
+            .pick_file(),
+        t,
+    )
+}
+
+/// Ask where to save.
+pub fn pick_save(current: Option<&Path>, name: &str) -> Picked {
+    if let Some(why) = dialog_blocker() {
+        return Picked::Unavailable(why);
+    }
+    let mut d = rfd::FileDialog::new()
+        .add_filter("Scenario (TOML)", &["toml"])
+        .set_title("Save scenario as");
+    if let Some(dir) = current.and_then(Path::parent) {
+        d = d.set_directory(dir);
+    }
+    d = d.set_file_name(format!("{name}.toml"));
+    let t = Instant::now();
+    interpret(d.save_file(), t)
+}
+
+/// A new scenario: the paper's space, mission and aircraft, no threats.
+pub fn new_scenario() -> Scenario {
+    let mut s = Scenario::paper();
+    s.name = "untitled".into();
+    s.peaks.clear();
+    s.wind_shears.clear();
+    s
+}
+
+/// The typed-path fallback.
+pub struct PathPrompt {
+    /// Open or save.
+    pub saving: bool,
+    /// Why it is shown.
+    pub why: String,
+    /// The path typed so far.
+    pub text: String,
+}
+
+impl PathPrompt {
+    /// For opening.
+    pub fn open(why: &str, current: Option<&Path>) -> Self {
+        let text = current
+            .and_then(Path::parent)
+            .map(|d| format!("{}/", d.display()))
+            .unwrap_or_default();
+        Self {
+            saving: false,
+            why: why.into(),
+            text,
+        }
+    }
+    /// For saving.
+    pub fn save(why: &str, current: Option<&Path>, name: &str) -> Self {
+        let text = current.map_or_else(|| format!("{name}.toml"), |p| p.display().to_string());
+        Self {
+            saving: true,
+            why: why.into(),
+            text,
+        }
+    }
+}
+
+/// The modal windows: unsaved changes, path field, file error.
+pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
+    if app.pending.is_some() {
+        egui::Window::new("Unsaved changes")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label(format!(
+                    "\"{}\" has changes that are not saved.",
+                    app.doc.scenario.name
+                ));
+                ui.label("Save them first?");
+                ui.add_space(6.0);
+                ui.horizontal(|ui| {
+                    if ui.button("Save").clicked() {
+                        app.commands.push(AppCommand::Unsaved(UnsavedChoice::Save));
+                    }
+                    if ui.button("Discard").clicked() {
+                        app.commands
+                            .push(AppCommand::Unsaved(UnsavedChoice::Discard));
+                    }
+                    if ui.button("Cancel").clicked() {
+                        app.commands
+                            .push(AppCommand::Unsaved(UnsavedChoice::Cancel));
+                    }
+                });
+            });
+    }
+    let mut close_prompt = false;
+    if let Some(prompt) = &mut app.path_prompt {
+        let title = if prompt.saving {
+            "Save scenario as"
+        } else {
+            "Open scenario"
+        };
+        egui::Window::new(title)
+            .collapsible(false)
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label(RichText::new(format!("{}: type a path instead.", prompt.why)).weak());
+                let label = ui.label("Path");
+                let r = ui
+                    .add(egui::TextEdit::singleline(&mut prompt.text).desired_width(420.0))
+                    .labelled_by(label.id);
+                let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                ui.horizontal(|ui| {
+                    let ok = if prompt.saving { "Save" } else { "Open" };
+                    if ui.button(ok).clicked() || enter {
+                        let path = PathBuf::from(prompt.text.trim());
+                        app.commands.push(if prompt.saving {
+                            AppCommand::SaveTo(path)
+                        } else {
+                            AppCommand::Open(path)
+                        });
+                        close_prompt = true;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close_prompt = true;
+                    }
+                });
+            });
+    }
+    if close_prompt {
+        app.path_prompt = None;
+    }
+    let mut close_error = false;
+    if let Some(err) = &app.error {
+        egui::Window::new("Problem with the file")
+            .collapsible(false)
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label(RichText::new(err.as_str()).monospace());
+                if ui.button("OK").clicked() {
+                    close_error = true;
+                }
+            });
+    }
+    if close_error {
+        app.error = None;
+    }
+}

@@ -1,0 +1,277 @@
+//! Mouse editing shared by the top view and the 3D view: both turn the pointer
+//! into a ground point (km) and hand it here. Picking, dragging (a whole drag is
+//! one undo step), resize handles, the wheel, adding and deleting.
+
+use egui::{PointerButton, Response, Ui};
+use iaca::scenario::{Peak, WindShear};
+
+use super::edit::{Edit, Selection};
+use super::{AppCommand, IacaApp, Tool};
+
+/// What a drag under way changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DragKind {
+    /// Move the centre; `offset` = centre − grab point.
+    Move {
+        /// Centre minus the point where the drag began, km.
+        offset_km: [f64; 2],
+    },
+    /// Resize by the handle on the rim.
+    Resize,
+}
+
+/// A drag of an object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drag {
+    /// The object.
+    pub selection: Selection,
+    /// Move or resize.
+    pub kind: DragKind,
+}
+
+/// Round to 0.1 km so that saved files stay tidy.
+fn tidy(v: f64) -> f64 {
+    (v * 10.0).round() / 10.0
+}
+
+/// Centre of a selectable object.
+pub fn center_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
+    let s = &app.doc.scenario;
+    match sel {
+        Selection::Peak(i) => s.peaks.get(i).map(|p| p.center_km),
+        Selection::WindShear(i) => s.wind_shears.get(i).map(|w| w.center_km),
+        Selection::Start => Some(s.mission.start_km),
+        Selection::Goal => Some(s.mission.goal_km),
+    }
+}
+
+/// Size shown for an object (peak: x spread, cylinder: radius), km.
+pub fn size_km(app: &IacaApp, sel: Selection) -> Option<f64> {
+    let s = &app.doc.scenario;
+    match sel {
+        Selection::Peak(i) => s.peaks.get(i).map(|p| p.spread_km[0]),
+        Selection::WindShear(i) => s.wind_shears.get(i).map(|w| w.radius_km),
+        Selection::Start | Selection::Goal => None,
+    }
+}
+
+/// The resize handle of a selected object: on its rim, to the east.
+pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
+    let c = center_km(app, sel)?;
+    Some([c[0] + size_km(app, sel)?, c[1]])
+}
+
+/// The object under `p` (km); `tol_km` is the pick tolerance (a few pixels).
+pub fn hit_test(app: &IacaApp, p: [f64; 2], tol_km: f64) -> Option<Selection> {
+    let s = &app.doc.scenario;
+    let d = |c: [f64; 2]| (p[0] - c[0]).hypot(p[1] - c[1]);
+    for sel in [Selection::Start, Selection::Goal] {
+        if center_km(app, sel).is_some_and(|c| d(c) <= tol_km * 1.5) {
+            return Some(sel);
+        }
+    }
+    let peak = s
+        .peaks
+        .iter()
+        .enumerate()
+        .map(|(i, pk)| {
+            (
+                i,
+                d(pk.center_km),
+                (0.35 * pk.spread_km[0].min(pk.spread_km[1])).max(tol_km),
+            )
+        })
+        .filter(|(_, dist, r)| dist <= r)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((i, _, _)) = peak {
+        return Some(Selection::Peak(i));
+    }
+    s.wind_shears
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| d(w.center_km) <= w.radius_km.max(tol_km))
+        .min_by(|a, b| a.1.radius_km.total_cmp(&b.1.radius_km))
+        .map(|(i, _)| Selection::WindShear(i))
+}
+
+/// Handle pointer input on a view. `ground_at` maps a screen position to the ground
+/// point under it (km), `tol_km` is the pick tolerance. Returns whether the input was
+/// an edit (so that a 3D view does not also orbit).
+pub fn edit_input(
+    app: &mut IacaApp,
+    ui: &Ui,
+    resp: &Response,
+    ground_at: &dyn Fn(egui::Pos2) -> Option<[f64; 2]>,
+    tol_km: f64,
+) -> bool {
+    let mut consumed = false;
+    let modifiers = ui.input(|i| i.modifiers);
+    let active = resp.hovered() || resp.dragged() || app.drag.is_some();
+    let ground = ui
+        .input(|i| i.pointer.latest_pos())
+        .filter(|_| active)
+        .and_then(ground_at);
+    // Drag start: a handle of the selection, else an object, picked where the button went
+    // down (egui reports a drag only once the pointer has moved a little).
+    if resp.drag_started_by(PointerButton::Primary)
+        && let Some(g) = ui
+            .input(|i| i.pointer.press_origin())
+            .and_then(ground_at)
+            .or(ground)
+    {
+        let on_handle = app
+            .selection
+            .and_then(|sel| handle_km(app, sel).map(|h| (sel, h)))
+            .filter(|(_, h)| (g[0] - h[0]).hypot(g[1] - h[1]) <= tol_km * 1.2);
+        let drag = if let Some((sel, _)) = on_handle {
+            Some(Drag {
+                selection: sel,
+                kind: DragKind::Resize,
+            })
+        } else {
+            hit_test(app, g, tol_km).and_then(|sel| {
+                let c = center_km(app, sel)?;
+                Some(Drag {
+                    selection: sel,
+                    kind: DragKind::Move {
+                        offset_km: [c[0] - g[0], c[1] - g[1]],
+                    },
+                })
+            })
+        };
+        if let Some(d) = drag {
+            app.selection = Some(d.selection);
+            app.drag = Some(d);
+            app.commands.push(AppCommand::BeginDrag);
+            consumed = true;
+        }
+    }
+    if let Some(d) = app.drag {
+        consumed = true;
+        if resp.dragged_by(PointerButton::Primary)
+            && let Some(g) = ground
+        {
+            let edit = match d.kind {
+                DragKind::Move { offset_km } => {
+                    let mut target = [tidy(g[0] + offset_km[0]), tidy(g[1] + offset_km[1])];
+                    if matches!(d.selection, Selection::Start | Selection::Goal) {
+                        // Start and goal sit on nodes: snap to the nearest one.
+                        let [px, py] = app.doc.world.pitch_km();
+                        target = [(g[0] / px).round() * px, (g[1] / py).round() * py];
+                    }
+                    (center_km(app, d.selection) != Some(target))
+                        .then_some(Edit::Move(d.selection, target))
+                }
+                DragKind::Resize => {
+                    let c = center_km(app, d.selection).unwrap_or(g);
+                    let new = tidy((g[0] - c[0]).hypot(g[1] - c[1]).max(0.2));
+                    size_km(app, d.selection)
+                        .filter(|old| (new - old).abs() > 1e-9)
+                        .map(|old| Edit::Scale(d.selection, new / old))
+                }
+            };
+            if let Some(e) = edit {
+                app.commands.push(AppCommand::Edit(e));
+            }
+        }
+        if resp.drag_stopped() || !ui.input(|i| i.pointer.primary_down()) {
+            app.drag = None;
+            app.commands.push(AppCommand::EndDrag);
+        }
+    }
+    // Clicks: add with a tool or a modifier, else select.
+    if resp.clicked_by(PointerButton::Primary)
+        && let Some(g) = ground
+    {
+        let p = [tidy(g[0]), tidy(g[1])];
+        let add_peak = app.tool == Tool::AddPeak || modifiers.command;
+        let add_shear = app.tool == Tool::AddWindShear || modifiers.alt;
+        if add_peak {
+            app.commands.push(AppCommand::Edit(Edit::AddPeak(Peak {
+                center_km: p,
+                height_km: 2.5,
+                spread_km: [6.0, 6.0],
+            })));
+        } else if add_shear {
+            app.commands
+                .push(AppCommand::Edit(Edit::AddWindShear(WindShear {
+                    center_km: p,
+                    radius_km: 4.0,
+                    height_km: 3.0,
+                })));
+        } else {
+            app.commands
+                .push(AppCommand::Select(hit_test(app, g, tol_km)));
+        }
+        consumed = true;
+    }
+    // Wheel over an object: resize it (Shift: change its height).
+    if resp.hovered()
+        && let Some(g) = ground
+    {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0
+            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) =
+                hit_test(app, g, tol_km)
+        {
+            // One wheel notch is about 50 points of smooth scrolling.
+            let step = f64::from(scroll) / 50.0;
+            let edit = if modifiers.shift {
+                let h = match sel {
+                    Selection::Peak(i) => app.doc.scenario.peaks.get(i).map(|p| p.height_km),
+                    Selection::WindShear(i) => {
+                        app.doc.scenario.wind_shears.get(i).map(|w| w.height_km)
+                    }
+                    _ => None,
+                };
+                h.map(|h| {
+                    Edit::SetHeight(sel, ((h + 0.1 * step).max(0.0) * 1000.0).round() / 1000.0)
+                })
+            } else {
+                Some(Edit::Scale(sel, 1.1f64.powf(step)))
+            };
+            if let Some(e) = edit {
+                app.selection = Some(sel);
+                app.commands.push(AppCommand::Edit(e));
+            }
+            consumed = true;
+        }
+    }
+    // Context menu at the right-click point.
+    if resp.secondary_clicked() {
+        app.context_km = ground;
+        if let Some(g) = ground {
+            app.selection = hit_test(app, g, tol_km);
+        }
+    }
+    resp.context_menu(|ui| {
+        let Some(p) = app.context_km.map(|g| [tidy(g[0]), tidy(g[1])]) else {
+            return;
+        };
+        ui.label(format!("({:.1}, {:.1}) km", p[0], p[1]));
+        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = app.selection
+            && ui.button(format!("Delete {}", sel.name())).clicked()
+        {
+            app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+            ui.close();
+        }
+        if ui.button("Add a peak here").clicked() {
+            app.commands.push(AppCommand::Edit(Edit::AddPeak(Peak {
+                center_km: p,
+                height_km: 2.5,
+                spread_km: [6.0, 6.0],
+            })));
+            ui.close();
+        }
+        if ui.button("Add a wind-shear area here").clicked() {
+            app.commands
+                .push(AppCommand::Edit(Edit::AddWindShear(WindShear {
+                    center_km: p,
+                    radius_km: 4.0,
+                    height_km: 3.0,
+                })));
+            ui.close();
+        }
+    });
+    consumed
+}

@@ -1,0 +1,869 @@
+//! Panels: menu bar, run controls and parameter sliders (left), plots (right),
+//! timeline and status line (bottom). They read the app and push commands.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Bar, BarChart, HLine, Legend, Line, Plot, PlotPoints};
+use iaca::params::FLOAT_RANGES;
+use iaca::{ColonyParams, ParamChange};
+
+use super::edit::{Edit, Selection};
+use super::interact;
+use super::{AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Tool, ViewMode};
+
+/// Colours shared by the panels and the top view.
+pub mod palette {
+    use egui::Color32;
+    /// Best path so far.
+    pub const BEST: Color32 = Color32::from_rgb(80, 220, 255);
+    /// Exact optimum.
+    pub const OPTIMUM: Color32 = Color32::from_rgb(120, 255, 160);
+    /// Mean tour length.
+    pub const MEAN: Color32 = Color32::from_rgb(255, 170, 60);
+    /// Accent for headings.
+    pub const ACCENT: Color32 = Color32::from_rgb(255, 196, 0);
+}
+
+/// Global look: dark theme, slightly larger text for projectors.
+pub fn style(ctx: &egui::Context) {
+    ctx.set_visuals(egui::Visuals::dark());
+    ctx.global_style_mut(|s| {
+        s.spacing.slider_width = 108.0;
+        s.spacing.item_spacing = egui::vec2(8.0, 6.0);
+        for (_, font) in s.text_styles.iter_mut() {
+            font.size *= 1.08;
+        }
+    });
+}
+
+fn heading(ui: &mut Ui, text: &str) {
+    ui.add_space(4.0);
+    ui.label(RichText::new(text).strong().color(palette::ACCENT));
+}
+
+/// The menu bar: File (open, bundled scenarios, recent), View.
+pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
+    egui::Panel::top("menu").show(ui, |ui| {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                let mut item = |ui: &mut Ui, label: &str, shortcut: &str, cmd: AppCommand| {
+                    if ui
+                        .add(egui::Button::new(label).shortcut_text(shortcut))
+                        .clicked()
+                    {
+                        app.commands.push(cmd);
+                        ui.close();
+                    }
+                };
+                item(ui, "New", "Ctrl+N", AppCommand::New);
+                item(ui, "Open…", "Ctrl+O", AppCommand::OpenDialog);
+                item(ui, "Save", "Ctrl+S", AppCommand::Save);
+                item(ui, "Save As…", "Ctrl+Shift+S", AppCommand::SaveAs);
+                ui.separator();
+                ui.menu_button("Bundled scenarios", |ui| {
+                    for (name, _) in BUNDLED {
+                        if ui.button(name).clicked() {
+                            app.commands.push(AppCommand::OpenBundled(name));
+                            ui.close();
+                        }
+                    }
+                });
+                ui.add_enabled_ui(!app.state.recent_files.is_empty(), |ui| {
+                    ui.menu_button("Recent", |ui| {
+                        for p in app.state.recent_files.clone() {
+                            if ui.button(p.display().to_string()).clicked() {
+                                app.commands.push(AppCommand::Open(p));
+                                ui.close();
+                            }
+                        }
+                    });
+                });
+                ui.separator();
+                if ui.button("Quit").clicked() {
+                    app.commands.push(AppCommand::Quit);
+                    ui.close();
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                let undo = egui::Button::new(format!("Undo ({})", app.undo.undo_len()))
+                    .shortcut_text("Ctrl+Z");
+                if ui.add_enabled(app.undo.undo_len() > 0, undo).clicked() {
+                    app.commands.push(AppCommand::Undo);
+                    ui.close();
+                }
+                let redo = egui::Button::new(format!("Redo ({})", app.undo.redo_len()))
+                    .shortcut_text("Ctrl+Shift+Z");
+                if ui.add_enabled(app.undo.redo_len() > 0, redo).clicked() {
+                    app.commands.push(AppCommand::Redo);
+                    ui.close();
+                }
+                let deletable = matches!(
+                    app.selection,
+                    Some(Selection::Peak(_) | Selection::WindShear(_))
+                );
+                if ui
+                    .add_enabled(
+                        deletable,
+                        egui::Button::new("Delete selection").shortcut_text("Del"),
+                    )
+                    .clicked()
+                    && let Some(sel) = app.selection
+                {
+                    app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+                    ui.close();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                ui.radio_value(&mut app.state.view_mode, ViewMode::ThreeD, "3D view");
+                ui.radio_value(&mut app.state.view_mode, ViewMode::Top, "Top view");
+                ui.radio_value(&mut app.state.view_mode, ViewMode::Split, "3D + top view");
+                ui.separator();
+                ui.checkbox(&mut app.state.show_plots, "Plots panel");
+            });
+            ui.separator();
+            let dirty = if app.doc.dirty() { " •" } else { "" };
+            ui.label(RichText::new(format!("{}{dirty}", app.doc.scenario.name)).strong());
+            if let Some(p) = &app.doc.path {
+                ui.label(RichText::new(p.display().to_string()).weak());
+            }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                for (mode, label) in [
+                    (ViewMode::Top, "Top"),
+                    (ViewMode::Split, "Split"),
+                    (ViewMode::ThreeD, "3D"),
+                ] {
+                    ui.selectable_value(&mut app.state.view_mode, mode, label);
+                }
+            });
+        });
+    });
+}
+
+/// Left panel: run controls, parameters, layers.
+pub fn controls(app: &mut IacaApp, ui: &mut Ui) {
+    egui::Panel::left("controls")
+        .exact_size(372.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                scenario_ui(app, ui);
+                ui.separator();
+                run_controls(app, ui);
+                ui.separator();
+                params_ui(app, ui);
+                ui.separator();
+                layers_ui(app, ui);
+            });
+        });
+}
+
+fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
+    heading(ui, "Colony");
+    let total = app.engine_params.iterations;
+    let done = app.iterations_done();
+    ui.label(
+        RichText::new(format!("Iteration {done} / {total}"))
+            .size(20.0)
+            .strong(),
+    );
+    ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
+    ui.horizontal(|ui| {
+        if app.playing {
+            if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
+                app.commands.push(AppCommand::Pause);
+            }
+        } else if ui
+            .button("Play")
+            .on_hover_text("Run the colony iteration by iteration (Space)")
+            .clicked()
+        {
+            app.commands.push(AppCommand::Play);
+        }
+        if ui
+            .add_enabled(!app.finished, egui::Button::new("Step"))
+            .on_hover_text("One iteration")
+            .clicked()
+        {
+            app.commands.push(AppCommand::Step);
+        }
+        if ui
+            .add_enabled(!app.finished, egui::Button::new("Run to end"))
+            .clicked()
+        {
+            app.commands.push(AppCommand::RunToEnd);
+        }
+        if ui
+            .button("Reset")
+            .on_hover_text("Start a new run (same seed)")
+            .clicked()
+        {
+            app.commands.push(AppCommand::Reset);
+        }
+    });
+    if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
+        app.commands.push(if app.playing {
+            AppCommand::Pause
+        } else {
+            AppCommand::Play
+        });
+    }
+    egui::Grid::new("run-grid")
+        .num_columns(2)
+        .spacing([10.0, 6.0])
+        .show(ui, |ui| {
+            let label = ui.label("Speed");
+            ui.horizontal(|ui| {
+                let r = ui
+                    .add_enabled(
+                        !app.state.max_speed,
+                        egui::Slider::new(&mut app.state.speed_ips, 0.5..=30.0)
+                            .logarithmic(true)
+                            .suffix(" it/s"),
+                    )
+                    .labelled_by(label.id);
+                let m = ui.checkbox(&mut app.state.max_speed, "max");
+                if r.changed() || m.changed() {
+                    app.commands.push(AppCommand::SetSpeed);
+                }
+            });
+            ui.end_row();
+            let label = ui.label("Algorithm");
+            let mut alg = app.state.algorithm;
+            let combo = egui::ComboBox::from_id_salt("algorithm")
+                .selected_text(alg.label())
+                .show_ui(ui, |ui| {
+                    for a in AlgorithmChoice::ALL {
+                        ui.selectable_value(&mut alg, a, a.label());
+                    }
+                });
+            let _ = combo.response.labelled_by(label.id);
+            if alg != app.state.algorithm {
+                app.commands.push(AppCommand::SetAlgorithm(alg));
+            }
+            ui.end_row();
+            let label = ui.label("Seed");
+            let mut seed = app.state.seed;
+            let r = ui
+                .add(egui::DragValue::new(&mut seed))
+                .labelled_by(label.id);
+            if r.on_hover_text("Changing the seed restarts the run")
+                .changed()
+            {
+                app.commands.push(AppCommand::SetSeed(seed));
+            }
+            ui.end_row();
+        });
+}
+
+/// Slider ranges in the UI (wide enough to explore; inside the validated ranges).
+fn slider_range(key: &str) -> std::ops::RangeInclusive<f64> {
+    match key {
+        "alpha" => 0.0..=5.0,
+        "beta" => 0.0..=10.0,
+        "rho" | "xi" | "w" => 0.01..=0.99,
+        "q0" => 0.0..=1.0,
+        "q" => 1.0..=500.0,
+        "tau_min" => 0.01..=5.0,
+        "tau_max" => 0.5..=50.0,
+        "tau0" | "tau_goal" => 0.01..=50.0,
+        _ => 0.0..=1.0,
+    }
+}
+
+fn label_of(key: &str) -> &'static str {
+    match key {
+        "alpha" => "α  pheromone weight",
+        "beta" => "β  heuristic weight",
+        "rho" => "ρ  evaporation",
+        "xi" => "ξ  local decay",
+        "q0" => "q0  exploitation",
+        "q" => "Q  strength",
+        "w" => "w  leg weight",
+        "tau_min" => "τmin",
+        "tau_max" => "τmax",
+        "tau0" => "τ0  initial",
+        "tau_goal" => "τ goal",
+        _ => "?",
+    }
+}
+
+fn set_float(p: &mut ColonyParams, key: &str, v: f64) {
+    match key {
+        "alpha" => p.alpha = v,
+        "beta" => p.beta = v,
+        "rho" => p.rho = v,
+        "xi" => p.xi = v,
+        "q0" => p.q0 = v,
+        "q" => p.q = v,
+        "w" => p.w = v,
+        "tau_min" => p.tau_min = v,
+        "tau_max" => p.tau_max = v,
+        "tau0" => p.tau0 = v,
+        "tau_goal" => p.tau_goal = v,
+        _ => {}
+    }
+}
+
+/// One parameter row: label, slider, the paper's value and a reset button.
+fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
+    let paper = ColonyParams::paper_defaults()
+        .float(key)
+        .unwrap_or_default();
+    let mut v = p.float(key).unwrap_or_default();
+    let mut changed = false;
+    let label = ui.label(label_of(key));
+    ui.horizontal(|ui| {
+        let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
+        changed |= ui
+            .add(
+                egui::Slider::new(&mut v, slider_range(key))
+                    .logarithmic(log)
+                    .max_decimals(3),
+            )
+            .labelled_by(label.id)
+            .changed();
+        let differs = (v - paper).abs() > 1e-12;
+        let reset = ui
+            .add_enabled(
+                differs,
+                egui::Button::new(RichText::new(format!("paper {paper}")).small()),
+            )
+            .on_hover_text(format!("Reset to the paper's value {paper}"));
+        if reset.clicked() {
+            v = paper;
+            changed = true;
+        }
+    });
+    ui.end_row();
+    if changed {
+        set_float(p, key, v);
+    }
+    changed
+}
+
+fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
+    heading(ui, "Parameters");
+    let mut p = app.doc.scenario.colony.clone();
+    let mut changed = false;
+    egui::Grid::new("params")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| {
+            for key in ["alpha", "beta", "rho", "xi", "q0"] {
+                changed |= param_row(ui, &mut p, key);
+            }
+        });
+    egui::CollapsingHeader::new("More parameters")
+        .id_salt("more-params")
+        .show(ui, |ui| {
+            egui::Grid::new("params-more")
+                .num_columns(2)
+                .spacing([8.0, 4.0])
+                .show(ui, |ui| {
+                    let label = ui.label("Ants N");
+                    changed |= ui
+                        .add(egui::Slider::new(&mut p.ants, 1..=200))
+                        .labelled_by(label.id)
+                        .changed();
+                    ui.end_row();
+                    let label = ui.label("Iterations");
+                    changed |= ui
+                        .add(egui::Slider::new(&mut p.iterations, 1..=1000).logarithmic(true))
+                        .labelled_by(label.id)
+                        .changed();
+                    ui.end_row();
+                    for (key, _) in FLOAT_RANGES {
+                        if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
+                            changed |= param_row(ui, &mut p, key);
+                        }
+                    }
+                });
+        });
+    if changed {
+        match p.validate() {
+            Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),
+            Err(e) => {
+                app.notice = Some(e.0.to_string());
+            }
+        }
+    }
+    match app.last_change {
+        ParamChange::NeedsRestart => {
+            ui.horizontal(|ui| {
+                ui.colored_label(palette::MEAN, "τ0 / τ goal apply from the next reset.");
+                if ui.small_button("Reset now").clicked() {
+                    app.commands.push(AppCommand::Reset);
+                }
+            });
+        }
+        ParamChange::Applied => {
+            ui.label(
+                RichText::new("Changes apply from the next iteration; the run goes on.")
+                    .weak()
+                    .small(),
+            );
+        }
+        ParamChange::Unchanged => {}
+    }
+}
+
+fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
+    heading(ui, "View");
+    let l = &mut app.state.layers;
+    egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
+        ui.checkbox(&mut l.heatmap, "Pheromone heatmap");
+        ui.checkbox(&mut l.tours, "Ant tours");
+        ui.end_row();
+        ui.checkbox(&mut l.best, "Best path");
+        ui.checkbox(&mut l.optimum, "Exact optimum");
+        ui.end_row();
+        ui.checkbox(&mut l.cylinders, "Wind shear");
+        ui.checkbox(&mut l.blocked, "Blocked nodes");
+        ui.end_row();
+        ui.checkbox(&mut l.animate_ants, "Animate ants");
+        ui.end_row();
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("Vertical exaggeration");
+        ui.add(egui::Slider::new(&mut app.state.exaggeration, 1.0..=20.0).suffix("×"))
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Top-down").clicked() {
+            app.commands.push(AppCommand::CameraTopDown);
+        }
+        if ui.button("Reset view").clicked() {
+            app.commands.push(AppCommand::CameraReset);
+        }
+    });
+    ui.label(
+        RichText::new("3D: drag to orbit, right/middle drag to pan, wheel to zoom.")
+            .weak()
+            .small(),
+    );
+}
+
+/// Bottom bar: timeline slider and status line.
+pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
+    egui::Panel::bottom("status").show(ui, |ui| {
+        ui.add_space(4.0);
+        ui.horizontal(|ui| {
+            let label = ui.label("Timeline");
+            let last = app.history.len().saturating_sub(1);
+            let mut k = app.shown.unwrap_or(last);
+            let w = (ui.available_width() - 120.0).max(100.0);
+            ui.spacing_mut().slider_width = w;
+            let r = ui
+                .add_enabled(
+                    last > 0,
+                    egui::Slider::new(&mut k, 0..=last.max(1)).prefix("iteration "),
+                )
+                .labelled_by(label.id);
+            if r.changed() {
+                app.commands
+                    .push(AppCommand::ShowIteration((k < last).then_some(k)));
+            }
+            if app.shown.is_some() && ui.button("Latest").clicked() {
+                app.commands.push(AppCommand::ShowIteration(None));
+            }
+        });
+        ui.horizontal_wrapped(|ui| status_line(app, ui));
+        ui.add_space(2.0);
+    });
+}
+
+fn status_line(app: &IacaApp, ui: &mut Ui) {
+    let Some(snap) = app.shown_snapshot() else {
+        return;
+    };
+    let mut parts: Vec<RichText> = Vec::new();
+    match (&snap.best, app.doc.optimum_km) {
+        (Some(b), Some(o)) => {
+            parts.push(
+                RichText::new(format!("Best {:.2} km", b.length_km))
+                    .strong()
+                    .color(palette::BEST),
+            );
+            parts.push(RichText::new(format!(
+                "optimum {o:.2} km (gap {:+.1} %)",
+                (b.length_km - o) / o * 100.0
+            )));
+        }
+        (Some(b), None) => {
+            parts.push(RichText::new(format!("Best {:.2} km", b.length_km)).strong())
+        }
+        (None, Some(o)) => parts.push(RichText::new(format!("No path yet · optimum {o:.2} km"))),
+        (None, None) => parts.push(
+            RichText::new("No feasible path exists (exact search)").color(Color32::LIGHT_RED),
+        ),
+    }
+    if let Some(r) = &snap.report {
+        let ants = r.succeeded + r.dead_ants;
+        parts.push(RichText::new(format!(
+            "{}/{} ants reached the goal",
+            r.succeeded, ants
+        )));
+        parts.push(RichText::new(format!(
+            "{:.0} µs per iteration",
+            r.elapsed_s * 1e6
+        )));
+    }
+    let runs: u32 = app
+        .history
+        .iter()
+        .filter_map(|s| s.report.as_ref())
+        .map(|r| r.succeeded)
+        .sum();
+    let all: u32 = app
+        .history
+        .iter()
+        .filter_map(|s| s.report.as_ref())
+        .map(|r| r.succeeded + r.dead_ants)
+        .sum();
+    if all > 0 {
+        parts.push(RichText::new(format!(
+            "success rate {:.0} %",
+            f64::from(runs) / f64::from(all) * 100.0
+        )));
+    }
+    if app.shown.is_some() {
+        parts.push(
+            RichText::new(format!("viewing iteration {}", snap.iteration)).color(palette::MEAN),
+        );
+    }
+    for (k, p) in parts.into_iter().enumerate() {
+        if k > 0 {
+            ui.label(RichText::new("·").weak());
+        }
+        ui.label(p);
+    }
+    if let Some(n) = &app.notice {
+        ui.colored_label(Color32::LIGHT_RED, n);
+    }
+}
+
+/// Right panel: length per iteration, successes per iteration, altitude profile.
+pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
+    egui::Panel::right("plots")
+        .default_size(380.0)
+        .show(ui, |ui| {
+            let h = ((ui.available_height() - 90.0) / 3.0).max(120.0);
+            let reports: Vec<_> = app
+                .history
+                .iter()
+                .filter_map(|s| s.report.clone())
+                .collect();
+            let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
+            heading(ui, "Tour length per iteration");
+            Plot::new("lengths")
+                .height(h)
+                .legend(Legend::default())
+                .x_axis_label("iteration")
+                .y_axis_label("km")
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    let best: Vec<[f64; 2]> = reports
+                        .iter()
+                        .filter_map(|r| r.best_km.map(|b| [f64::from(r.iteration), b]))
+                        .collect();
+                    let mean: Vec<[f64; 2]> = reports
+                        .iter()
+                        .filter_map(|r| r.mean_km.map(|m| [f64::from(r.iteration), m]))
+                        .collect();
+                    p.line(
+                        Line::new("mean of iteration", PlotPoints::from(mean)).color(palette::MEAN),
+                    );
+                    p.line(
+                        Line::new("best so far", PlotPoints::from(best))
+                            .color(palette::BEST)
+                            .width(2.5),
+                    );
+                    if let Some(o) = app.doc.optimum_km {
+                        p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
+                    }
+                    if app.shown.is_some() {
+                        p.vline(
+                            egui_plot::VLine::new("shown iteration", f64::from(shown))
+                                .color(Color32::from_white_alpha(60)),
+                        );
+                    }
+                });
+            heading(ui, "Ants reaching the goal");
+            Plot::new("successes")
+                .height(h * 0.8)
+                .x_axis_label("iteration")
+                .include_y(0.0)
+                .include_y(f64::from(app.engine_params.ants))
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    let bars = reports
+                        .iter()
+                        .map(|r| {
+                            Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
+                        })
+                        .collect();
+                    p.bar_chart(BarChart::new("reached the goal", bars).color(palette::OPTIMUM));
+                });
+            heading(ui, "Altitude profile of the best path");
+            let world = &app.doc.world;
+            let best = app.shown_snapshot().and_then(|s| s.best.clone());
+            Plot::new("profile")
+                .height(h)
+                .legend(Legend::default())
+                .x_axis_label("distance along path (km)")
+                .y_axis_label("km")
+                .include_y(0.0)
+                .include_y(app.doc.scenario.space.ceiling_km)
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    p.hline(
+                        HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
+                            .color(Color32::LIGHT_RED),
+                    );
+                    let Some(b) = best else { return };
+                    let (mut ground, mut flight) = (Vec::new(), Vec::new());
+                    let mut d = 0.0;
+                    for (k, &n) in b.nodes.iter().enumerate() {
+                        if k > 0 {
+                            d += world.path_length_km(&b.nodes[k - 1..=k]);
+                        }
+                        ground.push([d, world.terrain_km(n)]);
+                        flight.push([d, world.altitude_km(n)]);
+                    }
+                    p.line(
+                        Line::new("terrain", PlotPoints::from(ground))
+                            .color(Color32::from_rgb(160, 130, 90))
+                            .fill(0.0),
+                    );
+                    p.line(
+                        Line::new("flight altitude", PlotPoints::from(flight))
+                            .color(palette::BEST)
+                            .width(2.0),
+                    );
+                });
+        });
+}
+
+/// Scenario section: editing tools, undo/redo, keep pheromone, and the inspector.
+fn scenario_ui(app: &mut IacaApp, ui: &mut Ui) {
+    heading(ui, "Scenario");
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut app.tool, Tool::Select, "Select")
+            .on_hover_text("Click to select, drag to move (Esc)");
+        ui.selectable_value(&mut app.tool, Tool::AddPeak, "+ Peak")
+            .on_hover_text("Click a view to add a peak (or Ctrl+click)");
+        ui.selectable_value(&mut app.tool, Tool::AddWindShear, "+ Wind shear")
+            .on_hover_text("Click a view to add a wind-shear area (or Alt+click)");
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(app.undo.undo_len() > 0, egui::Button::new("Undo"))
+            .clicked()
+        {
+            app.commands.push(AppCommand::Undo);
+        }
+        if ui
+            .add_enabled(app.undo.redo_len() > 0, egui::Button::new("Redo"))
+            .clicked()
+        {
+            app.commands.push(AppCommand::Redo);
+        }
+        ui.checkbox(&mut app.state.keep_pheromone, "Keep pheromone")
+            .on_hover_text(
+                "After an edit, go on from the current pheromone instead of restarting from τ0",
+            );
+    });
+    inspector(app, ui);
+}
+
+fn drag_row(
+    ui: &mut Ui,
+    label: &str,
+    v: &mut f64,
+    speed: f64,
+    changed: &mut bool,
+    began: &mut bool,
+    ended: &mut bool,
+) {
+    let l = ui.label(label);
+    let r = ui
+        .add(
+            egui::DragValue::new(v)
+                .speed(speed)
+                .max_decimals(3)
+                .suffix(" km"),
+        )
+        .labelled_by(l.id);
+    *changed |= r.changed();
+    *began |= r.drag_started();
+    *ended |= r.drag_stopped();
+    ui.end_row();
+}
+
+/// The selected object's exact numbers, editable and validated like the file.
+fn inspector(app: &mut IacaApp, ui: &mut Ui) {
+    let Some(sel) = app.selection else {
+        ui.label(
+            RichText::new("Click a peak, a wind-shear area, the start or the goal to edit it.")
+                .weak()
+                .small(),
+        );
+        return;
+    };
+    let s = app.doc.scenario.clone();
+    let (mut changed, mut began, mut ended) = (false, false, false);
+    ui.label(RichText::new(format!("Selected: {}", sel.name())).strong());
+    let edit = egui::Grid::new("inspector")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| match sel {
+            Selection::Peak(i) => {
+                let mut p = s.peaks.get(i)?.clone();
+                drag_row(
+                    ui,
+                    "centre x",
+                    &mut p.center_km[0],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "centre y",
+                    &mut p.center_km[1],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "height h",
+                    &mut p.height_km,
+                    0.02,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "spread x",
+                    &mut p.spread_km[0],
+                    0.05,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "spread y",
+                    &mut p.spread_km[1],
+                    0.05,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                Some(Edit::SetPeak(i, p))
+            }
+            Selection::WindShear(i) => {
+                let mut w = s.wind_shears.get(i)?.clone();
+                drag_row(
+                    ui,
+                    "centre x",
+                    &mut w.center_km[0],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "centre y",
+                    &mut w.center_km[1],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "radius",
+                    &mut w.radius_km,
+                    0.05,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "top height",
+                    &mut w.height_km,
+                    0.02,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                Some(Edit::SetWindShear(i, w))
+            }
+            Selection::Start | Selection::Goal => {
+                let mut p = if sel == Selection::Start {
+                    s.mission.start_km
+                } else {
+                    s.mission.goal_km
+                };
+                drag_row(
+                    ui,
+                    "x",
+                    &mut p[0],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                drag_row(
+                    ui,
+                    "y",
+                    &mut p[1],
+                    0.1,
+                    &mut changed,
+                    &mut began,
+                    &mut ended,
+                );
+                Some(Edit::Move(sel, p))
+            }
+        });
+    if began {
+        app.commands.push(AppCommand::BeginDrag);
+    }
+    if changed && let Some(e) = edit.inner {
+        app.commands.push(AppCommand::Edit(e));
+    }
+    if ended {
+        app.commands.push(AppCommand::EndDrag);
+    }
+    if let Some(node) = interact::center_km(app, sel).and_then(|c| {
+        let [px, py] = app.doc.world.pitch_km();
+        app.doc.world.node_at(
+            (c[0] / px).round().max(0.0) as u32,
+            (c[1] / py).round().max(0.0) as u32,
+        )
+    }) {
+        let (i, j) = app.doc.world.node_ij(node);
+        ui.label(
+            RichText::new(format!(
+                "nearest node ({i}, {j}), terrain {:.3} km",
+                app.doc.world.terrain_km(node)
+            ))
+            .weak()
+            .small(),
+        );
+    }
+    if matches!(sel, Selection::Peak(_) | Selection::WindShear(_)) && ui.button("Delete").clicked()
+    {
+        app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+    }
+    if let Some(n) = &app.notice
+        && n.starts_with("edit refused")
+    {
+        ui.colored_label(Color32::LIGHT_RED, n);
+    }
+}

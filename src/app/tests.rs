@@ -1,0 +1,407 @@
+//! UI tests with egui_kittest that drive the real app state: the worker thread,
+//! the panels and the commands (no GPU needed; the 3D view falls back to a notice).
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use iaca::Scenario;
+
+use super::IacaApp;
+
+fn harness() -> Harness<'static, IacaApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1500.0, 920.0))
+        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None))
+}
+
+/// Let the worker finish what it was asked, then run frames until the UI is settled.
+fn settle(h: &mut Harness<'static, IacaApp>) {
+    h.state_mut().sync();
+    h.run_steps(3);
+}
+
+#[test]
+fn step_advances_the_counter_and_shows_a_best_path() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(h.query_by_label("Iteration 0 / 50").is_some());
+    assert!(h.state().shown_snapshot().is_some_and(|s| s.best.is_none()));
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert!(
+        h.query_by_label("Iteration 1 / 50").is_some(),
+        "counter did not advance"
+    );
+    for _ in 0..4 {
+        if h.state().shown_snapshot().is_some_and(|s| s.best.is_some()) {
+            break;
+        }
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let snap = h.state().shown_snapshot().cloned().expect("a snapshot");
+    let best = snap.best.clone().expect("a best path after a few steps");
+    let world = &h.state().doc.world;
+    assert_eq!(iaca::verify::check_path(world, &best.nodes), Ok(()));
+    assert!(
+        h.query_by_label_contains(&format!("Best {:.2} km", best.length_km))
+            .is_some(),
+        "status line shows the best"
+    );
+}
+
+#[test]
+fn alpha_slider_changes_the_colony_parameter() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!((h.state().engine_params().alpha - 2.5).abs() < 1e-12);
+    h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+        .set_value_accesskit(1.25);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        (h.state().engine_params().alpha - 1.25).abs() < 1e-9,
+        "worker has α = {}",
+        h.state().engine_params().alpha
+    );
+    assert!(
+        (h.state().doc.scenario.colony.alpha - 1.25).abs() < 1e-9,
+        "the scenario keeps the slider value"
+    );
+    // The paper's value is one click away.
+    h.get_by_label("paper 2.5").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!((h.state().engine_params().alpha - 2.5).abs() < 1e-12);
+}
+
+#[test]
+fn a_parameter_change_keeps_the_run() {
+    let mut h = harness();
+    h.run_steps(1);
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    h.get_by_role_and_label(Role::Slider, "q0  exploitation")
+        .set_value_accesskit(0.5);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().iterations_done(),
+        1,
+        "changing q0 must not restart the run"
+    );
+    assert!((h.state().engine_params().q0 - 0.5).abs() < 1e-9);
+    assert!(
+        h.query_by_label_contains("Changes apply from the next iteration")
+            .is_some()
+    );
+}
+
+#[test]
+fn scrubbing_the_timeline_shows_an_earlier_iteration() {
+    let mut h = harness();
+    h.run_steps(1);
+    for _ in 0..4 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    assert_eq!(h.state().iterations_done(), 4);
+    let latest = h.state().shown_snapshot().cloned().expect("latest");
+    assert_eq!(latest.iteration, 4);
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    let shown = h.state().shown_snapshot().cloned().expect("shown");
+    assert_eq!(shown.iteration, 1);
+    assert_ne!(
+        shown.pheromone, latest.pheromone,
+        "iteration 1's pheromone is shown, not the latest"
+    );
+    assert!(h.query_by_label_contains("viewing iteration 1").is_some());
+    h.get_by_label("Latest").click();
+    h.run_steps(2);
+    assert_eq!(h.state().shown_snapshot().map(|s| s.iteration), Some(4));
+}
+
+#[test]
+fn changing_the_algorithm_restarts() {
+    let mut h = harness();
+    h.run_steps(1);
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(h.state().iterations_done(), 1);
+    h.state_mut().commands.push(super::AppCommand::SetAlgorithm(
+        super::AlgorithmChoice::FormerIaca,
+    ));
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().iterations_done(), 0);
+    assert_eq!(h.state().engine.shared().variant, iaca::Variant::FormerIaca);
+}
+
+#[test]
+fn bundled_scenarios_open_from_the_menu() {
+    let mut h = harness();
+    h.run_steps(1);
+    h.state_mut()
+        .commands
+        .push(super::AppCommand::OpenBundled("maze"));
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario.name, "maze");
+    assert_eq!(h.state().engine.shared().world.scenario().name, "maze");
+}
+
+/// Press at `from`, move in steps to `to`, release: a real pointer drag.
+fn drag(h: &mut Harness<'static, IacaApp>, from: egui::Pos2, to: egui::Pos2) {
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(egui::Event::PointerButton {
+        pos: from,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: Default::default(),
+    });
+    h.step();
+    for k in 1..=8 {
+        let p = from + (to - from) * (k as f32 / 8.0);
+        h.event(egui::Event::PointerMoved(p));
+        h.step();
+    }
+    h.event(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: Default::default(),
+    });
+    h.step();
+    settle(h);
+}
+
+fn blocked_nodes(app: &IacaApp) -> Vec<u32> {
+    let w = &app.doc.world;
+    (0..w.node_count() as u32)
+        .filter(|&n| w.is_blocked(n))
+        .collect()
+}
+
+#[test]
+fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
+    let mut h = harness();
+    h.run_steps(3);
+    let before = h.state().doc.scenario.clone();
+    let blocked_before = blocked_nodes(h.state());
+    // peak[2] is the 5.3 km peak at (60.9, 63.2): drag it 10 km west.
+    let tf = h.state().top_tf.expect("top view drawn");
+    let p = before.peaks[2].center_km;
+    let from = tf.screen_from_km(p);
+    let to = tf.screen_from_km([p[0] - 10.0, p[1]]);
+    drag(&mut h, from, to);
+    let after = h.state().doc.scenario.clone();
+    let moved = after.peaks[2].center_km;
+    assert!(
+        (moved[0] - (p[0] - 10.0)).abs() < 0.3 && (moved[1] - p[1]).abs() < 0.3,
+        "peak moved to {moved:?}"
+    );
+    assert_eq!(after.peaks.len(), before.peaks.len());
+    assert_ne!(
+        blocked_nodes(h.state()),
+        blocked_before,
+        "the blocked nodes follow the peak"
+    );
+    assert!(h.state().doc.dirty());
+    assert!(
+        h.state().title().ends_with(" •"),
+        "title marks unsaved changes: {}",
+        h.state().title()
+    );
+    assert_eq!(
+        h.state().undo.undo_len(),
+        1,
+        "a whole drag is one undo step"
+    );
+    assert_eq!(
+        h.state().engine.shared().world.scenario(),
+        &after,
+        "the colony runs on the edited world"
+    );
+
+    h.event(egui::Event::Key {
+        key: egui::Key::Z,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc.scenario,
+        before,
+        "undo restores the exact previous scenario"
+    );
+    assert_eq!(blocked_nodes(h.state()), blocked_before);
+    assert!(!h.state().doc.dirty());
+
+    h.event(egui::Event::Key {
+        key: egui::Key::Y,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, after, "redo reapplies the drag");
+}
+
+#[test]
+fn moving_the_goal_onto_a_blocked_node_is_refused_with_a_reason() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().doc.scenario.clone();
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Move(
+            super::edit::Selection::Goal,
+            [58.0, 44.0],
+        )));
+    h.run_steps(2);
+    assert_eq!(h.state().doc.scenario, before);
+    assert!(
+        h.query_by_label_contains("the goal node (29, 22) is blocked")
+            .is_some(),
+        "the reason is visible"
+    );
+}
+
+#[test]
+fn unsaved_changes_prompt_and_cancel_keeps_everything() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Delete(
+            super::edit::Selection::Peak(0),
+        )));
+    h.run_steps(2);
+    let edited = h.state().doc.scenario.clone();
+    assert_eq!(edited.peaks.len(), 7);
+    h.state_mut().push(super::AppCommand::New);
+    h.run_steps(4);
+    assert!(h.state().prompting());
+    assert!(
+        h.query_by_label_contains("has changes that are not saved")
+            .is_some()
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().prompting());
+    assert_eq!(
+        h.state().doc.scenario,
+        edited,
+        "cancel keeps the edited scenario"
+    );
+    // Discard goes on with the new scenario.
+    h.state_mut().push(super::AppCommand::New);
+    h.run_steps(4);
+    h.get_by_label("Discard").click();
+    h.run_steps(2);
+    assert!(h.state().doc.scenario.peaks.is_empty());
+}
+
+#[test]
+fn save_and_open_round_trip_keeps_the_sliders() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("edited.toml");
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "β  heuristic weight")
+        .set_value_accesskit(3.0);
+    h.run_steps(2);
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Move(
+            super::edit::Selection::Peak(3),
+            [40.0, 60.0],
+        )));
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    assert!(!h.state().doc.dirty());
+    let saved = Scenario::load(&path).expect("the saved file is a valid scenario");
+    assert_eq!(saved, h.state().doc.scenario);
+    assert!((saved.colony.beta - 3.0).abs() < 1e-9);
+    assert_eq!(saved.peaks[3].center_km, [40.0, 60.0]);
+    // Open it again in a fresh app: the same world.
+    let mut h2 = harness();
+    h2.run_steps(1);
+    h2.state_mut().push(super::AppCommand::Open(path.clone()));
+    h2.run_steps(2);
+    assert_eq!(h2.state().doc.scenario, saved);
+    assert_eq!(h2.state().doc.path.as_deref(), Some(path.as_path()));
+}
+
+#[test]
+fn a_malformed_file_shows_the_cli_error_and_keeps_the_scenario() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        iaca::scenario::PAPER_TOML.replacen("rho = 0.3", "rho = 1.5", 1),
+    )
+    .expect("write");
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().doc.scenario.clone();
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    h.run_steps(3);
+    assert_eq!(h.state().doc.scenario, before);
+    let expected = Scenario::load(&path).expect_err("bad file").to_string();
+    assert!(expected.contains("`colony.rho` = 1.5: must be in (0.0, 1.0)"));
+    assert!(
+        h.query_by_label_contains(&expected).is_some(),
+        "the window shows: {expected}"
+    );
+}
+
+#[test]
+fn without_a_file_dialog_a_path_field_is_offered() {
+    // SAFETY-free: set before the app runs any dialog; tests that open dialogs do not exist.
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Delete(
+            super::edit::Selection::Peak(1),
+        )));
+    h.run_steps(2);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("typed.toml");
+    h.state_mut().path_prompt = Some(super::files::PathPrompt::save(
+        "no file dialog could be shown",
+        None,
+        "paper",
+    ));
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("no file dialog could be shown: type a path instead.")
+            .is_some()
+    );
+    h.get_by_role_and_label(Role::TextInput, "Path").focus();
+    h.run_steps(1);
+    h.event(egui::Event::Key {
+        key: egui::Key::A,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+    h.event(egui::Event::Text(path.display().to_string()));
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    let saved = Scenario::load(&path).expect("saved through the path field");
+    assert_eq!(saved.peaks.len(), 7);
+}

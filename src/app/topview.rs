@@ -1,0 +1,384 @@
+//! The 2D top view: terrain and pheromone as a texture at grid resolution,
+//! threats, paths and ants drawn with egui's painter, and a hover readout of
+//! what is under the cursor (position, altitude, blocked and why, τ).
+
+use egui::{
+    Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, TextureOptions, Ui,
+    pos2, vec2,
+};
+use iaca::{NodeId, World};
+
+use super::edit::Selection;
+use super::panels::palette;
+use super::view3d::inferno;
+use super::{IacaApp, OverlayKey, interact, normalized_pheromone};
+use crate::render::{GOAL_COLOR, START_COLOR};
+
+/// Maps km on the ground to screen points, keeping the aspect ratio.
+#[derive(Debug, Clone, Copy)]
+pub struct TopTransform {
+    /// Screen rect of the area `[0, X] × [0, Y]`.
+    pub area: Rect,
+    /// `[X, Y]` in km.
+    pub extent_km: [f32; 2],
+}
+
+impl TopTransform {
+    /// Fit the area of `world` into `rect`.
+    pub fn fit(world: &World, rect: Rect) -> Self {
+        let [x, y] = world.scenario().space.extent_km.map(|v| v as f32);
+        let scale = ((rect.width() - 24.0) / x)
+            .min((rect.height() - 24.0) / y)
+            .max(0.01);
+        let area = Rect::from_center_size(rect.center(), vec2(x * scale, y * scale));
+        Self {
+            area,
+            extent_km: [x, y],
+        }
+    }
+    /// Screen position of a ground point.
+    pub fn screen_from_km(&self, p_km: [f64; 2]) -> Pos2 {
+        pos2(
+            self.area.left() + p_km[0] as f32 / self.extent_km[0] * self.area.width(),
+            self.area.bottom() - p_km[1] as f32 / self.extent_km[1] * self.area.height(),
+        )
+    }
+    /// Ground point of a screen position.
+    pub fn km_from_screen(&self, p: Pos2) -> [f64; 2] {
+        [
+            f64::from((p.x - self.area.left()) / self.area.width() * self.extent_km[0]),
+            f64::from((self.area.bottom() - p.y) / self.area.height() * self.extent_km[1]),
+        ]
+    }
+    /// Screen length of `km` along x.
+    pub fn len(&self, km: f64) -> f32 {
+        km as f32 / self.extent_km[0] * self.area.width()
+    }
+}
+
+/// Colour of the terrain at a node (altitude ramp with hill shading), as in the 3D view.
+fn terrain_color(world: &World, node: NodeId) -> [f32; 3] {
+    let ceiling = world.scenario().space.ceiling_km;
+    let h = (world.terrain_km(node) / ceiling).clamp(0.0, 1.0) as f32;
+    let ramp: [(f32, [f32; 3]); 5] = [
+        (0.0, [0.30, 0.46, 0.24]),
+        (0.25, [0.46, 0.52, 0.28]),
+        (0.5, [0.52, 0.42, 0.29]),
+        (0.75, [0.55, 0.53, 0.51]),
+        (1.0, [0.95, 0.96, 0.98]),
+    ];
+    let mut c = ramp[0].1;
+    for w in ramp.windows(2) {
+        if h >= w[0].0 {
+            let t = ((h - w[0].0) / (w[1].0 - w[0].0)).clamp(0.0, 1.0);
+            c = [0, 1, 2].map(|k| w[0].1[k] + (w[1].1[k] - w[0].1[k]) * t);
+        }
+    }
+    // Hill shading from the north-west.
+    let (i, j) = world.node_ij(node);
+    let z = |di: i32, dj: i32| {
+        world
+            .node_at(
+                i.saturating_add_signed(di).min(world.nx() - 1),
+                j.saturating_add_signed(dj).min(world.ny() - 1),
+            )
+            .map_or(0.0, |n| world.terrain_km(n))
+    };
+    let [px, py] = world.pitch_km();
+    let gx = (z(1, 0) - z(-1, 0)) / (2.0 * px) * 8.0;
+    let gy = (z(0, 1) - z(0, -1)) / (2.0 * py) * 8.0;
+    let shade = (1.0 - 0.25 * (gx - gy) as f32).clamp(0.75, 1.2);
+    c.map(|v| (v * shade).clamp(0.0, 1.0))
+}
+
+fn node_image(app: &IacaApp) -> ColorImage {
+    let world = &app.doc.world;
+    let (nx, ny) = (world.nx() as usize, world.ny() as usize);
+    let tau = app
+        .shown_snapshot()
+        .filter(|_| app.state.layers.heatmap)
+        .map(|s| {
+            normalized_pheromone(
+                &s.pheromone,
+                app.engine_params(),
+                app.state.algorithm,
+                world.goal(),
+            )
+            .0
+        });
+    let mut pixels = Vec::with_capacity(nx * ny);
+    for r in 0..ny {
+        let j = ny - 1 - r;
+        for i in 0..nx {
+            let node = (j * nx + i) as NodeId;
+            let mut c = terrain_color(world, node);
+            if let Some(t) = tau.as_ref().and_then(|t| t.get(node as usize)) {
+                let heat = inferno(0.1 + 0.9 * t);
+                let wgt = (t / 0.5).clamp(0.0, 1.0) * 0.9;
+                c = [heat.r(), heat.g(), heat.b()]
+                    .map(f32::from)
+                    .map(|v| v / 255.0)
+                    .iter()
+                    .zip(c)
+                    .map(|(h, base)| base + (h - base) * wgt)
+                    .collect::<Vec<_>>()
+                    .try_into()
+                    .unwrap_or(c);
+            }
+            if app.state.layers.blocked && world.is_blocked(node) {
+                c = [
+                    c[0] * 0.35 + 0.8 * 0.65,
+                    c[1] * 0.35 + 0.05,
+                    c[2] * 0.35 + 0.04,
+                ];
+            }
+            let b = c.map(|v| (v.clamp(0.0, 1.0) * 255.0) as u8);
+            pixels.push(Color32::from_rgb(b[0], b[1], b[2]));
+        }
+    }
+    ColorImage::new([nx, ny], pixels)
+}
+
+/// Draw the top view into `rect`.
+pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+    let world = app.doc.world.clone();
+    let tf = TopTransform::fit(&world, rect);
+    let resp = ui.interact(rect, ui.scope_id().with("topview"), Sense::click_and_drag());
+    app.top_tf = Some(tf);
+    let km_per_px = f64::from(tf.extent_km[0] / tf.area.width().max(1.0));
+    interact::edit_input(
+        app,
+        ui,
+        &resp,
+        &|p| Some(tf.km_from_screen(p)),
+        8.0 * km_per_px,
+    );
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, Color32::from_rgb(18, 20, 26));
+
+    let key = app.overlays_key;
+    let stale = match (&app.top_texture, key) {
+        (Some((k, _)), Some(key)) => *k != key,
+        _ => true,
+    };
+    if stale {
+        let image = node_image(app);
+        let tex = ui
+            .ctx()
+            .load_texture("top-view", image, TextureOptions::NEAREST);
+        if let Some(k) = key.or(Some(OverlayKey {
+            run_id: 0,
+            iteration: 0,
+            layers: app.state.layers,
+            world_generation: 0,
+        })) {
+            app.top_texture = Some((k, tex));
+        }
+    }
+    let [px, py] = world.pitch_km();
+    let img_rect = Rect::from_min_max(
+        tf.screen_from_km([-px / 2.0, world.ny() as f64 * py - py / 2.0]),
+        tf.screen_from_km([world.nx() as f64 * px - px / 2.0, -py / 2.0]),
+    );
+    if let Some((_, tex)) = &app.top_texture {
+        painter.image(
+            tex.id(),
+            img_rect,
+            Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
+            Color32::WHITE,
+        );
+    }
+    painter.rect_stroke(
+        tf.area,
+        0.0,
+        Stroke::new(1.0, Color32::from_gray(90)),
+        egui::StrokeKind::Outside,
+    );
+
+    // Threats.
+    let s = world.scenario();
+    if app.state.layers.cylinders {
+        for w in &s.wind_shears {
+            let c = tf.screen_from_km(w.center_km);
+            painter.circle(
+                c,
+                tf.len(w.radius_km),
+                Color32::from_rgba_unmultiplied(90, 130, 255, 40),
+                Stroke::new(1.5, Color32::from_rgb(130, 170, 255)),
+            );
+        }
+    }
+    for (k, p) in s.peaks.iter().enumerate() {
+        let c = tf.screen_from_km(p.center_km);
+        let tri = vec![c + vec2(0.0, -7.0), c + vec2(6.0, 5.0), c + vec2(-6.0, 5.0)];
+        painter.add(Shape::convex_polygon(
+            tri,
+            Color32::from_rgb(235, 225, 210),
+            Stroke::new(1.0, Color32::BLACK),
+        ));
+        painter.text(
+            c + vec2(8.0, -2.0),
+            Align2::LEFT_CENTER,
+            format!("{:.1} km", p.height_km),
+            FontId::proportional(11.0),
+            Color32::from_white_alpha(200),
+        );
+        let _ = k;
+    }
+
+    if let Some(sel) = app.selection {
+        highlight(app, &painter, &tf, sel);
+    }
+
+    // Paths.
+    let snap = app.shown_snapshot().cloned();
+    let line = |nodes: &[NodeId]| {
+        nodes
+            .iter()
+            .map(|&n| tf.screen_from_km(world.node_pos_km(n)))
+            .collect::<Vec<_>>()
+    };
+    if let Some(snap) = &snap {
+        if app.state.layers.tours {
+            for t in &snap.tours {
+                let color = if t.reached {
+                    Color32::from_rgba_unmultiplied(255, 255, 255, 70)
+                } else {
+                    Color32::from_rgba_unmultiplied(255, 120, 120, 60)
+                };
+                painter.add(Shape::line(line(&t.nodes), Stroke::new(1.0, color)));
+            }
+        }
+        if app.state.layers.optimum
+            && let Some(o) = &app.doc.optimum
+        {
+            painter.extend(Shape::dashed_line(
+                &line(o),
+                Stroke::new(2.0, palette::OPTIMUM),
+                6.0,
+                4.0,
+            ));
+        }
+        if app.state.layers.best
+            && let Some(b) = &snap.best
+        {
+            let pts = line(&b.nodes);
+            painter.add(Shape::line(
+                pts.clone(),
+                Stroke::new(5.0, Color32::from_black_alpha(140)),
+            ));
+            painter.add(Shape::line(pts, Stroke::new(3.0, palette::BEST)));
+        }
+    }
+    for ant in &app.overlays.ants {
+        painter.circle_filled(
+            tf.screen_from_km([f64::from(ant[0]), f64::from(ant[1])]),
+            3.0,
+            Color32::from_rgb(255, 240, 120),
+        );
+    }
+    let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
+    for (node, color, label) in [
+        (world.start(), rgb(START_COLOR), "Start"),
+        (world.goal(), rgb(GOAL_COLOR), "Goal"),
+    ] {
+        let c = tf.screen_from_km(world.node_pos_km(node));
+        painter.circle(c, 7.0, color, Stroke::new(2.0, Color32::BLACK));
+        painter.text(
+            c + vec2(10.0, 0.0),
+            Align2::LEFT_CENTER,
+            label,
+            FontId::proportional(13.0),
+            Color32::WHITE,
+        );
+    }
+    painter.text(
+        rect.left_top() + vec2(10.0, 8.0),
+        Align2::LEFT_TOP,
+        "Top view",
+        FontId::proportional(13.0),
+        Color32::from_white_alpha(160),
+    );
+
+    if let Some(pos) = resp.hover_pos() {
+        hover_readout(app, &painter, &tf, pos);
+    }
+}
+
+fn hover_readout(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
+    let world = &app.doc.world;
+    let [x, y] = tf.km_from_screen(pos);
+    let [px, py] = world.pitch_km();
+    let (i, j) = ((x / px).round(), (y / py).round());
+    if i < 0.0 || j < 0.0 {
+        return;
+    }
+    let Some(node) = world.node_at(i as u32, j as u32) else {
+        return;
+    };
+    let mut text = format!(
+        "({x:.1}, {y:.1}) km · node ({i}, {j})\nterrain {:.3} km · flight altitude {:.3} km",
+        world.terrain_km(node),
+        world.altitude_km(node)
+    );
+    match world.block_reason(node) {
+        Some(r) => text.push_str(&format!("\nBLOCKED: {r}")),
+        None => text.push_str("\nfree"),
+    }
+    if let Some(s) = app.shown_snapshot()
+        && let Some(t) = s.pheromone.get(node as usize)
+    {
+        text.push_str(&format!(" · τ = {t:.3}"));
+    }
+    let galley = painter.layout(text, FontId::proportional(12.5), Color32::WHITE, 420.0);
+    let at = pos + vec2(16.0, 16.0);
+    let bg = Rect::from_min_size(at, galley.size() + vec2(12.0, 8.0));
+    let bg = bg.translate(vec2(
+        (painter.clip_rect().right() - bg.right()).min(0.0),
+        (painter.clip_rect().bottom() - bg.bottom()).min(0.0),
+    ));
+    painter.rect_filled(bg, 4.0, Color32::from_black_alpha(200));
+    painter.galley(bg.min + vec2(6.0, 4.0), galley, Color32::WHITE);
+    let c = tf.screen_from_km(world.node_pos_km(node));
+    painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
+}
+
+/// Outline of the selected object and its resize handle.
+fn highlight(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
+    let Some(c) = interact::center_km(app, sel) else {
+        return;
+    };
+    let accent = palette::ACCENT;
+    let centre = tf.screen_from_km(c);
+    match sel {
+        Selection::Peak(i) => {
+            let Some(p) = app.doc.scenario.peaks.get(i) else {
+                return;
+            };
+            let pts: Vec<Pos2> = (0..=64)
+                .map(|k| {
+                    let a = f64::from(k) / 64.0 * std::f64::consts::TAU;
+                    tf.screen_from_km([
+                        c[0] + p.spread_km[0] * a.cos(),
+                        c[1] + p.spread_km[1] * a.sin(),
+                    ])
+                })
+                .collect();
+            painter.extend(Shape::dashed_line(&pts, Stroke::new(1.5, accent), 5.0, 4.0));
+        }
+        Selection::WindShear(i) => {
+            let Some(w) = app.doc.scenario.wind_shears.get(i) else {
+                return;
+            };
+            painter.circle_stroke(centre, tf.len(w.radius_km), Stroke::new(2.5, accent));
+        }
+        Selection::Start | Selection::Goal => {
+            painter.circle_stroke(centre, 11.0, Stroke::new(2.5, accent));
+        }
+    }
+    if let Some(h) = interact::handle_km(app, sel) {
+        let hp = tf.screen_from_km(h);
+        painter.line_segment([centre, hp], Stroke::new(1.0, accent));
+        painter.circle(hp, 5.0, Color32::WHITE, Stroke::new(2.0, accent));
+    }
+}

@@ -1,0 +1,301 @@
+//! The 3D view inside egui: mouse input for the orbit camera, the paint callback
+//! of [`crate::render`], and a legend drawn on top.
+
+use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
+
+use super::edit::Selection;
+use super::panels::palette;
+use super::{IacaApp, interact};
+use crate::render::{self, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
+
+/// Draw the 3D view into `rect` and handle orbit, pan and zoom.
+pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+    let resp = ui.interact(rect, ui.scope_id().with("view3d"), Sense::click_and_drag());
+    app.view3d_rect = Some(rect);
+    let mut cam = app
+        .state
+        .camera
+        .unwrap_or_else(|| default_camera(&app.doc.world, rect));
+    let before = cam;
+    let viewport = [rect.width(), rect.height()];
+    // Editing first: a press on an object drags it, anywhere else orbits.
+    let world = app.doc.world.clone();
+    let exaggeration = app.state.exaggeration;
+    let ground_at = |p: egui::Pos2| {
+        pick_ground(
+            &world,
+            &cam,
+            [p.x - rect.left(), p.y - rect.top()],
+            viewport,
+            exaggeration,
+        )
+    };
+    let km_per_px =
+        f64::from(2.0 * cam.distance_km * (0.5 * cam.fov_y_rad()).tan() / rect.height().max(1.0));
+    let edited = interact::edit_input(app, ui, &resp, &ground_at, 10.0 * km_per_px);
+    let delta = resp.drag_delta();
+    if resp.dragged_by(PointerButton::Primary) && !edited && app.drag.is_none() {
+        cam.orbit(delta.x, delta.y);
+    }
+    if resp.dragged_by(PointerButton::Secondary) || resp.dragged_by(PointerButton::Middle) {
+        cam.pan(delta.x, delta.y, viewport);
+    }
+    if resp.hovered() && !edited {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            cam.zoom(scroll / 50.0);
+        }
+    }
+    if resp.double_clicked() {
+        cam = default_camera(&app.doc.world, rect);
+    }
+    if cam != before {
+        app.state.camera = Some(cam);
+    }
+    if app.has_wgpu {
+        render::paint_view(
+            ui,
+            rect,
+            FrameInput {
+                world: app.doc.world.clone(),
+                world_generation: app.doc.generation,
+                overlays: app.overlays.clone(),
+                overlays_generation: app.overlays_generation,
+                camera: cam,
+                settings: ViewSettings {
+                    vertical_exaggeration: app.state.exaggeration,
+                    show_cylinders: app.state.layers.cylinders,
+                    show_blocked: app.state.layers.blocked,
+                },
+            },
+        );
+    } else {
+        ui.painter()
+            .rect_filled(rect, 0.0, Color32::from_rgb(20, 23, 31));
+        ui.painter().text(
+            rect.center(),
+            Align2::CENTER_CENTER,
+            "The 3D view needs a wgpu adapter (none was found).\nThe top view works without one.",
+            FontId::proportional(16.0),
+            Color32::GRAY,
+        );
+    }
+    if let Some(sel) = app.selection {
+        highlight(app, ui, rect, &cam, sel);
+    }
+    legend(app, ui, rect);
+}
+
+/// The default 3/4 view, backed off so that the whole area fits a narrow viewport too
+/// (the renderer's default is fitted for 4:3 to 16:10).
+fn default_camera(world: &iaca::World, rect: Rect) -> render::OrbitCamera {
+    let mut cam = render::OrbitCamera::default_for(world);
+    let aspect = rect.width() / rect.height().max(1.0);
+    if aspect < 4.0 / 3.0 {
+        cam.distance_km *= (4.0 / 3.0 / aspect.max(0.2)).powf(0.6);
+    }
+    cam
+}
+
+/// The ground point under a pixel: the first crossing of the pointer ray with the
+/// terrain (eq. 1) inside the area, refined by bisection.
+pub fn pick_ground(
+    world: &iaca::World,
+    cam: &render::OrbitCamera,
+    pixel: [f32; 2],
+    viewport: [f32; 2],
+    exaggeration: f32,
+) -> Option<[f64; 2]> {
+    let (o, d) = cam.ray_km(pixel, viewport, exaggeration);
+    let o = o.map(f64::from);
+    let d = d.map(f64::from);
+    let s = world.scenario();
+    let top = s.space.base_altitude_km
+        + s.peaks
+            .iter()
+            .map(|p| p.height_km)
+            .sum::<f64>()
+            .max(s.space.ceiling_km);
+    let lo = [0.0, 0.0, s.space.base_altitude_km - 0.01];
+    let hi = [s.space.extent_km[0], s.space.extent_km[1], top + 0.01];
+    // Slab clipping of the ray against the box of the scene.
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for k in 0..3 {
+        if d[k].abs() < 1e-12 {
+            if o[k] < lo[k] || o[k] > hi[k] {
+                return None;
+            }
+        } else {
+            let (a, b) = ((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let terrain = world.terrain();
+    let above = |t: f64| o[2] + d[2] * t - terrain.altitude_km(o[0] + d[0] * t, o[1] + d[1] * t);
+    let step = world.pitch_km()[0].min(world.pitch_km()[1]) * 0.5;
+    let mut t = t0;
+    while t < t1 {
+        let next = (t + step).min(t1);
+        if above(next) <= 0.0 {
+            let (mut a, mut b) = (t, next);
+            for _ in 0..24 {
+                let m = 0.5 * (a + b);
+                if above(m) > 0.0 { a = m } else { b = m }
+            }
+            return Some([o[0] + d[0] * b, o[1] + d[1] * b]);
+        }
+        t = next;
+    }
+    None
+}
+
+/// Outline of the selected object on the terrain, drawn over the 3D view.
+fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
+    let Some(c) = interact::center_km(app, sel) else {
+        return;
+    };
+    let world = &app.doc.world;
+    let exag = app.state.exaggeration;
+    let viewport = [rect.width(), rect.height()];
+    let at = |p: [f64; 2]| {
+        let z = world.terrain().altitude_km(p[0], p[1]) + world.scenario().aircraft.clearance_km;
+        cam.project_km([p[0], p[1], z], viewport, exag)
+            .map(|q| pos2(rect.left() + q[0], rect.top() + q[1]))
+    };
+    let r = interact::size_km(app, sel).unwrap_or(2.0);
+    let ring: Vec<_> = (0..=64)
+        .filter_map(|k| {
+            let a = f64::from(k) / 64.0 * std::f64::consts::TAU;
+            at([c[0] + r * a.cos(), c[1] + r * a.sin()])
+        })
+        .collect();
+    let p = ui.painter_at(rect);
+    p.add(egui::Shape::line(ring, Stroke::new(2.5, palette::ACCENT)));
+    if let (Some(h), Some(cp)) = (interact::handle_km(app, sel).and_then(at), at(c)) {
+        p.line_segment([cp, h], Stroke::new(1.0, palette::ACCENT));
+        p.circle(h, 5.0, Color32::WHITE, Stroke::new(2.0, palette::ACCENT));
+    }
+}
+
+/// A colour bar and marker keys in the view's top-left corner.
+fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
+    let p = ui.painter_at(rect);
+    let origin = rect.left_top() + vec2(12.0, 12.0);
+    let rows = 6.0;
+    let panel = Rect::from_min_size(origin, vec2(210.0, 30.0 + rows * 20.0));
+    p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
+    let font = FontId::proportional(13.0);
+    let mut y = panel.top() + 10.0;
+    let x = panel.left() + 10.0;
+    if app.state.layers.heatmap {
+        p.text(
+            pos2(x, y),
+            Align2::LEFT_TOP,
+            "Pheromone τ",
+            font.clone(),
+            Color32::WHITE,
+        );
+        y += 18.0;
+        let bar = Rect::from_min_size(pos2(x, y), vec2(150.0, 10.0));
+        let n = 32;
+        for k in 0..n {
+            let t0 = k as f32 / n as f32;
+            let seg = Rect::from_min_max(
+                pos2(bar.left() + bar.width() * t0, bar.top()),
+                pos2(
+                    bar.left() + bar.width() * (k + 1) as f32 / n as f32,
+                    bar.bottom(),
+                ),
+            );
+            p.rect_filled(seg, 0.0, inferno(0.1 + 0.9 * t0));
+        }
+        let range = app
+            .shown_snapshot()
+            .map(|snap| {
+                super::normalized_pheromone(
+                    &snap.pheromone,
+                    app.engine_params(),
+                    app.state.algorithm,
+                    app.doc.world.goal(),
+                )
+                .1
+            })
+            .unwrap_or([0.0, 1.0]);
+        let (lo, hi) = (format!("{:.2}", range[0]), format!("{:.2}", range[1]));
+        p.text(
+            pos2(bar.left(), bar.bottom() + 2.0),
+            Align2::LEFT_TOP,
+            lo,
+            FontId::proportional(11.0),
+            Color32::GRAY,
+        );
+        p.text(
+            pos2(bar.right(), bar.bottom() + 2.0),
+            Align2::RIGHT_TOP,
+            hi,
+            FontId::proportional(11.0),
+            Color32::GRAY,
+        );
+        y += 28.0;
+    }
+    let key = |y: f32, color: Color32, label: &str, line: bool| {
+        if line {
+            p.line_segment(
+                [pos2(x, y + 7.0), pos2(x + 18.0, y + 7.0)],
+                Stroke::new(4.0, color),
+            );
+        } else {
+            p.rect_filled(
+                Rect::from_min_size(pos2(x + 4.0, y + 1.0), vec2(10.0, 12.0)),
+                2.0,
+                color,
+            );
+        }
+        p.text(
+            pos2(x + 26.0, y),
+            Align2::LEFT_TOP,
+            label,
+            font.clone(),
+            Color32::WHITE,
+        );
+    };
+    let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
+    key(y, rgb(START_COLOR), "Start", false);
+    key(y + 18.0, rgb(GOAL_COLOR), "Goal", false);
+    key(y + 36.0, palette::BEST, "Best path so far", true);
+    key(
+        y + 54.0,
+        Color32::from_rgba_unmultiplied(130, 160, 255, 170),
+        "Wind-shear area",
+        false,
+    );
+    key(
+        y + 72.0,
+        Color32::from_rgb(205, 30, 25),
+        "Blocked / above ceiling",
+        false,
+    );
+}
+
+/// The inferno colour map (the same polynomial as the terrain shader), t in 0..1.
+pub fn inferno(t: f32) -> Color32 {
+    let t = t.clamp(0.0, 1.0);
+    let c = [
+        [0.000_218_94, 0.001_651, -0.019_480_9],
+        [0.106_513_42, 0.563_956_4, 3.932_712_4],
+        [11.602_493, -3.972_854, -15.942_394],
+        [-41.703_996, 17.436_4, 44.354_145],
+        [77.162_94, -33.402_36, -81.807_31],
+        [-71.319_43, 32.626_064, 73.209_52],
+        [25.131_126, -12.242_669, -23.070_325],
+    ];
+    let ch = |i: usize| {
+        let v = c.iter().rev().fold(0.0f32, |acc, k| acc * t + k[i]);
+        (v.clamp(0.0, 1.0) * 255.0).round() as u8
+    };
+    Color32::from_rgb(ch(0), ch(1), ch(2))
+}

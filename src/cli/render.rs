@@ -1,0 +1,127 @@
+//! `iaca render`: run a colony for N iterations and write the 3D view as a PNG,
+//! headless, with the desktop app's renderer.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::{Context as _, Result, bail};
+use clap::Args;
+use iaca::{Algorithm, Colony, World, optimal};
+
+use super::load_scenario;
+use crate::render;
+
+/// Arguments of `iaca render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Colony iterations to run before the picture (0 = the initial pheromone).
+    #[arg(long, default_value_t = 20)]
+    iterations: u32,
+    /// Output PNG file.
+    #[arg(long)]
+    out: PathBuf,
+    /// Image size WIDTHxHEIGHT in pixels.
+    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
+    size: ImageSize,
+    /// RNG seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Colony: iaca, former-iaca or aca.
+    #[arg(long, short, default_value = "iaca")]
+    algorithm: Algorithm,
+    /// Look straight down instead of the default 3/4 view.
+    #[arg(long)]
+    top_down: bool,
+    /// Vertical exaggeration, 1..=20.
+    #[arg(long, default_value_t = 8.0)]
+    exaggeration: f32,
+}
+
+/// A parsed `--size`.
+#[derive(Debug, Clone, Copy)]
+pub struct ImageSize([u32; 2]);
+
+/// Largest side accepted by `--size`.
+const MAX_SIDE: u32 = 8192;
+
+fn parse_size(s: &str) -> Result<ImageSize, String> {
+    let bad = || format!("`{s}`: expected WIDTHxHEIGHT in pixels, e.g. 1280x800");
+    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=MAX_SIDE).contains(&w) || !(16..=MAX_SIDE).contains(&h) {
+        return Err(format!(
+            "`{s}`: each side must be between 16 and {MAX_SIDE} pixels"
+        ));
+    }
+    Ok(ImageSize([w, h]))
+}
+
+pub fn run(args: &RenderArgs) -> Result<ExitCode> {
+    let Algorithm::Colony(variant) = args.algorithm else {
+        bail!(
+            "--algorithm {}: render needs a colony (iaca, former-iaca or aca)",
+            args.algorithm
+        );
+    };
+    if !(1.0..=20.0).contains(&args.exaggeration) {
+        bail!(
+            "--exaggeration {}: must be between 1 and 20",
+            args.exaggeration
+        );
+    }
+    let scenario = load_scenario(&args.scenario)?;
+    let world = Arc::new(World::new(&scenario)?);
+    let mut colony = Colony::new(world.clone(), variant, scenario.colony.clone(), args.seed)?;
+    for _ in 0..args.iterations {
+        colony.step();
+    }
+    let optimum = optimal::shortest_path(&world).ok().flatten();
+    let overlays =
+        render::overlays_from_colony(&colony, optimum.as_ref().map(|o| o.nodes.as_slice()));
+
+    let camera = if args.top_down {
+        render::OrbitCamera::top_down(&world)
+    } else {
+        render::OrbitCamera::default_for(&world)
+    };
+    let settings = render::ViewSettings {
+        vertical_exaggeration: args.exaggeration,
+        ..render::ViewSettings::default()
+    };
+    let (device, queue, info) = render::headless_device().map_err(anyhow::Error::msg)?;
+    println!("adapter    {} ({:?})", info.name, info.backend);
+    let image = render::render_image_on(
+        &device,
+        &queue,
+        &world,
+        &overlays,
+        &camera,
+        &settings,
+        args.size.0,
+    )?;
+    image
+        .save_with_format(&args.out, image::ImageFormat::Png)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    let best = colony.best().map_or_else(
+        || "no path yet".to_owned(),
+        |b| format!("best {:.2} km", b.length_km),
+    );
+    let opt = optimum
+        .as_ref()
+        .map_or_else(String::new, |o| format!(", optimum {:.2} km", o.length_km));
+    println!(
+        "wrote      {} ({}×{} px; {}, {} seed {}, {} iterations, {best}{opt})",
+        args.out.display(),
+        args.size.0[0],
+        args.size.0[1],
+        scenario.name,
+        args.algorithm,
+        args.seed,
+        args.iterations
+    );
+    Ok(ExitCode::SUCCESS)
+}

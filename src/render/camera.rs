@@ -1,0 +1,253 @@
+//! The orbit camera of the 3D view: a target point, yaw, pitch and distance.
+//!
+//! World coordinates are km (x east, y north, z up). The renderer draws in a
+//! "render space" that is the world with z multiplied by the vertical
+//! exaggeration; the camera's target is given in km and its distance in
+//! render-space km.
+
+use glam::{Mat4, Vec3, Vec4};
+use iaca::World;
+use serde::{Deserialize, Serialize};
+
+/// Vertical field of view of oblique views, radians (40°).
+pub const FOV_Y_RAD: f32 = 0.698_131_7;
+/// Vertical field of view looking straight down, radians (12°): nearly orthographic,
+/// so tall pillars and cylinders do not lean outwards on the map.
+pub const TOP_FOV_Y_RAD: f32 = 0.209_439_5;
+/// Lowest allowed pitch (just above the horizon), radians.
+pub const MIN_PITCH_RAD: f32 = 0.03;
+/// Highest allowed pitch (straight down), radians.
+pub const MAX_PITCH_RAD: f32 = std::f32::consts::FRAC_PI_2;
+/// Closest allowed distance, render-space km.
+pub const MIN_DISTANCE_KM: f32 = 0.5;
+/// Farthest allowed distance, render-space km.
+pub const MAX_DISTANCE_KM: f32 = 20_000.0;
+
+/// Radians of orbit per dragged pixel.
+const ORBIT_RAD_PER_PX: f32 = 0.006;
+/// Zoom speed: distance factor `exp(-wheel · ZOOM_PER_UNIT)`.
+const ZOOM_PER_UNIT: f32 = 0.002;
+
+/// A camera orbiting a target point.
+///
+/// `yaw_rad` is the compass angle (counter-clockwise from east) of the
+/// direction from the target to the eye; `pitch_rad` the eye's elevation
+/// above the horizon (π/2 = straight down onto the map).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OrbitCamera {
+    /// The point looked at, km (z not exaggerated).
+    pub target_km: [f32; 3],
+    /// Direction of the eye seen from the target, counter-clockwise from east.
+    pub yaw_rad: f32,
+    /// Elevation of the eye above the target's horizon.
+    pub pitch_rad: f32,
+    /// Distance from target to eye, render-space km.
+    pub distance_km: f32,
+}
+
+impl OrbitCamera {
+    /// A 3/4 view of the whole area: the start in the front left, the goal in the back right.
+    pub fn default_for(world: &World) -> Self {
+        let s = world.scenario();
+        let [ex, ey] = [s.space.extent_km[0] as f32, s.space.extent_km[1] as f32];
+        let start = world.node_pos_km(world.start());
+        let goal = world.node_pos_km(world.goal());
+        let v = glam::Vec2::new((goal[0] - start[0]) as f32, (goal[1] - start[1]) as f32);
+        let v = if v.length() > 1e-6 {
+            v.normalize()
+        } else {
+            glam::Vec2::new(1.0, 1.0).normalize()
+        };
+        // Look along v turned 28° counter-clockwise, so start→goal runs right and away.
+        let look = v.to_angle() + 28f32.to_radians();
+        let radius = 0.5 * ex.hypot(ey);
+        let mut cam = Self {
+            target_km: [0.5 * ex, 0.5 * ey, 0.1 * s.space.ceiling_km as f32],
+            yaw_rad: wrap_angle(look + std::f32::consts::PI),
+            pitch_rad: 38f32.to_radians(),
+            distance_km: radius,
+        };
+        // Back off until the task-space box and both pillar heads fit (default exaggeration,
+        // an aspect between 4:3 and 16:10).
+        let (z0, z1) = (s.space.base_altitude_km, s.space.ceiling_km);
+        let top = super::mesh::marker_top_km(world);
+        let mut points: Vec<[f64; 3]> = Vec::new();
+        for z in [z0, z1] {
+            for [x, y] in [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]] {
+                points.push([x * s.space.extent_km[0], y * s.space.extent_km[1], z]);
+            }
+        }
+        for n in [world.start(), world.goal()] {
+            let [x, y] = world.node_pos_km(n);
+            points.push([x, y, top]);
+        }
+        let vp = [1500.0, 1000.0];
+        for _ in 0..100 {
+            let fits = points.iter().all(|&p| {
+                cam.project_km(p, vp, 8.0).is_some_and(|q| {
+                    (0.01 * vp[0]..0.99 * vp[0]).contains(&q[0])
+                        && (0.03 * vp[1]..0.97 * vp[1]).contains(&q[1])
+                })
+            });
+            if fits {
+                break;
+            }
+            cam.distance_km *= 1.02;
+        }
+        cam
+    }
+
+    /// Straight down onto the whole area, north up.
+    pub fn top_down(world: &World) -> Self {
+        let s = world.scenario();
+        let [ex, ey] = [s.space.extent_km[0] as f32, s.space.extent_km[1] as f32];
+        Self {
+            target_km: [0.5 * ex, 0.5 * ey, 0.0],
+            yaw_rad: -std::f32::consts::FRAC_PI_2,
+            pitch_rad: MAX_PITCH_RAD,
+            distance_km: 0.5 * ex.max(ey) / (0.5 * TOP_FOV_Y_RAD).tan() * 1.08,
+        }
+    }
+
+    /// Orbit by a mouse drag of `(dx, dy)` pixels (right/down positive).
+    pub fn orbit(&mut self, dx_px: f32, dy_px: f32) {
+        self.yaw_rad = wrap_angle(self.yaw_rad - dx_px * ORBIT_RAD_PER_PX);
+        self.pitch_rad =
+            (self.pitch_rad + dy_px * ORBIT_RAD_PER_PX).clamp(MIN_PITCH_RAD, MAX_PITCH_RAD);
+    }
+
+    /// Zoom by a scroll amount (egui points; positive = scroll up = closer).
+    pub fn zoom(&mut self, wheel_delta: f32) {
+        self.distance_km = (self.distance_km * (-wheel_delta * ZOOM_PER_UNIT).exp())
+            .clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+    }
+
+    /// Pan by a drag of `(dx, dy)` pixels in a viewport of `viewport_px`: the ground follows the mouse.
+    pub fn pan(&mut self, dx_px: f32, dy_px: f32, viewport_px: [f32; 2]) {
+        let h = viewport_px[1].max(1.0);
+        let km_per_px = 2.0 * self.distance_km * (0.5 * self.fov_y_rad()).tan() / h;
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        let right = [-sy, cy];
+        let forward = [-cy, -sy];
+        let fy = km_per_px / self.pitch_rad.sin().max(0.3);
+        self.target_km[0] += -right[0] * dx_px * km_per_px + forward[0] * dy_px * fy;
+        self.target_km[1] += -right[1] * dx_px * km_per_px + forward[1] * dy_px * fy;
+    }
+
+    /// The vertical field of view: [`FOV_Y_RAD`], narrowing to [`TOP_FOV_Y_RAD`] as the
+    /// pitch goes from 70° to straight down.
+    pub fn fov_y_rad(&self) -> f32 {
+        let t = ((self.pitch_rad - 70f32.to_radians()) / 20f32.to_radians()).clamp(0.0, 1.0);
+        let t = t * t * (3.0 - 2.0 * t);
+        FOV_Y_RAD + (TOP_FOV_Y_RAD - FOV_Y_RAD) * t
+    }
+
+    /// Unit vector from the target towards the eye (render space).
+    fn eye_dir(&self) -> Vec3 {
+        let (sp, cp) = self.pitch_rad.sin_cos();
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        Vec3::new(cp * cy, cp * sy, sp)
+    }
+
+    /// The camera's up vector (perpendicular to the view direction, well defined straight down).
+    fn up(&self) -> Vec3 {
+        let (sp, cp) = self.pitch_rad.sin_cos();
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        Vec3::new(-sp * cy, -sp * sy, cp)
+    }
+
+    /// The target in render space.
+    fn target_render(&self, exaggeration: f32) -> Vec3 {
+        let t = self.target_km;
+        Vec3::new(t[0], t[1], t[2] * exaggeration)
+    }
+
+    /// The eye position in render space (z exaggerated).
+    pub fn eye_render(&self, exaggeration: f32) -> Vec3 {
+        self.target_render(exaggeration) + self.eye_dir() * self.distance_km
+    }
+
+    /// Near and far clip distances.
+    fn clip_range(&self) -> (f32, f32) {
+        let d = self.distance_km.max(MIN_DISTANCE_KM);
+        ((0.01 * d).max(0.02), 50.0 * d + 2000.0)
+    }
+
+    /// View-projection matrix (wgpu NDC: y up, z in 0..1) of render space.
+    pub fn view_proj(&self, aspect: f32, exaggeration: f32) -> Mat4 {
+        let (near, far) = self.clip_range();
+        let aspect = if aspect.is_finite() && aspect > 1e-4 {
+            aspect
+        } else {
+            1.0
+        };
+        let proj =
+            glam::camera::rh::proj::directx::perspective(self.fov_y_rad(), aspect, near, far);
+        let view = glam::camera::rh::view::look_at_mat4(
+            self.eye_render(exaggeration),
+            self.target_render(exaggeration),
+            self.up(),
+        );
+        proj * view
+    }
+
+    /// Where a point (km) lands in a viewport: pixel coordinates from the top left,
+    /// `None` when it is behind the camera.
+    pub fn project_km(
+        &self,
+        p_km: [f64; 3],
+        viewport_px: [f32; 2],
+        exaggeration: f32,
+    ) -> Option<[f32; 2]> {
+        let [w, h] = viewport_px;
+        let vp = self.view_proj(w / h.max(1.0), exaggeration);
+        let clip = vp
+            * Vec4::new(
+                p_km[0] as f32,
+                p_km[1] as f32,
+                p_km[2] as f32 * exaggeration,
+                1.0,
+            );
+        if clip.w <= 1e-6 {
+            return None;
+        }
+        let ndc = clip.truncate() / clip.w;
+        Some([(ndc.x * 0.5 + 0.5) * w, (0.5 - ndc.y * 0.5) * h])
+    }
+
+    /// The ray through a pixel: origin (on the near plane) and unit direction, in km space
+    /// (z not exaggerated), e.g. to pick a point on the terrain.
+    pub fn ray_km(
+        &self,
+        pixel: [f32; 2],
+        viewport_px: [f32; 2],
+        exaggeration: f32,
+    ) -> ([f32; 3], [f32; 3]) {
+        let [w, h] = viewport_px;
+        let inv = self.view_proj(w / h.max(1.0), exaggeration).inverse();
+        let x = pixel[0] / w.max(1.0) * 2.0 - 1.0;
+        let y = 1.0 - pixel[1] / h.max(1.0) * 2.0;
+        let e = if exaggeration.abs() > 1e-6 {
+            exaggeration
+        } else {
+            1.0
+        };
+        let to_km = |v: Vec3| Vec3::new(v.x, v.y, v.z / e);
+        let near = to_km(inv.project_point3(Vec3::new(x, y, 0.0)));
+        let far = to_km(inv.project_point3(Vec3::new(x, y, 1.0)));
+        let dir = (far - near).normalize_or_zero();
+        (near.to_array(), dir.to_array())
+    }
+}
+
+/// Wrap an angle into (−π, π].
+fn wrap_angle(a: f32) -> f32 {
+    let two_pi = std::f32::consts::TAU;
+    let mut a = a % two_pi;
+    if a > std::f32::consts::PI {
+        a -= two_pi;
+    } else if a <= -std::f32::consts::PI {
+        a += two_pi;
+    }
+    a
+}

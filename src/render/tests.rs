@@ -1,0 +1,334 @@
+//! Tests of the renderer: camera maths (no GPU) and rendered pixels on a headless
+//! adapter (lavapipe in CI: `WGPU_BACKEND=vulkan`).
+
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+use egui_wgpu::wgpu;
+use iaca::{Colony, ColonyParams, Scenario, Variant, World, optimal};
+
+use super::*;
+
+type Gpu = (wgpu::Device, wgpu::Queue, wgpu::AdapterInfo);
+
+/// The shared headless device, or `None` (test skipped) when there is no adapter.
+/// With `CI=true` a missing adapter is a failure naming the packages to install.
+fn gpu() -> Option<&'static Gpu> {
+    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
+    match GPU.get_or_init(|| {
+        let r = headless_device();
+        if let Ok((_, _, info)) = &r {
+            eprintln!("render tests on {} ({:?})", info.name, info.backend);
+        }
+        r
+    }) {
+        Ok(g) => Some(g),
+        Err(e) => {
+            if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") {
+                panic!(
+                    "{e}\nCI=true: the render tests need a wgpu adapter; install the Debian packages \
+                     `mesa-vulkan-drivers libvulkan1` (apt-get install -y --no-install-recommends \
+                     mesa-vulkan-drivers libvulkan1) and run with WGPU_BACKEND=vulkan"
+                );
+            }
+            eprintln!("SKIPPED: {e}");
+            None
+        }
+    }
+}
+
+fn render(
+    gpu: &Gpu,
+    world: &World,
+    overlays: &Overlays,
+    camera: &OrbitCamera,
+    size: [u32; 2],
+) -> image::RgbaImage {
+    render_image_on(
+        &gpu.0,
+        &gpu.1,
+        world,
+        overlays,
+        camera,
+        &ViewSettings::default(),
+        size,
+    )
+    .expect("render")
+}
+
+fn pixel_at(img: &image::RgbaImage, p: [f32; 2]) -> [u8; 3] {
+    let x = (p[0].floor() as u32).min(img.width() - 1);
+    let y = (p[1].floor() as u32).min(img.height() - 1);
+    let c = img.get_pixel(x, y).0;
+    [c[0], c[1], c[2]]
+}
+
+fn close(a: [u8; 3], b: [u8; 3], tol: u8) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= tol)
+}
+
+fn colony_after(world: &Arc<World>, iterations: u32, seed: u64) -> Colony {
+    let mut c = Colony::new(
+        world.clone(),
+        Variant::Iaca,
+        ColonyParams::paper_defaults(),
+        seed,
+    )
+    .expect("colony");
+    for _ in 0..iterations {
+        c.step();
+    }
+    c
+}
+
+#[test]
+fn camera_project_and_ray_agree() {
+    let world = World::new(&Scenario::paper()).expect("world");
+    let vp = [640.0, 400.0];
+    for cam in [
+        OrbitCamera::default_for(&world),
+        OrbitCamera::top_down(&world),
+    ] {
+        for exag in [1.0, 8.0] {
+            for px in [[320.0, 200.0], [10.0, 15.0], [600.0, 380.0]] {
+                let (o, d) = cam.ray_km(px, vp, exag);
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                assert!((len - 1.0).abs() < 1e-4, "unit direction, got {len}");
+                for t in [5.0f32, 50.0, 150.0] {
+                    let p = [0, 1, 2].map(|k| f64::from(o[k] + d[k] * t));
+                    let q = cam.project_km(p, vp, exag).expect("in front");
+                    assert!(
+                        (q[0] - px[0]).abs() < 0.2 && (q[1] - px[1]).abs() < 0.2,
+                        "{px:?} -> {p:?} -> {q:?}"
+                    );
+                }
+            }
+        }
+        // The target is in the middle of the view; a point behind the eye is not projected.
+        let t = cam.target_km.map(f64::from);
+        let c = cam.project_km(t, vp, 8.0).expect("target visible");
+        assert!((c[0] - 320.0).abs() < 0.01 && (c[1] - 200.0).abs() < 0.01);
+    }
+    let cam = OrbitCamera::default_for(&world);
+    let (o, d) = cam.ray_km([320.0, 200.0], vp, 8.0);
+    let behind = [0, 1, 2].map(|k| f64::from(o[k] - d[k] * 50.0));
+    assert_eq!(cam.project_km(behind, vp, 8.0), None);
+    // The default view shows start (left, nearer) and goal (right).
+    let s = cam
+        .project_km(marker_head_km(&world, world.start()), vp, 8.0)
+        .expect("start");
+    let g = cam
+        .project_km(marker_head_km(&world, world.goal()), vp, 8.0)
+        .expect("goal");
+    for p in [s, g] {
+        assert!(
+            (0.0..640.0).contains(&p[0]) && (0.0..400.0).contains(&p[1]),
+            "{p:?}"
+        );
+    }
+    assert!(s[0] < g[0], "start {s:?} left of goal {g:?}");
+}
+
+#[test]
+fn camera_controls_stay_in_range() {
+    let world = World::new(&Scenario::paper()).expect("world");
+    let mut cam = OrbitCamera::default_for(&world);
+    cam.orbit(0.0, 1e6);
+    assert!(cam.pitch_rad <= std::f32::consts::FRAC_PI_2);
+    cam.orbit(0.0, -1e6);
+    assert!(cam.pitch_rad > 0.0);
+    let d = cam.distance_km;
+    cam.zoom(100.0);
+    assert!(cam.distance_km < d, "scroll up zooms in");
+    let before = cam.target_km;
+    let mut top = OrbitCamera::top_down(&world);
+    top.pan(100.0, 0.0, [800.0, 600.0]);
+    assert!(
+        top.target_km[0] < OrbitCamera::top_down(&world).target_km[0],
+        "drag right moves the view west"
+    );
+    let _ = before;
+}
+
+#[test]
+fn goal_marker_has_goal_color() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let overlays = overlays_from_colony(&colony_after(&world, 0, 1), None);
+    let cam = OrbitCamera::default_for(&world);
+    let size = [320, 240];
+    let img = render(gpu, &world, &overlays, &cam, size);
+    let vp = [size[0] as f32, size[1] as f32];
+    for (node, color) in [(world.goal(), GOAL_COLOR), (world.start(), START_COLOR)] {
+        let p = cam
+            .project_km(marker_head_km(&world, node), vp, 8.0)
+            .expect("marker in front of the camera");
+        let got = pixel_at(&img, p);
+        assert!(
+            close(got, color, 10),
+            "marker at {p:?}: {got:?}, expected {color:?}"
+        );
+    }
+    // Somewhere else it is not the goal colour (e.g. the image corner: background).
+    assert!(!close(pixel_at(&img, [2.0, 2.0]), GOAL_COLOR, 60));
+}
+
+#[test]
+fn terrain_hides_what_is_behind_it() {
+    let Some(gpu) = gpu() else { return };
+    let mut s = Scenario::paper();
+    s.wind_shears.clear();
+    s.peaks.clear();
+    let flat = Arc::new(World::new(&s).expect("flat world"));
+    s.peaks.push(iaca::scenario::Peak {
+        center_km: [60.0, 60.0],
+        height_km: 9.0,
+        spread_km: [6.0, 6.0],
+    });
+    let peaked = Arc::new(World::new(&s).expect("world with a peak"));
+    let head = marker_head_km(&flat, flat.goal());
+    // Low, south-west of the goal, looking at its pillar head across the peak.
+    let cam = OrbitCamera {
+        target_km: head.map(|v| v as f32),
+        yaw_rad: (-135f32).to_radians(),
+        pitch_rad: 4f32.to_radians(),
+        distance_km: 60.0,
+    };
+    let size = [320, 240];
+    let centre = cam
+        .project_km(head, [320.0, 240.0], 8.0)
+        .expect("goal in front");
+    let visible = render(gpu, &flat, &Overlays::default(), &cam, size);
+    assert!(
+        close(pixel_at(&visible, centre), GOAL_COLOR, 10),
+        "without the peak the goal is seen: {:?}",
+        pixel_at(&visible, centre)
+    );
+    let hidden = render(gpu, &peaked, &Overlays::default(), &cam, size);
+    let got = pixel_at(&hidden, centre);
+    assert!(
+        !close(got, GOAL_COLOR, 60),
+        "the peak hides the goal: {got:?}"
+    );
+}
+
+#[test]
+fn heatmap_follows_the_pheromone() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let heat_only = |c: &Colony| Overlays {
+        pheromone: overlays_from_colony(c, None).pheromone,
+        ..Overlays::default()
+    };
+    let c0 = colony_after(&world, 0, 1);
+    let c10 = colony_after(&world, 10, 1);
+    let (o0, o10) = (heat_only(&c0), heat_only(&c10));
+    let cam = OrbitCamera::top_down(&world);
+    let size = [400, 400];
+    let before = render(gpu, &world, &o0, &cam, size);
+    let after = render(gpu, &world, &o10, &cam, size);
+    let tau = o10.pheromone.as_ref().expect("pheromone");
+    let rich: Vec<u32> = (0..world.node_count() as u32)
+        .filter(|&n| tau[n as usize] > 0.8 && n != world.goal() && !world.is_blocked(n))
+        .collect();
+    assert!(
+        rich.len() >= 10,
+        "10 iterations leave a trail ({} rich nodes)",
+        rich.len()
+    );
+    let vp = [size[0] as f32, size[1] as f32];
+    let mut total = 0u32;
+    for &n in &rich {
+        let [x, y] = world.node_pos_km(n);
+        let p = cam
+            .project_km([x, y, world.terrain_km(n)], vp, 8.0)
+            .expect("visible");
+        let (a, b) = (pixel_at(&before, p), pixel_at(&after, p));
+        total += a
+            .iter()
+            .zip(b)
+            .map(|(u, v)| u32::from(u.abs_diff(v)))
+            .sum::<u32>();
+    }
+    let mean = total as f32 / rich.len() as f32;
+    assert!(mean > 30.0, "mean colour change over rich nodes {mean}");
+}
+
+/// Mean absolute channel difference and the fraction of pixels with a channel off by > 40.
+fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
+    let mut sum = 0u64;
+    let mut bad = 0u64;
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let d: Vec<u8> = (0..3).map(|k| p.0[k].abs_diff(q.0[k])).collect();
+        sum += d.iter().map(|&v| u64::from(v)).sum::<u64>();
+        if d.iter().any(|&v| v > 40) {
+            bad += 1;
+        }
+    }
+    let n = u64::from(a.width()) * u64::from(a.height());
+    (sum as f64 / (3 * n) as f64, bad as f64 / n as f64)
+}
+
+#[test]
+fn snapshot_paper_after_ten_iterations() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let opt = optimal::shortest_path(&world)
+        .expect("a* ok")
+        .expect("a path");
+    let overlays = overlays_from_colony(&colony_after(&world, 10, 1), Some(&opt.nodes));
+    let img = render(
+        gpu,
+        &world,
+        &overlays,
+        &OrbitCamera::default_for(&world),
+        [480, 300],
+    );
+    let path: PathBuf = [
+        env!("CARGO_MANIFEST_DIR"),
+        "tests",
+        "snapshots",
+        "render_paper.png",
+    ]
+    .iter()
+    .collect();
+    let update = std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1" || v == "true");
+    if update || !path.exists() {
+        std::fs::create_dir_all(path.parent().expect("parent")).expect("mkdir");
+        img.save(&path).expect("write snapshot");
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
+        assert!(
+            update || !ci,
+            "missing snapshot {} (written now; commit it, or run with UPDATE_SNAPSHOTS=1)",
+            path.display()
+        );
+        eprintln!("wrote snapshot {}", path.display());
+        return;
+    }
+    let reference = image::open(&path).expect("read snapshot").to_rgba8();
+    assert_eq!(reference.dimensions(), img.dimensions(), "snapshot size");
+    let (mean, bad) = image_diff(&reference, &img);
+    if mean >= 3.0 || bad >= 0.02 {
+        let new = path.with_extension("new.png");
+        let _ = img.save(&new);
+        panic!(
+            "render differs from {}: mean channel difference {mean:.2} (limit 3), {:.2} % pixels off by > 40 \
+             (limit 2 %); the new image is {}; UPDATE_SNAPSHOTS=1 accepts it",
+            path.display(),
+            bad * 100.0,
+            new.display()
+        );
+    }
+}
+
+#[test]
+fn pheromone_normalisation_spans_the_bounds() {
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let o = overlays_from_colony(&colony_after(&world, 5, 3), None);
+    let tau = o.pheromone.expect("pheromone");
+    assert_eq!(tau.len(), world.node_count());
+    assert!(tau.iter().all(|t| (0.0..=1.0).contains(t)));
+    assert!(tau.iter().any(|&t| t > 0.9), "some node near τ_max");
+    assert!(o.best.is_some());
+    assert_eq!(o.tours.len(), 20);
+}
