@@ -446,6 +446,7 @@ impl IacaApp {
     }
 
     /// Parameters the colony is running with.
+    #[cfg(test)]
     pub fn engine_params(&self) -> &ColonyParams {
         &self.engine_params
     }
@@ -706,15 +707,9 @@ impl IacaApp {
             return;
         }
         self.overlays = Arc::new(Overlays {
-            pheromone: l.heatmap.then(|| {
-                normalized_pheromone(
-                    &snap.pheromone,
-                    &self.engine_params,
-                    self.state.algorithm,
-                    world.goal(),
-                )
-                .0
-            }),
+            pheromone: l
+                .heatmap
+                .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
             tours: if l.tours {
                 snap.tours
                     .iter()
@@ -829,32 +824,27 @@ fn speed_of(state: &AppState) -> f32 {
     }
 }
 
-/// τ → 0..1 for the heatmap: from τ_min (0 for the unclamped ACA) to the largest τ of
-/// the snapshot outside the goal node (whose τ_goal would swamp the scale), so the
-/// field stays readable once most nodes sit at τ_min. Returns the values and the
-/// range `[lo, hi]` for the legend.
-pub fn normalized_pheromone(
-    tau: &[f32],
-    params: &ColonyParams,
-    algorithm: AlgorithmChoice,
-    goal: NodeId,
-) -> (Vec<f32>, [f32; 2]) {
-    let lo = match algorithm {
-        AlgorithmChoice::Aca => 0.0,
-        _ => params.tau_min as f32,
-    };
-    let hi = tau
+/// τ → 0..1 for the heatmap, over the snapshot's own range [min τ, max τ] outside the
+/// goal node (whose τ_goal would swamp the scale), as `iaca render` does. A uniform field
+/// (iteration 0) maps to 0: plain terrain. Returns the values and `[lo, hi]` for the legend.
+pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
+    let others = tau
         .iter()
         .enumerate()
         .filter(|(j, _)| *j != goal as usize)
-        .map(|(_, t)| *t)
-        .fold(lo, f32::max);
-    let span = (hi - lo).max(1e-6);
+        .map(|(_, t)| *t);
+    let (lo, hi) = others.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| {
+        (lo.min(t), hi.max(t))
+    });
+    if !(hi - lo > 1e-6 * hi.abs().max(1.0)) {
+        let lo = if lo.is_finite() { lo } else { 0.0 };
+        return (vec![0.0; tau.len()], [lo, lo]);
+    }
     (
         tau.iter()
-            .map(|t| ((t - lo) / span).clamp(0.0, 1.0))
+            .map(|t| ((t - lo) / (hi - lo)).clamp(0.0, 1.0))
             .collect(),
-        [lo, lo + span],
+        [lo, hi],
     )
 }
 

@@ -405,3 +405,68 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     let saved = Scenario::load(&path).expect("saved through the path field");
     assert_eq!(saved.peaks.len(), 7);
 }
+
+#[test]
+fn picking_finds_the_terrain_point_under_the_pointer() {
+    let world = iaca::World::new(&Scenario::paper()).expect("world");
+    let cam = crate::render::OrbitCamera::default_for(&world);
+    let viewport = [900.0, 600.0];
+    for p in [[60.9, 63.2], [45.0, 50.0], [80.0, 80.0]] {
+        let z = world.terrain().altitude_km(p[0], p[1]);
+        let px = cam
+            .project_km([p[0], p[1], z], viewport, 8.0)
+            .expect("on screen");
+        let g = super::view3d::pick_ground(&world, &cam, px, viewport, 8.0)
+            .expect("the ray hits the terrain");
+        assert!(
+            (g[0] - p[0]).hypot(g[1] - p[1]) < 0.5,
+            "picked {g:?} for {p:?}"
+        );
+    }
+    // Above the horizon there is no ground.
+    assert_eq!(
+        super::view3d::pick_ground(&world, &cam, [450.0, 1.0], viewport, 8.0),
+        None
+    );
+}
+
+#[test]
+fn the_app_draws_its_3d_view_through_wgpu() {
+    if crate::render::tests::gpu().is_none() {
+        return; // SKIPPED (printed); under CI=true gpu() fails and names the package
+    }
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1500.0, 920.0))
+        .wgpu()
+        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None));
+    h.run_steps(4);
+    assert!(h.state().has_wgpu, "the app found the wgpu render state");
+    let rect = h.state().view3d_rect.expect("3D view laid out");
+    let img = h.render().expect("render the whole app");
+    let ppp = img.width() as f32 / 1500.0;
+    let [gr, gg, gb] = crate::render::GOAL_COLOR;
+    let (mut goal, mut distinct) = (0, std::collections::HashSet::new());
+    for y in (rect.top() * ppp) as u32..(rect.bottom() * ppp) as u32 {
+        for x in (rect.left() * ppp) as u32..(rect.right() * ppp) as u32 {
+            let p = img.get_pixel(x, y).0;
+            if p[0].abs_diff(gr) < 12 && p[1].abs_diff(gg) < 12 && p[2].abs_diff(gb) < 12 {
+                goal += 1;
+            }
+            distinct.insert([p[0] / 16, p[1] / 16, p[2] / 16]);
+        }
+    }
+    assert!(
+        goal > 30,
+        "the goal pillar is visible in the 3D view ({goal} pixels)"
+    );
+    assert!(
+        distinct.len() > 40,
+        "the 3D view is a picture, not a blank frame ({} colours)",
+        distinct.len()
+    );
+    // Vulkan and GL lavapipe differ in a handful of anti-aliased edge pixels.
+    h.snapshot_options(
+        "app_paper",
+        &egui_kittest::SnapshotOptions::new().max_failed_pixels(200),
+    );
+}

@@ -97,15 +97,7 @@ fn node_image(app: &IacaApp) -> ColorImage {
     let tau = app
         .shown_snapshot()
         .filter(|_| app.state.layers.heatmap)
-        .map(|s| {
-            normalized_pheromone(
-                &s.pheromone,
-                app.engine_params(),
-                app.state.algorithm,
-                world.goal(),
-            )
-            .0
-        });
+        .map(|s| normalized_pheromone(&s.pheromone, world.goal()).0);
     let mut pixels = Vec::with_capacity(nx * ny);
     for r in 0..ny {
         let j = ny - 1 - r;
@@ -306,16 +298,29 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
 }
 
 fn hover_readout(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
+    let ground = tf.km_from_screen(pos);
+    if let Some(node) = hover_box(app, painter, pos, ground) {
+        let c = tf.screen_from_km(app.doc.world.node_pos_km(node));
+        painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
+    }
+}
+
+/// What is under the cursor at ground point `ground_km`: position, node, terrain and
+/// flight altitude, blocked and why, τ. Drawn next to `pos`; returns the node.
+pub fn hover_box(
+    app: &IacaApp,
+    painter: &egui::Painter,
+    pos: Pos2,
+    ground_km: [f64; 2],
+) -> Option<NodeId> {
     let world = &app.doc.world;
-    let [x, y] = tf.km_from_screen(pos);
+    let [x, y] = ground_km;
     let [px, py] = world.pitch_km();
     let (i, j) = ((x / px).round(), (y / py).round());
     if i < 0.0 || j < 0.0 {
-        return;
+        return None;
     }
-    let Some(node) = world.node_at(i as u32, j as u32) else {
-        return;
-    };
+    let node = world.node_at(i as u32, j as u32)?;
     let mut text = format!(
         "({x:.1}, {y:.1}) km · node ({i}, {j})\nterrain {:.3} km · flight altitude {:.3} km",
         world.terrain_km(node),
@@ -339,8 +344,7 @@ fn hover_readout(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, pos:
     ));
     painter.rect_filled(bg, 4.0, Color32::from_black_alpha(200));
     painter.galley(bg.min + vec2(6.0, 4.0), galley, Color32::WHITE);
-    let c = tf.screen_from_km(world.node_pos_km(node));
-    painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
+    Some(node)
 }
 
 /// Outline of the selected object and its resize handle.

@@ -21,10 +21,11 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     // Editing first: a press on an object drags it, anywhere else orbits.
     let world = app.doc.world.clone();
     let exaggeration = app.state.exaggeration;
+    let pick_cam = cam;
     let ground_at = |p: egui::Pos2| {
         pick_ground(
             &world,
-            &cam,
+            &pick_cam,
             [p.x - rect.left(), p.y - rect.top()],
             viewport,
             exaggeration,
@@ -84,6 +85,13 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         highlight(app, ui, rect, &cam, sel);
     }
     legend(app, ui, rect);
+    if resp.hovered()
+        && !resp.dragged()
+        && let Some(pos) = resp.hover_pos()
+        && let Some(g) = ground_at(pos)
+    {
+        super::topview::hover_box(app, &ui.painter_at(rect), pos, g);
+    }
 }
 
 /// The default 3/4 view, backed off so that the whole area fits a narrow viewport too
@@ -215,31 +223,35 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
         }
         let range = app
             .shown_snapshot()
-            .map(|snap| {
-                super::normalized_pheromone(
-                    &snap.pheromone,
-                    app.engine_params(),
-                    app.state.algorithm,
-                    app.doc.world.goal(),
-                )
-                .1
-            })
+            .map(|snap| super::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
             .unwrap_or([0.0, 1.0]);
-        let (lo, hi) = (format!("{:.2}", range[0]), format!("{:.2}", range[1]));
-        p.text(
-            pos2(bar.left(), bar.bottom() + 2.0),
-            Align2::LEFT_TOP,
-            lo,
-            FontId::proportional(11.0),
-            Color32::GRAY,
-        );
-        p.text(
-            pos2(bar.right(), bar.bottom() + 2.0),
-            Align2::RIGHT_TOP,
-            hi,
-            FontId::proportional(11.0),
-            Color32::GRAY,
-        );
+        let small = FontId::proportional(11.0);
+        let below = pos2(bar.left(), bar.bottom() + 2.0);
+        if range[1] > range[0] {
+            p.text(
+                below,
+                Align2::LEFT_TOP,
+                format!("{:.2}", range[0]),
+                small.clone(),
+                Color32::GRAY,
+            );
+            let right = pos2(bar.right(), bar.bottom() + 2.0);
+            p.text(
+                right,
+                Align2::RIGHT_TOP,
+                format!("{:.2}", range[1]),
+                small,
+                Color32::GRAY,
+            );
+        } else {
+            p.text(
+                below,
+                Align2::LEFT_TOP,
+                format!("uniform, τ = {:.2}", range[0]),
+                small,
+                Color32::GRAY,
+            );
+        }
         y += 28.0;
     }
     let key = |y: f32, color: Color32, label: &str, line: bool| {

@@ -22,7 +22,7 @@ mod headless;
 mod mesh;
 mod scene;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use iaca::{Colony, NodeId, World};
 

@@ -13,7 +13,7 @@ type Gpu = (wgpu::Device, wgpu::Queue, wgpu::AdapterInfo);
 
 /// The shared headless device, or `None` (test skipped) when there is no adapter.
 /// With `CI=true` a missing adapter is a failure naming the packages to install.
-fn gpu() -> Option<&'static Gpu> {
+pub(crate) fn gpu() -> Option<&'static Gpu> {
     static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
     match GPU.get_or_init(|| {
         let r = headless_device();
