@@ -836,7 +836,8 @@ pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
     let (lo, hi) = others.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| {
         (lo.min(t), hi.max(t))
     });
-    if !(hi - lo > 1e-6 * hi.abs().max(1.0)) {
+    let spread = hi - lo;
+    if spread.is_nan() || spread <= 1e-6 * hi.abs().max(1.0) {
         let lo = if lo.is_finite() { lo } else { 0.0 };
         return (vec![0.0; tau.len()], [lo, lo]);
     }
