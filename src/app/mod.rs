@@ -863,7 +863,8 @@ impl eframe::App for IacaApp {
         for path in dropped {
             self.commands.push(AppCommand::Open(path));
         }
-        if self.playing || (self.state.layers.animate_ants && self.anim_fraction() < 1.0) {
+        // New iterations wake the UI from the worker; only the ant animation needs frames in between.
+        if self.state.layers.animate_ants && self.state.layers.tours && self.anim_fraction() < 1.0 {
             ctx.request_repaint();
         }
     }

@@ -538,6 +538,20 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
     if let Some(n) = &app.notice {
         ui.colored_label(Color32::LIGHT_RED, n);
     }
+    if app.playing {
+        // Time between frames while animating: the frame rate the user sees.
+        let dt = ui.input(|i| i.stable_dt);
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            ui.label(
+                RichText::new(format!(
+                    "{:.1} ms/frame ({:.0} fps)",
+                    dt * 1e3,
+                    1.0 / dt.max(1e-4)
+                ))
+                .weak(),
+            );
+        });
+    }
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.

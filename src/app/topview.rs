@@ -293,13 +293,21 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     );
 
     if let Some(pos) = resp.hover_pos() {
-        hover_readout(app, &painter, &tf, pos);
+        hover_readout(app, ui, &painter, &tf, pos);
     }
 }
 
-fn hover_readout(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
+/// A painter above the panels, so that a readout is never cut by its view.
+pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
+    ui.ctx().layer_painter(egui::LayerId::new(
+        egui::Order::Tooltip,
+        ui.scope_id().with("hover-readout"),
+    ))
+}
+
+fn hover_readout(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
     let ground = tf.km_from_screen(pos);
-    if let Some(node) = hover_box(app, painter, pos, ground) {
+    if let Some(node) = hover_box(app, &tooltip_painter(ui), pos, ground) {
         let c = tf.screen_from_km(app.doc.world.node_pos_km(node));
         painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
     }

@@ -90,7 +90,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         && let Some(pos) = resp.hover_pos()
         && let Some(g) = ground_at(pos)
     {
-        super::topview::hover_box(app, &ui.painter_at(rect), pos, g);
+        super::topview::hover_box(app, &super::topview::tooltip_painter(ui), pos, g);
     }
 }
 
