@@ -688,28 +688,31 @@ fn scenario_ui(app: &mut IacaApp, ui: &mut Ui) {
     inspector(app, ui);
 }
 
-fn drag_row(
-    ui: &mut Ui,
-    label: &str,
-    v: &mut f64,
-    speed: f64,
-    changed: &mut bool,
-    began: &mut bool,
-    ended: &mut bool,
-) {
-    let l = ui.label(label);
-    let r = ui
-        .add(
-            egui::DragValue::new(v)
-                .speed(speed)
-                .max_decimals(3)
-                .suffix(" km"),
-        )
-        .labelled_by(l.id);
-    *changed |= r.changed();
-    *began |= r.drag_started();
-    *ended |= r.drag_stopped();
-    ui.end_row();
+/// What the inspector's number fields did this frame.
+#[derive(Default)]
+struct FieldEvents {
+    changed: bool,
+    began: bool,
+    ended: bool,
+}
+
+impl FieldEvents {
+    /// One labelled number field in km.
+    fn row(&mut self, ui: &mut Ui, label: &str, v: &mut f64, speed: f64) {
+        let l = ui.label(label);
+        let r = ui
+            .add(
+                egui::DragValue::new(v)
+                    .speed(speed)
+                    .max_decimals(3)
+                    .suffix(" km"),
+            )
+            .labelled_by(l.id);
+        self.changed |= r.changed();
+        self.began |= r.drag_started();
+        self.ended |= r.drag_stopped();
+        ui.end_row();
+    }
 }
 
 /// The selected object's exact numbers, editable and validated like the file.
@@ -723,7 +726,7 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
         return;
     };
     let s = app.doc.scenario.clone();
-    let (mut changed, mut began, mut ended) = (false, false, false);
+    let mut ev = FieldEvents::default();
     ui.label(RichText::new(format!("Selected: {}", sel.name())).strong());
     let edit = egui::Grid::new("inspector")
         .num_columns(2)
@@ -731,91 +734,19 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
         .show(ui, |ui| match sel {
             Selection::Peak(i) => {
                 let mut p = s.peaks.get(i)?.clone();
-                drag_row(
-                    ui,
-                    "centre x",
-                    &mut p.center_km[0],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "centre y",
-                    &mut p.center_km[1],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "height h",
-                    &mut p.height_km,
-                    0.02,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "spread x",
-                    &mut p.spread_km[0],
-                    0.05,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "spread y",
-                    &mut p.spread_km[1],
-                    0.05,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
+                ev.row(ui, "centre x", &mut p.center_km[0], 0.1);
+                ev.row(ui, "centre y", &mut p.center_km[1], 0.1);
+                ev.row(ui, "height h", &mut p.height_km, 0.02);
+                ev.row(ui, "spread x", &mut p.spread_km[0], 0.05);
+                ev.row(ui, "spread y", &mut p.spread_km[1], 0.05);
                 Some(Edit::SetPeak(i, p))
             }
             Selection::WindShear(i) => {
                 let mut w = s.wind_shears.get(i)?.clone();
-                drag_row(
-                    ui,
-                    "centre x",
-                    &mut w.center_km[0],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "centre y",
-                    &mut w.center_km[1],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "radius",
-                    &mut w.radius_km,
-                    0.05,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "top height",
-                    &mut w.height_km,
-                    0.02,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
+                ev.row(ui, "centre x", &mut w.center_km[0], 0.1);
+                ev.row(ui, "centre y", &mut w.center_km[1], 0.1);
+                ev.row(ui, "radius", &mut w.radius_km, 0.05);
+                ev.row(ui, "top height", &mut w.height_km, 0.02);
                 Some(Edit::SetWindShear(i, w))
             }
             Selection::Start | Selection::Goal => {
@@ -824,34 +755,20 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
                 } else {
                     s.mission.goal_km
                 };
-                drag_row(
-                    ui,
-                    "x",
-                    &mut p[0],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
-                drag_row(
-                    ui,
-                    "y",
-                    &mut p[1],
-                    0.1,
-                    &mut changed,
-                    &mut began,
-                    &mut ended,
-                );
+                ev.row(ui, "x", &mut p[0], 0.1);
+                ev.row(ui, "y", &mut p[1], 0.1);
                 Some(Edit::Move(sel, p))
             }
         });
-    if began {
+    if ev.began {
         app.commands.push(AppCommand::BeginDrag);
     }
-    if changed && let Some(e) = edit.inner {
+    if ev.changed
+        && let Some(e) = edit.inner
+    {
         app.commands.push(AppCommand::Edit(e));
     }
-    if ended {
+    if ev.ended {
         app.commands.push(AppCommand::EndDrag);
     }
     if let Some(node) = interact::center_km(app, sel).and_then(|c| {

@@ -183,6 +183,23 @@ fn drag(h: &mut Harness<'static, IacaApp>, from: egui::Pos2, to: egui::Pos2) {
     settle(h);
 }
 
+/// Ctrl (Cmd) + `key`.
+fn press_command(h: &mut Harness<'static, IacaApp>, key: egui::Key) {
+    h.event(egui::Event::Key {
+        key,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+}
+
+/// Push an edit as the views would.
+fn edit(h: &mut Harness<'static, IacaApp>, e: super::edit::Edit) {
+    h.state_mut().push(super::AppCommand::Edit(e));
+    h.run_steps(2);
+}
+
 fn blocked_nodes(app: &IacaApp) -> Vec<u32> {
     let w = &app.doc.world;
     (0..w.node_count() as u32)
@@ -231,13 +248,7 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
         "the colony runs on the edited world"
     );
 
-    h.event(egui::Event::Key {
-        key: egui::Key::Z,
-        physical_key: None,
-        pressed: true,
-        repeat: false,
-        modifiers: egui::Modifiers::COMMAND,
-    });
+    press_command(&mut h, egui::Key::Z);
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(
@@ -248,13 +259,7 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
     assert_eq!(blocked_nodes(h.state()), blocked_before);
     assert!(!h.state().doc.dirty());
 
-    h.event(egui::Event::Key {
-        key: egui::Key::Y,
-        physical_key: None,
-        pressed: true,
-        repeat: false,
-        modifiers: egui::Modifiers::COMMAND,
-    });
+    press_command(&mut h, egui::Key::Y);
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().doc.scenario, after, "redo reapplies the drag");
@@ -265,12 +270,10 @@ fn moving_the_goal_onto_a_blocked_node_is_refused_with_a_reason() {
     let mut h = harness();
     h.run_steps(2);
     let before = h.state().doc.scenario.clone();
-    h.state_mut()
-        .push(super::AppCommand::Edit(super::edit::Edit::Move(
-            super::edit::Selection::Goal,
-            [58.0, 44.0],
-        )));
-    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Goal, [58.0, 44.0]),
+    );
     assert_eq!(h.state().doc.scenario, before);
     assert!(
         h.query_by_label_contains("the goal node (29, 22) is blocked")
@@ -283,11 +286,10 @@ fn moving_the_goal_onto_a_blocked_node_is_refused_with_a_reason() {
 fn unsaved_changes_prompt_and_cancel_keeps_everything() {
     let mut h = harness();
     h.run_steps(2);
-    h.state_mut()
-        .push(super::AppCommand::Edit(super::edit::Edit::Delete(
-            super::edit::Selection::Peak(0),
-        )));
-    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Delete(super::edit::Selection::Peak(0)),
+    );
     let edited = h.state().doc.scenario.clone();
     assert_eq!(edited.peaks.len(), 7);
     h.state_mut().push(super::AppCommand::New);
@@ -322,12 +324,10 @@ fn save_and_open_round_trip_keeps_the_sliders() {
     h.get_by_role_and_label(Role::Slider, "β  heuristic weight")
         .set_value_accesskit(3.0);
     h.run_steps(2);
-    h.state_mut()
-        .push(super::AppCommand::Edit(super::edit::Edit::Move(
-            super::edit::Selection::Peak(3),
-            [40.0, 60.0],
-        )));
-    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Peak(3), [40.0, 60.0]),
+    );
     h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
     h.run_steps(2);
     assert!(!h.state().doc.dirty());
@@ -372,11 +372,10 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     // SAFETY-free: set before the app runs any dialog; tests that open dialogs do not exist.
     let mut h = harness();
     h.run_steps(2);
-    h.state_mut()
-        .push(super::AppCommand::Edit(super::edit::Edit::Delete(
-            super::edit::Selection::Peak(1),
-        )));
-    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Delete(super::edit::Selection::Peak(1)),
+    );
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("typed.toml");
     h.state_mut().path_prompt = Some(super::files::PathPrompt::save(
@@ -391,13 +390,7 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     );
     h.get_by_role_and_label(Role::TextInput, "Path").focus();
     h.run_steps(1);
-    h.event(egui::Event::Key {
-        key: egui::Key::A,
-        physical_key: None,
-        pressed: true,
-        repeat: false,
-        modifiers: egui::Modifiers::COMMAND,
-    });
+    press_command(&mut h, egui::Key::A);
     h.event(egui::Event::Text(path.display().to_string()));
     h.run_steps(2);
     h.get_by_label("Save").click();
