@@ -240,3 +240,59 @@ fn bad_flags_are_rejected() {
         .assert()
         .failure();
 }
+
+#[test]
+fn render_writes_a_png_of_the_requested_size_showing_the_terrain() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("paper.png");
+    let o = iaca()
+        .args([
+            "render",
+            &scenario("paper"),
+            "--iterations",
+            "3",
+            "--size",
+            "320x200",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("run");
+    if !o.status.success() {
+        let err = String::from_utf8_lossy(&o.stderr);
+        if err.contains("no wgpu adapter") {
+            assert!(
+                std::env::var("CI").map_or(true, |v| v != "true"),
+                "{err}\nCI=true: `iaca render` needs a wgpu adapter: install mesa-vulkan-drivers libvulkan1"
+            );
+            eprintln!("SKIPPED (no GPU adapter): {err}");
+            return;
+        }
+        panic!("iaca render failed: {err}");
+    }
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (320, 200));
+    let green = img
+        .pixels()
+        .filter(|p| p[1] > p[0] && p[1] > p[2] && p[1] > 60)
+        .count();
+    let distinct: std::collections::HashSet<_> = img
+        .pixels()
+        .map(|p| [p[0] / 8, p[1] / 8, p[2] / 8])
+        .collect();
+    assert!(
+        green > 3_000,
+        "lowland terrain is green: {green} green pixels"
+    );
+    assert!(
+        distinct.len() > 150,
+        "a picture, not a blank frame: {} colours",
+        distinct.len()
+    );
+    iaca()
+        .args(["render", &scenario("paper"), "--size", "0x10", "--out"])
+        .arg(&out)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("--size"));
+}
