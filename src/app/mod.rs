@@ -446,7 +446,6 @@ impl IacaApp {
     }
 
     /// Parameters the colony is running with.
-    #[cfg(test)]
     pub fn engine_params(&self) -> &ColonyParams {
         &self.engine_params
     }

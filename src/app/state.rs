@@ -113,6 +113,8 @@ pub struct AppState {
     pub recent_files: Vec<PathBuf>,
     /// After an edit, go on from the current pheromone instead of restarting from τ0.
     pub keep_pheromone: bool,
+    /// The "How it works" paragraph is open.
+    pub show_help: bool,
 }
 
 impl Default for AppState {
@@ -129,6 +131,7 @@ impl Default for AppState {
             show_plots: true,
             recent_files: Vec::new(),
             keep_pheromone: false,
+            show_help: true,
         }
     }
 }

@@ -85,6 +85,21 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         highlight(app, ui, rect, &cam, sel);
     }
     legend(app, ui, rect);
+    if app.iterations_done() == 0 && !app.playing {
+        let p = ui.painter_at(rect);
+        let at = rect.center_bottom() - vec2(0.0, 40.0);
+        let text = "Press Play (Space) to start the colony";
+        let width = (rect.width() - 48.0).max(80.0);
+        let galley = p.layout(
+            text.into(),
+            FontId::proportional(16.0),
+            Color32::WHITE,
+            width,
+        );
+        let bg = Rect::from_center_size(at, galley.size() + vec2(24.0, 12.0));
+        p.rect_filled(bg, 8.0, Color32::from_black_alpha(170));
+        p.galley(bg.min + vec2(12.0, 6.0), galley, Color32::WHITE);
+    }
     if resp.hovered()
         && !resp.dragged()
         && let Some(pos) = resp.hover_pos()
