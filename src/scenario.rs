@@ -154,8 +154,13 @@ impl Scenario {
 
     /// Every rule of the schema plus the world checks (start and goal not blocked).
     pub fn validate_all(&self) -> Result<(), Invalid> {
+        self.world().map(|_| ())
+    }
+
+    /// Validate everything and build the [`World`] (one pass: the world is the last check).
+    pub fn world(&self) -> Result<World, Invalid> {
         self.validate()?;
-        World::new(self).map(|_| ())
+        World::new(self)
     }
 
     /// The schema's range rules (not the world checks; see [`Scenario::validate_all`]).

@@ -3,7 +3,7 @@
 //! drag is one step.
 
 use iaca::scenario::{Peak, WindShear};
-use iaca::{Invalid, Scenario};
+use iaca::{Invalid, Scenario, World};
 
 /// What can be selected and edited.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,7 +53,13 @@ pub enum Edit {
 
 /// Apply `edit` to a copy of `scenario` and validate the result exactly as a file would be
 /// (ranges, then start/goal not blocked). The original is untouched on error.
+#[cfg(test)]
 pub fn apply(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
+    apply_with_world(scenario, edit).map(|(s, _)| s)
+}
+
+/// Like [`apply`], also returning the edited scenario's world (built once, as the last check).
+pub fn apply_with_world(scenario: &Scenario, edit: &Edit) -> Result<(Scenario, World), Invalid> {
     let mut s = scenario.clone();
     let missing = |what: Selection| Invalid {
         key: iaca::KeyPath::keys(&["selection"]),
@@ -117,8 +123,8 @@ pub fn apply(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
             _ => return Err(missing(*sel)),
         },
     }
-    s.validate_all()?;
-    Ok(s)
+    let world = s.world()?;
+    Ok((s, world))
 }
 
 /// Undo/redo over whole scenarios (a scenario is a few hundred bytes).

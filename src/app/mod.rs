@@ -226,7 +226,7 @@ pub struct IacaApp {
     anim: (u32, Instant),
     has_wgpu: bool,
     notice: Option<String>,
-    top_texture: Option<(OverlayKey, egui::TextureHandle)>,
+    top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
     commands: Vec<AppCommand>,
     /// Undo/redo of scenario edits.
     pub undo: History,
@@ -354,8 +354,8 @@ impl IacaApp {
 
     /// Replace the scenario after an edit, undo or redo: rebuild the world and restart the
     /// colony, carrying the pheromone over when "keep pheromone" is on and the grid is the same.
-    fn set_scenario(&mut self, scenario: Scenario) {
-        let world = match World::new(&scenario) {
+    fn set_scenario(&mut self, scenario: Scenario, world: Option<World>) {
+        let world = match world.map_or_else(|| World::new(&scenario), Ok) {
             Ok(w) => Arc::new(w),
             Err(e) => {
                 self.notice = Some(format!("edit refused: {e}"));
@@ -638,8 +638,8 @@ impl IacaApp {
                         }
                     }
                 }
-                AppCommand::Edit(e) => match edit::apply(&self.doc.scenario, &e) {
-                    Ok(next) => {
+                AppCommand::Edit(e) => match edit::apply_with_world(&self.doc.scenario, &e) {
+                    Ok((next, world)) => {
                         match e {
                             Edit::AddPeak(_) => {
                                 self.selection = Some(Selection::Peak(next.peaks.len() - 1))
@@ -653,7 +653,7 @@ impl IacaApp {
                         }
                         self.undo.record(self.doc.scenario.clone(), &next);
                         self.notice = None;
-                        self.set_scenario(next);
+                        self.set_scenario(next, Some(world));
                     }
                     Err(err) => self.notice = Some(format!("edit refused: {err}")),
                 },
@@ -662,13 +662,13 @@ impl IacaApp {
                 AppCommand::Undo => {
                     if let Some(prev) = self.undo.undo(&self.doc.scenario) {
                         self.fix_selection(&prev);
-                        self.set_scenario(prev);
+                        self.set_scenario(prev, None);
                     }
                 }
                 AppCommand::Redo => {
                     if let Some(next) = self.undo.redo(&self.doc.scenario) {
                         self.fix_selection(&next);
-                        self.set_scenario(next);
+                        self.set_scenario(next, None);
                     }
                 }
                 AppCommand::Select(sel) => self.selection = sel,

@@ -11,7 +11,7 @@ use iaca::{NodeId, World};
 use super::edit::Selection;
 use super::panels::palette;
 use super::view3d::inferno;
-use super::{IacaApp, OverlayKey, interact, normalized_pheromone};
+use super::{IacaApp, interact, normalized_pheromone};
 use crate::render::{GOAL_COLOR, START_COLOR};
 
 /// Maps km on the ground to screen points, keeping the aspect ratio.
@@ -148,24 +148,14 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, Color32::from_rgb(18, 20, 26));
 
+    // The texture follows what the overlays show (run, iteration, layers, world).
     let key = app.overlays_key;
-    let stale = match (&app.top_texture, key) {
-        (Some((k, _)), Some(key)) => *k != key,
-        _ => true,
-    };
-    if stale {
+    if app.top_texture.as_ref().is_none_or(|(k, _)| *k != key) {
         let image = node_image(app);
         let tex = ui
             .ctx()
             .load_texture("top-view", image, TextureOptions::NEAREST);
-        if let Some(k) = key.or(Some(OverlayKey {
-            run_id: 0,
-            iteration: 0,
-            layers: app.state.layers,
-            world_generation: 0,
-        })) {
-            app.top_texture = Some((k, tex));
-        }
+        app.top_texture = Some((key, tex));
     }
     let [px, py] = world.pitch_km();
     let img_rect = Rect::from_min_max(
@@ -200,7 +190,7 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             );
         }
     }
-    for (k, p) in s.peaks.iter().enumerate() {
+    for p in &s.peaks {
         let c = tf.screen_from_km(p.center_km);
         let tri = vec![c + vec2(0.0, -7.0), c + vec2(6.0, 5.0), c + vec2(-6.0, 5.0)];
         painter.add(Shape::convex_polygon(
@@ -215,7 +205,6 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             FontId::proportional(11.0),
             Color32::from_white_alpha(200),
         );
-        let _ = k;
     }
 
     if let Some(sel) = app.selection {
