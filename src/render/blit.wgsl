@@ -17,11 +17,10 @@ struct Out {
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> Out {
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
+    let xy = fullscreen_xy(i);
     var o: Out;
-    o.pos = vec4<f32>(x, y, 0.0, 1.0);
-    o.uv = vec2<f32>(x * 0.5 + 0.5, 0.5 - y * 0.5);
+    o.pos = vec4<f32>(xy, 0.0, 1.0);
+    o.uv = fullscreen_uv(xy);
     return o;
 }
 
@@ -29,9 +28,7 @@ fn vs_main(@builtin(vertex_index) i: u32) -> Out {
 fn fs_main(in: Out) -> @location(0) vec4<f32> {
     let c = textureSample(src, src_sampler, in.uv);
     if (params.flags.x > 0.5) {
-        let lo = c.rgb / 12.92;
-        let hi = pow((c.rgb + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
-        return vec4<f32>(select(hi, lo, c.rgb <= vec3<f32>(0.04045)), 1.0);
+        return vec4<f32>(linear_from_gamma(c.rgb), 1.0);
     }
     return vec4<f32>(c.rgb, 1.0);
 }

@@ -147,7 +147,9 @@ impl Blit {
         use wgpu::util::DeviceExt as _;
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("iaca blit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("blit.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(include_str!("common.wgsl"), include_str!("blit.wgsl")).into(),
+            ),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("iaca blit"),

@@ -19,19 +19,6 @@ struct Globals {
 @group(0) @binding(1) var node_tex: texture_2d<f32>;
 @group(0) @binding(2) var node_sampler: sampler;
 
-fn linear_from_gamma(c: vec3<f32>) -> vec3<f32> {
-    let lo = c / 12.92;
-    let hi = pow((c + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
-    return select(hi, lo, c <= vec3<f32>(0.04045));
-}
-
-fn gamma_from_linear(c: vec3<f32>) -> vec3<f32> {
-    let c2 = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
-    let lo = c2 * 12.92;
-    let hi = 1.055 * pow(c2, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
-    return select(hi, lo, c2 <= vec3<f32>(0.0031308));
-}
-
 fn to_render(p_km: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(p_km.xy, p_km.z * g.scene.x);
 }
@@ -45,11 +32,10 @@ struct BgOut {
 
 @vertex
 fn vs_background(@builtin(vertex_index) i: u32) -> BgOut {
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
+    let xy = fullscreen_xy(i);
     var o: BgOut;
-    o.pos = vec4<f32>(x, y, 1.0, 1.0);
-    o.uv = vec2<f32>(x * 0.5 + 0.5, 0.5 - y * 0.5);
+    o.pos = vec4<f32>(xy, 1.0, 1.0);
+    o.uv = fullscreen_uv(xy);
     return o;
 }
 
