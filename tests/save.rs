@@ -23,8 +23,11 @@ fn versions() -> [Scenario; 2] {
 fn save_loop_child() {
     if let Some(path) = std::env::var_os("IACA_SAVE_LOOP") {
         let path = PathBuf::from(path);
+        // Tell the parent the loop is about to start, so that it kills us mid-save.
+        let versions = versions();
+        std::fs::write(path.with_extension("started"), b"").expect("marker");
         loop {
-            for s in &versions() {
+            for s in &versions {
                 s.save(&path).expect("save in the child");
             }
         }
@@ -57,7 +60,15 @@ fn killing_a_save_never_leaves_a_torn_file() {
             .stdout(std::process::Stdio::null())
             .spawn()
             .expect("spawn the saving child");
-        std::thread::sleep(Duration::from_millis(5 + (round * 7) % 23));
+        let marker = path.with_extension("started");
+        let t0 = std::time::Instant::now();
+        while !marker.exists() {
+            assert!(t0.elapsed() < Duration::from_secs(30), "the child never started");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        std::fs::remove_file(&marker).expect("marker");
+        // Kill at a different moment each round: a few milliseconds hold several saves.
+        std::thread::sleep(Duration::from_micros(2_000 + (round * 1_370) % 9_000));
         child.kill().expect("kill");
         child.wait().expect("wait");
         let text = std::fs::read_to_string(&path).expect("the target always exists");
@@ -76,8 +87,8 @@ fn killing_a_save_never_leaves_a_torn_file() {
         seen.insert(s.name);
     }
     assert!(
-        seen.len() >= 2,
-        "the loop should have been caught at different versions: {seen:?}"
+        seen.contains("version-a") && seen.contains("version-b"),
+        "the loop should have been caught at both versions: {seen:?}"
     );
     // The previous version is kept as .bak and is a valid scenario too.
     Scenario::load(&dir.path().join("scenario.toml.bak")).expect("valid .bak");
