@@ -63,7 +63,10 @@ fn killing_a_save_never_leaves_a_torn_file() {
         let marker = path.with_extension("started");
         let t0 = std::time::Instant::now();
         while !marker.exists() {
-            assert!(t0.elapsed() < Duration::from_secs(30), "the child never started");
+            assert!(
+                t0.elapsed() < Duration::from_secs(30),
+                "the child never started"
+            );
             std::thread::sleep(Duration::from_millis(1));
         }
         std::fs::remove_file(&marker).expect("marker");

@@ -463,3 +463,73 @@ fn the_app_draws_its_3d_view_through_wgpu() {
         &egui_kittest::SnapshotOptions::new().max_failed_pixels(200),
     );
 }
+
+/// A file as the windowing integration would hand it over.
+#[derive(Debug)]
+struct DroppedPath(std::path::PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropping_a_toml_file_on_the_window_opens_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("dropped.toml");
+    let mut maze = Scenario::from_toml_str(super::BUNDLED[2].1, "maze.toml").expect("maze");
+    maze.name = "dropped maze".into();
+    maze.save(&path).expect("save");
+    let mut h = harness();
+    h.run_steps(2);
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedPath(path.clone())));
+    h.run_steps(3);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, maze);
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert_eq!(
+        h.state().engine.shared().world.scenario().name,
+        "dropped maze"
+    );
+    assert!(
+        h.state().state.recent_files.first() == Some(&path),
+        "remembered as a recent file"
+    );
+}
+
+#[test]
+fn closing_with_unsaved_changes_asks_and_cancel_keeps_the_window() {
+    let mut h = harness();
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Delete(super::edit::Selection::WindShear(2)),
+    );
+    let edited = h.state().doc.scenario.clone();
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.run_steps(4);
+    assert!(
+        h.state().prompting(),
+        "closing with unsaved changes asks first"
+    );
+    assert!(
+        h.query_by_label_contains("has changes that are not saved")
+            .is_some()
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().prompting());
+    assert!(!h.state().allow_close, "cancel keeps the window open");
+    assert_eq!(h.state().doc.scenario, edited);
+}
