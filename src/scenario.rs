@@ -238,8 +238,8 @@ impl Scenario {
     }
 
     /// Save atomically: write a temporary file in the same folder, flush and sync it,
-    /// keep the previous version as `<name>.bak`, then rename over the target.
-    /// On any failure the previous file is left intact.
+    /// keep the previous version as `<name>.bak` (also replaced atomically), then rename
+    /// over the target. On any failure, or a kill at any moment, the previous file is intact.
     pub fn save(&self, path: &Path) -> Result<(), SaveError> {
         let err = |source| SaveError {
             path: path.to_owned(),
@@ -270,8 +270,24 @@ impl Scenario {
             return Err(err(e));
         }
         if path.exists() {
+            // The previous version becomes NAME.bak, atomically too: a hard link (or a
+            // synced copy where links are not supported) under a temporary name, renamed.
             let bak = dir.join(format!("{}.bak", file_name.to_string_lossy()));
-            if let Err(e) = std::fs::copy(path, &bak) {
+            let bak_tmp = dir.join(format!(
+                ".{}.bak-{}",
+                file_name.to_string_lossy(),
+                std::process::id()
+            ));
+            let keep = || -> std::io::Result<()> {
+                let _ = std::fs::remove_file(&bak_tmp);
+                if std::fs::hard_link(path, &bak_tmp).is_err() {
+                    std::fs::copy(path, &bak_tmp)?;
+                    std::fs::File::open(&bak_tmp)?.sync_all()?;
+                }
+                std::fs::rename(&bak_tmp, &bak)
+            };
+            if let Err(e) = keep() {
+                let _ = std::fs::remove_file(&bak_tmp);
                 let _ = std::fs::remove_file(&tmp);
                 return Err(err(e));
             }

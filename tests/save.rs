@@ -40,6 +40,18 @@ fn save_loop_child() {
     }
 }
 
+/// One of the versions, not a mix of two.
+#[track_caller]
+fn assert_whole(s: &Scenario, round: u64) {
+    assert!(
+        ["paper", "version-a", "version-b"].contains(&s.name.as_str()),
+        "{}",
+        s.name
+    );
+    let peaks = if s.name == "version-b" { 3 } else { 8 };
+    assert_eq!(s.peaks.len(), peaks, "round {round}: a mix of two versions");
+}
+
 #[test]
 fn killing_a_save_never_leaves_a_torn_file() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -77,16 +89,14 @@ fn killing_a_save_never_leaves_a_torn_file() {
         let text = std::fs::read_to_string(&path).expect("the target always exists");
         let s = Scenario::from_toml_str(&text, "scenario.toml")
             .unwrap_or_else(|e| panic!("round {round}: torn file: {e}"));
-        assert!(
-            ["paper", "version-a", "version-b"].contains(&s.name.as_str()),
-            "{}",
-            s.name
-        );
-        if s.name == "version-b" {
-            assert_eq!(s.peaks.len(), 3, "round {round}: a mix of two versions");
-        } else {
-            assert_eq!(s.peaks.len(), 8, "round {round}: a mix of two versions");
+        // The backup of the previous version is always whole too.
+        let bak = dir.path().join("scenario.toml.bak");
+        if bak.exists() {
+            let b =
+                Scenario::load(&bak).unwrap_or_else(|e| panic!("round {round}: torn .bak: {e}"));
+            assert_whole(&b, round);
         }
+        assert_whole(&s, round);
         seen.insert(s.name);
     }
     assert!(
