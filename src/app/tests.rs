@@ -533,3 +533,29 @@ fn closing_with_unsaved_changes_asks_and_cancel_keeps_the_window() {
     assert!(!h.state().allow_close, "cancel keeps the window open");
     assert_eq!(h.state().doc.scenario, edited);
 }
+
+#[test]
+fn run_to_end_finishes_the_run_and_reset_starts_over() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    settle(&mut h);
+    assert!(h.query_by_label("Iteration 50 / 50").is_some());
+    assert!(h.query_by_label("Play").is_some(), "stopped at the end");
+    assert_eq!(
+        h.state().history.len(),
+        51,
+        "every iteration is on the timeline"
+    );
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(h.state().iterations_done(), 0);
+}

@@ -228,6 +228,8 @@ impl Worker {
 
     fn run(mut self) {
         let mut playing = false;
+        // Run to end = play at full speed until finished; commands still get through.
+        let mut to_end = false;
         let mut next_step = Instant::now();
         loop {
             let cmd = if playing {
@@ -246,11 +248,16 @@ impl Worker {
             match cmd {
                 Some(EngineCommand::Play) => {
                     playing = !self.colony.is_finished();
+                    to_end = false;
                     next_step = Instant::now();
                 }
-                Some(EngineCommand::Pause) => playing = false,
+                Some(EngineCommand::Pause) => {
+                    playing = false;
+                    to_end = false;
+                }
                 Some(EngineCommand::Step(n)) => {
                     playing = false;
+                    to_end = false;
                     for _ in 0..n {
                         if !self.step() {
                             break;
@@ -258,16 +265,14 @@ impl Worker {
                     }
                 }
                 Some(EngineCommand::RunToEnd) => {
-                    playing = false;
-                    while self.step() {
-                        if let Ok(EngineCommand::Pause) = self.rx.try_recv() {
-                            break;
-                        }
-                    }
+                    playing = !self.colony.is_finished();
+                    to_end = true;
+                    next_step = Instant::now();
                 }
                 Some(EngineCommand::SetSpeed(s)) => self.speed = s,
                 Some(EngineCommand::Reset(spec)) => {
                     playing = false;
+                    to_end = false;
                     self.colony = new_colony(&spec);
                     let first = Arc::new(IterSnapshot::of(&self.colony));
                     let mut sh = self.lock();
@@ -294,10 +299,11 @@ impl Worker {
                 Some(EngineCommand::Shutdown) => return,
                 None => {
                     // Time for the next iteration while playing.
-                    if !self.step() {
+                    if !self.step() || self.colony.is_finished() {
                         playing = false;
+                        to_end = false;
                     }
-                    let period = if self.speed.is_finite() && self.speed > 0.0 {
+                    let period = if !to_end && self.speed.is_finite() && self.speed > 0.0 {
                         Duration::from_secs_f32(1.0 / self.speed)
                     } else {
                         Duration::ZERO
