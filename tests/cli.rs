@@ -145,6 +145,27 @@ fn compare_json_and_table() {
 }
 
 #[test]
+fn compare_gives_the_gap_to_the_optimum_even_without_optimal_in_the_list() {
+    iaca()
+        .args([
+            "compare",
+            &scenario("paper"),
+            "--runs",
+            "3",
+            "--algorithms",
+            "iaca",
+        ])
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::is_match(
+                r"iaca\s+3/3\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+\+[0-9]+\.[0-9]{2} %",
+            )
+            .expect("regex"),
+        );
+}
+
+#[test]
 fn compare_is_the_same_on_one_and_two_threads() {
     let paper = scenario("paper");
     let strip = |mut v: Value| {

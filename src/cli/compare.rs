@@ -110,6 +110,12 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             return Ok(ExitCode::SUCCESS);
         }
     }
+    // The gap column always refers to the exact optimum, computed here if it was not compared.
+    let optimum_km = match table.iter().find(|t| t.algorithm == Algorithm::Optimal) {
+        Some(t) => t.min_km,
+        None => iaca::optimal::shortest_path(&world)?.map(|o| o.length_km),
+    };
+    let threads = pool.current_num_threads();
     print!(
         "{}",
         format_table(
@@ -117,8 +123,9 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             args,
             &params,
             &table,
+            optimum_km,
             wall_s,
-            pool.current_num_threads()
+            threads
         )
     );
     Ok(ExitCode::SUCCESS)
@@ -133,6 +140,7 @@ fn format_table(
     args: &CompareArgs,
     params: &iaca::ColonyParams,
     table: &[AlgorithmStats],
+    opt: Option<f64>,
     wall_s: f64,
     threads: usize,
 ) -> String {
@@ -147,10 +155,6 @@ fn format_table(
         params.iterations,
         params.ants
     );
-    let opt = table
-        .iter()
-        .find(|t| t.algorithm == Algorithm::Optimal)
-        .and_then(|t| t.min_km);
     let _ = writeln!(
         s,
         "{:<12} {:>9} {:>10} {:>10} {:>10} {:>12} {:>14}",
