@@ -101,7 +101,9 @@ pub struct AppState {
     pub max_speed: bool,
     /// Central view.
     pub view_mode: ViewMode,
-    /// 3D camera (None: the default for the scenario).
+    /// 3D camera (None: the default for the scenario). Not kept between launches: the
+    /// next launch may open another scenario, for which this view would be wrong.
+    #[serde(skip)]
     pub camera: Option<OrbitCamera>,
     /// Vertical exaggeration of the 3D view.
     pub exaggeration: f32,

@@ -109,15 +109,9 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     }
 }
 
-/// The default 3/4 view, backed off so that the whole area fits a narrow viewport too
-/// (the renderer's default is fitted for 4:3 to 16:10).
+/// The default 3/4 view, fitted to this view's size.
 fn default_camera(world: &iaca::World, rect: Rect) -> render::OrbitCamera {
-    let mut cam = render::OrbitCamera::default_for(world);
-    let aspect = rect.width() / rect.height().max(1.0);
-    if aspect < 4.0 / 3.0 {
-        cam.distance_km *= (4.0 / 3.0 / aspect.max(0.2)).powf(0.6);
-    }
-    cam
+    render::OrbitCamera::default_fitted(world, [rect.width(), rect.height()])
 }
 
 /// The ground point under a pixel: the first crossing of the pointer ray with the

@@ -48,6 +48,11 @@ pub struct OrbitCamera {
 impl OrbitCamera {
     /// A 3/4 view of the whole area: the start in the front left, the goal in the back right.
     pub fn default_for(world: &World) -> Self {
+        Self::default_fitted(world, [1500.0, 1000.0])
+    }
+
+    /// Like [`OrbitCamera::default_for`], backed off until the area fits a viewport of this size.
+    pub fn default_fitted(world: &World, viewport_px: [f32; 2]) -> Self {
         let s = world.scenario();
         let [ex, ey] = [s.space.extent_km[0] as f32, s.space.extent_km[1] as f32];
         let start = world.node_pos_km(world.start());
@@ -81,8 +86,8 @@ impl OrbitCamera {
             let [x, y] = world.node_pos_km(n);
             points.push([x, y, top]);
         }
-        let vp = [1500.0, 1000.0];
-        for _ in 0..100 {
+        let vp = [viewport_px[0].max(1.0), viewport_px[1].max(1.0)];
+        for _ in 0..200 {
             let fits = points.iter().all(|&p| {
                 cam.project_km(p, vp, 8.0).is_some_and(|q| {
                     (0.01 * vp[0]..0.99 * vp[0]).contains(&q[0])
