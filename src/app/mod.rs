@@ -39,7 +39,7 @@ pub fn run(scenario: Scenario, path: Option<PathBuf>) -> anyhow::Result<()> {
     }
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_title(window_title(&scenario, path.as_deref()))
+            .with_title(title_of(&scenario, path.as_deref(), false))
             .with_inner_size([1500.0, 920.0])
             .with_min_inner_size([960.0, 600.0])
             .with_app_id("iaca-studio"),
@@ -52,10 +52,6 @@ pub fn run(scenario: Scenario, path: Option<PathBuf>) -> anyhow::Result<()> {
         Box::new(move |cc| Ok(Box::new(IacaApp::new(cc, scenario, path)))),
     )
     .map_err(|e| anyhow!("could not open the window: {e}"))
-}
-
-fn window_title(scenario: &Scenario, path: Option<&Path>) -> String {
-    title_of(scenario, path, false)
 }
 
 /// `IACA Studio — name (file) •`, with the mark when there are unsaved changes.
@@ -466,17 +462,11 @@ impl IacaApp {
         self.shown = None;
     }
 
-    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>, ctx: &egui::Context) {
+    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>) {
         match Document::new(scenario, path, self.doc.generation + 1) {
             Ok(doc) => {
-                ctx.send_viewport_cmd(egui::ViewportCommand::Title(window_title(
-                    &doc.scenario,
-                    doc.path.as_deref(),
-                )));
                 if let Some(p) = &doc.path {
-                    self.state.recent_files.retain(|r| r != p);
-                    self.state.recent_files.insert(0, p.clone());
-                    self.state.recent_files.truncate(10);
+                    self.state.remember(p);
                 }
                 self.doc = doc;
                 self.state.camera = None;
@@ -545,7 +535,7 @@ impl IacaApp {
                 AppCommand::Open(ref path) => {
                     if self.guard(cmd.clone()) {
                         match Scenario::load(path) {
-                            Ok(s) => self.load_document(s, Some(path.clone()), ctx),
+                            Ok(s) => self.load_document(s, Some(path.clone())),
                             Err(e) => {
                                 self.error = Some(format!(
                                     "The scenario was not opened; the current one is unchanged.\n\n{e}"
@@ -559,7 +549,7 @@ impl IacaApp {
                         && let Some((_, text)) = BUNDLED.iter().find(|(n, _)| *n == name)
                     {
                         match Scenario::from_toml_str(text, &format!("{name}.toml")) {
-                            Ok(s) => self.load_document(s, None, ctx),
+                            Ok(s) => self.load_document(s, None),
                             Err(e) => self.error = Some(e.to_string()),
                         }
                     }
@@ -578,7 +568,7 @@ impl IacaApp {
                 }
                 AppCommand::New => {
                     if self.guard(cmd.clone()) {
-                        self.load_document(files::new_scenario(), None, ctx);
+                        self.load_document(files::new_scenario(), None);
                     }
                 }
                 AppCommand::Save => match self.doc.path.clone() {
@@ -602,9 +592,7 @@ impl IacaApp {
                     Ok(()) => {
                         self.doc.saved = self.doc.scenario.clone();
                         self.doc.path = Some(path.clone());
-                        self.state.recent_files.retain(|r| *r != path);
-                        self.state.recent_files.insert(0, path.clone());
-                        self.state.recent_files.truncate(10);
+                        self.state.remember(&path);
                         self.notice = Some(format!("saved {}", path.display()));
                         if let Some(next) = self.pending.take() {
                             self.commands.push(next);

@@ -119,6 +119,18 @@ pub struct AppState {
     pub show_help: bool,
 }
 
+/// Recent files kept.
+pub const MAX_RECENT: usize = 10;
+
+impl AppState {
+    /// Put `path` first in the recent files (once), keeping at most [`MAX_RECENT`].
+    pub fn remember(&mut self, path: &std::path::Path) {
+        self.recent_files.retain(|r| r != path);
+        self.recent_files.insert(0, path.to_path_buf());
+        self.recent_files.truncate(MAX_RECENT);
+    }
+}
+
 impl Default for AppState {
     fn default() -> Self {
         Self {

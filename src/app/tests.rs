@@ -200,6 +200,24 @@ fn edit(h: &mut Harness<'static, IacaApp>, e: super::edit::Edit) {
     h.run_steps(2);
 }
 
+/// The unsaved-changes prompt is up; Cancel closes it and keeps `edited`.
+#[track_caller]
+fn cancel_prompt_keeps(h: &mut Harness<'static, IacaApp>, edited: &Scenario) {
+    assert!(h.state().prompting(), "unsaved changes ask first");
+    assert!(
+        h.query_by_label_contains("has changes that are not saved")
+            .is_some()
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().prompting());
+    assert_eq!(
+        &h.state().doc.scenario,
+        edited,
+        "cancel keeps the edited scenario"
+    );
+}
+
 fn blocked_nodes(app: &IacaApp) -> Vec<u32> {
     let w = &app.doc.world;
     (0..w.node_count() as u32)
@@ -294,19 +312,7 @@ fn unsaved_changes_prompt_and_cancel_keeps_everything() {
     assert_eq!(edited.peaks.len(), 7);
     h.state_mut().push(super::AppCommand::New);
     h.run_steps(4);
-    assert!(h.state().prompting());
-    assert!(
-        h.query_by_label_contains("has changes that are not saved")
-            .is_some()
-    );
-    h.get_by_label("Cancel").click();
-    h.run_steps(2);
-    assert!(!h.state().prompting());
-    assert_eq!(
-        h.state().doc.scenario,
-        edited,
-        "cancel keeps the edited scenario"
-    );
+    cancel_prompt_keeps(&mut h, &edited);
     // Discard goes on with the new scenario.
     h.state_mut().push(super::AppCommand::New);
     h.run_steps(4);
@@ -519,19 +525,8 @@ fn closing_with_unsaved_changes_asks_and_cancel_keeps_the_window() {
         .events
         .push(egui::ViewportEvent::Close);
     h.run_steps(4);
-    assert!(
-        h.state().prompting(),
-        "closing with unsaved changes asks first"
-    );
-    assert!(
-        h.query_by_label_contains("has changes that are not saved")
-            .is_some()
-    );
-    h.get_by_label("Cancel").click();
-    h.run_steps(2);
-    assert!(!h.state().prompting());
+    cancel_prompt_keeps(&mut h, &edited);
     assert!(!h.state().allow_close, "cancel keeps the window open");
-    assert_eq!(h.state().doc.scenario, edited);
 }
 
 #[test]
