@@ -28,7 +28,7 @@ use edit::{Edit, History, Selection};
 pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
 use worker::{EngineCommand, EngineHandle, IterSnapshot, RunSpec};
 
-use crate::render::{self, OrbitCamera, Overlays};
+use crate::render::{self, OrbitCamera, Overlays, normalized_pheromone};
 
 const APP_KEY: &str = "iaca-studio";
 
@@ -809,31 +809,6 @@ fn speed_of(state: &AppState) -> f32 {
     } else {
         state.speed_ips.max(0.1)
     }
-}
-
-/// τ → 0..1 for the heatmap, over the snapshot's own range [min τ, max τ] outside the
-/// goal node (whose τ_goal would swamp the scale), as `iaca render` does. A uniform field
-/// (iteration 0) maps to 0: plain terrain. Returns the values and `[lo, hi]` for the legend.
-pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
-    let others = tau
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| *j != goal as usize)
-        .map(|(_, t)| *t);
-    let (lo, hi) = others.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| {
-        (lo.min(t), hi.max(t))
-    });
-    let spread = hi - lo;
-    if spread.is_nan() || spread <= 1e-6 * hi.abs().max(1.0) {
-        let lo = if lo.is_finite() { lo } else { 0.0 };
-        return (vec![0.0; tau.len()], [lo, lo]);
-    }
-    (
-        tau.iter()
-            .map(|t| ((t - lo) / (hi - lo)).clamp(0.0, 1.0))
-            .collect(),
-        [lo, hi],
-    )
 }
 
 impl eframe::App for IacaApp {

@@ -84,35 +84,39 @@ pub fn path_polyline(world: &World, nodes: &[NodeId]) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// Overlays of a colony's current state: τ normalised to 0..1 over the run's current
-/// range (min..max over every node but the goal, whose τ_goal is artificial; the goal
-/// shows as 1), this iteration's tours, the best path and optionally the exact optimum.
+/// τ → 0..1 for the heatmap, over the snapshot's own range [min τ, max τ] outside the
+/// goal node (whose τ_goal would swamp the scale), shared by the app and `iaca render`. A uniform field
+/// (iteration 0) maps to 0: plain terrain. Returns the values and `[lo, hi]` for the legend.
+pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
+    let others = tau
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != goal as usize)
+        .map(|(_, t)| *t);
+    let (lo, hi) = others.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| {
+        (lo.min(t), hi.max(t))
+    });
+    let spread = hi - lo;
+    if spread.is_nan() || spread <= 1e-6 * hi.abs().max(1.0) {
+        let lo = if lo.is_finite() { lo } else { 0.0 };
+        return (vec![0.0; tau.len()], [lo, lo]);
+    }
+    (
+        tau.iter()
+            .map(|t| ((t - lo) / (hi - lo)).clamp(0.0, 1.0))
+            .collect(),
+        [lo, hi],
+    )
+}
+
+/// Overlays of a colony's current state: τ normalised by [`normalized_pheromone`]
+/// (the goal, above the range, clamps to 1), this iteration's tours, the best path and
+/// optionally the exact optimum.
 /// `ants` stays empty (the app animates them along `tours`).
 pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Overlays {
     let world = colony.world();
-    let tau = colony.pheromone();
-    let goal = world.goal() as usize;
-    let (lo, hi) = tau
-        .iter()
-        .enumerate()
-        .filter(|&(k, _)| k != goal)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, &t)| {
-            (lo.min(t), hi.max(t))
-        });
-    let span = hi - lo;
-    let pheromone = tau
-        .iter()
-        .enumerate()
-        .map(|(k, &t)| {
-            if k == goal {
-                1.0
-            } else if span > 1e-9 {
-                ((t - lo) / span).clamp(0.0, 1.0) as f32
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let tau: Vec<f32> = colony.pheromone().into_iter().map(|t| t as f32).collect();
+    let (pheromone, _) = normalized_pheromone(&tau, world.goal());
     Overlays {
         pheromone: Some(pheromone),
         tours: colony
