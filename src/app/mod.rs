@@ -181,10 +181,10 @@ impl Document {
         generation: u64,
     ) -> Result<Self, iaca::Invalid> {
         let world = Arc::new(World::new(&scenario)?);
-        let opt = optimal::shortest_path(&world).ok().flatten();
+        let (optimum, optimum_km) = optimum_of(&world);
         Ok(Self {
-            optimum_km: opt.as_ref().map(|o| o.length_km),
-            optimum: opt.map(|o| o.nodes),
+            optimum_km,
+            optimum,
             saved: scenario.clone(),
             scenario,
             path,
@@ -193,10 +193,27 @@ impl Document {
         })
     }
 
+    /// An edited scenario and its world: the optimum follows, the generation moves on.
+    fn replace(&mut self, scenario: Scenario, world: Arc<World>) {
+        (self.optimum, self.optimum_km) = optimum_of(&world);
+        self.scenario = scenario;
+        self.world = world;
+        self.generation += 1;
+    }
+
     /// Whether the scenario differs from the file.
     pub fn dirty(&self) -> bool {
         self.scenario != self.saved
     }
+}
+
+/// The exact optimum's nodes and length (none when no path exists).
+fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>) {
+    let opt = optimal::shortest_path(world).ok().flatten();
+    (
+        opt.as_ref().map(|o| o.nodes.clone()),
+        opt.map(|o| o.length_km),
+    )
 }
 
 /// The app.
@@ -358,16 +375,11 @@ impl IacaApp {
                 return;
             }
         };
-        let opt = optimal::shortest_path(&world).ok().flatten();
         let same_grid = world.nx() == self.doc.world.nx() && world.ny() == self.doc.world.ny();
         let carry = (self.state.keep_pheromone && same_grid)
             .then(|| self.history_latest_pheromone())
             .flatten();
-        self.doc.optimum_km = opt.as_ref().map(|o| o.length_km);
-        self.doc.optimum = opt.map(|o| o.nodes);
-        self.doc.scenario = scenario;
-        self.doc.world = world;
-        self.doc.generation += 1;
+        self.doc.replace(scenario, world);
         self.top_texture = None;
         let was_playing = self.playing;
         let mut spec = self.spec();
