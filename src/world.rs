@@ -347,11 +347,15 @@ impl World {
     }
     /// Why a node is blocked, or `None` when it is free.
     pub fn block_reason(&self, node: NodeId) -> Option<BlockReason> {
-        let alt = self.altitude_km(node);
-        match self.block_code[node as usize] {
+        self.reason_of(self.block_code[node as usize], self.altitude_km(node))
+    }
+
+    /// The reason behind a block code (see `block_code_at`) at flight altitude `altitude_km`.
+    fn reason_of(&self, code: u16, altitude_km: f64) -> Option<BlockReason> {
+        match code {
             0 => None,
             1 => Some(BlockReason::AboveCeiling {
-                altitude_km: alt,
+                altitude_km,
                 ceiling_km: self.scenario.space.ceiling_km,
             }),
             c => {
@@ -363,7 +367,7 @@ impl World {
                     .map_or(f64::NAN, |w| w.height_km);
                 Some(BlockReason::WindShear {
                     index,
-                    altitude_km: alt,
+                    altitude_km,
                     top_km,
                 })
             }
@@ -429,23 +433,8 @@ impl World {
             );
             let z = self.terrain.altitude_km(mx, my) + self.scenario.aircraft.clearance_km;
             let code = block_code_at(&self.terrain, self.scenario.space.ceiling_km, mx, my, z);
-            if code == 1 {
-                return LegStatus::MidpointBlocked(BlockReason::AboveCeiling {
-                    altitude_km: z,
-                    ceiling_km: self.scenario.space.ceiling_km,
-                });
-            } else if code > 1 {
-                let index = usize::from(code - 2);
-                let top_km = self
-                    .terrain
-                    .wind_shears
-                    .get(index)
-                    .map_or(f64::NAN, |w| w.height_km);
-                return LegStatus::MidpointBlocked(BlockReason::WindShear {
-                    index,
-                    altitude_km: z,
-                    top_km,
-                });
+            if let Some(reason) = self.reason_of(code, z) {
+                return LegStatus::MidpointBlocked(reason);
             }
         }
         let angle_deg = ((self.altitude_km(t) - self.altitude_km(node)) / self.leg_len_km(dir))
