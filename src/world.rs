@@ -259,15 +259,13 @@ impl World {
             goal,
             scenario: s,
         };
-        for (key, node) in [("start_km", start), ("goal_km", goal)] {
-            let p = if key == "start_km" {
-                world.scenario.mission.start_km
-            } else {
-                world.scenario.mission.goal_km
-            };
+        let m = &world.scenario.mission;
+        for (key, what, node, p) in [
+            ("start_km", "start", start, m.start_km),
+            ("goal_km", "goal", goal, m.goal_km),
+        ] {
             if let Some(reason) = world.block_reason(node) {
                 let (i, j) = world.node_ij(node);
-                let what = if key == "start_km" { "start" } else { "goal" };
                 return Err(Invalid {
                     key: KeyPath::keys(&["mission", key]),
                     value: fmt_pair(p),
