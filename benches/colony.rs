@@ -52,6 +52,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| World::new(black_box(&scenario)))
         });
         let w = Arc::new(World::new(&scenario).expect("scaled world"));
+        group.bench_function(format!("optimal {side}x{side}"), |b| {
+            b.iter(|| optimal::shortest_path(black_box(&w)))
+        });
         group.bench_function(format!("heuristic table {side}x{side}"), |b| {
             b.iter(|| Colony::build_heuristic(&w, Variant::Iaca, &params));
         });

@@ -141,13 +141,4 @@ pub enum PlanError {
     /// Colony parameters out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
-    /// The exact search relaxes the no-revisit rule; its shortest path crossed itself,
-    /// so it is only a lower bound, not a feasible path.
-    #[error("the exact search's shortest path revisits node ({i}, {j}); it is a lower bound only")]
-    OptimalNotSimple {
-        /// Node column.
-        i: u32,
-        /// Node row.
-        j: u32,
-    },
 }

@@ -30,6 +30,7 @@ pub mod plan;
 pub mod scenario;
 pub mod stats;
 pub mod terrain;
+pub mod tolerance;
 pub mod verify;
 pub mod world;
 

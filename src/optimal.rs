@@ -1,20 +1,37 @@
-//! The exact reference: the shortest feasible path under the same flight rules,
-//! by A* over states (node, incoming heading).
+//! The exact reference: the shortest feasible path that visits no node twice,
+//! under the colony's own flight rules (the same [`World`] masks: blocked nodes,
+//! diagonal midpoints, climb, dive, turn), and the range limit.
 //!
-//! Turn, climb, dive, blocked nodes and diagonal midpoints are the colony's own
-//! rules (the same [`World`] masks). The no-revisit rule is relaxed; a shortest
-//! path that still revisits a node is reported as [`PlanError::OptimalNotSimple`]
-//! rather than returned. Range is checked on the shortest path: if even it is
-//! longer than `max_range_km`, no feasible path exists. When A* exhausts every
-//! state, that is a proof that no path exists.
+//! # Method
+//! 1. A* over states (node, incoming heading) with the straight-line distance to
+//!    the goal as its heuristic. The no-revisit rule is relaxed, so its answer is a
+//!    lower bound; when that walk visits no node twice it is the optimum.
+//! 2. When the walk revisits nodes, those nodes become *conflict nodes* and the
+//!    search runs again over states (node, heading, set of conflict nodes visited),
+//!    which forbids entering a conflict node twice. Every simple path is a walk of
+//!    this refined graph, so its shortest walk is still a lower bound, and once it is
+//!    simple it is the shortest simple path. Each round adds the walk's newly
+//!    revisited nodes. From the second round on the heuristic is the exact
+//!    cost-to-go of the relaxed problem (one reverse Dijkstra from the goal), which is
+//!    consistent and keeps the refined searches narrow.
+//! 3. Range: if the shortest simple path (or any lower bound) is longer than
+//!    `max_range_km`, no feasible path exists; when A* exhausts every state, that is
+//!    a proof that no path exists.
+//!
+//! The answer is one of three ([`Answer`]): the optimum, a proof that there is no
+//! path, or *unknown* when the documented [`Budget`] runs out first.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::fmt;
 
 use ordered_float::OrderedFloat;
 use pathfinding::directed::astar::astar;
 
-use crate::error::PlanError;
+use crate::tolerance::within_km;
 use crate::world::{NO_HEADING, NodeId, World};
 
-/// The exact result.
+/// The shortest simple feasible path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Optimum {
     /// Nodes from start to goal.
@@ -23,48 +40,308 @@ pub struct Optimum {
     pub length_km: f64,
 }
 
-/// The shortest feasible path, `Ok(None)` when provably none exists.
+/// What the exact search proved.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Answer {
+    /// The shortest simple feasible path.
+    Found(Optimum),
+    /// No feasible path exists (proved).
+    NoPath,
+    /// The [`Budget`] ran out before the search proved an answer.
+    Unknown {
+        /// A proved lower bound on the optimum's length, km.
+        lower_bound_km: f64,
+        /// Which limit of the budget ran out.
+        exhausted: Exhausted,
+    },
+}
+
+/// The limit of the [`Budget`] that ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exhausted {
+    /// More conflict nodes were needed than [`Budget::max_conflict_nodes`].
+    ConflictNodes,
+    /// A refinement round expanded more than [`Budget::max_expanded_states`] states.
+    States,
+}
+
+impl fmt::Display for Exhausted {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::ConflictNodes => write!(
+                f,
+                "more than {} conflict nodes needed",
+                Budget::default().max_conflict_nodes
+            ),
+            Self::States => write!(
+                f,
+                "a refinement round expanded more than {} states",
+                Budget::default().max_expanded_states
+            ),
+        }
+    }
+}
+
+impl Answer {
+    /// The optimum, when one was found.
+    pub fn path(&self) -> Option<&Optimum> {
+        match self {
+            Self::Found(o) => Some(o),
+            _ => None,
+        }
+    }
+    /// The optimum's length, when one was found.
+    pub fn length_km(&self) -> Option<f64> {
+        self.path().map(|o| o.length_km)
+    }
+    /// `Some(true)` found, `Some(false)` proved no path, `None` unknown.
+    pub fn found(&self) -> Option<bool> {
+        match self {
+            Self::Found(_) => Some(true),
+            Self::NoPath => Some(false),
+            Self::Unknown { .. } => None,
+        }
+    }
+    /// `"optimal"`, `"no-path"` or `"unknown"`: the `optimum_status` of the JSON outputs.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Self::Found(_) => "optimal",
+            Self::NoPath => "no-path",
+            Self::Unknown { .. } => "unknown",
+        }
+    }
+}
+
+impl fmt::Display for Answer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Found(o) => write!(f, "{:.2} km over {} nodes", o.length_km, o.nodes.len()),
+            Self::NoPath => f.write_str("no feasible path exists (exhaustive search)"),
+            Self::Unknown {
+                lower_bound_km,
+                exhausted,
+            } => write!(
+                f,
+                "unknown: the search budget ran out ({exhausted}); the optimum is at least {lower_bound_km:.2} km"
+            ),
+        }
+    }
+}
+
+/// Limits of the exact search; past them the answer is [`Answer::Unknown`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    /// Most nodes carried in the search state (at most 128).
+    pub max_conflict_nodes: usize,
+    /// Most states one refinement round may expand (the first, relaxed round is not
+    /// limited: it is bounded by 9 states per node).
+    pub max_expanded_states: u64,
+}
+
+impl Default for Budget {
+    /// 64 conflict nodes and 4 million expanded states per refinement round.
+    fn default() -> Self {
+        Self {
+            max_conflict_nodes: 64,
+            max_expanded_states: 4_000_000,
+        }
+    }
+}
+
+/// The shortest simple feasible path with the default [`Budget`].
 ///
 /// ```
 /// let w = iaca::World::new(&iaca::Scenario::paper()).unwrap();
-/// let best = iaca::optimal::shortest_path(&w).unwrap().unwrap();
+/// let best = iaca::optimal::shortest_path(&w);
+/// let best = best.path().unwrap();
 /// assert_eq!(best.nodes.first(), Some(&w.start()));
 /// assert_eq!(best.nodes.last(), Some(&w.goal()));
 /// ```
-pub fn shortest_path(world: &World) -> Result<Option<Optimum>, PlanError> {
-    let goal = world.goal();
-    let goal_pos = world.node_pos_km(goal);
-    let found = astar(
-        &(world.start(), NO_HEADING),
-        |&(node, heading)| {
-            let mask = world.legal_mask(node) & world.turn_mask(heading);
-            (0..8u8)
-                .filter(move |d| mask >> d & 1 == 1)
-                .filter_map(move |d| {
-                    let next = world.neighbor(node, d)?;
-                    Some(((next, d), OrderedFloat(world.leg_len_km(d))))
-                })
-        },
-        |&(node, _)| {
-            let [x, y] = world.node_pos_km(node);
-            OrderedFloat((x - goal_pos[0]).hypot(y - goal_pos[1]))
-        },
-        |&(node, _)| node == goal,
-    );
-    let Some((states, _)) = found else {
-        return Ok(None);
+pub fn shortest_path(world: &World) -> Answer {
+    shortest_path_with(world, &Budget::default())
+}
+
+/// Conflict nodes and the bit each one has in a search state's visited set.
+struct Conflicts {
+    bit: Vec<u8>,
+    count: usize,
+}
+
+const NOT_A_CONFLICT: u8 = u8::MAX;
+
+/// A search state: node, incoming heading ([`NO_HEADING`] at the start), and the
+/// conflict nodes visited so far.
+type State = (NodeId, u8, u128);
+
+/// The shortest simple feasible path within `budget`.
+pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
+    let max_range_km = world.scenario().aircraft.max_range_km;
+    let max_conflicts = budget.max_conflict_nodes.min(128);
+    let mut conflicts = Conflicts {
+        bit: vec![NOT_A_CONFLICT; world.node_count()],
+        count: 0,
     };
-    let nodes: Vec<NodeId> = states.into_iter().map(|(n, _)| n).collect();
-    let mut seen = vec![false; world.node_count()];
-    for &n in &nodes {
-        if std::mem::replace(&mut seen[n as usize], true) {
-            let (i, j) = world.node_ij(n);
-            return Err(PlanError::OptimalNotSimple { i, j });
+    let mut exact: Option<Vec<f64>> = None;
+    let mut lower_bound_km = 0.0_f64;
+    loop {
+        let limit = if conflicts.count == 0 {
+            u64::MAX
+        } else {
+            budget.max_expanded_states
+        };
+        let walk = match search(world, &conflicts, exact.as_deref(), limit) {
+            Search::Exhausted => {
+                return Answer::Unknown {
+                    lower_bound_km,
+                    exhausted: Exhausted::States,
+                };
+            }
+            Search::None => return Answer::NoPath,
+            Search::Walk(nodes) => nodes,
+        };
+        let length_km = world.path_length_km(&walk);
+        lower_bound_km = lower_bound_km.max(length_km);
+        if !within_km(length_km, max_range_km) {
+            // Every feasible path is a walk of this graph, hence at least this long.
+            return Answer::NoPath;
+        }
+        let mut seen = vec![false; world.node_count()];
+        let mut repeated = Vec::new();
+        for &n in &walk {
+            if std::mem::replace(&mut seen[n as usize], true) && !repeated.contains(&n) {
+                repeated.push(n);
+            }
+        }
+        if repeated.is_empty() {
+            return Answer::Found(Optimum {
+                nodes: walk,
+                length_km,
+            });
+        }
+        for n in repeated {
+            if conflicts.count >= max_conflicts {
+                return Answer::Unknown {
+                    lower_bound_km,
+                    exhausted: Exhausted::ConflictNodes,
+                };
+            }
+            // A repeated node cannot already be a conflict node: the search forbids that.
+            conflicts.bit[n as usize] = conflicts.count as u8;
+            conflicts.count += 1;
+        }
+        if exact.is_none() {
+            exact = Some(relaxed_cost_to_go_km(world));
         }
     }
-    let length_km = world.path_length_km(&nodes);
-    if length_km > world.scenario().aircraft.max_range_km {
-        return Ok(None);
+}
+
+enum Search {
+    Walk(Vec<NodeId>),
+    None,
+    Exhausted,
+}
+
+/// A* over (node, heading, visited conflict nodes); `exact` is the relaxed
+/// cost-to-go per `node·9 + heading`, else the straight-line distance is used.
+fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u64) -> Search {
+    let goal = world.goal();
+    let goal_pos = world.node_pos_km(goal);
+    let h = |node: NodeId, heading: u8| -> f64 {
+        match exact {
+            Some(c) => c[node as usize * 9 + usize::from(heading)],
+            None => {
+                let [x, y] = world.node_pos_km(node);
+                (x - goal_pos[0]).hypot(y - goal_pos[1])
+            }
+        }
+    };
+    let mut expanded = 0u64;
+    let mut over = false;
+    let found = astar(
+        &(
+            world.start(),
+            NO_HEADING,
+            start_mask(world.start(), conflicts),
+        ),
+        |&(node, heading, mask): &State| {
+            expanded += 1;
+            if expanded > limit {
+                over = true;
+            }
+            let open = !over;
+            let legs = world.legal_mask(node) & world.turn_mask(heading);
+            (0..8u8)
+                .filter(move |d| open && legs >> d & 1 == 1)
+                .filter_map(move |d| {
+                    let next = world.neighbor(node, d)?;
+                    let mut mask = mask;
+                    let b = conflicts.bit[next as usize];
+                    if b != NOT_A_CONFLICT {
+                        if mask >> b & 1 == 1 {
+                            return None;
+                        }
+                        mask |= 1 << b;
+                    }
+                    h(next, d)
+                        .is_finite()
+                        .then(|| ((next, d, mask), OrderedFloat(world.leg_len_km(d))))
+                })
+        },
+        |&(node, heading, _)| OrderedFloat(h(node, heading)),
+        |&(node, _, _)| node == goal,
+    );
+    match found {
+        _ if over => Search::Exhausted,
+        Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _, _)| n).collect()),
+        None => Search::None,
     }
-    Ok(Some(Optimum { nodes, length_km }))
+}
+
+fn start_mask(start: NodeId, conflicts: &Conflicts) -> u128 {
+    match conflicts.bit[start as usize] {
+        NOT_A_CONFLICT => 0,
+        b => 1 << b,
+    }
+}
+
+/// The exact cost-to-go of the relaxed problem (revisits allowed, no range limit)
+/// from every state (node, incoming heading), indexed `node·9 + heading`; infinite
+/// where the goal cannot be reached. One reverse Dijkstra from the goal.
+fn relaxed_cost_to_go_km(world: &World) -> Vec<f64> {
+    let goal = world.goal();
+    let mut cost = vec![f64::INFINITY; world.node_count() * 9];
+    // Reverse search over (node, arrival direction d): a state (v, h) of the forward
+    // search reaches (u, d) when v = u − DIRS[d], leg d is legal at v and allowed after h.
+    let mut heap: BinaryHeap<Reverse<(OrderedFloat<f64>, NodeId, u8)>> = BinaryHeap::new();
+    for h in 0..9 {
+        cost[goal as usize * 9 + h] = 0.0;
+    }
+    for d in 0..8u8 {
+        heap.push(Reverse((OrderedFloat(0.0), goal, d)));
+    }
+    while let Some(Reverse((OrderedFloat(c), u, d))) = heap.pop() {
+        if c > cost[u as usize * 9 + usize::from(d)] {
+            continue;
+        }
+        let Some(v) = world.neighbor(u, (d + 4) % 8) else {
+            continue;
+        };
+        if v == goal || world.legal_mask(v) >> d & 1 == 0 {
+            continue;
+        }
+        let through = c + world.leg_len_km(d);
+        for h in 0..9u8 {
+            if world.turn_mask(h) >> d & 1 == 0 {
+                continue;
+            }
+            let slot = &mut cost[v as usize * 9 + usize::from(h)];
+            if through < *slot {
+                *slot = through;
+                if h < NO_HEADING {
+                    heap.push(Reverse((OrderedFloat(through), v, h)));
+                }
+            }
+        }
+    }
+    cost
 }

@@ -74,12 +74,19 @@ pub struct PlanOutcome {
     pub best_per_iteration_km: Vec<Option<f64>>,
     /// Wall time, seconds.
     pub elapsed_s: f64,
+    /// `optimal` only: its budget ran out ([`optimal::Answer::Unknown`]), so no path
+    /// is given although one may exist. Always `false` for a colony.
+    pub optimum_unknown: bool,
 }
 
 impl PlanOutcome {
     /// Whether a path was found.
     pub fn found(&self) -> bool {
         !self.nodes.is_empty()
+    }
+    /// `Some(true)` a path, `Some(false)` none, `None` the optimum is unknown.
+    pub fn found_state(&self) -> Option<bool> {
+        (!self.optimum_unknown).then(|| self.found())
     }
 }
 
@@ -101,13 +108,16 @@ pub fn plan(
     heuristic: Option<&Arc<Heuristic>>,
 ) -> Result<PlanOutcome, PlanError> {
     let t0 = Instant::now();
+    let mut optimum_unknown = false;
     let (nodes, best_per_iteration_km) = match algorithm {
-        Algorithm::Optimal => (
-            optimal::shortest_path(world)?
-                .map(|o| o.nodes)
-                .unwrap_or_default(),
-            Vec::new(),
-        ),
+        Algorithm::Optimal => {
+            let answer = optimal::shortest_path(world);
+            optimum_unknown = answer.found().is_none();
+            match answer {
+                optimal::Answer::Found(o) => (o.nodes, Vec::new()),
+                _ => (Vec::new(), Vec::new()),
+            }
+        }
         Algorithm::Colony(variant) => {
             let mut colony = match heuristic {
                 Some(h) => {
@@ -132,5 +142,79 @@ pub fn plan(
         nodes,
         best_per_iteration_km,
         elapsed_s,
+        optimum_unknown,
     })
+}
+
+/// One plan as `iaca plan --json` writes it and `iaca check --plan` reads it.
+///
+/// Reading is lenient about what it does not check: only `nodes` is required, and
+/// unknown keys are ignored, so a plan from another tool can be validated too.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlanRecord {
+    /// The scenario's name.
+    #[serde(default)]
+    pub scenario: String,
+    /// The planner's name.
+    #[serde(default)]
+    pub algorithm: String,
+    /// The RNG seed.
+    #[serde(default)]
+    pub seed: u64,
+    /// `true` a path, `false` none, `null` the exact optimum is unknown.
+    #[serde(default)]
+    pub found: Option<bool>,
+    /// `optimal` only: `"optimal"`, `"no-path"` or `"unknown"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum_status: Option<String>,
+    /// Horizontal length, km.
+    #[serde(default)]
+    pub length_km: Option<f64>,
+    /// 3D length at flight altitude, km.
+    #[serde(default)]
+    pub length_3d_km: Option<f64>,
+    /// Grid nodes `[i, j]` from start to goal.
+    pub nodes: Vec<[i64; 2]>,
+    /// `[x, y, z]` of every node at flight altitude, km.
+    #[serde(default)]
+    pub waypoints_km: Vec<[f64; 3]>,
+    /// Best length so far after each iteration (colonies).
+    #[serde(default)]
+    pub best_length_per_iteration_km: Vec<Option<f64>>,
+    /// Wall time of the run, ms.
+    #[serde(default)]
+    pub elapsed_ms: f64,
+}
+
+impl PlanRecord {
+    /// The record of a run on `world`.
+    pub fn new(world: &World, outcome: &PlanOutcome) -> Self {
+        Self {
+            scenario: world.scenario().name.clone(),
+            algorithm: outcome.algorithm.name().to_owned(),
+            seed: outcome.seed,
+            found: outcome.found_state(),
+            optimum_status: (outcome.algorithm == Algorithm::Optimal).then(|| {
+                match outcome.found_state() {
+                    Some(true) => "optimal",
+                    Some(false) => "no-path",
+                    None => "unknown",
+                }
+                .to_owned()
+            }),
+            length_km: outcome.length_km,
+            length_3d_km: outcome.length_3d_km,
+            nodes: outcome
+                .nodes
+                .iter()
+                .map(|&n| {
+                    let (i, j) = world.node_ij(n);
+                    [i64::from(i), i64::from(j)]
+                })
+                .collect(),
+            waypoints_km: world.waypoints_km(&outcome.nodes),
+            best_length_per_iteration_km: outcome.best_per_iteration_km.clone(),
+            elapsed_ms: outcome.elapsed_s * 1e3,
+        }
+    }
 }

@@ -21,6 +21,8 @@ pub struct AlgorithmStats {
     pub runs: u32,
     /// Runs that found a path.
     pub found: u32,
+    /// `optimal` runs whose search budget ran out (the optimum is unknown).
+    pub unknown: u32,
     /// Mean length, km.
     pub mean_km: Option<f64>,
     /// Longest, km.
@@ -80,6 +82,7 @@ pub fn summarize(algorithm: Algorithm, runs: &[PlanOutcome]) -> AlgorithmStats {
         algorithm,
         runs: runs.len() as u32,
         found,
+        unknown: runs.iter().filter(|r| r.optimum_unknown).count() as u32,
         mean_km,
         max_km: lengths.iter().copied().reduce(f64::max),
         min_km: lengths.iter().copied().reduce(f64::min),

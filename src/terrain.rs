@@ -49,11 +49,11 @@ impl Terrain {
     }
 
     /// The first wind-shear cylinder that contains the point `(x, y, z)`:
-    /// horizontal distance ≤ r_m and z ≤ h'_m.
+    /// horizontal distance ≤ r_m and z ≤ h'_m, within the [`tolerance`](crate::tolerance).
     pub fn wind_shear_at(&self, x_km: f64, y_km: f64, z_km: f64) -> Option<usize> {
         self.wind_shears.iter().position(|w| {
             let d = (x_km - w.center_km[0]).hypot(y_km - w.center_km[1]);
-            d <= w.radius_km && z_km <= w.height_km
+            crate::tolerance::inside_cylinder(d, w.radius_km, z_km, w.height_km)
         })
     }
 

@@ -1,109 +1,651 @@
 //! An independent feasibility check of a finished path, written from the
-//! scenario's rules alone (it does not use the [`World`]'s precomputed masks),
-//! so that tests can hold every planner to the rules.
+//! scenario's rules alone (eq. (1)'s terrain, the cylinders, the aircraft's
+//! limits; it does not use the [`World`]'s precomputed masks), so that tests can
+//! hold every planner to the rules, and `iaca check --plan` can judge any plan.
+//!
+//! It shares only the [`tolerance`](crate::tolerance) with the planners: every
+//! limit is compared through the same functions.
+//!
+//! Numbering: nodes are numbered from 0 (the start); leg `k` (from 1) flies from
+//! node `k − 1` to node `k`.
 
+use std::fmt;
+
+use crate::plan::PlanRecord;
 use crate::scenario::Scenario;
 use crate::terrain::Terrain;
+use crate::tolerance::{self, within_deg, within_km};
 use crate::world::{NodeId, World};
 
-/// Check that `nodes` is a feasible path from the start to the goal of `world`'s scenario.
-/// Returns the first broken rule, with the index of the node where it breaks.
-///
-/// ```
-/// let w = iaca::World::new(&iaca::Scenario::paper()).unwrap();
-/// let best = iaca::optimal::shortest_path(&w).unwrap().unwrap();
-/// assert_eq!(iaca::verify::check_path(&w, &best.nodes), Ok(()));
-/// assert!(iaca::verify::check_path(&w, &best.nodes[1..]).is_err());
-/// ```
-pub fn check_path(world: &World, nodes: &[NodeId]) -> Result<(), String> {
-    let s: &Scenario = world.scenario();
-    let t = Terrain::new(s);
-    let [nx, ny] = s.space.grid;
-    let px = s.space.extent_km[0] / f64::from(nx);
-    let py = s.space.extent_km[1] / f64::from(ny);
-    let ij = |n: NodeId| (i64::from(n % nx), i64::from(n / nx));
-    let snap = |p: [f64; 2]| {
-        (
-            ((p[0] / px).round() as i64).min(i64::from(nx) - 1),
-            ((p[1] / py).round() as i64).min(i64::from(ny) - 1),
-        )
-    };
-    let blocked = |x: f64, y: f64| -> Option<String> {
-        let z = t.altitude_km(x, y) + s.aircraft.clearance_km;
-        if z > s.space.ceiling_km {
-            return Some(format!("flight altitude {z:.3} km above ceiling"));
+/// Stated lengths and altitudes of a plan must agree with the recomputed ones to this, km.
+pub const STATED_TOL_KM: f64 = 1e-6;
+
+/// Why a point of a path cannot be flown through.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Block {
+    /// Terrain + clearance above the ceiling.
+    AboveCeiling {
+        /// Flight altitude there, km.
+        altitude_km: f64,
+        /// The ceiling, km.
+        ceiling_km: f64,
+    },
+    /// Inside a wind-shear cylinder (rim and top included).
+    WindShear {
+        /// Which cylinder (0-based, as in the file).
+        index: usize,
+        /// Horizontal distance to its axis, km.
+        distance_km: f64,
+        /// Its radius, km.
+        radius_km: f64,
+        /// Flight altitude there, km.
+        altitude_km: f64,
+        /// Its top, km.
+        top_km: f64,
+    },
+}
+
+impl fmt::Display for Block {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::AboveCeiling {
+                altitude_km,
+                ceiling_km,
+            } => write!(
+                f,
+                "flight altitude {altitude_km:.3} km is above the ceiling {ceiling_km} km"
+            ),
+            Self::WindShear {
+                index,
+                distance_km,
+                radius_km,
+                altitude_km,
+                top_km,
+            } => write!(
+                f,
+                "inside wind_shear[{index}]: {distance_km:.3} km from its axis (radius {radius_km} km) \
+                 at flight altitude {altitude_km:.3} km (top {top_km} km)"
+            ),
         }
-        for (k, w) in s.wind_shears.iter().enumerate() {
-            if (x - w.center_km[0]).hypot(y - w.center_km[1]) <= w.radius_km && z <= w.height_km {
-                return Some(format!("inside wind_shear[{k}]"));
+    }
+}
+
+/// One broken rule.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Violation {
+    /// The path has no node.
+    Empty,
+    /// The first node is not the start node.
+    WrongStart {
+        /// The path's first node `(i, j)`.
+        node: [i64; 2],
+        /// The start node.
+        expected: [u32; 2],
+    },
+    /// The last node is not the goal node.
+    WrongGoal {
+        /// The path's last node.
+        node: [i64; 2],
+        /// The goal node.
+        expected: [u32; 2],
+    },
+    /// A node lies outside the grid.
+    OutsideGrid {
+        /// Its number in the path.
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// The grid `[nx, ny]`.
+        grid: [u32; 2],
+    },
+    /// A node is visited a second time.
+    Revisit {
+        /// Its number in the path (the second visit).
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// Its number at the first visit.
+        first: usize,
+    },
+    /// A node is blocked.
+    NodeBlocked {
+        /// Its number in the path.
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// Why.
+        block: Block,
+    },
+    /// Consecutive nodes are not grid neighbours.
+    NotNeighbour {
+        /// The leg.
+        leg: usize,
+        /// Its first node.
+        from: [i64; 2],
+        /// Its second node.
+        to: [i64; 2],
+    },
+    /// A diagonal leg passes over a blocked cell centre.
+    DiagonalBlocked {
+        /// The leg.
+        leg: usize,
+        /// The cell centre, km.
+        midpoint_km: [f64; 2],
+        /// Why it is blocked.
+        block: Block,
+    },
+    /// A leg climbs more steeply than `max_climb_deg`.
+    Climb {
+        /// The leg.
+        leg: usize,
+        /// Its climb angle.
+        angle_deg: f64,
+        /// The limit.
+        limit_deg: f64,
+    },
+    /// A leg dives more steeply than `max_dive_deg`.
+    Dive {
+        /// The leg.
+        leg: usize,
+        /// Its dive angle (positive).
+        angle_deg: f64,
+        /// The limit.
+        limit_deg: f64,
+    },
+    /// The heading changes by more than `max_turn_deg` at a node.
+    Turn {
+        /// The node's number in the path.
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// The heading change.
+        angle_deg: f64,
+        /// The limit.
+        limit_deg: f64,
+    },
+    /// The path is longer than `max_range_km` (reported at the first leg past it).
+    Range {
+        /// The leg where the range is exceeded.
+        leg: usize,
+        /// The length flown up to the end of that leg.
+        length_km: f64,
+        /// The limit.
+        limit_km: f64,
+    },
+    /// A plan states a length that is not the path's.
+    StatedLength {
+        /// `length_km` or `length_3d_km`.
+        key: &'static str,
+        /// As stated.
+        stated_km: f64,
+        /// As recomputed.
+        actual_km: f64,
+    },
+    /// A plan's waypoint is not at its node's ground position.
+    MovedWaypoint {
+        /// The node's number.
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// The waypoint's `[x, y]`, km.
+        stated_km: [f64; 2],
+        /// The node's position, km.
+        actual_km: [f64; 2],
+    },
+    /// A plan's waypoint altitude is not the flight altitude (terrain + clearance).
+    WrongAltitude {
+        /// The node's number.
+        index: usize,
+        /// The node.
+        node: [i64; 2],
+        /// As stated, km.
+        stated_km: f64,
+        /// Terrain + clearance, km.
+        actual_km: f64,
+    },
+    /// A plan lists a different number of waypoints than nodes.
+    WaypointCount {
+        /// Waypoints listed.
+        waypoints: usize,
+        /// Nodes listed.
+        nodes: usize,
+    },
+    /// A plan's `found` disagrees with its nodes or with what the exact search proves.
+    Found {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+fn ij(n: [i64; 2]) -> String {
+    format!("({}, {})", n[0], n[1])
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Empty => f.write_str("the path has no node"),
+            Self::WrongStart { node, expected } => write!(
+                f,
+                "wrong start: the path starts at node {}, the start is node ({}, {})",
+                ij(*node),
+                expected[0],
+                expected[1]
+            ),
+            Self::WrongGoal { node, expected } => write!(
+                f,
+                "wrong goal: the path ends at node {}, the goal is node ({}, {})",
+                ij(*node),
+                expected[0],
+                expected[1]
+            ),
+            Self::OutsideGrid { index, node, grid } => write!(
+                f,
+                "node {index} {} is outside the {} × {} grid",
+                ij(*node),
+                grid[0],
+                grid[1]
+            ),
+            Self::Revisit { index, node, first } => write!(
+                f,
+                "revisit: node {index} {} was already visited as node {first}",
+                ij(*node)
+            ),
+            Self::NodeBlocked { index, node, block } => {
+                write!(f, "node {index} {} is blocked: {block}", ij(*node))
             }
+            Self::NotNeighbour { leg, from, to } => write!(
+                f,
+                "leg {leg} {} → {} joins nodes that are not grid neighbours",
+                ij(*from),
+                ij(*to)
+            ),
+            Self::DiagonalBlocked {
+                leg,
+                midpoint_km,
+                block,
+            } => write!(
+                f,
+                "leg {leg} is a diagonal through the blocked cell centre ({}, {}) km: {block}",
+                midpoint_km[0], midpoint_km[1]
+            ),
+            Self::Climb {
+                leg,
+                angle_deg,
+                limit_deg,
+            } => write!(
+                f,
+                "leg {leg} climbs at {angle_deg:.3}°, above max_climb_deg = {limit_deg}°"
+            ),
+            Self::Dive {
+                leg,
+                angle_deg,
+                limit_deg,
+            } => write!(
+                f,
+                "leg {leg} dives at {angle_deg:.3}°, above max_dive_deg = {limit_deg}°"
+            ),
+            Self::Turn {
+                index,
+                node,
+                angle_deg,
+                limit_deg,
+            } => write!(
+                f,
+                "turn of {angle_deg:.3}° at node {index} {}, above max_turn_deg = {limit_deg}°",
+                ij(*node)
+            ),
+            Self::Range {
+                leg,
+                length_km,
+                limit_km,
+            } => write!(
+                f,
+                "range: {length_km:.3} km flown by the end of leg {leg}, above max_range_km = {limit_km} km"
+            ),
+            Self::StatedLength {
+                key,
+                stated_km,
+                actual_km,
+            } => write!(
+                f,
+                "{key} is stated as {stated_km} km, the path's is {actual_km} km"
+            ),
+            Self::MovedWaypoint {
+                index,
+                node,
+                stated_km,
+                actual_km,
+            } => write!(
+                f,
+                "waypoint {index} ({}, {}) km is not at node {}, which lies at ({}, {}) km",
+                stated_km[0],
+                stated_km[1],
+                ij(*node),
+                actual_km[0],
+                actual_km[1]
+            ),
+            Self::WrongAltitude {
+                index,
+                node,
+                stated_km,
+                actual_km,
+            } => write!(
+                f,
+                "waypoint {index} at node {} states altitude {stated_km} km, the flight altitude \
+                 (terrain + clearance) is {actual_km} km",
+                ij(*node)
+            ),
+            Self::WaypointCount { waypoints, nodes } => {
+                write!(f, "{waypoints} waypoints listed for {nodes} nodes")
+            }
+            Self::Found { what } => f.write_str(what),
         }
-        None
+    }
+}
+
+/// The rules of one scenario, computed from the file's values alone.
+struct Rules<'a> {
+    s: &'a Scenario,
+    t: Terrain,
+    grid: [u32; 2],
+    pitch_km: [f64; 2],
+}
+
+impl Rules<'_> {
+    fn pos_km(&self, n: [i64; 2]) -> [f64; 2] {
+        [
+            n[0] as f64 * self.pitch_km[0],
+            n[1] as f64 * self.pitch_km[1],
+        ]
+    }
+    fn altitude_km(&self, p: [f64; 2]) -> f64 {
+        self.t.altitude_km(p[0], p[1]) + self.s.aircraft.clearance_km
+    }
+    fn blocked(&self, p: [f64; 2]) -> Option<Block> {
+        let z = self.altitude_km(p);
+        if !within_km(z, self.s.space.ceiling_km) {
+            return Some(Block::AboveCeiling {
+                altitude_km: z,
+                ceiling_km: self.s.space.ceiling_km,
+            });
+        }
+        self.s
+            .wind_shears
+            .iter()
+            .enumerate()
+            .find_map(|(index, w)| {
+                let d = (p[0] - w.center_km[0]).hypot(p[1] - w.center_km[1]);
+                tolerance::inside_cylinder(d, w.radius_km, z, w.height_km).then_some(
+                    Block::WindShear {
+                        index,
+                        distance_km: d,
+                        radius_km: w.radius_km,
+                        altitude_km: z,
+                        top_km: w.height_km,
+                    },
+                )
+            })
+    }
+    fn inside(&self, n: [i64; 2]) -> bool {
+        (0..i64::from(self.grid[0])).contains(&n[0]) && (0..i64::from(self.grid[1])).contains(&n[1])
+    }
+}
+
+/// Every broken rule of the path `nodes` (grid indices `(i, j)`, possibly outside the
+/// grid) in `world`'s scenario, in path order; empty when the path is feasible.
+pub fn violations(world: &World, nodes: &[[i64; 2]]) -> Vec<Violation> {
+    let s = world.scenario();
+    let [nx, ny] = s.space.grid;
+    let r = Rules {
+        s,
+        t: Terrain::new(s),
+        grid: [nx, ny],
+        pitch_km: [
+            s.space.extent_km[0] / f64::from(nx),
+            s.space.extent_km[1] / f64::from(ny),
+        ],
     };
+    let a = &s.aircraft;
+    let mut out = Vec::new();
     let (Some(&first), Some(&last)) = (nodes.first(), nodes.last()) else {
-        return Err("empty path".into());
+        return vec![Violation::Empty];
     };
-    if ij(first) != snap(s.mission.start_km) {
-        return Err(format!("path starts at {:?}, not at the start", ij(first)));
+    let snap = |p: [f64; 2]| {
+        [
+            tolerance::snap_index(p[0], r.pitch_km[0], nx),
+            tolerance::snap_index(p[1], r.pitch_km[1], ny),
+        ]
+    };
+    let start = snap(s.mission.start_km);
+    let goal = snap(s.mission.goal_km);
+    let as_i64 = |n: [u32; 2]| [i64::from(n[0]), i64::from(n[1])];
+    if first != as_i64(start) {
+        out.push(Violation::WrongStart {
+            node: first,
+            expected: start,
+        });
     }
-    if ij(last) != snap(s.mission.goal_km) {
-        return Err(format!("path ends at {:?}, not at the goal", ij(last)));
+    if last != as_i64(goal) {
+        out.push(Violation::WrongGoal {
+            node: last,
+            expected: goal,
+        });
     }
-    let mut seen = std::collections::HashSet::new();
-    let mut length = 0.0;
-    let mut prev_dir: Option<(f64, f64)> = None;
+    let mut seen: std::collections::HashMap<[i64; 2], usize> = std::collections::HashMap::new();
+    let mut length_km = 0.0;
+    let mut range_reported = false;
+    let mut prev_leg: Option<[f64; 2]> = None;
     for (k, &n) in nodes.iter().enumerate() {
-        let (i, j) = ij(n);
-        if n >= nx * ny {
-            return Err(format!("node {k} outside the grid"));
+        if !r.inside(n) {
+            out.push(Violation::OutsideGrid {
+                index: k,
+                node: n,
+                grid: r.grid,
+            });
         }
-        if !seen.insert(n) {
-            return Err(format!("node {k} {:?} visited twice", (i, j)));
+        if let Some(&first) = seen.get(&n) {
+            out.push(Violation::Revisit {
+                index: k,
+                node: n,
+                first,
+            });
+        } else {
+            seen.insert(n, k);
         }
-        let (x, y) = (i as f64 * px, j as f64 * py);
-        if let Some(why) = blocked(x, y) {
-            return Err(format!("node {k} {:?} is blocked: {why}", (i, j)));
+        let p = r.pos_km(n);
+        if r.inside(n)
+            && let Some(block) = r.blocked(p)
+        {
+            out.push(Violation::NodeBlocked {
+                index: k,
+                node: n,
+                block,
+            });
         }
         if k == 0 {
             continue;
         }
-        let (pi, pj) = ij(nodes[k - 1]);
-        let (di, dj) = (i - pi, j - pj);
+        let prev = nodes[k - 1];
+        let (di, dj) = (n[0] - prev[0], n[1] - prev[1]);
         if di.abs() > 1 || dj.abs() > 1 || (di == 0 && dj == 0) {
-            return Err(format!(
-                "node {k} {:?} is not a neighbour of the previous node",
-                (i, j)
-            ));
+            out.push(Violation::NotNeighbour {
+                leg: k,
+                from: prev,
+                to: n,
+            });
+            // Angles and lengths of a non-leg mean nothing; start the turn check afresh.
+            prev_leg = None;
+            continue;
         }
-        let (vx, vy) = (di as f64 * px, dj as f64 * py);
-        let len = vx.hypot(vy);
+        let q = r.pos_km(prev);
+        let v = [p[0] - q[0], p[1] - q[1]];
+        let len = v[0].hypot(v[1]);
         if di != 0 && dj != 0 {
-            let (mx, my) = (
-                (pi as f64 + di as f64 / 2.0) * px,
-                (pj as f64 + dj as f64 / 2.0) * py,
-            );
-            if let Some(why) = blocked(mx, my) {
-                return Err(format!("leg into node {k} has a blocked midpoint: {why}"));
+            let mid = [(p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0];
+            if let Some(block) = r.blocked(mid) {
+                out.push(Violation::DiagonalBlocked {
+                    leg: k,
+                    midpoint_km: mid,
+                    block,
+                });
             }
         }
-        let za = t.altitude_km(pi as f64 * px, pj as f64 * py);
-        let zb = t.altitude_km(x, y);
-        let climb = ((zb - za) / len).atan().to_degrees();
-        if climb > s.aircraft.max_climb_deg + 1e-9 || climb < -s.aircraft.max_dive_deg - 1e-9 {
-            return Err(format!("leg into node {k} climbs at {climb:.2}°"));
+        let climb = crate::world::climb_angle_deg(r.altitude_km(q), r.altitude_km(p), len);
+        if !within_deg(climb, a.max_climb_deg) {
+            out.push(Violation::Climb {
+                leg: k,
+                angle_deg: climb,
+                limit_deg: a.max_climb_deg,
+            });
+        } else if !within_deg(-climb, a.max_dive_deg) {
+            out.push(Violation::Dive {
+                leg: k,
+                angle_deg: -climb,
+                limit_deg: a.max_dive_deg,
+            });
         }
-        if let Some((ux, uy)) = prev_dir {
-            let cos = ((ux * vx + uy * vy) / (ux.hypot(uy) * len)).clamp(-1.0, 1.0);
+        if let Some(u) = prev_leg {
+            let cos = ((u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * len)).clamp(-1.0, 1.0);
             let turn = cos.acos().to_degrees();
-            if turn > s.aircraft.max_turn_deg + 1e-6 {
-                return Err(format!("turn of {turn:.1}° at node {}", k - 1));
+            if !within_deg(turn, a.max_turn_deg) {
+                out.push(Violation::Turn {
+                    index: k - 1,
+                    node: prev,
+                    angle_deg: turn,
+                    limit_deg: a.max_turn_deg,
+                });
             }
         }
-        prev_dir = Some((vx, vy));
-        length += len;
-        if length > s.aircraft.max_range_km + 1e-9 {
-            return Err(format!("range exceeded at node {k}: {length:.2} km"));
+        prev_leg = Some(v);
+        length_km += len;
+        if !range_reported && !within_km(length_km, a.max_range_km) {
+            range_reported = true;
+            out.push(Violation::Range {
+                leg: k,
+                length_km,
+                limit_km: a.max_range_km,
+            });
         }
     }
-    Ok(())
+    out
+}
+
+/// The first broken rule of a path of node ids, or `Ok(())` when it is feasible.
+///
+/// ```
+/// let w = iaca::World::new(&iaca::Scenario::paper()).unwrap();
+/// let best = iaca::optimal::shortest_path(&w);
+/// let best = best.path().unwrap();
+/// assert_eq!(iaca::verify::check_path(&w, &best.nodes), Ok(()));
+/// assert!(iaca::verify::check_path(&w, &best.nodes[1..]).is_err());
+/// ```
+pub fn check_path(world: &World, nodes: &[NodeId]) -> Result<(), Violation> {
+    let cells: Vec<[i64; 2]> = nodes
+        .iter()
+        .map(|&n| {
+            let (i, j) = world.node_ij(n);
+            [i64::from(i), i64::from(j)]
+        })
+        .collect();
+    match violations(world, &cells).into_iter().next() {
+        None => Ok(()),
+        Some(v) => Err(v),
+    }
+}
+
+/// Every broken rule of a plan in the `iaca plan --json` schema: the path's rules
+/// ([`violations`]), then its stated lengths, waypoints and altitudes, compared to
+/// [`STATED_TOL_KM`]. A plan that states no path is checked against `found`.
+pub fn check_plan(world: &World, plan: &PlanRecord) -> Vec<Violation> {
+    let mut out = Vec::new();
+    if plan.nodes.is_empty() {
+        if plan.found == Some(true) {
+            out.push(Violation::Found {
+                what: "found is true, but the plan lists no node".into(),
+            });
+        }
+        return out;
+    }
+    if plan.found == Some(false) {
+        out.push(Violation::Found {
+            what: format!(
+                "found is false, but the plan lists {} nodes",
+                plan.nodes.len()
+            ),
+        });
+    }
+    out.extend(violations(world, &plan.nodes));
+    let s = world.scenario();
+    let r = Rules {
+        s,
+        t: Terrain::new(s),
+        grid: s.space.grid,
+        pitch_km: world.pitch_km(),
+    };
+    let points: Vec<[f64; 3]> = plan
+        .nodes
+        .iter()
+        .map(|&n| {
+            let p = r.pos_km(n);
+            [p[0], p[1], r.altitude_km(p)]
+        })
+        .collect();
+    let horizontal: f64 = points
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
+    let spatial: f64 = points
+        .windows(2)
+        .map(|w| {
+            let d = [w[1][0] - w[0][0], w[1][1] - w[0][1], w[1][2] - w[0][2]];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+        .sum();
+    let off = |a: f64, b: f64| (a - b).is_nan() || (a - b).abs() > STATED_TOL_KM;
+    for (key, stated, actual) in [
+        ("length_km", plan.length_km, horizontal),
+        ("length_3d_km", plan.length_3d_km, spatial),
+    ] {
+        if let Some(stated) = stated
+            && off(stated, actual)
+        {
+            out.push(Violation::StatedLength {
+                key,
+                stated_km: stated,
+                actual_km: actual,
+            });
+        }
+    }
+    if !plan.waypoints_km.is_empty() {
+        if plan.waypoints_km.len() != plan.nodes.len() {
+            out.push(Violation::WaypointCount {
+                waypoints: plan.waypoints_km.len(),
+                nodes: plan.nodes.len(),
+            });
+        }
+        for (index, (w, (p, &node))) in plan
+            .waypoints_km
+            .iter()
+            .zip(points.iter().zip(&plan.nodes))
+            .enumerate()
+        {
+            if off(w[0], p[0]) || off(w[1], p[1]) {
+                out.push(Violation::MovedWaypoint {
+                    index,
+                    node,
+                    stated_km: [w[0], w[1]],
+                    actual_km: [p[0], p[1]],
+                });
+            } else if off(w[2], p[2]) {
+                out.push(Violation::WrongAltitude {
+                    index,
+                    node,
+                    stated_km: w[2],
+                    actual_km: p[2],
+                });
+            }
+        }
+    }
+    out
 }

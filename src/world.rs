@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use crate::error::{Invalid, KeyPath};
 use crate::scenario::{Scenario, fmt_pair};
 use crate::terrain::Terrain;
+use crate::tolerance::{self, within_deg, within_km};
 
 /// Index of a grid node: `j·nx + i`.
 pub type NodeId = u32;
@@ -176,21 +177,20 @@ impl World {
             let (di, dj) = DIRS[d];
             (f64::from(di) * pitch_km[0]).hypot(f64::from(dj) * pitch_km[1])
         });
-        let max_turn = s.aircraft.max_turn_deg.to_radians();
+        let max_turn_deg = s.aircraft.max_turn_deg;
         let turn_ok = std::array::from_fn(|h| {
             if h == usize::from(NO_HEADING) {
                 return 0xff;
             }
             (0..8).fold(0u8, |m, d| {
-                if turn_angle_rad(pitch_km, h, d) <= max_turn + 1e-9 {
+                if within_deg(turn_angle_rad(pitch_km, h, d).to_degrees(), max_turn_deg) {
                     m | 1 << d
                 } else {
                     m
                 }
             })
         });
-        let max_climb_rad = s.aircraft.max_climb_deg.to_radians();
-        let max_dive_rad = s.aircraft.max_dive_deg.to_radians();
+        let (max_climb_deg, max_dive_deg) = (s.aircraft.max_climb_deg, s.aircraft.max_dive_deg);
         let legal: Vec<u8> = (0..n)
             .into_par_iter()
             .map(|id| {
@@ -211,8 +211,8 @@ impl World {
                             continue;
                         }
                     }
-                    let angle = ((altitude_km[t] - altitude_km[id]) / leg_len_km[d]).atan();
-                    if angle <= max_climb_rad && angle >= -max_dive_rad {
+                    let angle_deg = climb_angle_deg(altitude_km[id], altitude_km[t], leg_len_km[d]);
+                    if tolerance::climb_ok(angle_deg, max_climb_deg, max_dive_deg) {
                         mask |= 1 << d;
                     }
                 }
@@ -221,8 +221,8 @@ impl World {
             .collect();
 
         let snap = |p: [f64; 2]| -> NodeId {
-            let i = ((p[0] / pitch_km[0]).round() as u32).min(nx - 1);
-            let j = ((p[1] / pitch_km[1]).round() as u32).min(ny - 1);
+            let i = tolerance::snap_index(p[0], pitch_km[0], nx);
+            let j = tolerance::snap_index(p[1], pitch_km[1], ny);
             j * nx + i
         };
         let start = snap(s.mission.start_km);
@@ -435,12 +435,14 @@ impl World {
                 return LegStatus::MidpointBlocked(reason);
             }
         }
-        let angle_deg = ((self.altitude_km(t) - self.altitude_km(node)) / self.leg_len_km(dir))
-            .atan()
-            .to_degrees();
-        if angle_deg > self.scenario.aircraft.max_climb_deg {
+        let angle_deg = climb_angle_deg(
+            self.altitude_km(node),
+            self.altitude_km(t),
+            self.leg_len_km(dir),
+        );
+        if !within_deg(angle_deg, self.scenario.aircraft.max_climb_deg) {
             LegStatus::TooSteepClimb { angle_deg }
-        } else if angle_deg < -self.scenario.aircraft.max_dive_deg {
+        } else if !within_deg(-angle_deg, self.scenario.aircraft.max_dive_deg) {
             LegStatus::TooSteepDive {
                 angle_deg: -angle_deg,
             }
@@ -478,8 +480,14 @@ impl World {
     }
 }
 
+/// Climb angle of a leg of horizontal length `len_km` from altitude `from_km` to `to_km`,
+/// degrees (negative for a dive).
+pub fn climb_angle_deg(from_km: f64, to_km: f64, len_km: f64) -> f64 {
+    ((to_km - from_km) / len_km).atan().to_degrees()
+}
+
 fn block_code_at(terrain: &Terrain, ceiling_km: f64, x: f64, y: f64, z: f64) -> u16 {
-    if z > ceiling_km {
+    if !within_km(z, ceiling_km) {
         1
     } else {
         terrain

@@ -157,8 +157,10 @@ fn local_update_lowers_the_pheromone_of_entered_nodes() {
 #[test]
 fn every_returned_path_is_feasible_and_never_shorter_than_the_optimum() {
     for (name, w) in shipped() {
-        let opt = optimal::shortest_path(&w).expect("exact search");
-        if let Some(o) = &opt {
+        let answer = optimal::shortest_path(&w);
+        assert!(answer.found().is_some(), "{name}: optimum unknown");
+        let opt = answer.path();
+        if let Some(o) = opt {
             assert_eq!(
                 verify::check_path(&w, &o.nodes),
                 Ok(()),
@@ -224,10 +226,7 @@ fn the_colony_finds_paths_on_the_paper_scenario() {
     .expect("runs");
     let s = stats::summarize(Algorithm::Colony(Variant::Iaca), &runs);
     assert!(s.found >= 7, "IACA found a path in only {}/8 runs", s.found);
-    let opt = optimal::shortest_path(&w)
-        .expect("search")
-        .expect("a path")
-        .length_km;
+    let opt = optimal::shortest_path(&w).length_km().expect("a path");
     assert!(
         (110.0..=120.0).contains(&opt),
         "optimum {opt} outside 110–120 km"

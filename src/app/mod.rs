@@ -170,6 +170,9 @@ pub struct Document {
     pub optimum: Option<Vec<NodeId>>,
     /// The exact optimum's length.
     pub optimum_km: Option<f64>,
+    /// `Some(false)` when the exact search proved that no path exists, `None` when its
+    /// budget ran out (optimum unknown), `Some(true)` when it found the optimum.
+    pub optimum_found: Option<bool>,
     /// The scenario as last saved or opened (unsaved changes = differs from it).
     pub saved: Scenario,
 }
@@ -181,8 +184,9 @@ impl Document {
         generation: u64,
     ) -> Result<Self, iaca::Invalid> {
         let world = Arc::new(World::new(&scenario)?);
-        let (optimum, optimum_km) = optimum_of(&world);
+        let (optimum, optimum_km, optimum_found) = optimum_of(&world);
         Ok(Self {
+            optimum_found,
             optimum_km,
             optimum,
             saved: scenario.clone(),
@@ -195,7 +199,7 @@ impl Document {
 
     /// An edited scenario and its world: the optimum follows, the generation moves on.
     fn replace(&mut self, scenario: Scenario, world: Arc<World>) {
-        (self.optimum, self.optimum_km) = optimum_of(&world);
+        (self.optimum, self.optimum_km, self.optimum_found) = optimum_of(&world);
         self.scenario = scenario;
         self.world = world;
         self.generation += 1;
@@ -207,12 +211,14 @@ impl Document {
     }
 }
 
-/// The exact optimum's nodes and length (none when no path exists).
-fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>) {
-    let opt = optimal::shortest_path(world).ok().flatten();
+/// The exact optimum's nodes and length (none when no path exists or the optimum
+/// is unknown), and whether one was found (see [`Document::optimum_found`]).
+fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>, Option<bool>) {
+    let answer = optimal::shortest_path(world);
     (
-        opt.as_ref().map(|o| o.nodes.clone()),
-        opt.map(|o| o.length_km),
+        answer.path().map(|o| o.nodes.clone()),
+        answer.length_km(),
+        answer.found(),
     )
 }
 

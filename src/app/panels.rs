@@ -490,9 +490,17 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
             )));
         }
         (Some(b), None) => {
-            parts.push(RichText::new(format!("Best {:.2} km", b.length_km)).strong())
+            parts.push(RichText::new(format!("Best {:.2} km", b.length_km)).strong());
+            if app.doc.optimum_found.is_none() {
+                parts.push(RichText::new(
+                    "optimum unknown (exact search budget ran out)",
+                ));
+            }
         }
         (None, Some(o)) => parts.push(RichText::new(format!("No path yet · optimum {o:.2} km"))),
+        (None, None) if app.doc.optimum_found.is_none() => parts.push(RichText::new(
+            "No path yet · optimum unknown (exact search budget ran out)",
+        )),
         (None, None) => parts.push(
             RichText::new("No feasible path exists (exact search)").color(Color32::LIGHT_RED),
         ),

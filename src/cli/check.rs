@@ -3,22 +3,32 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
-use clap::Args;
-use iaca::{BlockReason, World, optimal};
+use std::path::Path;
 
-use super::load_scenario;
+use anyhow::{Result, anyhow};
+use clap::Args;
+use iaca::plan::PlanRecord;
+use iaca::{BlockReason, World, optimal, verify};
+
+use super::{load_scenario, read_text};
 
 /// Arguments of `iaca check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
+    /// Validate this plan (JSON in the `iaca plan --json` schema) against the
+    /// scenario's rules instead of describing the scenario. Exit 0 when valid, 1 when not.
+    #[arg(long, value_name = "PLAN.json")]
+    plan: Option<PathBuf>,
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let s = load_scenario(&args.scenario)?;
     let world = World::new(&s)?;
+    if let Some(plan) = &args.plan {
+        return check_plan(&world, &args.scenario, plan);
+    }
     let (mut ceiling, mut shear) = (0usize, 0usize);
     for n in 0..world.node_count() as u32 {
         match world.block_reason(n) {
@@ -86,13 +96,75 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         c.tau0,
         c.tau_goal
     );
-    match optimal::shortest_path(&world)? {
-        Some(o) => println!(
-            "optimum    {:.2} km over {} nodes (exact A*)",
-            o.length_km,
-            o.nodes.len()
-        ),
-        None => println!("optimum    no feasible path exists (exhaustive A* search)"),
-    }
+    println!("optimum    {}", optimal::shortest_path(&world));
     Ok(ExitCode::SUCCESS)
+}
+
+/// `iaca check SCENARIO --plan PLAN.json`: every violated rule, or "valid".
+fn check_plan(world: &World, scenario: &Path, plan_path: &Path) -> Result<ExitCode> {
+    let text = read_text(plan_path)?;
+    let plan: PlanRecord = serde_json::from_str(&text).map_err(|e| {
+        anyhow!(
+            "{}:{}:{}: not a plan in the `iaca plan --json` schema: {}",
+            plan_path.display(),
+            e.line(),
+            e.column(),
+            e
+        )
+    })?;
+    let mut violations = verify::check_plan(world, &plan);
+    let answer = optimal::shortest_path(world);
+    if plan.nodes.is_empty()
+        && plan.found != Some(true)
+        && let optimal::Answer::Found(o) = &answer
+    {
+        violations.push(verify::Violation::Found {
+            what: format!(
+                "the plan states no path, but the exact search finds one of {:.2} km",
+                o.length_km
+            ),
+        });
+    }
+    let name = plan_path.display();
+    if violations.is_empty() {
+        match (plan.nodes.is_empty(), answer.length_km()) {
+            (true, _) => {
+                println!("{name}: valid: states no path, and the exact search says: {answer}")
+            }
+            (false, Some(o)) => {
+                let l = verify_length_km(world, &plan);
+                println!(
+                    "{name}: valid plan on {}: {} nodes, {l:.2} km ({:+.2} % vs the optimum {o:.2} km)",
+                    scenario.display(),
+                    plan.nodes.len(),
+                    iaca::stats::percent_longer(l, o)
+                );
+            }
+            (false, None) => println!(
+                "{name}: valid plan on {}: {} nodes, {:.2} km",
+                scenario.display(),
+                plan.nodes.len(),
+                verify_length_km(world, &plan)
+            ),
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{name}: invalid plan on {}: {} violation(s)",
+        scenario.display(),
+        violations.len()
+    );
+    for v in &violations {
+        println!("  {v}");
+    }
+    Ok(ExitCode::FAILURE)
+}
+
+/// The plan's horizontal length from its nodes.
+fn verify_length_km(world: &World, plan: &PlanRecord) -> f64 {
+    let [px, py] = world.pitch_km();
+    plan.nodes
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]) as f64 * px).hypot((w[1][1] - w[0][1]) as f64 * py))
+        .sum()
 }

@@ -54,6 +54,9 @@ struct CompareJson<'a> {
 struct ResultJson {
     algorithm: &'static str,
     found: u32,
+    /// `optimal` only: `"optimal"`, `"no-path"` or `"unknown"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    optimum_status: Option<&'static str>,
     mean_km: Option<f64>,
     max_km: Option<f64>,
     min_km: Option<f64>,
@@ -98,6 +101,15 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
                 .map(|s| ResultJson {
                     algorithm: s.algorithm.name(),
                     found: s.found,
+                    optimum_status: (s.algorithm == Algorithm::Optimal).then_some(
+                        if s.unknown > 0 {
+                            "unknown"
+                        } else if s.found > 0 {
+                            "optimal"
+                        } else {
+                            "no-path"
+                        },
+                    ),
                     mean_km: s.mean_km,
                     max_km: s.max_km,
                     min_km: s.min_km,
@@ -111,10 +123,14 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         }
     }
     // The gap column always refers to the exact optimum, computed here if it was not compared.
-    let optimum_km = match table.iter().find(|t| t.algorithm == Algorithm::Optimal) {
-        Some(t) => t.min_km,
-        None => iaca::optimal::shortest_path(&world)?.map(|o| o.length_km),
-    };
+    let (optimum_km, optimum_unknown) =
+        match table.iter().find(|t| t.algorithm == Algorithm::Optimal) {
+            Some(t) => (t.min_km, t.unknown > 0),
+            None => {
+                let answer = iaca::optimal::shortest_path(&world);
+                (answer.length_km(), answer.found().is_none())
+            }
+        };
     let threads = pool.current_num_threads();
     print!(
         "{}",
@@ -128,6 +144,12 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             threads
         )
     );
+    if optimum_unknown {
+        println!(
+            "optimum    unknown: the exact search's budget ran out before it proved an answer, \
+             so the gap column is blank"
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -169,12 +191,16 @@ fn format_table(
             }
             _ => "—".into(),
         };
+        let success = if t.unknown > 0 {
+            "unknown".to_owned()
+        } else {
+            format!("{:>5}/{:<3}", t.found, t.runs)
+        };
         let _ = writeln!(
             s,
-            "{:<12} {:>5}/{:<3} {:>10} {:>10} {:>10} {:>12.3} {:>14}",
+            "{:<12} {:>9} {:>10} {:>10} {:>10} {:>12.3} {:>14}",
             t.algorithm.name(),
-            t.found,
-            t.runs,
+            success,
             km(t.mean_km),
             km(t.max_km),
             km(t.min_km),

@@ -141,9 +141,55 @@ pub fn run() -> Result<ExitCode> {
     }
 }
 
-/// Load a scenario file; errors carry file, line and column.
+/// Load a scenario file; errors carry file, line and column. A JSON file (a plan
+/// given where a scenario belongs) is named as such.
 pub fn load_scenario(path: &Path) -> Result<Scenario> {
-    Ok(Scenario::load(path)?)
+    match Scenario::load(path) {
+        Ok(s) => Ok(s),
+        Err(e @ iaca::ScenarioError::Syntax { .. })
+            if std::fs::read(path).is_ok_and(|b| b.trim_ascii_start().starts_with(b"{")) =>
+        {
+            bail!(
+                "{e}\n{} looks like JSON, not a TOML scenario; to validate a plan, run \
+                 `iaca check SCENARIO.toml --plan {}`",
+                path.display(),
+                path.display()
+            )
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// Largest plan file `iaca check --plan` reads.
+pub const MAX_PLAN_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Read a text file named on the command line (a plan), refusing at once what is
+/// not a regular file (a FIFO would block, `/dev/zero` never ends) or is larger
+/// than [`MAX_PLAN_BYTES`].
+pub fn read_text(path: &Path) -> Result<String> {
+    use std::io::Read as _;
+    let meta = std::fs::metadata(path).with_context(|| format!("{}", path.display()))?;
+    if !meta.is_file() {
+        bail!("{}: not a regular file", path.display());
+    }
+    if meta.len() > MAX_PLAN_BYTES {
+        bail!(
+            "{}: {} bytes, larger than the limit of {MAX_PLAN_BYTES} bytes (16 MiB)",
+            path.display(),
+            meta.len()
+        );
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_PLAN_BYTES + 1).read_to_string(&mut text))
+        .with_context(|| format!("{}", path.display()))?;
+    if text.len() as u64 > MAX_PLAN_BYTES {
+        bail!(
+            "{}: grew past the limit of 16 MiB while being read",
+            path.display()
+        );
+    }
+    Ok(text)
 }
 
 /// Write `text` to `path`, or to stdout when `path` is `-`.

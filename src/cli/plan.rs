@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use clap::Args;
+use iaca::plan::PlanRecord;
 use iaca::{Algorithm, World, optimal, plan};
-use serde::Serialize;
 
 use super::{ParamOverrides, load_scenario, write_output};
 
@@ -29,20 +29,6 @@ pub struct PlanArgs {
     params: ParamOverrides,
 }
 
-#[derive(Serialize)]
-struct PlanJson<'a> {
-    scenario: &'a str,
-    algorithm: &'a str,
-    seed: u64,
-    found: bool,
-    length_km: Option<f64>,
-    length_3d_km: Option<f64>,
-    nodes: Vec<[u32; 2]>,
-    waypoints_km: Vec<[f64; 3]>,
-    best_length_per_iteration_km: &'a [Option<f64>],
-    elapsed_ms: f64,
-}
-
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
@@ -50,22 +36,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let out = plan(&world, args.algorithm, &params, args.seed, None)?;
 
     if let Some(path) = &args.json {
-        let json = PlanJson {
-            scenario: &scenario.name,
-            algorithm: args.algorithm.name(),
-            seed: args.seed,
-            found: out.found(),
-            length_km: out.length_km,
-            length_3d_km: out.length_3d_km,
-            nodes: out
-                .nodes
-                .iter()
-                .map(|&n| <[u32; 2]>::from(world.node_ij(n)))
-                .collect(),
-            waypoints_km: world.waypoints_km(&out.nodes),
-            best_length_per_iteration_km: &out.best_per_iteration_km,
-            elapsed_ms: out.elapsed_s * 1e3,
-        };
+        let json = PlanRecord::new(&world, &out);
         write_output(path, &serde_json::to_string_pretty(&json)?)?;
         if path.as_os_str() == "-" {
             return Ok(ExitCode::SUCCESS);
@@ -84,7 +55,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         world.node_count()
     );
     match args.algorithm {
-        Algorithm::Optimal => println!("algorithm  optimal (A* over node × heading)"),
+        Algorithm::Optimal => println!(
+            "algorithm  optimal (exact: A* over node × heading, refined until the path is simple)"
+        ),
         Algorithm::Colony(_) => println!(
             "algorithm  {}, seed {}, {} iterations × {} ants",
             args.algorithm, args.seed, params.iterations, params.ants
@@ -104,16 +77,20 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 "path       {l:.2} km horizontal, {l3:.2} km 3D, {} nodes{at}",
                 out.nodes.len()
             );
-            if args.algorithm != Algorithm::Optimal
-                && let Ok(Some(opt)) = optimal::shortest_path(&world)
-            {
-                println!(
-                    "optimum    {:.2} km (this path is {:+.2} % longer)",
-                    opt.length_km,
-                    iaca::stats::percent_longer(l, opt.length_km)
-                );
+            if args.algorithm != Algorithm::Optimal {
+                match optimal::shortest_path(&world) {
+                    optimal::Answer::Found(opt) => println!(
+                        "optimum    {:.2} km (this path is {:+.2} % longer)",
+                        opt.length_km,
+                        iaca::stats::percent_longer(l, opt.length_km)
+                    ),
+                    other => println!("optimum    {other}"),
+                }
             }
         }
+        _ if out.optimum_unknown => println!(
+            "path       optimum unknown: the exact search's budget ran out before it proved an answer"
+        ),
         _ => println!("path       none found"),
     }
     println!("time       {:.3} ms", out.elapsed_s * 1e3);

@@ -79,7 +79,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     for _ in 0..args.iterations {
         colony.step();
     }
-    let optimum = optimal::shortest_path(&world).ok().flatten();
+    let optimum = optimal::shortest_path(&world).path().cloned();
     let overlays =
         render::overlays_from_colony(&colony, optimum.as_ref().map(|o| o.nodes.as_slice()));
 

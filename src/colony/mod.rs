@@ -25,6 +25,7 @@ use rand::{RngExt, SeedableRng};
 
 use crate::error::ParamError;
 use crate::params::ColonyParams;
+use crate::tolerance::within_km;
 use crate::world::{DIRS, NO_HEADING, NodeId, World};
 use pheromone::Pheromone;
 
@@ -408,7 +409,9 @@ impl Colony {
                     continue;
                 }
                 let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
-                if self.visited[next] == stamp || length_km + world.leg_len_km(d) > max_range {
+                if self.visited[next] == stamp
+                    || !within_km(length_km + world.leg_len_km(d), max_range)
+                {
                     continue;
                 }
                 let wgt = self.pheromone.weight(next) * self.heuristic.eta_pow(cur, d);

@@ -273,9 +273,8 @@ fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
 fn snapshot_paper_after_ten_iterations() {
     let Some(gpu) = gpu() else { return };
     let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
-    let opt = optimal::shortest_path(&world)
-        .expect("a* ok")
-        .expect("a path");
+    let opt = optimal::shortest_path(&world);
+    let opt = opt.path().expect("a path");
     let overlays = overlays_from_colony(&colony_after(&world, 10, 1), Some(&opt.nodes));
     let img = render(
         gpu,
