@@ -10,6 +10,8 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+use crate::scenario::MAX_SCENARIO_BYTES;
+
 /// One segment of a key path such as `peak[2].height_km`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum KeySeg {
@@ -92,13 +94,35 @@ impl fmt::Display for Location {
 #[non_exhaustive]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{path}: cannot read the scenario: {source}")]
+    ///
+    /// The OS error is part of the message and deliberately not a
+    /// [`std::error::Error::source`], so a printed error chain shows it once.
+    #[error("{path}: cannot read the scenario: {error}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The OS error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
+    },
+    /// The path is not a regular file (a directory, a FIFO, a device, ...).
+    /// It is refused before it is opened: opening a FIFO would block.
+    #[error("{path}: cannot read the scenario: it is {kind}, not a regular file")]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead, e.g. "a directory".
+        kind: &'static str,
+    },
+    /// The file is larger than [`MAX_SCENARIO_BYTES`].
+    #[error(
+        "{path}: cannot read the scenario: it is larger than the {} MiB limit ({size} bytes > {MAX_SCENARIO_BYTES} bytes)",
+        MAX_SCENARIO_BYTES >> 20
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size, or the bytes read before the limit stopped reading it.
+        size: u64,
     },
     /// TOML syntax error, unknown key, missing key or a value of the wrong type.
     #[error("{location}: {message}")]
@@ -124,14 +148,16 @@ pub enum ScenarioError {
 pub struct ParamError(pub Invalid);
 
 /// Saving a scenario failed; the previous file, if any, is intact.
+///
+/// The OS error is part of the message and deliberately not a
+/// [`std::error::Error::source`], so a printed error chain shows it once.
 #[derive(Debug, Error)]
-#[error("{path}: cannot save the scenario: {source}")]
+#[error("{path}: cannot save the scenario: {error}")]
 pub struct SaveError {
     /// The target file.
     pub path: PathBuf,
     /// The OS error.
-    #[source]
-    pub source: std::io::Error,
+    pub error: std::io::Error,
 }
 
 /// A planner could not produce a trustworthy answer.

@@ -150,9 +150,14 @@ impl std::fmt::Display for Interval {
     }
 }
 
-/// Format a number as the user would write it (`0.3`, `60`, `1e-9`).
+/// Format a number as the user would write it (`0.3`, `60.0`, `1e-9`, `1e308`):
+/// magnitudes of at least 1e15 or below 1e-6 in the shortest exponent form, so a
+/// message never spells out a 309-digit number.
 pub fn fmt_num(v: f64) -> String {
-    if v.is_finite() && v == v.trunc() && v.abs() < 1e15 {
+    let a = v.abs();
+    if v.is_finite() && (a >= 1e15 || (a > 0.0 && a < 1e-6)) {
+        format!("{v:e}")
+    } else if v.is_finite() && v == v.trunc() {
         format!("{v:.1}")
     } else {
         format!("{v}")
@@ -284,6 +289,21 @@ mod tests {
         assert_eq!(Interval::open(0.0, 1.0).to_string(), "(0.0, 1.0)");
         assert_eq!(Interval::closed(0.0, 1.0).to_string(), "[0.0, 1.0]");
         assert_eq!(Interval::POSITIVE.to_string(), "(0.0, ∞)");
+    }
+
+    #[test]
+    fn numbers_print_short() {
+        assert_eq!(fmt_num(0.3), "0.3");
+        assert_eq!(fmt_num(60.0), "60.0");
+        assert_eq!(fmt_num(-0.0), "-0.0");
+        assert_eq!(fmt_num(123_456.5), "123456.5");
+        assert_eq!(fmt_num(1e308), "1e308");
+        assert_eq!(fmt_num(-1.5e20), "-1.5e20");
+        assert_eq!(fmt_num(f64::MAX), "1.7976931348623157e308");
+        assert_eq!(fmt_num(1e-9), "1e-9");
+        assert_eq!(fmt_num(5e-324), "5e-324");
+        assert_eq!(fmt_num(f64::NAN), "NaN");
+        assert_eq!(fmt_num(f64::NEG_INFINITY), "-inf");
     }
 
     #[test]

@@ -3,10 +3,13 @@
 //!
 //! This is the only engine module that touches the file system.
 
-use std::io::Write;
+use std::fmt::{self, Write as _};
+use std::io::{Read, Write};
+use std::marker::PhantomData;
 use std::ops::Range;
 use std::path::Path;
 
+use serde::de::{self, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Invalid, KeyPath, KeySeg, Location, SaveError, ScenarioError};
@@ -41,10 +44,12 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 pub struct Space {
     /// Ground extent `[X, Y]` in km.
+    #[serde(deserialize_with = "extent")]
     pub extent_km: [f64; 2],
     /// Highest allowed flight altitude in km.
     pub ceiling_km: f64,
     /// Grid nodes `[nx, ny]`.
+    #[serde(deserialize_with = "grid")]
     pub grid: [u32; 2],
     /// z0 of eq. (1).
     #[serde(default)]
@@ -56,8 +61,10 @@ pub struct Space {
 #[serde(deny_unknown_fields)]
 pub struct Mission {
     /// Start `[x, y]` in km (snapped to the nearest node).
+    #[serde(deserialize_with = "xy")]
     pub start_km: [f64; 2],
     /// Goal `[x, y]` in km (snapped to the nearest node).
+    #[serde(deserialize_with = "xy")]
     pub goal_km: [f64; 2],
 }
 
@@ -82,10 +89,12 @@ pub struct Aircraft {
 #[serde(deny_unknown_fields)]
 pub struct Peak {
     /// `(x_m, y_m)` in km.
+    #[serde(deserialize_with = "xy")]
     pub center_km: [f64; 2],
     /// h_m in km.
     pub height_km: f64,
     /// `(x_sm, y_sm)` in km.
+    #[serde(deserialize_with = "spread")]
     pub spread_km: [f64; 2],
 }
 
@@ -94,6 +103,7 @@ pub struct Peak {
 #[serde(deny_unknown_fields)]
 pub struct WindShear {
     /// `(x_wm, y_wm)` in km.
+    #[serde(deserialize_with = "xy")]
     pub center_km: [f64; 2],
     /// r_m in km.
     pub radius_km: f64,
@@ -103,6 +113,9 @@ pub struct WindShear {
 
 /// The largest grid side we accept (a 4000 × 4000 grid already needs ~1 GB).
 pub const MAX_GRID_SIDE: u32 = 4000;
+
+/// The largest scenario file [`Scenario::load`] reads: 16 MiB (the shipped files are a few KiB).
+pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 
 /// The paper scenario, embedded so the app and the tests work from any directory.
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
@@ -122,12 +135,22 @@ impl Scenario {
     }
 
     /// Read and validate a scenario file.
+    ///
+    /// Only a regular file of at most [`MAX_SCENARIO_BYTES`] is read: a directory, a
+    /// FIFO or a device is refused before it is opened, and a larger file (or one
+    /// that grows past the limit while it is read) is refused without reading it all.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_owned(),
-            source,
+        let file = path.display().to_string();
+        let text = String::from_utf8(read_limited(path)?).map_err(|e| {
+            let valid = e.utf8_error().valid_up_to();
+            // The bytes before the first invalid one are valid UTF-8.
+            let before = String::from_utf8_lossy(e.as_bytes().get(..valid).unwrap_or_default());
+            ScenarioError::Syntax {
+                location: location_of(&before, &file, valid),
+                message: "invalid UTF-8: a scenario file must be UTF-8 text".into(),
+            }
         })?;
-        Self::from_toml_str(&text, &path.display().to_string())
+        Self::from_toml_str(&text, &file)
     }
 
     /// Parse and validate scenario text; `file` names it in error messages.
@@ -139,10 +162,7 @@ impl Scenario {
     /// assert!(err.contains("`colony.rho` = 1.5: must be in (0.0, 1.0)"), "{err}");
     /// ```
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let scenario: Self = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
-            location: location_of(text, file, e.span().map_or(0, |s| s.start)),
-            message: e.message().trim_end().to_owned(),
-        })?;
+        let scenario: Self = toml::from_str(text).map_err(|e| syntax_error(text, file, &e))?;
         scenario
             .validate_all()
             .map_err(|invalid| ScenarioError::Invalid {
@@ -177,14 +197,16 @@ impl Scenario {
                 *v,
             )?;
         }
+        // Each value's own range first: a bad base altitude must not be blamed on the
+        // ceiling, whose range starts at it.
+        Interval::closed(-1.0e3, 1.0e3)
+            .check(k(&["space", "base_altitude_km"]), s.base_altitude_km)?;
         Interval::open(s.base_altitude_km, f64::INFINITY)
             .check(k(&["space", "ceiling_km"]), s.ceiling_km)
             .map_err(|mut e| {
                 e.reason.push_str(" (above base_altitude_km)");
                 e
             })?;
-        Interval::closed(-1.0e3, 1.0e3)
-            .check(k(&["space", "base_altitude_km"]), s.base_altitude_km)?;
         for (axis, n) in s.grid.iter().enumerate() {
             if !(2..=MAX_GRID_SIDE).contains(n) {
                 return Err(Invalid {
@@ -202,6 +224,7 @@ impl Scenario {
             ("start_km", self.mission.start_km),
             ("goal_km", self.mission.goal_km),
         ] {
+            check_point(k(&["mission", name]), p)?;
             let inside =
                 (0.0..=s.extent_km[0]).contains(&p[0]) && (0.0..=s.extent_km[1]).contains(&p[1]);
             if !inside {
@@ -241,9 +264,9 @@ impl Scenario {
     /// keep the previous version as `<name>.bak` (also replaced atomically), then rename
     /// over the target. On any failure, or a kill at any moment, the previous file is intact.
     pub fn save(&self, path: &Path) -> Result<(), SaveError> {
-        let err = |source| SaveError {
+        let err = |error| SaveError {
             path: path.to_owned(),
-            source,
+            error,
         };
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
@@ -334,6 +357,410 @@ fn check_point(key: KeyPath, p: [f64; 2]) -> Result<(), Invalid> {
     }
 }
 
+/// Deserialize an array of exactly `N` elements; `shape` names them in the error
+/// (`must have exactly 2 elements [x, y], found 3`). Serde's own arrays stop reading
+/// after `N` elements and so would accept, and silently drop, extra ones.
+fn exact<'de, D, T, const N: usize>(d: D, shape: &'static str) -> Result<[T; N], D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    struct Exact<T, const N: usize>(&'static str, PhantomData<T>);
+    impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for Exact<T, N> {
+        type Value = [T; N];
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "an array of {N} elements {}", self.0)
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[T; N], A::Error> {
+            let mut items = Vec::with_capacity(N);
+            while items.len() < N {
+                match seq.next_element()? {
+                    Some(v) => items.push(v),
+                    None => break,
+                }
+            }
+            let mut found = items.len();
+            while seq.next_element::<IgnoredAny>()?.is_some() {
+                found += 1;
+            }
+            let wrong = || {
+                de::Error::custom(format!(
+                    "{LENGTH_RULE}{N} elements {}, found {found}",
+                    self.0
+                ))
+            };
+            if found != N {
+                return Err(wrong());
+            }
+            items.try_into().map_err(|_| wrong())
+        }
+    }
+    d.deserialize_seq(Exact(shape, PhantomData))
+}
+
+/// How every wrong-length message starts (see [`exact`]).
+const LENGTH_RULE: &str = "must have exactly ";
+
+fn xy<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    exact(d, "[x, y]")
+}
+
+fn extent<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    exact(d, "[X, Y]")
+}
+
+fn spread<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    exact(d, "[x_sm, y_sm]")
+}
+
+fn grid<'de, D: Deserializer<'de>>(d: D) -> Result<[u32; 2], D::Error> {
+    exact(d, "[nx, ny]")
+}
+
+/// The bytes of `path` if it is a regular file of at most [`MAX_SCENARIO_BYTES`].
+fn read_limited(path: &Path) -> Result<Vec<u8>, ScenarioError> {
+    let io = |error| ScenarioError::Io {
+        path: path.to_owned(),
+        error,
+    };
+    let too_large = |size| ScenarioError::TooLarge {
+        path: path.to_owned(),
+        size,
+    };
+    // Look before opening: opening a FIFO for reading blocks until a writer comes.
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(ScenarioError::NotAFile {
+            path: path.to_owned(),
+            kind: kind_of(&meta.file_type()),
+        });
+    }
+    if meta.len() > MAX_SCENARIO_BYTES {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    // The file may grow (or be swapped) after the look: never read past the limit.
+    read_at_most(file, MAX_SCENARIO_BYTES)
+        .map_err(io)?
+        .ok_or_else(|| too_large(MAX_SCENARIO_BYTES + 1))
+}
+
+/// Everything `reader` holds if that is at most `limit` bytes, else `None` after
+/// reading `limit + 1` bytes (an endless reader is not read to its end).
+fn read_at_most(reader: impl Read, limit: u64) -> std::io::Result<Option<Vec<u8>>> {
+    let mut bytes = Vec::new();
+    reader
+        .take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= limit).then_some(bytes))
+}
+
+/// What a file that is not a regular file is, for [`ScenarioError::NotAFile`].
+fn kind_of(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "neither a file nor a directory"
+    }
+}
+
+/// The error for text that TOML or the schema rejects, with the parser's message made
+/// specific: wrong lengths and types name the key and the value, duplicate keys name
+/// both lines, and `[peak]` written for `[[peak]]` gets a hint.
+fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
+    let span = e.span();
+    let offset = span.as_ref().map_or(0, |s| s.start);
+    let raw = e.message().trim_end();
+    let lines = scan_lines(text);
+    let here = lines.iter().rposition(|l| l.start <= offset);
+    let mut message = if raw == "duplicate key" {
+        here.and_then(|i| duplicate_key(text, offset, &lines, i))
+            .unwrap_or_else(|| raw.to_owned())
+    } else if raw.starts_with(LENGTH_RULE)
+        || raw.starts_with("invalid type")
+        || raw.starts_with("invalid value")
+    {
+        match span.and_then(|s| key_and_value_at(text, s)) {
+            Some((key, value)) => format!("`{key}` = {value}: {raw}"),
+            None => raw.to_owned(),
+        }
+    } else {
+        raw.to_owned()
+    };
+    // `[peak]` (a table) where `[[peak]]` (an array of tables) is meant: the schema
+    // then sees a map, or a later `[[peak]]` clashes with it.
+    if let Some(LineKind::Header { name, .. }) = here.and_then(|i| lines.get(i)).map(|l| &l.kind) {
+        let plain = lines
+            .iter()
+            .any(|l| matches!(&l.kind, LineKind::Header { name: n, array: false } if n == name));
+        let what = match name.as_str() {
+            "peak" => Some("peak"),
+            "wind_shear" => Some("wind-shear area"),
+            _ => None,
+        };
+        if let (true, Some(what)) = (plain, what) {
+            let _ = write!(
+                message,
+                " (write [[{name}]], an array of tables, once per {what})"
+            );
+        }
+    }
+    ScenarioError::Syntax {
+        location: location_of(text, file, offset),
+        message,
+    }
+}
+
+/// "duplicate key `k` in [t]: first on line A, again on line B" for a duplicate whose
+/// second occurrence starts at `offset`, on line `second` of `lines` (the TOML parser
+/// reports only the second one).
+fn duplicate_key(text: &str, offset: usize, lines: &[Line], second: usize) -> Option<String> {
+    let line = lines.get(second)?;
+    let before = lines.get(..second)?;
+    let (key, place, first) = match &line.kind {
+        LineKind::Header { name, .. } => {
+            // A table defined twice: by an earlier header, or by dotted keys at the top.
+            let segs: Vec<String> = name.split('.').map(str::to_owned).collect();
+            let first = before.iter().position(|l| match &l.kind {
+                LineKind::Header { name: n, .. } => n == name,
+                LineKind::Key(p) => l.table == 0 && same_prefix(p, &segs),
+                LineKind::Other => false,
+            });
+            (name.clone(), String::new(), first)
+        }
+        LineKind::Key(path) => {
+            let first = before.iter().position(|l| {
+                l.table == line.table && matches!(&l.kind, LineKind::Key(p) if same_prefix(p, path))
+            });
+            (path.join("."), table_name(lines, line.table), first)
+        }
+        LineKind::Other => return None,
+    };
+    // The parser points at the very segment that clashes; prefer it to the whole path.
+    let key = key_token_at(text, offset).unwrap_or(key);
+    Some(match first {
+        Some(f) => format!(
+            "duplicate key `{key}`{place}: first on line {}, again on line {}",
+            f + 1,
+            second + 1
+        ),
+        None => format!("duplicate key `{key}`{place}"),
+    })
+}
+
+/// Whether one dotted key is a prefix of the other (`a` and `a.b` clash too).
+fn same_prefix(a: &[String], b: &[String]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x == y)
+}
+
+/// " in [space]", " in peak[2]" or " at the top level" for table number `table`.
+fn table_name(lines: &[Line], table: usize) -> String {
+    let header = lines.iter().find(|l| l.table == table).map(|l| &l.kind);
+    match header {
+        Some(LineKind::Header { name, array: true }) if table > 0 => {
+            let index = lines
+                .iter()
+                .filter(|l| {
+                    l.table < table
+                        && matches!(&l.kind, LineKind::Header { name: n, array: true } if n == name)
+                })
+                .count();
+            format!(" in {name}[{index}]")
+        }
+        Some(LineKind::Header { name, .. }) if table > 0 => format!(" in [{name}]"),
+        _ => " at the top level".to_owned(),
+    }
+}
+
+/// One line of TOML text, as far as the duplicate-key message needs it.
+struct Line {
+    /// Byte offset of its first character.
+    start: usize,
+    /// The table it belongs to: 0 for the top level, `n` from the `n`-th header on.
+    table: usize,
+    /// What the line starts with.
+    kind: LineKind,
+}
+
+enum LineKind {
+    /// `[name]` or `[[name]]`, the name's segments unquoted and joined by `.`.
+    Header { name: String, array: bool },
+    /// `a.b = ...`: the key's segments, unquoted.
+    Key(Vec<String>),
+    /// Blank, comment, the rest of a multi-line value, or not TOML.
+    Other,
+}
+
+/// Classify every line (a light scan, good on text the TOML parser mostly accepts).
+fn scan_lines(text: &str) -> Vec<Line> {
+    let mut lines = Vec::new();
+    let (mut start, mut table) = (0, 0);
+    let mut open_string: Option<&str> = None;
+    for raw in text.split_inclusive('\n') {
+        let kind = if open_string.is_some() {
+            LineKind::Other
+        } else {
+            classify(raw)
+        };
+        if matches!(kind, LineKind::Header { .. }) {
+            table += 1;
+        }
+        lines.push(Line { start, table, kind });
+        start += raw.len();
+        // Multi-line strings: an odd count of delimiters opens or closes one.
+        for delim in ["\"\"\"", "'''"] {
+            if raw.matches(delim).count() % 2 == 1 {
+                match open_string {
+                    None => open_string = Some(delim),
+                    Some(d) if d == delim => open_string = None,
+                    Some(_) => {}
+                }
+            }
+        }
+    }
+    lines
+}
+
+/// What one line starts with.
+fn classify(raw: &str) -> LineKind {
+    let t = raw.trim_start();
+    let header = |rest: &str, close: &str, array: bool| {
+        let (segs, rest) = key_path(rest)?;
+        rest.starts_with(close).then(|| LineKind::Header {
+            name: segs.join("."),
+            array,
+        })
+    };
+    let kind = if let Some(rest) = t.strip_prefix("[[") {
+        header(rest, "]]", true)
+    } else if let Some(rest) = t.strip_prefix('[') {
+        header(rest, "]", false)
+    } else {
+        key_path(t).and_then(|(segs, rest)| rest.starts_with('=').then_some(LineKind::Key(segs)))
+    };
+    kind.unwrap_or(LineKind::Other)
+}
+
+/// A dotted key at the start of `s` (segments unquoted) and the text after it and
+/// the blanks that follow it.
+fn key_path(s: &str) -> Option<(Vec<String>, &str)> {
+    let mut segs = Vec::new();
+    let mut rest = s;
+    loop {
+        let (seg, after) = key_segment(rest.trim_start())?;
+        segs.push(seg);
+        let after = after.trim_start();
+        match after.strip_prefix('.') {
+            Some(more) => rest = more,
+            None => return Some((segs, after)),
+        }
+    }
+}
+
+/// One bare or quoted key at the start of `s` (unquoted) and the text after it.
+fn key_segment(s: &str) -> Option<(String, &str)> {
+    let mut chars = s.char_indices();
+    match chars.next()? {
+        (_, q @ ('"' | '\'')) => {
+            let mut escaped = false;
+            for (i, c) in chars {
+                if c == q && !escaped {
+                    return Some((s.get(1..i)?.to_owned(), s.get(i + 1..)?));
+                }
+                escaped = q == '"' && c == '\\' && !escaped;
+            }
+            None
+        }
+        _ => {
+            let end = s
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+                .unwrap_or(s.len());
+            let (key, rest) = s.split_at_checked(end)?;
+            (end > 0).then(|| (key.to_owned(), rest))
+        }
+    }
+}
+
+/// The key at byte `offset` of `text`, unquoted.
+fn key_token_at(text: &str, offset: usize) -> Option<String> {
+    key_segment(text.get(offset..)?).map(|(k, _)| k)
+}
+
+/// The key path (`peak[2].center_km`) of the value written exactly at `span`, and the
+/// value as written (on one line, shortened).
+fn key_and_value_at(text: &str, span: Range<usize>) -> Option<(String, String)> {
+    use toml::de::{DeTable, DeValue};
+    fn in_table(t: &DeTable<'_>, span: &Range<usize>, path: &mut String) -> bool {
+        for (k, v) in t.iter() {
+            let len = path.len();
+            if !path.is_empty() {
+                path.push('.');
+            }
+            path.push_str(k.get_ref());
+            if in_value(v, span, path) {
+                return true;
+            }
+            path.truncate(len);
+        }
+        false
+    }
+    fn in_value(v: &toml::Spanned<DeValue<'_>>, span: &Range<usize>, path: &mut String) -> bool {
+        match v.get_ref() {
+            DeValue::Table(t) => in_table(t, span, path),
+            DeValue::Array(items) => {
+                if v.span() == *span {
+                    return true;
+                }
+                for (i, item) in items.iter().enumerate() {
+                    let len = path.len();
+                    let _ = write!(path, "[{i}]");
+                    if in_value(item, span, path) {
+                        return true;
+                    }
+                    path.truncate(len);
+                }
+                false
+            }
+            _ => v.span() == *span,
+        }
+    }
+    const SHOWN: usize = 60;
+    let root = DeTable::parse(text).ok()?;
+    let mut path = String::new();
+    if !in_table(root.get_ref(), &span, &mut path) {
+        return None;
+    }
+    let written = text
+        .get(span)?
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let value = if written.chars().count() > SHOWN {
+        let mut short: String = written.chars().take(SHOWN).collect();
+        short.push('…');
+        short
+    } else {
+        written
+    };
+    Some((path, value))
+}
+
 /// `[x, y]` as written in a file.
 pub fn fmt_pair(p: [f64; 2]) -> String {
     format!("[{}, {}]", fmt_num(p[0]), fmt_num(p[1]))
@@ -410,6 +837,42 @@ mod tests {
         let off = span_of_key(t, &KeyPath::indexed("peak", 1, "height_km"));
         let l = location_of(t, "f", off);
         assert_eq!((l.line, l.column), (5, 1));
+    }
+
+    #[test]
+    fn reading_stops_after_the_limit() {
+        // An endless reader (like a file that keeps growing) is refused, not read to the end.
+        assert_eq!(read_at_most(std::io::repeat(b'x'), 1000).ok(), Some(None));
+        assert_eq!(
+            read_at_most(&b"abc"[..], 3).ok().flatten().as_deref(),
+            Some(&b"abc"[..])
+        );
+        assert_eq!(read_at_most(&b"abcd"[..], 3).ok(), Some(None));
+    }
+
+    #[test]
+    fn lines_are_classified() {
+        let t = "a = 1\n[[peak]]\n  \"q k\" . b=2\n[ s . 't' ]\ns = \"\"\"\nx = 1\n\"\"\"\n";
+        let kinds: Vec<String> = scan_lines(t)
+            .iter()
+            .map(|l| match &l.kind {
+                LineKind::Header { name, array } => format!("{}:h{name}{array}", l.table),
+                LineKind::Key(p) => format!("{}:k{}", l.table, p.join("|")),
+                LineKind::Other => format!("{}:-", l.table),
+            })
+            .collect();
+        assert_eq!(
+            kinds,
+            [
+                "0:ka",
+                "1:hpeaktrue",
+                "1:kq k|b",
+                "2:hs.tfalse",
+                "2:ks",
+                "2:-",
+                "2:-"
+            ]
+        );
     }
 
     #[test]

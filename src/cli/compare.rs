@@ -32,8 +32,8 @@ pub struct CompareArgs {
     /// Seed of run 0.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    /// Worker threads, 1 to 256 (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
     threads: Option<usize>,
     /// Write the statistics as JSON to this file (`-` for stdout).
     #[arg(long)]

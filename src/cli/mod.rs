@@ -46,46 +46,50 @@ struct OpenArgs {
 }
 
 /// Overrides of every colony parameter; unset flags keep the scenario's values.
+///
+/// Every flag takes negative numbers (`--xi -0.5`), so that out-of-range values reach
+/// [`ColonyParams::validate`] and get its message with the allowed range instead of
+/// clap's "unexpected argument".
 #[derive(Debug, Clone, Args, Default)]
 pub struct ParamOverrides {
     /// Iterations per run (I_max).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     iterations: Option<u32>,
     /// Ants per iteration (N).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     ants: Option<u32>,
     /// Local pheromone decay ξ, in (0, 1).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     xi: Option<f64>,
     /// Pheromone volatility ρ, in (0, 1).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rho: Option<f64>,
     /// Pheromone strength Q.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     q: Option<f64>,
     /// Lower pheromone bound.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tau_min: Option<f64>,
     /// Upper pheromone bound.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tau_max: Option<f64>,
     /// Distance weight w of eq. (7), in (0, 1).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     w: Option<f64>,
     /// Pheromone importance α.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     alpha: Option<f64>,
     /// Heuristic importance β.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     beta: Option<f64>,
     /// Exploitation threshold q0, in [0, 1].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     q0: Option<f64>,
     /// Initial pheromone of every node but the goal.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tau0: Option<f64>,
     /// Initial pheromone of the goal node.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tau_goal: Option<f64>,
 }
 
@@ -113,8 +117,18 @@ impl ParamOverrides {
 }
 
 /// Parse the command line and run it.
+///
+/// A bad command line exits with status 1 like every other bad input (clap's own
+/// default is 2); `--help` and `--version` exit with 0.
 pub fn run() -> Result<ExitCode> {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            e.print()?;
+            return Ok(ExitCode::FAILURE);
+        }
+    };
     match cli.command {
         Some(Command::Plan(a)) => plan::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
