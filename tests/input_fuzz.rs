@@ -30,10 +30,13 @@ fn parse_guarded(text: &str) -> Result<Result<Scenario, String>, TestCaseError> 
     let (tx, rx) = mpsc::channel();
     let owned = text.to_owned();
     let t0 = Instant::now();
-    std::thread::spawn(move || {
-        let r = Scenario::from_toml_str(&owned, "fuzz.toml").map_err(|e| e.to_string());
-        let _ = tx.send(r);
-    });
+    std::thread::Builder::new()
+        .name("parse".into())
+        .spawn(move || {
+            let r = Scenario::from_toml_str(&owned, "fuzz.toml").map_err(|e| e.to_string());
+            let _ = tx.send(r);
+        })
+        .map_err(|e| TestCaseError::fail(format!("cannot start a thread: {e}")))?;
     match rx.recv_timeout(LIMIT) {
         Ok(r) => Ok(r),
         Err(mpsc::RecvTimeoutError::Timeout) => Err(TestCaseError::fail(format!(
