@@ -24,9 +24,9 @@ pub const MIN_DISTANCE_KM: f32 = 0.5;
 pub const MAX_DISTANCE_KM: f32 = 20_000.0;
 
 /// Radians of orbit per dragged pixel.
-const ORBIT_RAD_PER_PX: f32 = 0.006;
+pub const ORBIT_RAD_PER_PX: f32 = 0.006;
 /// Zoom speed: distance factor `exp(-wheel · ZOOM_PER_UNIT)`.
-const ZOOM_PER_UNIT: f32 = 0.002;
+pub const ZOOM_PER_UNIT: f32 = 0.002;
 
 /// A camera orbiting a target point.
 ///

@@ -129,25 +129,123 @@ fn camera_project_and_ray_agree() {
     assert!(s[0] < g[0], "start {s:?} left of goal {g:?}");
 }
 
+/// Angle difference wrapped into (−π, π], so a yaw check does not trip over the wrap.
+fn angle_diff(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(std::f32::consts::TAU);
+    if d > std::f32::consts::PI {
+        d - std::f32::consts::TAU
+    } else {
+        d
+    }
+}
+
+/// Guards the orbit, zoom and pan contract of [`OrbitCamera`]: a small drag turns yaw and pitch
+/// by exactly [`camera::ORBIT_RAD_PER_PX`] per pixel (right = clockwise, down = steeper), far drags
+/// stop exactly at [`camera::MIN_PITCH_RAD`] / [`camera::MAX_PITCH_RAD`], yaw stays wrapped,
+/// the wheel scales the distance by `exp(-wheel · ZOOM_PER_UNIT)` within
+/// [`camera::MIN_DISTANCE_KM`] / [`camera::MAX_DISTANCE_KM`], and a pan moves the ground with the mouse.
 #[test]
 fn camera_controls_stay_in_range() {
+    use camera::{
+        MAX_DISTANCE_KM, MAX_PITCH_RAD, MIN_DISTANCE_KM, MIN_PITCH_RAD, ORBIT_RAD_PER_PX,
+        ZOOM_PER_UNIT,
+    };
     let world = World::new(&Scenario::paper()).expect("world");
-    let mut cam = OrbitCamera::default_for(&world);
-    cam.orbit(0.0, 1e6);
-    assert!(cam.pitch_rad <= std::f32::consts::FRAC_PI_2);
-    cam.orbit(0.0, -1e6);
-    assert!(cam.pitch_rad > 0.0);
-    let d = cam.distance_km;
-    cam.zoom(100.0);
-    assert!(cam.distance_km < d, "scroll up zooms in");
-    let before = cam.target_km;
-    let mut top = OrbitCamera::top_down(&world);
-    top.pan(100.0, 0.0, [800.0, 600.0]);
+    let home = OrbitCamera::default_for(&world);
     assert!(
-        top.target_km[0] < OrbitCamera::top_down(&world).target_km[0],
+        home.pitch_rad > MIN_PITCH_RAD + 0.1 && home.pitch_rad < MAX_PITCH_RAD - 0.1,
+        "the default view is oblique: {}",
+        home.pitch_rad
+    );
+
+    // An ordinary small drag: 25 px right, 15 px down.
+    let mut cam = home;
+    cam.orbit(25.0, 15.0);
+    let dyaw = angle_diff(cam.yaw_rad, home.yaw_rad);
+    assert!(
+        (dyaw - -25.0 * ORBIT_RAD_PER_PX).abs() < 1e-5,
+        "drag right turns the eye clockwise by 25 px · {ORBIT_RAD_PER_PX} rad: Δyaw = {dyaw}"
+    );
+    let dpitch = cam.pitch_rad - home.pitch_rad;
+    assert!(
+        (dpitch - 15.0 * ORBIT_RAD_PER_PX).abs() < 1e-5,
+        "drag down raises the eye by 15 px · {ORBIT_RAD_PER_PX} rad: Δpitch = {dpitch}"
+    );
+    assert_eq!(
+        (cam.target_km, cam.distance_km),
+        (home.target_km, home.distance_km),
+        "orbiting keeps target and distance"
+    );
+    // The opposite drag comes back.
+    cam.orbit(-25.0, -15.0);
+    assert!(angle_diff(cam.yaw_rad, home.yaw_rad).abs() < 1e-5);
+    assert!((cam.pitch_rad - home.pitch_rad).abs() < 1e-5);
+
+    // Far drags stop exactly at the bounds, and come back from there at once.
+    cam.orbit(0.0, 1e6);
+    assert_eq!(cam.pitch_rad, MAX_PITCH_RAD, "far down: straight down");
+    cam.orbit(0.0, -1e6);
+    assert_eq!(
+        cam.pitch_rad, MIN_PITCH_RAD,
+        "far up: just above the horizon"
+    );
+    cam.orbit(0.0, 10.0);
+    assert!(
+        (cam.pitch_rad - (MIN_PITCH_RAD + 10.0 * ORBIT_RAD_PER_PX)).abs() < 1e-6,
+        "no wind-up past the bound: {}",
+        cam.pitch_rad
+    );
+    // Many turns of yaw stay wrapped into (−π, π] and land where the drag says.
+    let mut spun = home;
+    spun.orbit(10_000.0, 0.0);
+    assert!(
+        spun.yaw_rad > -std::f32::consts::PI && spun.yaw_rad <= std::f32::consts::PI,
+        "yaw wrapped: {}",
+        spun.yaw_rad
+    );
+    let want = home.yaw_rad - 10_000.0 * ORBIT_RAD_PER_PX;
+    assert!(
+        angle_diff(spun.yaw_rad, want).abs() < 1e-3,
+        "{} vs {want}",
+        spun.yaw_rad
+    );
+
+    // Zoom: one wheel step scales the distance by exp(∓wheel · ZOOM_PER_UNIT).
+    let mut z = home;
+    z.zoom(100.0);
+    let want = home.distance_km * (-100.0 * ZOOM_PER_UNIT).exp();
+    assert!(
+        (z.distance_km - want).abs() < 1e-4 * want,
+        "scroll up zooms in: {} vs {want}",
+        z.distance_km
+    );
+    z.zoom(-100.0);
+    assert!((z.distance_km - home.distance_km).abs() < 1e-4 * home.distance_km);
+    z.zoom(1e6);
+    assert_eq!(z.distance_km, MIN_DISTANCE_KM, "zoomed in to the limit");
+    z.zoom(-1e6);
+    assert_eq!(z.distance_km, MAX_DISTANCE_KM, "zoomed out to the limit");
+
+    // Pan straight down onto the map: the ground under the pointer follows it.
+    let vp = [800.0, 600.0];
+    let top = OrbitCamera::top_down(&world);
+    let ground = top.target_km.map(f64::from);
+    let before = top.project_km(ground, vp, 8.0).expect("centre visible");
+    for (dx, dy) in [(100.0, 0.0), (0.0, -60.0), (-40.0, 30.0)] {
+        let mut panned = top;
+        panned.pan(dx, dy, vp);
+        let after = panned.project_km(ground, vp, 8.0).expect("still visible");
+        assert!(
+            (after[0] - before[0] - dx).abs() < 0.5 && (after[1] - before[1] - dy).abs() < 0.5,
+            "drag by ({dx}, {dy}) px moved the ground from {before:?} to {after:?}"
+        );
+    }
+    let mut west = top;
+    west.pan(100.0, 0.0, vp);
+    assert!(
+        west.target_km[0] < top.target_km[0],
         "drag right moves the view west"
     );
-    let _ = before;
 }
 
 #[test]
