@@ -367,6 +367,61 @@ fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
     (sum as f64 / (3 * n) as f64, bad as f64 / n as f64)
 }
 
+/// Colour of the best path (the opaque line `SceneRenderer::set_overlays` draws over a dark halo).
+const BEST_PATH_COLOR: [u8; 3] = [255, 255, 255];
+/// How far above its points the best path is drawn (its `lift_km` in `set_overlays`).
+const BEST_PATH_LIFT_KM: f32 = 0.12;
+
+/// The fraction of sample points along `polyline` (every 3 px of its
+/// projection through `cam`, inside the image) with a pixel of `color` (±12 per channel)
+/// within 1 px, and the number of samples.
+fn polyline_coverage(
+    img: &image::RgbaImage,
+    cam: &OrbitCamera,
+    polyline: &[[f32; 3]],
+    lift_km: f32,
+    color: [u8; 3],
+) -> (f64, usize) {
+    let vp = [img.width() as f32, img.height() as f32];
+    let exag = ViewSettings::default().vertical_exaggeration;
+    let projected: Vec<Option<[f32; 2]>> = polyline
+        .iter()
+        .map(|p| cam.project_km([p[0], p[1], p[2] + lift_km].map(f64::from), vp, exag))
+        .collect();
+    let (mut hit, mut samples) = (0usize, 0usize);
+    for w in projected.windows(2) {
+        let (Some(a), Some(b)) = (w[0], w[1]) else {
+            continue;
+        };
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let steps = (len / 3.0).ceil().max(1.0) as usize;
+        for k in 0..steps {
+            let t = k as f32 / steps as f32;
+            let q = [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+            if !(2.0..vp[0] - 2.0).contains(&q[0]) || !(2.0..vp[1] - 2.0).contains(&q[1]) {
+                continue;
+            }
+            samples += 1;
+            let near = (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    close(
+                        pixel_at(img, [q[0] + dx as f32, q[1] + dy as f32]),
+                        color,
+                        12,
+                    )
+                })
+            });
+            if near {
+                hit += 1;
+            }
+        }
+    }
+    (hit as f64 / samples.max(1) as f64, samples)
+}
+
+/// Guards the whole 3D picture against `tests/snapshots/render_paper.png`, and (because the
+/// diff tolerance exceeds the path's pixel count) that the best path is drawn in
+/// [`BEST_PATH_COLOR`] where it projects, which fails once the path is left out.
 #[test]
 fn snapshot_paper_after_ten_iterations() {
     let Some(gpu) = gpu() else { return };
@@ -381,6 +436,41 @@ fn snapshot_paper_after_ten_iterations() {
         &overlays,
         &OrbitCamera::default_for(&world),
         [480, 300],
+    );
+    // The image diff below tolerates more changed pixels than the best path covers, so the
+    // path is checked on its own. Seen from the snapshot's oblique camera much of it is behind
+    // peaks or inside translucent cylinders, so the check looks straight down on the same
+    // overlays: the path's pixels have its colour along its projection, and lose it once the
+    // path is removed from the overlays.
+    let top = OrbitCamera::top_down(&world);
+    let best = overlays
+        .best
+        .clone()
+        .expect("a best path after 10 iterations");
+    let coverage = |o: &Overlays| {
+        let shot = render(gpu, &world, o, &top, [480, 300]);
+        polyline_coverage(&shot, &top, &best, BEST_PATH_LIFT_KM, BEST_PATH_COLOR)
+    };
+    let (drawn, samples) = coverage(&overlays);
+    assert!(
+        samples >= 50,
+        "the best path spans the view ({samples} samples)"
+    );
+    assert!(
+        drawn >= 0.8,
+        "the best path is drawn in {BEST_PATH_COLOR:?} along its projection: {:.1} % of {samples} \
+         samples (need 80 %)",
+        drawn * 100.0
+    );
+    let without = Overlays {
+        best: None,
+        ..overlays.clone()
+    };
+    let (absent, _) = coverage(&without);
+    assert!(
+        absent < 0.1,
+        "without the best path the check fails: {:.1} % of the samples still have its colour",
+        absent * 100.0
     );
     let path: PathBuf = [
         env!("CARGO_MANIFEST_DIR"),
