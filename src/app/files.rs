@@ -2,6 +2,7 @@
 //! can be shown, the "new scenario" template, and the modal windows (unsaved
 //! changes, path field, file errors).
 
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -20,18 +21,22 @@ pub enum Picked {
     Unavailable(String),
 }
 
-/// Whether dialogs are possible at all (a display server, and not switched off).
-fn dialog_blocker() -> Option<String> {
-    if std::env::var_os("IACA_NO_FILE_DIALOG").is_some() {
+/// Why no file dialog can be shown, or `None` when one can, judged from environment
+/// variables as `var` reports them: `IACA_NO_FILE_DIALOG` (any value) switches dialogs off;
+/// on Linux, neither `DISPLAY` nor `WAYLAND_DISPLAY` means there is no display server.
+pub fn dialog_blocker_in(var: impl Fn(&str) -> Option<OsString>) -> Option<String> {
+    if var("IACA_NO_FILE_DIALOG").is_some() {
         return Some("file dialogs are switched off (IACA_NO_FILE_DIALOG)".into());
     }
-    if cfg!(target_os = "linux")
-        && std::env::var_os("DISPLAY").is_none()
-        && std::env::var_os("WAYLAND_DISPLAY").is_none()
-    {
+    if cfg!(target_os = "linux") && var("DISPLAY").is_none() && var("WAYLAND_DISPLAY").is_none() {
         return Some("no display server for a file dialog".into());
     }
     None
+}
+
+/// [`dialog_blocker_in`] of this process's environment; the app reads it once at start.
+pub fn dialog_blocker() -> Option<String> {
+    dialog_blocker_in(|name| std::env::var_os(name))
 }
 
 /// rfd answers `None` both for "cancelled" and for "no portal and no zenity"; the latter
@@ -46,10 +51,10 @@ fn interpret(result: Option<PathBuf>, started: Instant) -> Picked {
     }
 }
 
-/// Ask for a scenario to open.
-pub fn pick_open() -> Picked {
-    if let Some(why) = dialog_blocker() {
-        return Picked::Unavailable(why);
+/// Ask for a scenario to open; `blocker` is why no dialog can be shown ([`dialog_blocker`]).
+pub fn pick_open(blocker: Option<&str>) -> Picked {
+    if let Some(why) = blocker {
+        return Picked::Unavailable(why.into());
     }
     let t = Instant::now();
     interpret(
@@ -61,10 +66,10 @@ pub fn pick_open() -> Picked {
     )
 }
 
-/// Ask where to save.
-pub fn pick_save(current: Option<&Path>, name: &str) -> Picked {
-    if let Some(why) = dialog_blocker() {
-        return Picked::Unavailable(why);
+/// Ask where to save; `blocker` as for [`pick_open`].
+pub fn pick_save(blocker: Option<&str>, current: Option<&Path>, name: &str) -> Picked {
+    if let Some(why) = blocker {
+        return Picked::Unavailable(why.into());
     }
     let mut d = rfd::FileDialog::new()
         .add_filter("Scenario (TOML)", &["toml"])

@@ -251,6 +251,8 @@ pub struct IacaApp {
     pending: Option<AppCommand>,
     /// The no-file-dialog fallback: a path field.
     path_prompt: Option<files::PathPrompt>,
+    /// Why no file dialog can be shown ([`files::dialog_blocker`], read once at start).
+    no_dialog: Option<String>,
     /// A file error to show in a window.
     error: Option<String>,
     /// Where the top view was last drawn (for picking and tests).
@@ -341,6 +343,7 @@ impl IacaApp {
             tool: Tool::Select,
             pending: None,
             path_prompt: None,
+            no_dialog: files::dialog_blocker(),
             error: None,
             top_tf: None,
             view3d_rect: None,
@@ -568,7 +571,7 @@ impl IacaApp {
                 }
                 AppCommand::OpenDialog => {
                     if self.guard(cmd.clone()) {
-                        match files::pick_open() {
+                        match files::pick_open(self.no_dialog.as_deref()) {
                             files::Picked::Path(p) => self.commands.push(AppCommand::Open(p)),
                             files::Picked::Cancelled => {}
                             files::Picked::Unavailable(why) => {
@@ -588,7 +591,11 @@ impl IacaApp {
                     None => self.commands.push(AppCommand::SaveAs),
                 },
                 AppCommand::SaveAs => {
-                    match files::pick_save(self.doc.path.as_deref(), &self.doc.scenario.name) {
+                    match files::pick_save(
+                        self.no_dialog.as_deref(),
+                        self.doc.path.as_deref(),
+                        &self.doc.scenario.name,
+                    ) {
                         files::Picked::Path(p) => self.commands.push(AppCommand::SaveTo(p)),
                         files::Picked::Cancelled => self.pending = None,
                         files::Picked::Unavailable(why) => {

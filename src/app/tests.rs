@@ -1,6 +1,8 @@
 //! UI tests with egui_kittest that drive the real app state: the worker thread,
 //! the panels and the commands (no GPU needed; the 3D view falls back to a notice).
 
+use std::ffi::OsString;
+
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
@@ -373,10 +375,124 @@ fn a_malformed_file_shows_the_cli_error_and_keeps_the_scenario() {
     );
 }
 
+/// A fake environment holding exactly `vars`, for [`super::files::dialog_blocker_in`].
+fn fake_env(vars: &'static [(&'static str, &'static str)]) -> impl Fn(&str) -> Option<OsString> {
+    move |name| {
+        vars.iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| OsString::from(v))
+    }
+}
+
+/// Guards the no-dialog detection: `IACA_NO_FILE_DIALOG` switches dialogs off even with a
+/// display (whatever its value), no display server blocks them on Linux, and X11 or Wayland
+/// alone allows them.
+#[test]
+fn file_dialog_detection_follows_the_environment() {
+    use super::files::dialog_blocker_in;
+    for switched_off in [
+        fake_env(&[("IACA_NO_FILE_DIALOG", "1"), ("DISPLAY", ":0")]),
+        fake_env(&[
+            ("IACA_NO_FILE_DIALOG", ""),
+            ("WAYLAND_DISPLAY", "wayland-0"),
+        ]),
+        fake_env(&[("IACA_NO_FILE_DIALOG", "0")]),
+    ] {
+        let why = dialog_blocker_in(switched_off).expect("the switch blocks dialogs");
+        assert!(
+            why.contains("IACA_NO_FILE_DIALOG"),
+            "the reason names it: {why}"
+        );
+    }
+    assert_eq!(dialog_blocker_in(fake_env(&[("DISPLAY", ":0")])), None);
+    assert_eq!(
+        dialog_blocker_in(fake_env(&[("WAYLAND_DISPLAY", "wayland-0")])),
+        None
+    );
+    let headless = dialog_blocker_in(fake_env(&[("HOME", "/root")]));
+    if cfg!(target_os = "linux") {
+        assert!(
+            headless.is_some_and(|w| w.contains("no display server")),
+            "Linux without a display server has no dialog"
+        );
+    } else {
+        assert_eq!(headless, None);
+    }
+}
+
+/// Set in the copy of the test binary that
+/// [`the_no_dialog_switch_is_read_from_the_environment`] starts.
+const CHILD_MARK: &str = "IACA_TEST_NO_DIALOG_CHILD";
+
+/// Guards that the process environment is the source of the switch and that the app reads
+/// it at start: a copy of this test binary (no environment changes inside this process, which
+/// would race other tests) is run with `DISPLAY` set, once with `IACA_NO_FILE_DIALOG=1`
+/// (dialogs off, in `files::dialog_blocker()` and in a new app) and once without (allowed).
+#[test]
+fn the_no_dialog_switch_is_read_from_the_environment() {
+    if std::env::var_os(CHILD_MARK).is_some() {
+        let blocker = super::files::dialog_blocker();
+        let h = harness();
+        assert_eq!(
+            h.state().no_dialog,
+            blocker,
+            "the app starts with the environment's answer"
+        );
+        if std::env::var_os("IACA_NO_FILE_DIALOG").is_some() {
+            assert!(
+                blocker
+                    .as_deref()
+                    .is_some_and(|w| w.contains("IACA_NO_FILE_DIALOG")),
+                "switched off: {blocker:?}"
+            );
+        } else {
+            assert_eq!(blocker, None, "a display and no switch: dialogs allowed");
+        }
+        return;
+    }
+    let module = module_path!().split_once("::").map_or("", |(_, m)| m);
+    let name = format!("{module}::the_no_dialog_switch_is_read_from_the_environment");
+    let exe = std::env::current_exe().expect("the test binary");
+    for switched_off in [true, false] {
+        let mut cmd = std::process::Command::new(&exe);
+        cmd.args([name.as_str(), "--exact", "--test-threads=1", "--nocapture"])
+            .env(CHILD_MARK, "1")
+            .env("DISPLAY", ":0")
+            .env_remove("WAYLAND_DISPLAY");
+        if switched_off {
+            cmd.env("IACA_NO_FILE_DIALOG", "1");
+        } else {
+            cmd.env_remove("IACA_NO_FILE_DIALOG");
+        }
+        let out = cmd.output().expect("run the test binary");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && stdout.contains(&format!("test {name} ... ok")),
+            "child with IACA_NO_FILE_DIALOG {}: {}\n{stdout}\n{}",
+            if switched_off { "set" } else { "unset" },
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// Guards the no-dialog fallback through the app's own mechanism: with the detection's answer
+/// for `IACA_NO_FILE_DIALOG=1` (a display present), File ▸ Save As… and Ctrl+O open the path
+/// field (saying why), and the typed path is written, then opened.
 #[test]
 fn without_a_file_dialog_a_path_field_is_offered() {
-    // SAFETY-free: set before the app runs any dialog; tests that open dialogs do not exist.
     let mut h = harness();
+    // What the app reads at start (see the_no_dialog_switch_is_read_from_the_environment);
+    // set here rather than in the environment, which is shared by the tests running alongside.
+    h.state_mut().no_dialog = super::files::dialog_blocker_in(fake_env(&[
+        ("IACA_NO_FILE_DIALOG", "1"),
+        ("DISPLAY", ":0"),
+    ]));
+    assert!(
+        h.state().no_dialog.is_some(),
+        "dialogs off, so no real dialog can open in a test"
+    );
+    let why = "file dialogs are switched off (IACA_NO_FILE_DIALOG): type a path instead.";
     h.run_steps(2);
     edit(
         &mut h,
@@ -384,17 +500,24 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     );
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("typed.toml");
-    h.state_mut().path_prompt = Some(super::files::PathPrompt::save(
-        "no file dialog could be shown",
-        None,
-        "paper",
-    ));
+
+    // Save As from the File menu.
+    h.get_by_label("File").click();
     h.run_steps(2);
+    h.get_by_label("Save As… Ctrl+Shift+S").click();
+    h.run_steps(3);
     assert!(
-        h.query_by_label_contains("no file dialog could be shown: type a path instead.")
-            .is_some()
+        h.query_by_label("Save scenario as").is_some(),
+        "the save path field"
     );
-    h.get_by_role_and_label(Role::TextInput, "Path").focus();
+    assert!(h.query_by_label_contains(why).is_some(), "it says why");
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(
+        field.value().as_deref(),
+        Some("paper.toml"),
+        "offers the name"
+    );
+    field.focus();
     h.run_steps(1);
     press_command(&mut h, egui::Key::A);
     h.event(egui::Event::Text(path.display().to_string()));
@@ -403,6 +526,42 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     h.run_steps(3);
     let saved = Scenario::load(&path).expect("saved through the path field");
     assert_eq!(saved.peaks.len(), 7);
+    assert_eq!(saved, h.state().doc.scenario);
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert!(!h.state().doc.dirty());
+    assert!(h.query_by_label("Save scenario as").is_none(), "closed");
+
+    // Open with Ctrl+O: the field starts in the current file's folder; Enter confirms.
+    let other = dir.path().join("maze.toml");
+    let maze = Scenario::from_toml_str(super::BUNDLED[2].1, "maze.toml").expect("maze");
+    maze.save(&other).expect("save maze");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.run_steps(3);
+    assert!(
+        h.query_by_label("Open scenario").is_some(),
+        "the open path field"
+    );
+    assert!(h.query_by_label_contains(why).is_some(), "it says why");
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(
+        field.value(),
+        Some(format!("{}/", dir.path().display())),
+        "starts in the folder of the current file"
+    );
+    field.focus();
+    h.run_steps(1);
+    h.event(egui::Event::Text("maze.toml".into()));
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc.scenario,
+        maze,
+        "opened through the path field"
+    );
+    assert_eq!(h.state().doc.path.as_deref(), Some(other.as_path()));
+    assert!(h.query_by_label("Open scenario").is_none(), "closed");
 }
 
 #[test]
