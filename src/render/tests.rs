@@ -129,25 +129,123 @@ fn camera_project_and_ray_agree() {
     assert!(s[0] < g[0], "start {s:?} left of goal {g:?}");
 }
 
+/// Angle difference wrapped into (−π, π], so a yaw check does not trip over the wrap.
+fn angle_diff(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(std::f32::consts::TAU);
+    if d > std::f32::consts::PI {
+        d - std::f32::consts::TAU
+    } else {
+        d
+    }
+}
+
+/// Guards the orbit, zoom and pan contract of [`OrbitCamera`]: a small drag turns yaw and pitch
+/// by exactly [`camera::ORBIT_RAD_PER_PX`] per pixel (right = clockwise, down = steeper), far drags
+/// stop exactly at [`camera::MIN_PITCH_RAD`] / [`camera::MAX_PITCH_RAD`], yaw stays wrapped,
+/// the wheel scales the distance by `exp(-wheel · ZOOM_PER_UNIT)` within
+/// [`camera::MIN_DISTANCE_KM`] / [`camera::MAX_DISTANCE_KM`], and a pan moves the ground with the mouse.
 #[test]
 fn camera_controls_stay_in_range() {
+    use camera::{
+        MAX_DISTANCE_KM, MAX_PITCH_RAD, MIN_DISTANCE_KM, MIN_PITCH_RAD, ORBIT_RAD_PER_PX,
+        ZOOM_PER_UNIT,
+    };
     let world = World::new(&Scenario::paper()).expect("world");
-    let mut cam = OrbitCamera::default_for(&world);
-    cam.orbit(0.0, 1e6);
-    assert!(cam.pitch_rad <= std::f32::consts::FRAC_PI_2);
-    cam.orbit(0.0, -1e6);
-    assert!(cam.pitch_rad > 0.0);
-    let d = cam.distance_km;
-    cam.zoom(100.0);
-    assert!(cam.distance_km < d, "scroll up zooms in");
-    let before = cam.target_km;
-    let mut top = OrbitCamera::top_down(&world);
-    top.pan(100.0, 0.0, [800.0, 600.0]);
+    let home = OrbitCamera::default_for(&world);
     assert!(
-        top.target_km[0] < OrbitCamera::top_down(&world).target_km[0],
+        home.pitch_rad > MIN_PITCH_RAD + 0.1 && home.pitch_rad < MAX_PITCH_RAD - 0.1,
+        "the default view is oblique: {}",
+        home.pitch_rad
+    );
+
+    // An ordinary small drag: 25 px right, 15 px down.
+    let mut cam = home;
+    cam.orbit(25.0, 15.0);
+    let dyaw = angle_diff(cam.yaw_rad, home.yaw_rad);
+    assert!(
+        (dyaw - -25.0 * ORBIT_RAD_PER_PX).abs() < 1e-5,
+        "drag right turns the eye clockwise by 25 px · {ORBIT_RAD_PER_PX} rad: Δyaw = {dyaw}"
+    );
+    let dpitch = cam.pitch_rad - home.pitch_rad;
+    assert!(
+        (dpitch - 15.0 * ORBIT_RAD_PER_PX).abs() < 1e-5,
+        "drag down raises the eye by 15 px · {ORBIT_RAD_PER_PX} rad: Δpitch = {dpitch}"
+    );
+    assert_eq!(
+        (cam.target_km, cam.distance_km),
+        (home.target_km, home.distance_km),
+        "orbiting keeps target and distance"
+    );
+    // The opposite drag comes back.
+    cam.orbit(-25.0, -15.0);
+    assert!(angle_diff(cam.yaw_rad, home.yaw_rad).abs() < 1e-5);
+    assert!((cam.pitch_rad - home.pitch_rad).abs() < 1e-5);
+
+    // Far drags stop exactly at the bounds, and come back from there at once.
+    cam.orbit(0.0, 1e6);
+    assert_eq!(cam.pitch_rad, MAX_PITCH_RAD, "far down: straight down");
+    cam.orbit(0.0, -1e6);
+    assert_eq!(
+        cam.pitch_rad, MIN_PITCH_RAD,
+        "far up: just above the horizon"
+    );
+    cam.orbit(0.0, 10.0);
+    assert!(
+        (cam.pitch_rad - (MIN_PITCH_RAD + 10.0 * ORBIT_RAD_PER_PX)).abs() < 1e-6,
+        "no wind-up past the bound: {}",
+        cam.pitch_rad
+    );
+    // Many turns of yaw stay wrapped into (−π, π] and land where the drag says.
+    let mut spun = home;
+    spun.orbit(10_000.0, 0.0);
+    assert!(
+        spun.yaw_rad > -std::f32::consts::PI && spun.yaw_rad <= std::f32::consts::PI,
+        "yaw wrapped: {}",
+        spun.yaw_rad
+    );
+    let want = home.yaw_rad - 10_000.0 * ORBIT_RAD_PER_PX;
+    assert!(
+        angle_diff(spun.yaw_rad, want).abs() < 1e-3,
+        "{} vs {want}",
+        spun.yaw_rad
+    );
+
+    // Zoom: one wheel step scales the distance by exp(∓wheel · ZOOM_PER_UNIT).
+    let mut z = home;
+    z.zoom(100.0);
+    let want = home.distance_km * (-100.0 * ZOOM_PER_UNIT).exp();
+    assert!(
+        (z.distance_km - want).abs() < 1e-4 * want,
+        "scroll up zooms in: {} vs {want}",
+        z.distance_km
+    );
+    z.zoom(-100.0);
+    assert!((z.distance_km - home.distance_km).abs() < 1e-4 * home.distance_km);
+    z.zoom(1e6);
+    assert_eq!(z.distance_km, MIN_DISTANCE_KM, "zoomed in to the limit");
+    z.zoom(-1e6);
+    assert_eq!(z.distance_km, MAX_DISTANCE_KM, "zoomed out to the limit");
+
+    // Pan straight down onto the map: the ground under the pointer follows it.
+    let vp = [800.0, 600.0];
+    let top = OrbitCamera::top_down(&world);
+    let ground = top.target_km.map(f64::from);
+    let before = top.project_km(ground, vp, 8.0).expect("centre visible");
+    for (dx, dy) in [(100.0, 0.0), (0.0, -60.0), (-40.0, 30.0)] {
+        let mut panned = top;
+        panned.pan(dx, dy, vp);
+        let after = panned.project_km(ground, vp, 8.0).expect("still visible");
+        assert!(
+            (after[0] - before[0] - dx).abs() < 0.5 && (after[1] - before[1] - dy).abs() < 0.5,
+            "drag by ({dx}, {dy}) px moved the ground from {before:?} to {after:?}"
+        );
+    }
+    let mut west = top;
+    west.pan(100.0, 0.0, vp);
+    assert!(
+        west.target_km[0] < top.target_km[0],
         "drag right moves the view west"
     );
-    let _ = before;
 }
 
 #[test]
@@ -269,6 +367,61 @@ fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
     (sum as f64 / (3 * n) as f64, bad as f64 / n as f64)
 }
 
+/// Colour of the best path (the opaque line `SceneRenderer::set_overlays` draws over a dark halo).
+const BEST_PATH_COLOR: [u8; 3] = [255, 255, 255];
+/// How far above its points the best path is drawn (its `lift_km` in `set_overlays`).
+const BEST_PATH_LIFT_KM: f32 = 0.12;
+
+/// The fraction of sample points along `polyline` (every 3 px of its
+/// projection through `cam`, inside the image) with a pixel of `color` (±12 per channel)
+/// within 1 px, and the number of samples.
+fn polyline_coverage(
+    img: &image::RgbaImage,
+    cam: &OrbitCamera,
+    polyline: &[[f32; 3]],
+    lift_km: f32,
+    color: [u8; 3],
+) -> (f64, usize) {
+    let vp = [img.width() as f32, img.height() as f32];
+    let exag = ViewSettings::default().vertical_exaggeration;
+    let projected: Vec<Option<[f32; 2]>> = polyline
+        .iter()
+        .map(|p| cam.project_km([p[0], p[1], p[2] + lift_km].map(f64::from), vp, exag))
+        .collect();
+    let (mut hit, mut samples) = (0usize, 0usize);
+    for w in projected.windows(2) {
+        let (Some(a), Some(b)) = (w[0], w[1]) else {
+            continue;
+        };
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let steps = (len / 3.0).ceil().max(1.0) as usize;
+        for k in 0..steps {
+            let t = k as f32 / steps as f32;
+            let q = [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+            if !(2.0..vp[0] - 2.0).contains(&q[0]) || !(2.0..vp[1] - 2.0).contains(&q[1]) {
+                continue;
+            }
+            samples += 1;
+            let near = (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    close(
+                        pixel_at(img, [q[0] + dx as f32, q[1] + dy as f32]),
+                        color,
+                        12,
+                    )
+                })
+            });
+            if near {
+                hit += 1;
+            }
+        }
+    }
+    (hit as f64 / samples.max(1) as f64, samples)
+}
+
+/// Guards the whole 3D picture against `tests/snapshots/render_paper.png`, and (because the
+/// diff tolerance exceeds the path's pixel count) that the best path is drawn in
+/// [`BEST_PATH_COLOR`] where it projects, which fails once the path is left out.
 #[test]
 fn snapshot_paper_after_ten_iterations() {
     let Some(gpu) = gpu() else { return };
@@ -282,6 +435,41 @@ fn snapshot_paper_after_ten_iterations() {
         &overlays,
         &OrbitCamera::default_for(&world),
         [480, 300],
+    );
+    // The image diff below tolerates more changed pixels than the best path covers, so the
+    // path is checked on its own. Seen from the snapshot's oblique camera much of it is behind
+    // peaks or inside translucent cylinders, so the check looks straight down on the same
+    // overlays: the path's pixels have its colour along its projection, and lose it once the
+    // path is removed from the overlays.
+    let top = OrbitCamera::top_down(&world);
+    let best = overlays
+        .best
+        .clone()
+        .expect("a best path after 10 iterations");
+    let coverage = |o: &Overlays| {
+        let shot = render(gpu, &world, o, &top, [480, 300]);
+        polyline_coverage(&shot, &top, &best, BEST_PATH_LIFT_KM, BEST_PATH_COLOR)
+    };
+    let (drawn, samples) = coverage(&overlays);
+    assert!(
+        samples >= 50,
+        "the best path spans the view ({samples} samples)"
+    );
+    assert!(
+        drawn >= 0.8,
+        "the best path is drawn in {BEST_PATH_COLOR:?} along its projection: {:.1} % of {samples} \
+         samples (need 80 %)",
+        drawn * 100.0
+    );
+    let without = Overlays {
+        best: None,
+        ..overlays.clone()
+    };
+    let (absent, _) = coverage(&without);
+    assert!(
+        absent < 0.1,
+        "without the best path the check fails: {:.1} % of the samples still have its colour",
+        absent * 100.0
     );
     let path: PathBuf = [
         env!("CARGO_MANIFEST_DIR"),
