@@ -417,8 +417,9 @@ fn grid<'de, D: Deserializer<'de>>(d: D) -> Result<[u32; 2], D::Error> {
     exact(d, "[nx, ny]")
 }
 
-/// The bytes of `path` if it is a regular file of at most [`MAX_SCENARIO_BYTES`].
-fn read_limited(path: &Path) -> Result<Vec<u8>, ScenarioError> {
+/// The bytes of `path` if it is a regular file of at most [`MAX_SCENARIO_BYTES`]
+/// (scenario files, and the plans `iaca check --plan` reads).
+pub fn read_limited(path: &Path) -> Result<Vec<u8>, ScenarioError> {
     let io = |error| ScenarioError::Io {
         path: path.to_owned(),
         error,

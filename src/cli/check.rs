@@ -102,7 +102,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
 
 /// `iaca check SCENARIO --plan PLAN.json`: every violated rule, or "valid".
 fn check_plan(world: &World, scenario: &Path, plan_path: &Path) -> Result<ExitCode> {
-    let text = read_text(plan_path)?;
+    let text = read_text(plan_path, "plan")?;
     let plan: PlanRecord = serde_json::from_str(&text).map_err(|e| {
         anyhow!(
             "{}:{}:{}: not a plan in the `iaca plan --json` schema: {}",

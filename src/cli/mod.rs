@@ -174,36 +174,23 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
     }
 }
 
-/// Largest plan file `iaca check --plan` reads.
-pub const MAX_PLAN_BYTES: u64 = 16 * 1024 * 1024;
-
-/// Read a text file named on the command line (a plan), refusing at once what is
-/// not a regular file (a FIFO would block, `/dev/zero` never ends) or is larger
-/// than [`MAX_PLAN_BYTES`].
-pub fn read_text(path: &Path) -> Result<String> {
-    use std::io::Read as _;
-    let meta = std::fs::metadata(path).with_context(|| format!("{}", path.display()))?;
-    if !meta.is_file() {
-        bail!("{}: not a regular file", path.display());
-    }
-    if meta.len() > MAX_PLAN_BYTES {
-        bail!(
-            "{}: {} bytes, larger than the limit of {MAX_PLAN_BYTES} bytes (16 MiB)",
-            path.display(),
-            meta.len()
-        );
-    }
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_PLAN_BYTES + 1).read_to_string(&mut text))
-        .with_context(|| format!("{}", path.display()))?;
-    if text.len() as u64 > MAX_PLAN_BYTES {
-        bail!(
-            "{}: grew past the limit of 16 MiB while being read",
-            path.display()
-        );
-    }
-    Ok(text)
+/// Read a text file named on the command line (a plan) under the scenario files'
+/// rules: a regular file of at most 16 MiB, refused at once otherwise (a FIFO would
+/// block, `/dev/zero` never ends).
+pub fn read_text(path: &Path, what: &str) -> Result<String> {
+    use iaca::ScenarioError as E;
+    let name = path.display();
+    let bytes = iaca::scenario::read_limited(path).map_err(|e| match e {
+        E::NotAFile { kind, .. } => {
+            anyhow::anyhow!("{name}: cannot read the {what}: it is {kind}, not a regular file")
+        }
+        E::TooLarge { size, .. } => anyhow::anyhow!(
+            "{name}: cannot read the {what}: it is larger than the 16 MiB limit ({size} bytes)"
+        ),
+        E::Io { error, .. } => anyhow::anyhow!("{name}: cannot read the {what}: {error}"),
+        other => other.into(),
+    })?;
+    String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{name}: the {what} is not UTF-8 text"))
 }
 
 /// Write `text` to `path`, or to stdout when `path` is `-`.
