@@ -37,7 +37,7 @@ pub mod world;
 pub use colony::{BestPath, Colony, IterationReport, ParamChange, TourView, Variant};
 pub use error::{Invalid, KeyPath, Location, ParamError, PlanError, SaveError, ScenarioError};
 pub use params::ColonyParams;
-pub use plan::{Algorithm, PlanOutcome, plan};
+pub use plan::{Algorithm, PlanOutcome, plan, plan_with};
 pub use scenario::Scenario;
 pub use terrain::Terrain;
 pub use world::{BlockReason, NodeId, World};

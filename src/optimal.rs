@@ -60,24 +60,26 @@ pub enum Answer {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exhausted {
     /// More conflict nodes were needed than [`Budget::max_conflict_nodes`].
-    ConflictNodes,
+    ConflictNodes {
+        /// The limit.
+        limit: usize,
+    },
     /// A refinement round expanded more than [`Budget::max_expanded_states`] states.
-    States,
+    States {
+        /// The limit.
+        limit: u64,
+    },
 }
 
 impl fmt::Display for Exhausted {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::ConflictNodes => write!(
-                f,
-                "more than {} conflict nodes needed",
-                Budget::default().max_conflict_nodes
-            ),
-            Self::States => write!(
-                f,
-                "a refinement round expanded more than {} states",
-                Budget::default().max_expanded_states
-            ),
+            Self::ConflictNodes { limit } => {
+                write!(f, "more than {limit} conflict nodes needed")
+            }
+            Self::States { limit } => {
+                write!(f, "a refinement round expanded more than {limit} states")
+            }
         }
     }
 }
@@ -193,7 +195,9 @@ pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
             Search::Exhausted => {
                 return Answer::Unknown {
                     lower_bound_km,
-                    exhausted: Exhausted::States,
+                    exhausted: Exhausted::States {
+                        limit: budget.max_expanded_states,
+                    },
                 };
             }
             Search::None => return Answer::NoPath,
@@ -222,7 +226,9 @@ pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
             if conflicts.count >= max_conflicts {
                 return Answer::Unknown {
                     lower_bound_km,
-                    exhausted: Exhausted::ConflictNodes,
+                    exhausted: Exhausted::ConflictNodes {
+                        limit: max_conflicts,
+                    },
                 };
             }
             // A repeated node cannot already be a conflict node: the search forbids that.

@@ -107,11 +107,30 @@ pub fn plan(
     seed: u64,
     heuristic: Option<&Arc<Heuristic>>,
 ) -> Result<PlanOutcome, PlanError> {
+    plan_with(
+        world,
+        algorithm,
+        params,
+        seed,
+        heuristic,
+        &optimal::Budget::default(),
+    )
+}
+
+/// [`plan`] with the exact search's [`Budget`](optimal::Budget) given (used by `optimal` only).
+pub fn plan_with(
+    world: &Arc<World>,
+    algorithm: Algorithm,
+    params: &ColonyParams,
+    seed: u64,
+    heuristic: Option<&Arc<Heuristic>>,
+    budget: &optimal::Budget,
+) -> Result<PlanOutcome, PlanError> {
     let t0 = Instant::now();
     let mut optimum_unknown = false;
     let (nodes, best_per_iteration_km) = match algorithm {
         Algorithm::Optimal => {
-            let answer = optimal::shortest_path(world);
+            let answer = optimal::shortest_path_with(world, budget);
             optimum_unknown = answer.found().is_none();
             match answer {
                 optimal::Answer::Found(o) => (o.nodes, Vec::new()),

@@ -3,7 +3,7 @@
 //! limits; it does not use the [`World`]'s precomputed masks), so that tests can
 //! hold every planner to the rules, and `iaca check --plan` can judge any plan.
 //!
-//! It shares only the [`tolerance`](crate::tolerance) with the planners: every
+//! It shares only the [`tolerance`] with the planners: every
 //! limit is compared through the same functions.
 //!
 //! Numbering: nodes are numbered from 0 (the start); leg `k` (from 1) flies from

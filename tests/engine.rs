@@ -156,6 +156,14 @@ fn local_update_lowers_the_pheromone_of_entered_nodes() {
 
 #[test]
 fn every_returned_path_is_feasible_and_never_shorter_than_the_optimum() {
+    // Runs out of 12 that must find a path (measured: easy 12/12/12, maze 8/8/0,
+    // paper 12/12/7 for iaca/former-iaca/aca at 15 iterations), so that the checks
+    // below cannot pass because nothing was found.
+    let at_least = |name: &str, alg: Variant| match (name, alg) {
+        ("infeasible", _) | ("maze", Variant::Aca) => 0,
+        ("maze", _) | ("paper", Variant::Aca) => 5,
+        _ => 10,
+    };
     for (name, w) in shipped() {
         let answer = optimal::shortest_path(&w);
         assert!(answer.found().is_some(), "{name}: optimum unknown");
@@ -172,17 +180,19 @@ fn every_returned_path_is_feasible_and_never_shorter_than_the_optimum() {
                 iterations: 15,
                 ..w.scenario().colony.clone()
             };
+            let mut found = 0;
             for seed in 0..12 {
                 let r = plan(&w, Algorithm::Colony(alg), &params, seed, None).expect("plan");
                 if !r.found() {
                     continue;
                 }
+                found += 1;
                 assert_eq!(
                     verify::check_path(&w, &r.nodes),
                     Ok(()),
                     "{name} {alg:?} seed {seed}"
                 );
-                let o = opt.as_ref().unwrap_or_else(|| {
+                let o = opt.unwrap_or_else(|| {
                     panic!("{name}: a colony found a path the exact search missed")
                 });
                 let l = r.length_km.expect("length");
@@ -193,6 +203,10 @@ fn every_returned_path_is_feasible_and_never_shorter_than_the_optimum() {
                 );
                 assert!(r.length_3d_km.expect("3d") >= l);
             }
+            assert!(
+                found >= at_least(&name, alg),
+                "{name} {alg:?}: only {found}/12 runs found a path"
+            );
         }
     }
 }
@@ -227,10 +241,8 @@ fn the_colony_finds_paths_on_the_paper_scenario() {
     let s = stats::summarize(Algorithm::Colony(Variant::Iaca), &runs);
     assert!(s.found >= 7, "IACA found a path in only {}/8 runs", s.found);
     let opt = optimal::shortest_path(&w).length_km().expect("a path");
-    assert!(
-        (110.0..=120.0).contains(&opt),
-        "optimum {opt} outside 110–120 km"
-    );
+    // Pinned, as the CLI test pins it: `iaca check scenarios/paper.toml`.
+    assert_eq!(format!("{opt:.2}"), "110.71");
     assert!(s.mean_km.expect("mean") < 1.5 * opt);
 }
 

@@ -54,7 +54,14 @@ fn a_path_exactly_as_long_as_the_range_is_flown() {
             assert_eq!(verify::check_path(&w, &r.nodes), Ok(()), "{alg}");
         }
     }
-    let r = plan(&w, "iaca".parse().expect("name"), &w.scenario().colony, 1, None).expect("plan");
+    let r = plan(
+        &w,
+        "iaca".parse().expect("name"),
+        &w.scenario().colony,
+        1,
+        None,
+    )
+    .expect("plan");
     assert!(r.found(), "the IACA finds the only path within range");
 
     let w = Arc::new(corridor(3.0 - BEYOND).world().expect("valid"));
@@ -90,7 +97,9 @@ fn low(ceiling_km: f64, shear_top_km: Option<f64>) -> Scenario {
 fn flying_at_the_ceiling_is_allowed() {
     let w = low(0.3, None).world().expect("at the ceiling: valid");
     assert_eq!(w.blocked_count(), 0);
-    let err = low(0.3 - BEYOND, None).world().expect_err("above the ceiling");
+    let err = low(0.3 - BEYOND, None)
+        .world()
+        .expect_err("above the ceiling");
     assert!(err.to_string().contains("above the ceiling"), "{err}");
 }
 
@@ -101,7 +110,10 @@ fn the_top_and_the_rim_of_a_cylinder_are_inside() {
     let axis = w.node_at(10, 10).expect("node");
     let rim = w.node_at(13, 10).expect("node");
     let outside = w.node_at(14, 10).expect("node");
-    assert!(w.is_blocked(axis), "top: 0.30000000000000004 km counts as at 0.3 km");
+    assert!(
+        w.is_blocked(axis),
+        "top: 0.30000000000000004 km counts as at 0.3 km"
+    );
     assert!(w.is_blocked(rim), "rim");
     assert!(!w.is_blocked(outside));
     let opt = optimal::shortest_path(&w);
@@ -136,7 +148,9 @@ fn slope(max_climb_deg: f64, max_dive_deg: f64) -> Scenario {
 }
 
 fn angle_deg(w: &World, a: u32, b: u32) -> f64 {
-    ((w.altitude_km(b) - w.altitude_km(a)) / 1.0).atan().to_degrees()
+    ((w.altitude_km(b) - w.altitude_km(a)) / 1.0)
+        .atan()
+        .to_degrees()
 }
 
 #[test]

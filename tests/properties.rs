@@ -48,13 +48,15 @@ prop_compose! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 300, max_global_rejects: 100_000, ..ProptestConfig::default() })]
 
     #[test]
     fn planners_agree_with_the_rules_and_the_optimum(s in scenario(), seed in 0u64..1000) {
-        // Start or goal blocked, or both on one node: not a planning problem.
-        let Ok(w) = s.world() else { return Ok(()) };
-        let w = Arc::new(w);
+        // Start or goal blocked, or both on one node: not a planning problem, so
+        // rejected (proptest draws another; 300 valid cases run).
+        let w = s.world();
+        prop_assume!(w.is_ok());
+        let w = Arc::new(w.expect("checked"));
         let answer = optimal::shortest_path(&w);
         prop_assert!(answer.found().is_some(), "optimum unknown on a {}-node grid", w.node_count());
         if let Some(o) = answer.path() {

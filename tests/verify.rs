@@ -132,7 +132,10 @@ fn a_revisited_node() {
             first: 1,
         }
     });
-    reports(&p, |v| matches!(v, Violation::Turn { index: 2, angle_deg, .. } if (angle_deg - 180.0).abs() < 1e-9));
+    reports(
+        &p,
+        |v| matches!(v, Violation::Turn { index: 2, angle_deg, .. } if (angle_deg - 180.0).abs() < 1e-9),
+    );
 }
 
 #[test]
@@ -151,7 +154,11 @@ fn a_node_inside_a_wind_shear_cylinder() {
         matches!(v, Violation::NodeBlocked { index: 1, node: [2, 5], block: Block::WindShear { index: 0, distance_km, radius_km, .. } }
             if *distance_km == 0.0 && *radius_km == 0.6)
     });
-    assert!(v.to_vec().iter().any(|v| v.to_string().contains("wind_shear[0]")));
+    assert!(
+        v.to_vec()
+            .iter()
+            .any(|v| v.to_string().contains("wind_shear[0]"))
+    );
 }
 
 #[test]
@@ -309,9 +316,15 @@ fn a_plan_whose_found_flag_contradicts_its_nodes() {
     let w = world();
     let mut r = record(&w, &straight());
     r.found = Some(false);
-    assert!(matches!(verify::check_plan(&w, &r)[..], [Violation::Found { .. }]));
+    assert!(matches!(
+        verify::check_plan(&w, &r)[..],
+        [Violation::Found { .. }]
+    ));
     let mut r = record(&w, &[]);
     r.nodes.clear();
     r.found = Some(true);
-    assert!(matches!(verify::check_plan(&w, &r)[..], [Violation::Found { .. }]));
+    assert!(matches!(
+        verify::check_plan(&w, &r)[..],
+        [Violation::Found { .. }]
+    ));
 }

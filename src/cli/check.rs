@@ -10,7 +10,7 @@ use clap::Args;
 use iaca::plan::PlanRecord;
 use iaca::{BlockReason, World, optimal, verify};
 
-use super::{load_scenario, read_text};
+use super::{ExactBudget, load_scenario, read_text};
 
 /// Arguments of `iaca check`.
 #[derive(Debug, Args)]
@@ -21,13 +21,15 @@ pub struct CheckArgs {
     /// scenario's rules instead of describing the scenario. Exit 0 when valid, 1 when not.
     #[arg(long, value_name = "PLAN.json")]
     plan: Option<PathBuf>,
+    #[command(flatten)]
+    budget: ExactBudget,
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let s = load_scenario(&args.scenario)?;
     let world = World::new(&s)?;
     if let Some(plan) = &args.plan {
-        return check_plan(&world, &args.scenario, plan);
+        return check_plan(&world, &args.scenario, plan, &args.budget.budget());
     }
     let (mut ceiling, mut shear) = (0usize, 0usize);
     for n in 0..world.node_count() as u32 {
@@ -96,12 +98,20 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         c.tau0,
         c.tau_goal
     );
-    println!("optimum    {}", optimal::shortest_path(&world));
+    println!(
+        "optimum    {}",
+        optimal::shortest_path_with(&world, &args.budget.budget())
+    );
     Ok(ExitCode::SUCCESS)
 }
 
 /// `iaca check SCENARIO --plan PLAN.json`: every violated rule, or "valid".
-fn check_plan(world: &World, scenario: &Path, plan_path: &Path) -> Result<ExitCode> {
+fn check_plan(
+    world: &World,
+    scenario: &Path,
+    plan_path: &Path,
+    budget: &optimal::Budget,
+) -> Result<ExitCode> {
     let text = read_text(plan_path, "plan")?;
     let plan: PlanRecord = serde_json::from_str(&text).map_err(|e| {
         anyhow!(
@@ -113,7 +123,7 @@ fn check_plan(world: &World, scenario: &Path, plan_path: &Path) -> Result<ExitCo
         )
     })?;
     let mut violations = verify::check_plan(world, &plan);
-    let answer = optimal::shortest_path(world);
+    let answer = optimal::shortest_path_with(world, budget);
     if plan.nodes.is_empty()
         && plan.found != Some(true)
         && let optimal::Answer::Found(o) = &answer

@@ -12,7 +12,7 @@ use iaca::{Algorithm, Variant, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use super::{ParamOverrides, load_scenario, write_output};
+use super::{ExactBudget, ParamOverrides, load_scenario, write_output};
 
 /// Arguments of `iaca compare`.
 #[derive(Debug, Args)]
@@ -40,6 +40,8 @@ pub struct CompareArgs {
     json: Option<PathBuf>,
     #[command(flatten)]
     params: ParamOverrides,
+    #[command(flatten)]
+    budget: ExactBudget,
 }
 
 #[derive(Serialize)]
@@ -79,13 +81,21 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
+    let budget = args.budget.budget();
     let t0 = Instant::now();
     let mut table: Vec<AlgorithmStats> = Vec::new();
     for &alg in &args.algorithms {
         bar.set_message(alg.name());
-        let runs = pool.install(|| {
-            stats::monte_carlo(&world, alg, &params, args.runs, args.seed, &|| bar.inc(1))
-        })?;
+        let runs = if alg == Algorithm::Optimal {
+            // Deterministic: one search stands for every run.
+            let one = iaca::plan_with(&world, alg, &params, args.seed, None, &budget)?;
+            bar.inc(u64::from(args.runs));
+            vec![one; args.runs as usize]
+        } else {
+            pool.install(|| {
+                stats::monte_carlo(&world, alg, &params, args.runs, args.seed, &|| bar.inc(1))
+            })?
+        };
         table.push(stats::summarize(alg, &runs));
     }
     bar.finish_and_clear();
@@ -127,7 +137,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         match table.iter().find(|t| t.algorithm == Algorithm::Optimal) {
             Some(t) => (t.min_km, t.unknown > 0),
             None => {
-                let answer = iaca::optimal::shortest_path(&world);
+                let answer = iaca::optimal::shortest_path_with(&world, &budget);
                 (answer.length_km(), answer.found().is_none())
             }
         };

@@ -45,6 +45,30 @@ struct OpenArgs {
     scenario: PathBuf,
 }
 
+/// The exact search's budget (`optimal`, and the optimum shown by `check`, `plan`
+/// and `compare`); past it the optimum is reported as unknown.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct ExactBudget {
+    /// Most states one refinement round of the exact search may expand.
+    #[arg(long, default_value_t = iaca::optimal::Budget::default().max_expanded_states,
+          value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+    exact_max_states: u64,
+    /// Most conflict nodes the exact search may carry in its state (0 to 128).
+    #[arg(long, default_value_t = iaca::optimal::Budget::default().max_conflict_nodes as u64,
+          value_parser = clap::value_parser!(u64).range(0..=128))]
+    exact_max_conflicts: u64,
+}
+
+impl ExactBudget {
+    /// As the engine's type.
+    pub fn budget(&self) -> iaca::optimal::Budget {
+        iaca::optimal::Budget {
+            max_conflict_nodes: self.exact_max_conflicts as usize,
+            max_expanded_states: self.exact_max_states,
+        }
+    }
+}
+
 /// Overrides of every colony parameter; unset flags keep the scenario's values.
 ///
 /// Every flag takes negative numbers (`--xi -0.5`), so that out-of-range values reach

@@ -7,9 +7,9 @@ use std::sync::Arc;
 use anyhow::Result;
 use clap::Args;
 use iaca::plan::PlanRecord;
-use iaca::{Algorithm, World, optimal, plan};
+use iaca::{Algorithm, World, optimal, plan_with};
 
-use super::{ParamOverrides, load_scenario, write_output};
+use super::{ExactBudget, ParamOverrides, load_scenario, write_output};
 
 /// Arguments of `iaca plan`.
 #[derive(Debug, Args)]
@@ -27,13 +27,16 @@ pub struct PlanArgs {
     json: Option<PathBuf>,
     #[command(flatten)]
     params: ParamOverrides,
+    #[command(flatten)]
+    budget: ExactBudget,
 }
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
     let world = Arc::new(World::new(&scenario)?);
-    let out = plan(&world, args.algorithm, &params, args.seed, None)?;
+    let budget = args.budget.budget();
+    let out = plan_with(&world, args.algorithm, &params, args.seed, None, &budget)?;
 
     if let Some(path) = &args.json {
         let json = PlanRecord::new(&world, &out);
@@ -78,7 +81,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 out.nodes.len()
             );
             if args.algorithm != Algorithm::Optimal {
-                match optimal::shortest_path(&world) {
+                match optimal::shortest_path_with(&world, &budget) {
                     optimal::Answer::Found(opt) => println!(
                         "optimum    {:.2} km (this path is {:+.2} % longer)",
                         opt.length_km,
