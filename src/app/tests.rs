@@ -713,3 +713,32 @@ fn run_to_end_finishes_the_run_and_reset_starts_over() {
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 0);
 }
+
+/// The status line tells the exact search's three answers apart: a proved "no path"
+/// is not the same as an optimum the budget could not settle.
+#[test]
+fn the_status_line_says_when_the_optimum_is_unknown() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("No path yet · optimum 110.71 km")
+            .is_some()
+    );
+    let doc = &mut h.state_mut().doc;
+    doc.optimum = None;
+    doc.optimum_km = None;
+    doc.optimum_found = None;
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("optimum unknown (exact search budget ran out)")
+            .is_some(),
+        "unknown optimum not shown"
+    );
+    h.state_mut().doc.optimum_found = Some(false);
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("No feasible path exists (exact search)")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("optimum unknown").is_none());
+}
