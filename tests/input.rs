@@ -423,6 +423,7 @@ fn negative_numbers_in_flags_reach_validation() {
             "--tau-min -0.5: must be in (0.0, ∞)",
         ),
         (vec!["--q0", "-2.5"], "--q0 -2.5: must be in [0.0, 1.0]"),
+        (vec!["--xi", "-inf"], "--xi -inf: must be in (0.0, 1.0)"),
     ];
     for (flags, message) in cases {
         for cmd in ["plan", "compare"] {

@@ -83,37 +83,37 @@ pub struct ParamOverrides {
     #[arg(long, allow_negative_numbers = true)]
     ants: Option<u32>,
     /// Local pheromone decay ξ, in (0, 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     xi: Option<f64>,
     /// Pheromone volatility ρ, in (0, 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     rho: Option<f64>,
     /// Pheromone strength Q.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     q: Option<f64>,
     /// Lower pheromone bound.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     tau_min: Option<f64>,
     /// Upper pheromone bound.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     tau_max: Option<f64>,
     /// Distance weight w of eq. (7), in (0, 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     w: Option<f64>,
     /// Pheromone importance α.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     alpha: Option<f64>,
     /// Heuristic importance β.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     beta: Option<f64>,
     /// Exploitation threshold q0, in [0, 1].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     q0: Option<f64>,
     /// Initial pheromone of every node but the goal.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     tau0: Option<f64>,
     /// Initial pheromone of the goal node.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     tau_goal: Option<f64>,
 }
 
