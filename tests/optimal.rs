@@ -76,8 +76,7 @@ fn revisits(nodes: &[NodeId]) -> bool {
 }
 
 /// The scenario the reliability issue reported: every command failed on it.
-#[test]
-fn a_relaxed_path_that_must_revisit_is_refined_to_the_simple_optimum() {
+fn reported_maze() -> World {
     let mut s = flat(
         [11, 11],
         [11.0, 11.0],
@@ -91,7 +90,12 @@ fn a_relaxed_path_that_must_revisit_is_refined_to_the_simple_optimum() {
     );
     s.mission.start_km = [10.0, 7.0];
     s.mission.goal_km = [5.0, 8.0];
-    let w = s.world().expect("valid");
+    s.world().expect("valid")
+}
+
+#[test]
+fn a_relaxed_path_that_must_revisit_is_refined_to_the_simple_optimum() {
+    let w = reported_maze();
     let relaxed = relaxed_walk(&w).expect("a relaxed walk");
     assert!(
         revisits(&relaxed),
@@ -339,20 +343,7 @@ fn mazes_that_need_the_refinement_match_the_brute_force_search() {
 #[test]
 fn a_budget_too_small_gives_unknown_not_an_error() {
     // The reported maze needs conflict nodes; with none allowed the answer is unknown.
-    let mut s = flat(
-        [11, 11],
-        [11.0, 11.0],
-        60.0,
-        vec![
-            shear(7.0, 6.0, 1.0),
-            shear(4.0, 3.0, 1.0),
-            shear(4.0, 6.0, 1.0),
-            shear(9.0, 8.0, 1.0),
-        ],
-    );
-    s.mission.start_km = [10.0, 7.0];
-    s.mission.goal_km = [5.0, 8.0];
-    let w = s.world().expect("valid");
+    let w = reported_maze();
     let tight = Budget {
         max_conflict_nodes: 0,
         ..Budget::default()
