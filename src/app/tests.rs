@@ -742,3 +742,115 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
     );
     assert!(h.query_by_label_contains("optimum unknown").is_none());
 }
+
+// ---- 3D view: wheel zoom and editing, framing, double-click ----
+
+/// The 3D view's rect and camera (the default one until the user moved it).
+fn view3d(h: &Harness<'static, IacaApp>) -> (egui::Rect, crate::render::OrbitCamera) {
+    let app = h.state();
+    let rect = app.view3d_rect.expect("3D view laid out");
+    let cam = app.state.camera.unwrap_or_else(|| {
+        crate::render::OrbitCamera::default_fitted(&app.doc.world, [rect.width(), rect.height()])
+    });
+    (rect, cam)
+}
+
+/// The ground point (km) under a screen position of the 3D view.
+fn ground_under(h: &Harness<'static, IacaApp>, pos: egui::Pos2) -> Option<[f64; 2]> {
+    let (rect, cam) = view3d(h);
+    let app = h.state();
+    super::view3d::pick_ground(
+        &app.doc.world,
+        &cam,
+        [pos.x - rect.left(), pos.y - rect.top()],
+        [rect.width(), rect.height()],
+        app.state.exaggeration,
+    )
+}
+
+/// Pointer to `pos`, then `notches` mouse-wheel notches (positive = away from the
+/// user), one frame each, as a real wheel sends them.
+fn wheel(
+    h: &mut Harness<'static, IacaApp>,
+    pos: egui::Pos2,
+    notches: i32,
+    modifiers: egui::Modifiers,
+) {
+    h.event(egui::Event::PointerMoved(pos));
+    h.step();
+    if modifiers != egui::Modifiers::NONE {
+        h.event(egui::Event::ModifiersChanged(modifiers));
+        h.step();
+    }
+    for _ in 0..notches.abs() {
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Line,
+            delta: egui::vec2(0.0, notches.signum() as f32),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+            modifiers,
+        });
+        h.step();
+    }
+    if modifiers != egui::Modifiers::NONE {
+        h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+        h.step();
+    }
+    settle(h);
+}
+
+/// A point of the 3D view over open ground (no object under it).
+fn open_ground_pos(h: &Harness<'static, IacaApp>) -> egui::Pos2 {
+    let (rect, _) = view3d(h);
+    for (fx, fy) in [
+        (0.35, 0.6),
+        (0.65, 0.6),
+        (0.4, 0.45),
+        (0.6, 0.7),
+        (0.3, 0.7),
+    ] {
+        let pos = rect.lerp_inside(egui::vec2(fx, fy));
+        if let Some(g) = ground_under(h, pos)
+            && super::interact::hit_test(h.state(), g, 1.5).is_none()
+        {
+            return pos;
+        }
+    }
+    panic!("no open ground in the 3D view");
+}
+
+/// Guards the wheel zoom: one notch is a steady 10 % towards the point under the mouse.
+#[test]
+fn wheel_notches_zoom_the_3d_view_by_ten_percent_about_the_mouse() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = open_ground_pos(&h);
+    let (_, cam0) = view3d(&h);
+    let g0 = ground_under(&h, pos).expect("ground under the mouse");
+    let scenario = h.state().doc.scenario.clone();
+    wheel(&mut h, pos, 5, egui::Modifiers::NONE);
+    let (_, cam1) = view3d(&h);
+    let ratio = cam1.distance_km / cam0.distance_km;
+    assert!(
+        (ratio / 0.9f32.powi(5) - 1.0).abs() < 0.01,
+        "5 notches in scale the distance by {ratio}, not 0.9^5"
+    );
+    let g1 = ground_under(&h, pos).expect("ground under the mouse");
+    assert!(
+        (g1[0] - g0[0]).hypot(g1[1] - g0[1]) < 0.5,
+        "the ground point under the mouse stays: {g0:?} -> {g1:?}"
+    );
+    wheel(&mut h, pos, -10, egui::Modifiers::NONE);
+    let (_, cam2) = view3d(&h);
+    let ratio = cam2.distance_km / cam1.distance_km;
+    assert!(
+        (ratio / 0.9f32.powi(-10) - 1.0).abs() < 0.01,
+        "10 notches out scale the distance by {ratio}, not 0.9^-10"
+    );
+    let g2 = ground_under(&h, pos).expect("ground under the mouse");
+    assert!(
+        (g2[0] - g0[0]).hypot(g2[1] - g0[1]) < 0.5,
+        "the ground point under the mouse stays: {g0:?} -> {g2:?}"
+    );
+    assert_eq!(h.state().doc.scenario, scenario, "zooming edits nothing");
+}

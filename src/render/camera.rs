@@ -27,6 +27,8 @@ pub const MAX_DISTANCE_KM: f32 = 20_000.0;
 pub const ORBIT_RAD_PER_PX: f32 = 0.006;
 /// Zoom speed: distance factor `exp(-wheel · ZOOM_PER_UNIT)`.
 pub const ZOOM_PER_UNIT: f32 = 0.002;
+/// Distance factor of one wheel notch towards the scene (10 % closer).
+pub const ZOOM_PER_NOTCH: f32 = 0.9;
 
 /// A camera orbiting a target point.
 ///
@@ -125,6 +127,27 @@ impl OrbitCamera {
     pub fn zoom(&mut self, wheel_delta: f32) {
         self.distance_km = (self.distance_km * (-wheel_delta * ZOOM_PER_UNIT).exp())
             .clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+    }
+
+    /// Zoom by `notches` wheel notches (positive = closer, each [`ZOOM_PER_NOTCH`]) about the
+    /// point `anchor_km` (z not exaggerated): the eye and the target scale towards it, so the
+    /// point stays under the same pixel. Without an anchor, zoom towards the target.
+    pub fn zoom_at(&mut self, notches: f32, anchor_km: Option<[f64; 3]>, exaggeration: f32) {
+        let old = self.distance_km;
+        let new = (old * ZOOM_PER_NOTCH.powf(notches)).clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+        self.distance_km = new;
+        let Some(a) = anchor_km else {
+            return;
+        };
+        let f = new / old.max(1e-6);
+        let e = if exaggeration.abs() > 1e-6 {
+            exaggeration
+        } else {
+            1.0
+        };
+        let a = Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32 * e);
+        let t = a + (self.target_render(e) - a) * f;
+        self.target_km = [t.x, t.y, t.z / e];
     }
 
     /// Pan by a drag of `(dx, dy)` pixels in a viewport of `viewport_px`: the ground follows the mouse.
