@@ -61,6 +61,67 @@ pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
     Some([c[0] + size_km(app, sel)?, c[1]])
 }
 
+/// Size factor of one wheel notch over the selected object.
+pub const WHEEL_SCALE_PER_NOTCH: f64 = 1.1;
+
+/// Whether `p` (km) is on the object `sel`, by the same rule as [`hit_test`].
+pub fn is_over(app: &IacaApp, sel: Selection, p: [f64; 2], tol_km: f64) -> bool {
+    let s = &app.doc.scenario;
+    let d = |c: [f64; 2]| (p[0] - c[0]).hypot(p[1] - c[1]);
+    match sel {
+        Selection::Peak(i) => s.peaks.get(i).is_some_and(|pk| {
+            d(pk.center_km) <= (0.35 * pk.spread_km[0].min(pk.spread_km[1])).max(tol_km)
+        }),
+        Selection::WindShear(i) => s
+            .wind_shears
+            .get(i)
+            .is_some_and(|w| d(w.center_km) <= w.radius_km.max(tol_km)),
+        Selection::Start | Selection::Goal => {
+            center_km(app, sel).is_some_and(|c| d(c) <= tol_km * 1.5)
+        }
+    }
+}
+
+/// This frame's mouse-wheel input in notches (positive = away from the user) and the
+/// modifiers held. Read from the raw events: egui's `smooth_scroll_delta` spreads a
+/// notch over several frames (each of which would be its own edit) and turns
+/// Shift+wheel into horizontal scrolling.
+pub fn wheel_notches(ui: &Ui) -> (f32, egui::Modifiers) {
+    let line = ui
+        .ctx()
+        .options(|o| o.input_options.line_scroll_speed)
+        .max(1.0);
+    ui.input(|i| {
+        let mut notches = 0.0;
+        let mut mods = i.modifiers;
+        for e in &i.events {
+            if let egui::Event::MouseWheel {
+                unit,
+                delta,
+                phase: egui::TouchPhase::Move,
+                modifiers,
+                ..
+            } = e
+            {
+                let per = match unit {
+                    egui::MouseWheelUnit::Line => 1.0,
+                    egui::MouseWheelUnit::Point => 1.0 / line,
+                    egui::MouseWheelUnit::Page => i.viewport_rect().height() / line,
+                };
+                // Some platforms send Shift+wheel as horizontal scrolling.
+                let d = if modifiers.shift {
+                    delta.x + delta.y
+                } else {
+                    delta.y
+                };
+                notches += d * per;
+                mods |= *modifiers;
+            }
+        }
+        (notches, mods)
+    })
+}
+
 /// The object under `p` (km); `tol_km` is the pick tolerance (a few pixels).
 pub fn hit_test(app: &IacaApp, p: [f64; 2], tol_km: f64) -> Option<Selection> {
     let s = &app.doc.scenario;
@@ -205,35 +266,34 @@ pub fn edit_input(
         }
         consumed = true;
     }
-    // Wheel over an object: resize it (Shift: change its height).
+    // Wheel over the selected object: resize it (Shift: change its height). Over
+    // anything else the wheel is left to the view (the 3D view zooms).
     if resp.hovered()
         && let Some(g) = ground
+        && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = app.selection
+        && is_over(app, sel, g, tol_km)
     {
+        let (notches, _) = wheel_notches(ui);
         let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        if scroll != 0.0
-            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) =
-                hit_test(app, g, tol_km)
-        {
-            // One wheel notch is about 50 points of smooth scrolling.
+        let edit = if modifiers.shift && scroll != 0.0 {
             let step = f64::from(scroll) / 50.0;
-            let edit = if modifiers.shift {
-                let h = match sel {
-                    Selection::Peak(i) => app.doc.scenario.peaks.get(i).map(|p| p.height_km),
-                    Selection::WindShear(i) => {
-                        app.doc.scenario.wind_shears.get(i).map(|w| w.height_km)
-                    }
-                    _ => None,
-                };
-                h.map(|h| {
-                    Edit::SetHeight(sel, ((h + 0.1 * step).max(0.0) * 1000.0).round() / 1000.0)
-                })
-            } else {
-                Some(Edit::Scale(sel, 1.1f64.powf(step)))
+            let h = match sel {
+                Selection::Peak(i) => app.doc.scenario.peaks.get(i).map(|p| p.height_km),
+                Selection::WindShear(i) => app.doc.scenario.wind_shears.get(i).map(|w| w.height_km),
+                _ => None,
             };
-            if let Some(e) = edit {
-                app.selection = Some(sel);
-                app.commands.push(AppCommand::Edit(e));
-            }
+            h.map(|h| Edit::SetHeight(sel, ((h + 0.1 * step).max(0.0) * 1000.0).round() / 1000.0))
+        } else if !modifiers.shift && notches != 0.0 {
+            // Each notch 10 % larger (away from the user) or smaller.
+            Some(Edit::Scale(
+                sel,
+                WHEEL_SCALE_PER_NOTCH.powf(f64::from(notches)),
+            ))
+        } else {
+            None
+        };
+        if let Some(e) = edit {
+            app.commands.push(AppCommand::Edit(e));
             consumed = true;
         }
     }

@@ -854,3 +854,83 @@ fn wheel_notches_zoom_the_3d_view_by_ten_percent_about_the_mouse() {
     );
     assert_eq!(h.state().doc.scenario, scenario, "zooming edits nothing");
 }
+/// Where a ground point (km) shows in the 3D view.
+fn screen_of(h: &Harness<'static, IacaApp>, p: [f64; 2]) -> egui::Pos2 {
+    let (rect, cam) = view3d(h);
+    let app = h.state();
+    let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
+    let q = cam
+        .project_km(
+            [p[0], p[1], z],
+            [rect.width(), rect.height()],
+            app.state.exaggeration,
+        )
+        .expect("in front of the camera");
+    egui::pos2(rect.left() + q[0], rect.top() + q[1])
+}
+
+/// A primary click at `pos` (move there, press, release).
+fn click_at(h: &mut Harness<'static, IacaApp>, pos: egui::Pos2) {
+    h.event(egui::Event::PointerMoved(pos));
+    h.step();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        });
+        h.step();
+    }
+    settle(h);
+}
+
+/// Peak 2 (5.3 km at (60.9, 63.2)) on the screen of the 3D view, checked to be what is picked there.
+fn peak2_pos(h: &Harness<'static, IacaApp>) -> egui::Pos2 {
+    let pos = screen_of(h, h.state().doc.scenario.peaks[2].center_km);
+    let g = ground_under(h, pos).expect("ground under peak 2");
+    assert_eq!(
+        super::interact::hit_test(h.state(), g, 1.5),
+        Some(super::edit::Selection::Peak(2)),
+        "peak 2 is under {pos:?}"
+    );
+    pos
+}
+
+/// Guards that the wheel over an unselected object zooms (and edits nothing), and
+/// only over the selected object resizes it.
+#[test]
+fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = peak2_pos(&h);
+    let before = h.state().doc.scenario.clone();
+    let (_, cam0) = view3d(&h);
+    wheel(&mut h, pos, 3, egui::Modifiers::NONE);
+    assert_eq!(
+        h.state().doc.scenario,
+        before,
+        "the wheel over an unselected peak edits nothing"
+    );
+    assert_eq!(h.state().undo.undo_len(), 0);
+    let (_, cam1) = view3d(&h);
+    let ratio = cam1.distance_km / cam0.distance_km;
+    assert!(
+        (ratio / 0.9f32.powi(3) - 1.0).abs() < 0.01,
+        "it zooms instead (distance × {ratio})"
+    );
+    // Select the peak: now the wheel over it resizes it, and the camera stays.
+    let pos = peak2_pos(&h);
+    click_at(&mut h, pos);
+    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    wheel(&mut h, pos, 2, egui::Modifiers::NONE);
+    let after = h.state().doc.scenario.clone();
+    let want = before.peaks[2].spread_km[0] * 1.1f64.powi(2);
+    assert!(
+        (after.peaks[2].spread_km[0] - want).abs() < 1e-6,
+        "two notches over the selected peak: spread {} → {}, want {want}",
+        before.peaks[2].spread_km[0],
+        after.peaks[2].spread_km[0]
+    );
+    assert_eq!(view3d(&h).1, cam1, "resizing does not zoom");
+}

@@ -42,7 +42,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         cam.pan(delta.x, delta.y, viewport);
     }
     if resp.hovered() && !edited {
-        let (notches, _) = wheel_notches(ui);
+        let (notches, _) = interact::wheel_notches(ui);
         if notches != 0.0 {
             // Zoom towards the ground point under the mouse, which stays under it.
             let anchor = resp.hover_pos().and_then(ground_at).map(|g| {
@@ -112,46 +112,6 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     {
         super::topview::hover_box(app, &super::topview::tooltip_painter(ui), pos, g);
     }
-}
-
-/// This frame's mouse-wheel input in notches (positive = away from the user) and the
-/// modifiers held. Read from the raw events: egui's `smooth_scroll_delta` spreads a
-/// notch over several frames (each of which would be its own edit) and turns
-/// Shift+wheel into horizontal scrolling.
-pub fn wheel_notches(ui: &Ui) -> (f32, egui::Modifiers) {
-    let line = ui
-        .ctx()
-        .options(|o| o.input_options.line_scroll_speed)
-        .max(1.0);
-    ui.input(|i| {
-        let mut notches = 0.0;
-        let mut mods = i.modifiers;
-        for e in &i.events {
-            if let egui::Event::MouseWheel {
-                unit,
-                delta,
-                phase: egui::TouchPhase::Move,
-                modifiers,
-                ..
-            } = e
-            {
-                let per = match unit {
-                    egui::MouseWheelUnit::Line => 1.0,
-                    egui::MouseWheelUnit::Point => 1.0 / line,
-                    egui::MouseWheelUnit::Page => i.viewport_rect().height() / line,
-                };
-                // Some platforms send Shift+wheel as horizontal scrolling.
-                let d = if modifiers.shift {
-                    delta.x + delta.y
-                } else {
-                    delta.y
-                };
-                notches += d * per;
-                mods |= *modifiers;
-            }
-        }
-        (notches, mods)
-    })
 }
 
 /// The default 3/4 view, fitted to this view's size.
