@@ -63,6 +63,8 @@ pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
 
 /// Size factor of one wheel notch over the selected object.
 pub const WHEEL_SCALE_PER_NOTCH: f64 = 1.1;
+/// Height change of one Shift+wheel notch over the selected object, km.
+pub const WHEEL_HEIGHT_KM_PER_NOTCH: f64 = 0.1;
 
 /// Whether `p` (km) is on the object `sel`, by the same rule as [`hit_test`].
 pub fn is_over(app: &IacaApp, sel: Selection, p: [f64; 2], tol_km: f64) -> bool {
@@ -273,24 +275,26 @@ pub fn edit_input(
         && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = app.selection
         && is_over(app, sel, g, tol_km)
     {
-        let (notches, _) = wheel_notches(ui);
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        let edit = if modifiers.shift && scroll != 0.0 {
-            let step = f64::from(scroll) / 50.0;
+        // egui turns Shift+wheel into horizontal scrolling: read the raw notches.
+        let (notches, mods) = wheel_notches(ui);
+        let edit = if notches == 0.0 {
+            None
+        } else if mods.shift {
             let h = match sel {
                 Selection::Peak(i) => app.doc.scenario.peaks.get(i).map(|p| p.height_km),
                 Selection::WindShear(i) => app.doc.scenario.wind_shears.get(i).map(|w| w.height_km),
                 _ => None,
             };
-            h.map(|h| Edit::SetHeight(sel, ((h + 0.1 * step).max(0.0) * 1000.0).round() / 1000.0))
-        } else if !modifiers.shift && notches != 0.0 {
+            h.map(|h| {
+                let new = h + WHEEL_HEIGHT_KM_PER_NOTCH * f64::from(notches);
+                Edit::SetHeight(sel, (new.max(0.0) * 1000.0).round() / 1000.0)
+            })
+        } else {
             // Each notch 10 % larger (away from the user) or smaller.
             Some(Edit::Scale(
                 sel,
                 WHEEL_SCALE_PER_NOTCH.powf(f64::from(notches)),
             ))
-        } else {
-            None
         };
         if let Some(e) = edit {
             app.commands.push(AppCommand::Edit(e));

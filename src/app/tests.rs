@@ -934,3 +934,35 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
     );
     assert_eq!(view3d(&h).1, cam1, "resizing does not zoom");
 }
+
+/// Guards Shift+wheel over the selected object: it changes the height (0.1 km a notch), nothing else.
+#[test]
+fn shift_wheel_changes_the_selected_peaks_height() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = peak2_pos(&h);
+    click_at(&mut h, pos);
+    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    let before = h.state().doc.scenario.clone();
+    let (_, cam0) = view3d(&h);
+    wheel(&mut h, pos, 3, egui::Modifiers::SHIFT);
+    let after = h.state().doc.scenario.clone();
+    assert!(
+        (after.peaks[2].height_km - (before.peaks[2].height_km + 0.3)).abs() < 1e-9,
+        "three Shift+wheel notches raise peak 2 by 0.3 km: {} → {}",
+        before.peaks[2].height_km,
+        after.peaks[2].height_km
+    );
+    assert_eq!(after.peaks[2].spread_km, before.peaks[2].spread_km);
+    assert_eq!(
+        view3d(&h).1,
+        cam0,
+        "Shift+wheel over the selection does not zoom"
+    );
+    wheel(&mut h, pos, -1, egui::Modifiers::SHIFT);
+    assert!(
+        (h.state().doc.scenario.peaks[2].height_km - (before.peaks[2].height_km + 0.2)).abs()
+            < 1e-9,
+        "one notch back lowers it by 0.1 km"
+    );
+}
