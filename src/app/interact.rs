@@ -29,6 +29,56 @@ pub struct Drag {
     pub kind: DragKind,
 }
 
+/// Wheel edits on one object closer together than this (s) are one gesture.
+pub const WHEEL_GESTURE_S: f64 = 0.6;
+
+/// A wheel gesture under way: its edits make one undo step, as a drag does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WheelGesture {
+    /// The object the wheel edits.
+    selection: Selection,
+    /// Time of its latest notch (egui's input time, s).
+    last_s: f64,
+}
+
+fn wheel_gesture_id() -> egui::Id {
+    egui::Id::unique("iaca-wheel-gesture")
+}
+
+/// End the wheel gesture under way, if any: its edits become one undo step. The
+/// step is closed before anything else asked for this frame.
+fn end_wheel_gesture(app: &mut IacaApp, ui: &Ui) {
+    let open = ui.data_mut(|d| {
+        let g = d.get_temp::<WheelGesture>(wheel_gesture_id());
+        d.remove::<WheelGesture>(wheel_gesture_id());
+        g
+    });
+    if open.is_some() {
+        app.commands.insert(0, AppCommand::EndDrag);
+    }
+}
+
+/// A wheel edit on `sel` at `now_s`: open a gesture (one undo step) or go on with it.
+fn wheel_gesture_edit(app: &mut IacaApp, ui: &Ui, sel: Selection, now_s: f64) {
+    let open = ui.data(|d| d.get_temp::<WheelGesture>(wheel_gesture_id()));
+    if open.is_none_or(|g| g.selection != sel) {
+        end_wheel_gesture(app, ui);
+        app.commands.push(AppCommand::BeginDrag);
+    }
+    ui.data_mut(|d| {
+        d.insert_temp(
+            wheel_gesture_id(),
+            WheelGesture {
+                selection: sel,
+                last_s: now_s,
+            },
+        )
+    });
+    // Close it once the wheel has rested, even if no other input comes.
+    ui.ctx()
+        .request_repaint_after(std::time::Duration::from_secs_f64(WHEEL_GESTURE_S + 0.05));
+}
+
 /// Round to 0.1 km so that saved files stay tidy.
 fn tidy(v: f64) -> f64 {
     (v * 10.0).round() / 10.0
@@ -174,6 +224,19 @@ pub fn edit_input(
         .input(|i| i.pointer.latest_pos())
         .filter(|_| active)
         .and_then(ground_at);
+    // A wheel gesture ends when the wheel rests, or at any other action.
+    let now_s = ui.input(|i| i.time);
+    if let Some(g) = ui.data(|d| d.get_temp::<WheelGesture>(wheel_gesture_id())) {
+        let other = ui.input(|i| {
+            i.pointer.any_pressed()
+                || i.events
+                    .iter()
+                    .any(|e| matches!(e, egui::Event::Key { pressed: true, .. }))
+        });
+        if other || now_s - g.last_s > WHEEL_GESTURE_S || app.selection != Some(g.selection) {
+            end_wheel_gesture(app, ui);
+        }
+    }
     // Drag start: a handle of the selection, else an object, picked where the button went
     // down (egui reports a drag only once the pointer has moved a little).
     if resp.drag_started_by(PointerButton::Primary)
@@ -297,6 +360,7 @@ pub fn edit_input(
             ))
         };
         if let Some(e) = edit {
+            wheel_gesture_edit(app, ui, sel, now_s);
             app.commands.push(AppCommand::Edit(e));
             consumed = true;
         }

@@ -966,3 +966,40 @@ fn shift_wheel_changes_the_selected_peaks_height() {
         "one notch back lowers it by 0.1 km"
     );
 }
+
+/// Guards that one wheel gesture is one undo step, as a drag is: three notches on
+/// the selected peak undo at once, back to the exact original scenario.
+#[test]
+fn a_wheel_gesture_is_one_undo_step() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = peak2_pos(&h);
+    click_at(&mut h, pos);
+    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    let before = h.state().doc.scenario.clone();
+    wheel(&mut h, pos, 3, egui::Modifiers::NONE);
+    let after = h.state().doc.scenario.clone();
+    assert_ne!(after, before, "the notches resized the peak");
+    assert_eq!(h.state().undo.undo_len(), 1, "three notches, one undo step");
+    // A later gesture is a step of its own.
+    h.run_steps(4);
+    wheel(&mut h, pos, 1, egui::Modifiers::SHIFT);
+    assert_eq!(h.state().undo.undo_len(), 2, "a new gesture, a new step");
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc.scenario,
+        after,
+        "undo takes back the height notch"
+    );
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().doc.scenario,
+        before,
+        "undo restores the exact original scenario"
+    );
+    assert_eq!(h.state().undo.undo_len(), 0);
+}
