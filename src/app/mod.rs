@@ -550,7 +550,15 @@ impl IacaApp {
                     }
                 }
                 AppCommand::CameraTopDown => {
-                    self.state.camera = Some(OrbitCamera::top_down(&self.doc.world))
+                    // Fitted to the 3D pane's own size, so a narrow pane shows the whole map.
+                    let vp = self
+                        .view3d_rect
+                        .map_or([1500.0, 1000.0], |r| [r.width(), r.height()]);
+                    self.state.camera = Some(OrbitCamera::top_down_fitted(
+                        &self.doc.world,
+                        vp,
+                        self.state.exaggeration,
+                    ))
                 }
                 AppCommand::CameraReset => self.state.camera = None,
                 AppCommand::Open(ref path) => {

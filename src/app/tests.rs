@@ -1003,3 +1003,75 @@ fn a_wheel_gesture_is_one_undo_step() {
     );
     assert_eq!(h.state().undo.undo_len(), 0);
 }
+
+/// The map's four corners (on the terrain) and the start, as the 3D view shows them,
+/// each checked to lie inside the 3D pane.
+#[track_caller]
+fn assert_map_framed(h: &Harness<'static, IacaApp>, what: &str) {
+    if let Err(e) = map_framed(h) {
+        panic!("{what}: {e}");
+    }
+}
+
+/// Whether the map's corners and the start show inside the 3D pane; else which does not.
+fn map_framed(h: &Harness<'static, IacaApp>) -> Result<(), String> {
+    let (rect, cam) = view3d(h);
+    let app = h.state();
+    let s = &app.doc.scenario;
+    let [ex, ey] = s.space.extent_km;
+    let mut points = vec![("corner", [0.0, 0.0]), ("corner", [ex, 0.0])];
+    points.extend([("corner", [0.0, ey]), ("corner", [ex, ey])]);
+    points.push(("start", s.mission.start_km));
+    for (name, p) in points {
+        let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
+        let q = cam
+            .project_km(
+                [p[0], p[1], z],
+                [rect.width(), rect.height()],
+                app.state.exaggeration,
+            )
+            .expect("in front of the camera");
+        let on_screen = egui::pos2(rect.left() + q[0], rect.top() + q[1]);
+        if !rect.contains(on_screen) {
+            return Err(format!(
+                "the {name} {p:?} shows at {on_screen:?}, outside the 3D pane {rect:?}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Guards that Reset, Top-down (after Reset) and Fit frame the whole map in the
+/// 3D pane's own aspect, the start included.
+#[test]
+fn reset_top_down_and_fit_frame_the_whole_map() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.get_by_label("Reset view").click();
+    h.run_steps(2);
+    assert_map_framed(&h, "Reset view");
+    h.get_by_label("Top-down").click();
+    h.run_steps(2);
+    assert!(h.state().state.camera.is_some(), "Top-down set a camera");
+    assert_map_framed(&h, "Top-down after Reset view");
+    // Zoomed in and turned, Fit brings the whole map back, looking the same way.
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 12, egui::Modifiers::NONE);
+    let (rect, _) = view3d(&h);
+    drag(
+        &mut h,
+        rect.lerp_inside(egui::vec2(0.5, 0.5)),
+        rect.lerp_inside(egui::vec2(0.6, 0.3)),
+    );
+    let (_, turned) = view3d(&h);
+    assert!(map_framed(&h).is_err(), "zoomed in, the map is cut off");
+    h.get_by_label("Fit").click();
+    h.run_steps(2);
+    assert_map_framed(&h, "Fit");
+    let (_, fitted) = view3d(&h);
+    assert_eq!(
+        (fitted.yaw_rad, fitted.pitch_rad),
+        (turned.yaw_rad, turned.pitch_rad),
+        "Fit keeps the viewing direction"
+    );
+}

@@ -90,6 +90,17 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         highlight(app, ui, rect, &cam, sel);
     }
     legend(app, ui, rect);
+    // Fit, over the view's top-right corner, beside Top-down and Reset view in the panel.
+    let fit_rect = Rect::from_min_size(rect.right_top() + vec2(-62.0, 10.0), vec2(50.0, 24.0));
+    let mut bar = ui.new_child(egui::UiBuilder::new().max_rect(fit_rect));
+    if bar
+        .add_sized(fit_rect.size(), egui::Button::new("Fit"))
+        .on_hover_text("Frame the whole map, looking the same way")
+        .clicked()
+    {
+        cam.fit(&app.doc.world, viewport, exaggeration);
+        app.state.camera = Some(cam);
+    }
     if app.iterations_done() == 0 && !app.playing {
         let p = ui.painter_at(rect);
         let at = rect.center_bottom() - vec2(0.0, 40.0);

@@ -116,6 +116,68 @@ impl OrbitCamera {
         }
     }
 
+    /// Straight down onto the whole area, north up, backed off just enough that the whole
+    /// area and both pillar heads fit a viewport of this size (any aspect).
+    pub fn top_down_fitted(world: &World, viewport_px: [f32; 2], exaggeration: f32) -> Self {
+        let mut cam = Self::top_down(world);
+        cam.fit(world, viewport_px, exaggeration);
+        cam
+    }
+
+    /// Frame the whole area: look at its centre from the present direction (yaw and
+    /// pitch kept), at the least distance where the task-space box and both pillar heads
+    /// fit a viewport of this size.
+    pub fn fit(&mut self, world: &World, viewport_px: [f32; 2], exaggeration: f32) {
+        let s = world.scenario();
+        let [ex, ey] = s.space.extent_km;
+        self.target_km = [
+            0.5 * ex as f32,
+            0.5 * ey as f32,
+            0.1 * s.space.ceiling_km as f32,
+        ];
+        let (z0, z1) = (s.space.base_altitude_km, s.space.ceiling_km);
+        let top = super::mesh::marker_top_km(world);
+        let mut points: Vec<[f64; 3]> = Vec::new();
+        for z in [z0, z1] {
+            for [x, y] in [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]] {
+                points.push([x * ex, y * ey, z]);
+            }
+        }
+        for n in [world.start(), world.goal()] {
+            let [x, y] = world.node_pos_km(n);
+            points.push([x, y, top]);
+        }
+        let vp = [viewport_px[0].max(1.0), viewport_px[1].max(1.0)];
+        let fits = |d: f32| {
+            let cam = Self {
+                distance_km: d,
+                ..*self
+            };
+            points.iter().all(|&p| {
+                cam.project_km(p, vp, exaggeration).is_some_and(|q| {
+                    (0.01 * vp[0]..0.99 * vp[0]).contains(&q[0])
+                        && (0.03 * vp[1]..0.97 * vp[1]).contains(&q[1])
+                })
+            })
+        };
+        // Bracket the least fitting distance, then bisect.
+        let radius = 0.5 * (ex as f32).hypot(ey as f32).max(1e-3);
+        let mut hi = radius;
+        while !fits(hi) && hi < MAX_DISTANCE_KM {
+            hi *= 2.0;
+        }
+        let mut lo = (0.5 * hi).max(MIN_DISTANCE_KM);
+        while fits(lo) && lo > MIN_DISTANCE_KM {
+            hi = lo;
+            lo = (0.5 * lo).max(MIN_DISTANCE_KM);
+        }
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if fits(mid) { hi = mid } else { lo = mid }
+        }
+        self.distance_km = hi.clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+    }
+
     /// Orbit by a mouse drag of `(dx, dy)` pixels (right/down positive).
     pub fn orbit(&mut self, dx_px: f32, dy_px: f32) {
         self.yaw_rad = wrap_angle(self.yaw_rad - dx_px * ORBIT_RAD_PER_PX);
