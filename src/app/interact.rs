@@ -305,8 +305,10 @@ pub fn edit_input(
             app.commands.push(AppCommand::EndDrag);
         }
     }
-    // Clicks: add with a tool or a modifier, else select.
+    // Clicks: add with a tool or a modifier, else select. The second click of a
+    // double-click does neither (the 3D view resets instead).
     if resp.clicked_by(PointerButton::Primary)
+        && !resp.double_clicked()
         && let Some(g) = ground
     {
         let p = [tidy(g[0]), tidy(g[1])];

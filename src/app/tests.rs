@@ -1075,3 +1075,38 @@ fn reset_top_down_and_fit_frame_the_whole_map() {
         "Fit keeps the viewing direction"
     );
 }
+
+/// Guards the double-click in the 3D view: it resets the view and selects nothing
+/// (the selection stays what it was before the first click).
+#[test]
+fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 4, egui::Modifiers::NONE);
+    assert!(h.state().state.camera.is_some(), "zoomed in");
+    assert_eq!(h.state().selection, None);
+    let pos = peak2_pos(&h);
+    h.event(egui::Event::PointerMoved(pos));
+    h.step();
+    // Two clicks in consecutive frames (one step apart, within the double-click delay).
+    for _ in 0..2 {
+        for pressed in [true, false] {
+            h.input_mut().events.push(egui::Event::PointerButton {
+                pos,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: Default::default(),
+            });
+        }
+        h.step();
+    }
+    settle(&mut h);
+    let (rect, cam) = view3d(&h);
+    let home = crate::render::OrbitCamera::default_fitted(
+        &h.state().doc.world,
+        [rect.width(), rect.height()],
+    );
+    assert_eq!(cam, home, "the double-click reset the view");
+    assert_eq!(h.state().selection, None, "and selected nothing");
+}

@@ -5,7 +5,7 @@ use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2
 
 use super::edit::Selection;
 use super::panels::palette;
-use super::{IacaApp, interact};
+use super::{AppCommand, IacaApp, interact};
 use crate::render::{self, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
 
 /// Draw the 3D view into `rect` and handle orbit, pan and zoom.
@@ -33,6 +33,12 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     };
     let km_per_px =
         f64::from(2.0 * cam.distance_km * (0.5 * cam.fov_y_rad()).tan() / rect.height().max(1.0));
+    // A double-click resets the view and must not change the selection, but its first
+    // click has selected already: remember the selection before each single click.
+    let before_click = resp.id.with("selection before click");
+    if resp.clicked() && !resp.double_clicked() {
+        ui.data_mut(|d| d.insert_temp(before_click, app.selection));
+    }
     let edited = interact::edit_input(app, ui, &resp, &ground_at, 10.0 * km_per_px);
     let delta = resp.drag_delta();
     if resp.dragged_by(PointerButton::Primary) && !edited && app.drag.is_none() {
@@ -54,6 +60,10 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     }
     if resp.double_clicked() {
         cam = default_camera(&app.doc.world, rect);
+        let restored = ui
+            .data(|d| d.get_temp::<Option<Selection>>(before_click))
+            .unwrap_or(app.selection);
+        app.commands.push(AppCommand::Select(restored));
     }
     if cam != before {
         app.state.camera = Some(cam);
