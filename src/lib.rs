@@ -24,6 +24,7 @@
 
 pub mod colony;
 pub mod error;
+pub mod layout;
 pub mod optimal;
 pub mod params;
 pub mod plan;

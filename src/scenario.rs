@@ -264,62 +264,76 @@ impl Scenario {
     /// keep the previous version as `<name>.bak` (also replaced atomically), then rename
     /// over the target. On any failure, or a kill at any moment, the previous file is intact.
     pub fn save(&self, path: &Path) -> Result<(), SaveError> {
-        let err = |error| SaveError {
-            path: path.to_owned(),
-            error,
-        };
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let file_name = path.file_name().ok_or_else(|| {
-            err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "not a file name",
-            ))
-        })?;
-        let tmp = dir.join(format!(
-            ".{}.tmp-{}",
+        write_atomically(path, &self.to_toml_string())
+    }
+
+    /// Save like [`Scenario::save`], written over `original`, the text the file held
+    /// when it was opened or last saved: its comments, key order and layout stay, and
+    /// only the values that changed are rewritten ([`Scenario::to_toml_over`]).
+    pub fn save_over(&self, path: &Path, original: &str) -> Result<String, SaveError> {
+        let text = self.to_toml_over(original);
+        write_atomically(path, &text)?;
+        Ok(text)
+    }
+}
+
+/// Write `text` to `path` atomically, keeping the previous file as `NAME.bak`.
+fn write_atomically(path: &Path, text: &str) -> Result<(), SaveError> {
+    let err = |error| SaveError {
+        path: path.to_owned(),
+        error,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let file_name = path.file_name().ok_or_else(|| {
+        err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()
+    };
+    if let Err(e) = write() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(e));
+    }
+    if path.exists() {
+        // The previous version becomes NAME.bak, atomically too: a hard link (or a
+        // synced copy where links are not supported) under a temporary name, renamed.
+        let bak = dir.join(format!("{}.bak", file_name.to_string_lossy()));
+        let bak_tmp = dir.join(format!(
+            ".{}.bak-{}",
             file_name.to_string_lossy(),
             std::process::id()
         ));
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(&tmp)?;
-            f.write_all(self.to_toml_string().as_bytes())?;
-            f.sync_all()
+        let keep = || -> std::io::Result<()> {
+            let _ = std::fs::remove_file(&bak_tmp);
+            if std::fs::hard_link(path, &bak_tmp).is_err() {
+                std::fs::copy(path, &bak_tmp)?;
+                std::fs::File::open(&bak_tmp)?.sync_all()?;
+            }
+            std::fs::rename(&bak_tmp, &bak)
         };
-        if let Err(e) = write() {
+        if let Err(e) = keep() {
+            let _ = std::fs::remove_file(&bak_tmp);
             let _ = std::fs::remove_file(&tmp);
             return Err(err(e));
         }
-        if path.exists() {
-            // The previous version becomes NAME.bak, atomically too: a hard link (or a
-            // synced copy where links are not supported) under a temporary name, renamed.
-            let bak = dir.join(format!("{}.bak", file_name.to_string_lossy()));
-            let bak_tmp = dir.join(format!(
-                ".{}.bak-{}",
-                file_name.to_string_lossy(),
-                std::process::id()
-            ));
-            let keep = || -> std::io::Result<()> {
-                let _ = std::fs::remove_file(&bak_tmp);
-                if std::fs::hard_link(path, &bak_tmp).is_err() {
-                    std::fs::copy(path, &bak_tmp)?;
-                    std::fs::File::open(&bak_tmp)?.sync_all()?;
-                }
-                std::fs::rename(&bak_tmp, &bak)
-            };
-            if let Err(e) = keep() {
-                let _ = std::fs::remove_file(&bak_tmp);
-                let _ = std::fs::remove_file(&tmp);
-                return Err(err(e));
-            }
-        }
-        std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            err(e)
-        })
     }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
 }
 
 impl Peak {
