@@ -121,6 +121,75 @@ pub enum AppCommand {
     Select(Option<Selection>),
     /// Answer to the unsaved-changes prompt.
     Unsaved(UnsavedChoice),
+    /// Show a message (a panel found something to say, e.g. an invalid field).
+    Tell(Message),
+}
+
+impl AppCommand {
+    /// Whether this command is an action of the user that makes the last message stale.
+    fn clears_message(&self) -> bool {
+        !matches!(
+            self,
+            Self::SetSpeed
+                | Self::BeginDrag
+                | Self::EndDrag
+                | Self::CameraTopDown
+                | Self::CameraReset
+                | Self::Tell(_)
+        )
+    }
+}
+
+/// How much a message matters; it picks the message's colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MessageKind {
+    /// Something was refused or failed.
+    Error,
+    /// Worth knowing before going on.
+    Warning,
+    /// What just happened (saved, paused…).
+    Info,
+}
+
+impl MessageKind {
+    /// The colour the message is drawn in.
+    pub fn color(self) -> egui::Color32 {
+        match self {
+            Self::Error => egui::Color32::LIGHT_RED,
+            Self::Warning => egui::Color32::from_rgb(255, 170, 60),
+            Self::Info => egui::Color32::from_rgb(150, 200, 255),
+        }
+    }
+}
+
+/// The one message of the status line; the next action or an undo/redo clears it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// Its kind (colour).
+    pub kind: MessageKind,
+    /// Its text, one line.
+    pub text: String,
+    /// About the inspector's object: shown in the inspector too.
+    pub edit: bool,
+}
+
+impl Message {
+    /// A message of `kind`.
+    pub fn new(kind: MessageKind, text: impl Into<String>) -> Self {
+        Self {
+            kind,
+            text: text.into(),
+            edit: false,
+        }
+    }
+
+    /// An error about the edited object (also shown in the inspector).
+    pub fn edit_error(text: impl Into<String>) -> Self {
+        Self {
+            edit: true,
+            ..Self::new(MessageKind::Error, text)
+        }
+    }
 }
 
 /// What the unsaved-changes prompt offers.
@@ -244,7 +313,7 @@ pub struct IacaApp {
     overlays_key: Option<OverlayKey>,
     anim: (u32, Instant),
     has_wgpu: bool,
-    notice: Option<String>,
+    message: Option<Message>,
     top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
     commands: Vec<AppCommand>,
     /// Undo/redo of scenario edits.
@@ -294,16 +363,19 @@ impl IacaApp {
             .and_then(|s| eframe::get_value(s, APP_KEY))
             .unwrap_or_default();
         panels::style(&cc.egui_ctx);
-        let (doc, notice) = match Document::new(scenario, path.clone(), 0) {
+        let (doc, message) = match Document::new(scenario, path.clone(), 0) {
             Ok(d) => (d, None),
             Err(e) => {
                 let d = Document::new(Scenario::paper(), None, 0)
                     .unwrap_or_else(|_| unreachable!("the built-in scenario is valid"));
                 (
                     d,
-                    Some(format!(
-                        "{}: {e}; showing the built-in paper scenario",
-                        path.unwrap_or_default().display()
+                    Some(Message::new(
+                        MessageKind::Warning,
+                        format!(
+                            "{}: {e}; showing the built-in paper scenario",
+                            path.unwrap_or_default().display()
+                        ),
                     )),
                 )
             }
@@ -341,7 +413,7 @@ impl IacaApp {
             overlays_key: None,
             anim: (0, Instant::now()),
             has_wgpu,
-            notice,
+            message,
             top_texture: None,
             commands: Vec::new(),
             undo: History::default(),
@@ -368,6 +440,12 @@ impl IacaApp {
         self.commands.push(cmd);
     }
 
+    /// The message on the status line: its kind and text (tests).
+    #[cfg(test)]
+    pub fn message(&self) -> Option<(MessageKind, &str)> {
+        self.message.as_ref().map(|m| (m.kind, m.text.as_str()))
+    }
+
     /// The unsaved-changes prompt is showing.
     #[cfg(test)]
     pub fn prompting(&self) -> bool {
@@ -380,7 +458,7 @@ impl IacaApp {
         let world = match world.map_or_else(|| World::new(&scenario), Ok) {
             Ok(w) => Arc::new(w),
             Err(e) => {
-                self.notice = Some(format!("edit refused: {e}"));
+                self.message = Some(Message::edit_error(format!("edit refused: {e}")));
                 return;
             }
         };
@@ -492,7 +570,7 @@ impl IacaApp {
                 self.doc = doc;
                 self.state.camera = None;
                 self.top_texture = None;
-                self.notice = None;
+                self.message = None;
                 self.undo.clear();
                 self.selection = None;
                 self.restart();
@@ -508,6 +586,9 @@ impl IacaApp {
     /// Act on every command the panels pushed this frame.
     fn apply(&mut self, ctx: &egui::Context) {
         for cmd in std::mem::take(&mut self.commands) {
+            if cmd.clears_message() {
+                self.message = None;
+            }
             match cmd {
                 AppCommand::Play => {
                     if self.finished {
@@ -618,7 +699,10 @@ impl IacaApp {
                         self.doc.saved = self.doc.scenario.clone();
                         self.doc.path = Some(path.clone());
                         self.state.remember(&path);
-                        self.notice = Some(format!("saved {}", path.display()));
+                        self.message = Some(Message::new(
+                            MessageKind::Info,
+                            format!("saved {}", path.display()),
+                        ));
                         if let Some(next) = self.pending.take() {
                             self.commands.push(next);
                         }
@@ -665,10 +749,11 @@ impl IacaApp {
                             _ => {}
                         }
                         self.undo.record(self.doc.scenario.clone(), &next);
-                        self.notice = None;
                         self.set_scenario(next, Some(world));
                     }
-                    Err(err) => self.notice = Some(format!("edit refused: {err}")),
+                    Err(err) => {
+                        self.message = Some(Message::edit_error(format!("edit refused: {err}")))
+                    }
                 },
                 AppCommand::BeginDrag => self.undo.begin_drag(&self.doc.scenario),
                 AppCommand::EndDrag => self.undo.end_drag(&self.doc.scenario),
@@ -685,6 +770,7 @@ impl IacaApp {
                     }
                 }
                 AppCommand::Select(sel) => self.selection = sel,
+                AppCommand::Tell(m) => self.message = Some(m),
             }
         }
     }

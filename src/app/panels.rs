@@ -8,7 +8,7 @@ use iaca::{ColonyParams, ParamChange};
 
 use super::edit::{Edit, Selection};
 use super::interact;
-use super::{AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Tool, ViewMode};
+use super::{AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, ViewMode};
 
 /// Colours shared by the panels and the top view.
 pub mod palette {
@@ -382,9 +382,10 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     if changed {
         match p.validate() {
             Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),
-            Err(e) => {
-                app.notice = Some(e.0.to_string());
-            }
+            Err(e) => app.commands.push(AppCommand::Tell(Message::new(
+                MessageKind::Error,
+                e.0.to_string(),
+            ))),
         }
     }
     match app.last_change {
@@ -467,13 +468,43 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
                 app.commands.push(AppCommand::ShowIteration(None));
             }
         });
-        ui.horizontal_wrapped(|ui| status_line(app, ui));
+        ui.horizontal(|ui| status_line(app, ui));
         ui.add_space(2.0);
     });
 }
 
+/// The status line: one line; the message is cut with an ellipsis when it does not fit.
 fn status_line(app: &IacaApp, ui: &mut Ui) {
+    if app.playing {
+        // Time between frames while animating: the frame rate the user sees.
+        let dt = ui.input(|i| i.stable_dt);
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            ui.label(
+                RichText::new(format!(
+                    "{:.1} ms/frame ({:.0} fps)",
+                    dt * 1e3,
+                    1.0 / dt.max(1e-4)
+                ))
+                .weak(),
+            );
+            ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
+                status_parts(app, ui)
+            });
+        });
+    } else {
+        status_parts(app, ui);
+    }
+}
+
+fn status_parts(app: &IacaApp, ui: &mut Ui) {
+    let message = |ui: &mut Ui| {
+        if let Some(m) = &app.message {
+            ui.add(egui::Label::new(RichText::new(&m.text).color(m.kind.color())).truncate())
+                .on_hover_text(&m.text);
+        }
+    };
     let Some(snap) = app.shown_snapshot() else {
+        message(ui);
         return;
     };
     let mut parts: Vec<RichText> = Vec::new();
@@ -545,23 +576,10 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
         }
         ui.label(p);
     }
-    if let Some(n) = &app.notice {
-        ui.colored_label(Color32::LIGHT_RED, n);
+    if app.message.is_some() {
+        ui.label(RichText::new("·").weak());
     }
-    if app.playing {
-        // Time between frames while animating: the frame rate the user sees.
-        let dt = ui.input(|i| i.stable_dt);
-        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-            ui.label(
-                RichText::new(format!(
-                    "{:.1} ms/frame ({:.0} fps)",
-                    dt * 1e3,
-                    1.0 / dt.max(1e-4)
-                ))
-                .weak(),
-            );
-        });
-    }
+    message(ui);
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.
@@ -704,25 +722,53 @@ struct FieldEvents {
     changed: bool,
     began: bool,
     ended: bool,
+    /// A field's text that is not a number, as a message naming the field.
+    invalid: Option<String>,
 }
 
 impl FieldEvents {
     /// One labelled number field in km.
     fn row(&mut self, ui: &mut Ui, label: &str, v: &mut f64, speed: f64) {
         let l = ui.label(label);
+        let bad = std::cell::RefCell::new(None::<String>);
         let r = ui
             .add(
                 egui::DragValue::new(v)
                     .speed(speed)
                     .max_decimals(3)
-                    .suffix(" km"),
+                    .suffix(" km")
+                    .custom_parser(|t| {
+                        let n = parse_number(t);
+                        if n.is_none() {
+                            *bad.borrow_mut() = Some(t.trim().to_owned());
+                        }
+                        n
+                    }),
             )
             .labelled_by(l.id);
+        // While typing, a half-written number is not an error; once the field is left it is.
+        if let Some(t) = bad.into_inner()
+            && !r.has_focus()
+        {
+            self.invalid = Some(format!("{label}: \"{t}\" is not a number"));
+        }
         self.changed |= r.changed();
         self.began |= r.drag_started();
         self.ended |= r.drag_stopped();
         ui.end_row();
     }
+}
+
+/// egui's number parsing: spaces ignored, the minus sign U+2212 read as '-', an optional " km".
+fn parse_number(text: &str) -> Option<f64> {
+    let t: String = text
+        .trim()
+        .trim_end_matches("km")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    t.parse().ok()
 }
 
 /// The selected object's exact numbers, editable and validated like the file.
@@ -802,10 +848,13 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
     {
         app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
     }
-    if let Some(n) = &app.notice
-        && n.starts_with("edit refused")
+    if let Some(m) = &app.message
+        && m.edit
     {
-        ui.colored_label(Color32::LIGHT_RED, n);
+        ui.colored_label(m.kind.color(), &m.text);
+    }
+    if let Some(m) = ev.invalid {
+        app.commands.push(AppCommand::Tell(Message::edit_error(m)));
     }
 }
 

@@ -742,3 +742,77 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
     );
     assert!(h.query_by_label_contains("optimum unknown").is_none());
 }
+
+// ---- Panel fixes: messages, clipped buttons, play/scrub feedback, ACA sliders, plots ----
+
+/// Guards: a refused edit's message (inspector and status line) goes away on Ctrl+Z.
+#[test]
+fn undo_clears_a_refused_edits_message() {
+    let mut h = harness();
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Peak(3), [40.0, 60.0]),
+    );
+    h.state_mut().push(super::AppCommand::Select(Some(
+        super::edit::Selection::Goal,
+    )));
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Goal, [58.0, 44.0]),
+    );
+    assert!(
+        h.query_all_by_label_contains("the goal node (29, 22) is blocked")
+            .count()
+            > 0
+    );
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.query_all_by_label_contains("is blocked").count() == 0,
+        "the refused edit's message stays after undo"
+    );
+    assert!(h.state().message().is_none());
+}
+
+/// Guards: "saved …" is an Info message, not shown in the error colour.
+#[test]
+fn saving_says_so_as_info() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("s.toml");
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    let (kind, text) = h.state().message().expect("a message after saving");
+    assert!(text.starts_with("saved "), "{text}");
+    assert_eq!(kind, super::MessageKind::Info);
+    assert!(h.query_by_label_contains("saved ").is_some());
+}
+
+/// Guards: text that is not a number in an inspector field is reported, naming the field.
+#[test]
+fn typing_letters_in_a_number_field_says_which_field() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Select(Some(
+        super::edit::Selection::Peak(0),
+    )));
+    h.run_steps(2);
+    let before = h.state().doc.scenario.clone();
+    h.get_by_label("centre x").focus();
+    h.run_steps(2);
+    h.get_by_label("centre x").type_text("abc");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().doc.scenario, before);
+    assert!(
+        h.query_all_by_label_contains("centre x: \"abc\" is not a number")
+            .count()
+            > 0,
+        "no message names the field"
+    );
+}
