@@ -35,6 +35,25 @@ pub fn style(ctx: &egui::Context) {
     });
 }
 
+/// Width of `text` in `style`, one line.
+fn text_width(ui: &Ui, text: &str, style: &egui::TextStyle) -> f32 {
+    let font = style.resolve(ui.style());
+    ui.painter()
+        .layout_no_wrap(text.to_owned(), font, Color32::WHITE)
+        .size()
+        .x
+}
+
+/// Width of a button showing `text` in `style`.
+fn button_width(ui: &Ui, text: &str, style: &egui::TextStyle) -> f32 {
+    text_width(ui, text, style) + 2.0 * ui.spacing().button_padding.x
+}
+
+/// Width of a slider's value box showing `text`.
+fn value_width(ui: &Ui, text: &str) -> f32 {
+    button_width(ui, text, &ui.style().drag_value_text_style).max(ui.spacing().interact_size.x)
+}
+
 fn heading(ui: &mut Ui, text: &str) {
     ui.add_space(4.0);
     ui.label(RichText::new(text).strong().color(palette::ACCENT));
@@ -142,6 +161,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
 pub fn controls(app: &mut IacaApp, ui: &mut Ui) {
     egui::Panel::left("controls")
         .exact_size(372.0)
+        .resizable(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 scenario_ui(app, ui);
@@ -312,8 +332,17 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
     let mut v = p.float(key).unwrap_or_default();
     let mut changed = false;
     let label = ui.label(label_of(key));
+    let reset_text = format!("paper {paper}");
     ui.horizontal(|ui| {
         let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
+        // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
+        let gap = ui.spacing().item_spacing.x;
+        let widest = format!("{:.3}", slider_range(key).end().max(v.abs()));
+        let room = value_width(ui, &widest)
+            + button_width(ui, &reset_text, &egui::TextStyle::Small)
+            + 2.0 * gap
+            + 2.0;
+        ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
         changed |= ui
             .add(
                 egui::Slider::new(&mut v, slider_range(key))
@@ -326,7 +355,7 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
         let reset = ui
             .add_enabled(
                 differs,
-                egui::Button::new(RichText::new(format!("paper {paper}")).small()),
+                egui::Button::new(RichText::new(&reset_text).small()),
             )
             .on_hover_text(format!("Reset to the paper's value {paper}"));
         if reset.clicked() {
@@ -452,7 +481,15 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
             let label = ui.label("Timeline");
             let last = app.history.len().saturating_sub(1);
             let mut k = app.shown.unwrap_or(last);
-            let w = (ui.available_width() - 120.0).max(100.0);
+            // The slider takes what is left once its value and "Latest" have their room.
+            let gap = ui.spacing().item_spacing.x;
+            let value = value_width(ui, &format!("iteration {}", last.max(1)));
+            let latest = if app.shown.is_some() {
+                button_width(ui, "Latest", &egui::TextStyle::Button) + gap
+            } else {
+                0.0
+            };
+            let w = (ui.available_width() - value - latest - gap - 4.0).max(60.0);
             ui.spacing_mut().slider_width = w;
             let r = ui
                 .add_enabled(

@@ -816,3 +816,110 @@ fn typing_letters_in_a_number_field_says_which_field() {
         "no message names the field"
     );
 }
+
+/// Width of `text` laid out in the button font, plus the button's padding.
+fn button_width_for(h: &Harness<'static, IacaApp>, text: &str, small: bool) -> f32 {
+    let style = h.ctx.global_style();
+    let ts = if small {
+        egui::TextStyle::Small
+    } else {
+        egui::TextStyle::Button
+    };
+    let font = style.text_styles[&ts].clone();
+    let w = h.ctx.fonts_mut(|f| {
+        f.layout_no_wrap(text.to_owned(), font, egui::Color32::WHITE)
+            .size()
+            .x
+    });
+    w + 2.0 * style.spacing.button_padding.x
+}
+
+/// Guards: the timeline's "Latest" button shows its whole text inside the window.
+#[test]
+fn the_latest_button_is_not_clipped() {
+    let mut h = harness();
+    h.run_steps(1);
+    for _ in 0..12 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(10.0);
+    h.run_steps(3);
+    let r = h.get_by_label("Latest").rect();
+    let need = button_width_for(&h, "Latest", false);
+    assert!(r.width() + 0.5 >= need, "Latest is {r:?}, needs {need}");
+    assert!(r.right() <= 1500.0, "Latest ends outside the window: {r:?}");
+}
+
+/// Guards: the parameters' reset buttons fit in the left panel, whatever the value's decimals.
+#[test]
+fn the_reset_buttons_fit_the_left_panel() {
+    use egui_kittest::kittest::NodeT as _;
+    let mut h = harness();
+    h.run_steps(2);
+    for (label, v) in [
+        ("α  pheromone weight", 1.234),
+        ("β  heuristic weight", 7.777),
+        ("ρ  evaporation", 0.123),
+        ("ξ  local decay", 0.987),
+        ("q0  exploitation", 0.456),
+    ] {
+        h.get_by_role_and_label(Role::Slider, label)
+            .set_value_accesskit(v);
+        h.run_steps(2);
+    }
+    h.run_steps(2);
+    let panel_right = h.get_by_label("Reset").rect().left().max(0.0).max(372.0);
+    let mut seen = 0;
+    for n in h.query_all_by_label_contains("paper ") {
+        let Some(text) = n.accesskit_node().label() else {
+            continue;
+        };
+        if !text.starts_with("paper ") {
+            continue;
+        }
+        let r = n.rect();
+        let need = button_width_for(&h, &text, true);
+        assert!(r.width() + 0.5 >= need, "{text} is {r:?}, needs {need}");
+        assert!(
+            r.right() <= panel_right,
+            "{text} ends outside the panel: {r:?}"
+        );
+        seen += 1;
+    }
+    assert!(seen >= 5, "only {seen} reset buttons");
+}
+
+/// Right edge of the left panel's content (its full-width progress bar).
+fn left_content_right(h: &Harness<'static, IacaApp>) -> f32 {
+    h.get_by_role(Role::ProgressIndicator).rect().right()
+}
+
+/// Guards: selecting an object (the inspector appears) does not change the left panel's width.
+#[test]
+fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
+    let mut h = harness();
+    h.state_mut().state.show_help = false;
+    h.run_steps(3);
+    let before = left_content_right(&h);
+    let central = h.state().view3d_rect.expect("3D view laid out").left();
+    for sel in [
+        super::edit::Selection::Peak(0),
+        super::edit::Selection::WindShear(0),
+        super::edit::Selection::Goal,
+    ] {
+        h.state_mut().push(super::AppCommand::Select(Some(sel)));
+        h.run_steps(3);
+        assert_eq!(
+            left_content_right(&h),
+            before,
+            "the left panel's content changed width with {sel:?} selected"
+        );
+        assert_eq!(
+            h.state().view3d_rect.expect("3D view laid out").left(),
+            central
+        );
+    }
+}
