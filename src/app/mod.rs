@@ -169,8 +169,19 @@ pub struct Message {
     pub kind: MessageKind,
     /// Its text, one line.
     pub text: String,
-    /// About the inspector's object: shown in the inspector too.
-    pub edit: bool,
+    /// What it is about (where else it shows, what replaces it).
+    pub topic: Topic,
+}
+
+/// What a [`Message`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Topic {
+    /// Anything else.
+    General,
+    /// The inspector's object: shown in the inspector too.
+    Edit,
+    /// Scrubbing the timeline paused the run: scrubbing on keeps it up to date.
+    ScrubPause,
 }
 
 impl Message {
@@ -179,14 +190,14 @@ impl Message {
         Self {
             kind,
             text: text.into(),
-            edit: false,
+            topic: Topic::General,
         }
     }
 
     /// An error about the edited object (also shown in the inspector).
     pub fn edit_error(text: impl Into<String>) -> Self {
         Self {
-            edit: true,
+            topic: Topic::Edit,
             ..Self::new(MessageKind::Error, text)
         }
     }
@@ -586,6 +597,16 @@ impl IacaApp {
     /// Act on every command the panels pushed this frame.
     fn apply(&mut self, ctx: &egui::Context) {
         for cmd in std::mem::take(&mut self.commands) {
+            let scrub_pause = matches!(
+                (&cmd, &self.message),
+                (
+                    AppCommand::ShowIteration(Some(_)),
+                    Some(Message {
+                        topic: Topic::ScrubPause,
+                        ..
+                    })
+                )
+            );
             if cmd.clears_message() {
                 self.message = None;
             }
@@ -593,6 +614,10 @@ impl IacaApp {
                 AppCommand::Play => {
                     if self.finished {
                         self.restart();
+                        self.message = Some(Message::new(
+                            MessageKind::Info,
+                            "The run had finished: a new run started",
+                        ));
                     }
                     self.shown = None;
                     self.engine.send(EngineCommand::Play);
@@ -626,7 +651,17 @@ impl IacaApp {
                 }
                 AppCommand::ShowIteration(k) => {
                     self.shown = k.filter(|&k| k + 1 < self.history.len());
-                    if self.shown.is_some() {
+                    if let Some(k) = self.shown {
+                        if self.playing || scrub_pause {
+                            let it = self.history.get(k).map_or(k as u32, |s| s.iteration);
+                            self.message = Some(Message {
+                                topic: Topic::ScrubPause,
+                                ..Message::new(
+                                    MessageKind::Info,
+                                    format!("Paused at iteration {it}"),
+                                )
+                            });
+                        }
                         self.engine.send(EngineCommand::Pause);
                     }
                 }

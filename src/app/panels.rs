@@ -8,7 +8,9 @@ use iaca::{ColonyParams, ParamChange};
 
 use super::edit::{Edit, Selection};
 use super::interact;
-use super::{AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, ViewMode};
+use super::{
+    AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, Topic, ViewMode,
+};
 
 /// Colours shared by the panels and the top view.
 pub mod palette {
@@ -194,7 +196,11 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
             }
         } else if ui
             .button("Play")
-            .on_hover_text("Run the colony iteration by iteration (Space)")
+            .on_hover_text(if app.finished {
+                "The run has finished: start a new run and play it (Space)"
+            } else {
+                "Run the colony iteration by iteration (Space)"
+            })
             .clicked()
         {
             app.commands.push(AppCommand::Play);
@@ -607,6 +613,11 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
             RichText::new(format!("viewing iteration {}", snap.iteration)).color(palette::MEAN),
         );
     }
+    if app.finished && !app.playing && app.shown.is_none() {
+        parts.push(
+            RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
+        );
+    }
     for (k, p) in parts.into_iter().enumerate() {
         if k > 0 {
             ui.label(RichText::new("·").weak());
@@ -886,7 +897,7 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
         app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
     }
     if let Some(m) = &app.message
-        && m.edit
+        && m.topic == Topic::Edit
     {
         ui.colored_label(m.kind.color(), &m.text);
     }

@@ -923,3 +923,66 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
         );
     }
 }
+
+/// Guards: a finished run says that Play starts a new one (instead of silently restarting).
+#[test]
+fn a_finished_run_says_play_starts_a_new_one() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("Run finished — Play starts a new run")
+            .is_some(),
+        "the finished run is not announced"
+    );
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("Run finished").is_none(),
+        "a new run is under way"
+    );
+    assert_eq!(
+        h.state().message().map(|(_, t)| t),
+        Some("The run had finished: a new run started")
+    );
+}
+
+/// Guards: scrubbing the timeline while playing pauses and says at which iteration.
+#[test]
+fn scrubbing_while_playing_says_it_paused() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 3 {
+        assert!(t0.elapsed().as_secs() < 60, "the run does not play");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    assert!(h.state().playing);
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(!h.state().playing, "scrubbing pauses");
+    assert!(
+        h.query_by_label_contains("Paused at iteration 1").is_some(),
+        "the pause is not announced"
+    );
+    // Scrubbing on while paused keeps saying where it paused.
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(2.0);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(h.query_by_label_contains("Paused at iteration 2").is_some());
+}
