@@ -330,15 +330,35 @@ fn set_float(p: &mut ColonyParams, key: &str, v: f64) {
     }
 }
 
-/// One parameter row: label, slider, the paper's value and a reset button.
-fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
+/// Why the chosen algorithm ignores parameter `key`, if it does.
+fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
+    match (alg, key) {
+        (AlgorithmChoice::Aca, "q0") => Some(
+            "Conventional ACA ignores q0: every ant draws its next node in proportion to τ^α·η^β",
+        ),
+        (AlgorithmChoice::Aca, "xi") => {
+            Some("Conventional ACA ignores ξ: it has no local pheromone update")
+        }
+        _ => None,
+    }
+}
+
+/// One parameter row: label, slider, the paper's value (our default where the paper
+/// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
+fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str, ignored: Option<&str>) -> bool {
     let paper = ColonyParams::paper_defaults()
         .float(key)
         .unwrap_or_default();
     let mut v = p.float(key).unwrap_or_default();
     let mut changed = false;
     let label = ui.label(label_of(key));
-    let reset_text = format!("paper {paper}");
+    // The paper gives no τ0 and no τ goal: those are our defaults.
+    let ours = matches!(key, "tau0" | "tau_goal");
+    let reset_text = if ours {
+        format!("default {paper}")
+    } else {
+        format!("paper {paper}")
+    };
     ui.horizontal(|ui| {
         let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
         // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
@@ -349,21 +369,29 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
             + 2.0 * gap
             + 2.0;
         ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
-        changed |= ui
-            .add(
+        let r = ui
+            .add_enabled(
+                ignored.is_none(),
                 egui::Slider::new(&mut v, slider_range(key))
                     .logarithmic(log)
                     .max_decimals(3),
             )
-            .labelled_by(label.id)
-            .changed();
+            .labelled_by(label.id);
+        changed |= r.changed();
+        if let Some(why) = ignored {
+            r.on_disabled_hover_text(why);
+        }
         let differs = (v - paper).abs() > 1e-12;
         let reset = ui
             .add_enabled(
-                differs,
+                differs && ignored.is_none(),
                 egui::Button::new(RichText::new(&reset_text).small()),
             )
-            .on_hover_text(format!("Reset to the paper's value {paper}"));
+            .on_hover_text(if ours {
+                format!("Reset to our default {paper} (the paper gives no value)")
+            } else {
+                format!("Reset to the paper's value {paper}")
+            });
         if reset.clicked() {
             v = paper;
             changed = true;
@@ -378,6 +406,7 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
 
 fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     heading(ui, "Parameters");
+    let alg = app.state.algorithm;
     let mut p = app.doc.scenario.colony.clone();
     let mut changed = false;
     egui::Grid::new("params")
@@ -385,7 +414,7 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
             for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row(ui, &mut p, key);
+                changed |= param_row(ui, &mut p, key, ignored_by(alg, key));
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -409,7 +438,7 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
                     ui.end_row();
                     for (key, _) in FLOAT_RANGES {
                         if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
-                            changed |= param_row(ui, &mut p, key);
+                            changed |= param_row(ui, &mut p, key, ignored_by(alg, key));
                         }
                     }
                 });

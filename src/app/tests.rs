@@ -986,3 +986,58 @@ fn scrubbing_while_playing_says_it_paused() {
     settle(&mut h);
     assert!(h.query_by_label_contains("Paused at iteration 2").is_some());
 }
+
+/// Guards: with the conventional ACA, the q0 and ξ sliders (which ACA ignores) are disabled and say why.
+#[test]
+fn aca_disables_the_sliders_it_ignores() {
+    use egui_kittest::kittest::NodeT as _;
+    let mut h = harness();
+    h.run_steps(2);
+    for label in ["q0  exploitation", "ξ  local decay"] {
+        let n = h.get_by_role_and_label(Role::Slider, label);
+        assert!(
+            !n.accesskit_node().is_disabled(),
+            "{label} enabled for IACA"
+        );
+    }
+    h.state_mut()
+        .push(super::AppCommand::SetAlgorithm(super::AlgorithmChoice::Aca));
+    h.run_steps(2);
+    settle(&mut h);
+    for label in ["q0  exploitation", "ξ  local decay", "α  pheromone weight"] {
+        let n = h.get_by_role_and_label(Role::Slider, label);
+        assert_eq!(
+            n.accesskit_node().is_disabled(),
+            label != "α  pheromone weight",
+            "{label} with ACA"
+        );
+    }
+    h.get_by_role_and_label(Role::Slider, "q0  exploitation")
+        .hover();
+    h.run_steps(60);
+    assert!(
+        h.query_by_label_contains("ACA ignores q0").is_some(),
+        "no hover text says why"
+    );
+}
+
+/// Guards: τ0 and τ goal's reset buttons say "default", since the paper gives no values.
+#[test]
+fn tau0_and_tau_goal_reset_to_our_defaults_not_the_papers() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("More parameters").click();
+    h.run_steps(3);
+    assert!(h.query_by_label("default 1").is_some(), "τ0's button");
+    assert!(h.query_by_label("default 6").is_some(), "τ goal's button");
+    assert!(h.query_by_label("paper 1").is_none());
+    assert_eq!(
+        h.query_all_by_label("paper 6").count(),
+        1,
+        "only τmax's (the paper's 6)"
+    );
+    assert!(
+        h.query_by_label("paper 2.5").is_some(),
+        "α keeps the paper's"
+    );
+}
