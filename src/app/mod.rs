@@ -345,6 +345,8 @@ pub struct IacaApp {
     pub top_tf: Option<topview::TopTransform>,
     /// Where the 3D view was last drawn.
     view3d_rect: Option<egui::Rect>,
+    /// Where the tour-length plot was last drawn (tests).
+    lengths_plot_rect: Option<egui::Rect>,
     title: String,
     allow_close: bool,
     /// The object drag under way.
@@ -436,6 +438,7 @@ impl IacaApp {
             error: None,
             top_tf: None,
             view3d_rect: None,
+            lengths_plot_rect: None,
             title: String::new(),
             allow_close: false,
             drag: None,

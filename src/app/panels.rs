@@ -2,7 +2,7 @@
 //! timeline and status line (bottom). They read the app and push commands.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Legend, Line, Plot, PlotPoints};
+use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 use iaca::params::FLOAT_RANGES;
 use iaca::{ColonyParams, ParamChange};
 
@@ -659,26 +659,123 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
     message(ui);
 }
 
+/// Grid steps in a 1-2-5 progression where each step divides the next
+/// (1 → 2 → 10, 2 → 10 → 20, 5 → 10 → 20), so the labels of a level never crowd.
+fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
+    let base = input.base_step_size.abs().max(1e-9);
+    let p = 10f64.powf(base.log10().floor());
+    let first = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&s| s >= base * (1.0 - 1e-9))
+        .unwrap_or(10.0 * p);
+    let next = |s: f64| {
+        let m = s / 10f64.powf(s.log10().floor());
+        // 1 → 2 → 10 → 20 …, 5 → 10: every step divides the next.
+        if (m.round() - 2.0).abs() < 1e-6 {
+            s * 5.0
+        } else {
+            s * 2.0
+        }
+    };
+    let second = next(first);
+    [first, second, next(second)]
+}
+
+/// X axis hints: the 1-2-5 labels may sit closer than egui_plot's default 60 px.
+fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
+    egui_plot::AxisHints::new_x()
+        .label(label.to_owned())
+        .label_spacing(30.0..=50.0)
+}
+
+/// A plot's legend, drawn above it so that it never covers the data.
+fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        for (name, color) in entries {
+            let (r, _) = ui.allocate_exact_size(egui::vec2(16.0, 10.0), egui::Sense::hover());
+            ui.painter()
+                .hline(r.x_range(), r.center().y, egui::Stroke::new(2.5, *color));
+            ui.label(RichText::new(*name).small());
+            ui.add_space(6.0);
+        }
+    });
+}
+
+/// What an empty plot shows instead of meaningless axes.
+fn placeholder(ui: &mut Ui, height: f32, text: &str) {
+    let (rect, _) = ui.allocate_exact_size(
+        egui::vec2(ui.available_width(), height),
+        egui::Sense::hover(),
+    );
+    ui.painter()
+        .rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
+    ui.put(rect, egui::Label::new(RichText::new(text).weak()));
+}
+
+/// Hover text of a plot: the nearest point's series and values, else the pointer's.
+fn hover_label<'a>(
+    x_name: &'a str,
+    x_decimals: usize,
+    unit: &'a str,
+    y_decimals: usize,
+) -> impl Fn(&egui_plot::HoverPosition<'_>) -> Option<String> + 'a {
+    move |pos| match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => Some(format!(
+            "{plot_name}\n{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
+            position.x, position.y
+        )),
+        egui_plot::HoverPosition::Elsewhere { position } => Some(format!(
+            "{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
+            position.x, position.y
+        )),
+    }
+}
+
 /// Right panel: length per iteration, successes per iteration, altitude profile.
 pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
     egui::Panel::right("plots")
         .default_size(380.0)
         .show(ui, |ui| {
-            let h = ((ui.available_height() - 90.0) / 3.0).max(120.0);
+            let h = ((ui.available_height() - 150.0) / 3.0).max(110.0);
             let reports: Vec<_> = app
                 .history
                 .iter()
                 .filter_map(|s| s.report.clone())
                 .collect();
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
+            let total = f64::from(app.engine_params.iterations.max(1));
             heading(ui, "Tour length per iteration");
-            Plot::new("lengths")
-                .height(h)
-                .legend(Legend::default())
-                .x_axis_label("iteration")
-                .y_axis_label("km")
-                .allow_scroll(false)
-                .show(ui, |p| {
+            let mut entries = vec![
+                ("best so far", palette::BEST),
+                ("mean of iteration", palette::MEAN),
+            ];
+            if app.doc.optimum_km.is_some() {
+                entries.push(("exact optimum", palette::OPTIMUM));
+            }
+            legend_row(ui, &entries);
+            if reports.is_empty() {
+                placeholder(ui, h, "No iterations yet");
+            } else {
+                let mut plot = Plot::new("lengths")
+                    .height(h)
+                    .custom_x_axes(vec![x_axis("iteration")])
+                    .y_axis_label("km")
+                    .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .label_formatter(hover_label("iteration", 0, "km", 2))
+                    .include_x(0.0)
+                    .include_x(total)
+                    .allow_scroll(false);
+                if let Some(o) = app.doc.optimum_km {
+                    plot = plot.include_y(o);
+                }
+                let shown_plot = plot.show(ui, |p| {
                     let best: Vec<[f64; 2]> = reports
                         .iter()
                         .filter_map(|r| r.best_km.map(|b| [f64::from(r.iteration), b]))
@@ -705,30 +802,57 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                         );
                     }
                 });
+                app.lengths_plot_rect = Some(shown_plot.response.rect);
+            }
             heading(ui, "Ants reaching the goal");
-            Plot::new("successes")
-                .height(h * 0.8)
-                .x_axis_label("iteration")
-                .include_y(0.0)
-                .include_y(f64::from(app.engine_params.ants))
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    let bars = reports
-                        .iter()
-                        .map(|r| {
-                            Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
-                        })
-                        .collect();
-                    p.bar_chart(BarChart::new("reached the goal", bars).color(palette::OPTIMUM));
-                });
+            if reports.is_empty() {
+                placeholder(ui, h * 0.8, "No iterations yet");
+            } else {
+                Plot::new("successes")
+                    .height(h * 0.8)
+                    .custom_x_axes(vec![x_axis("iteration")])
+                    .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .label_formatter(hover_label("iteration", 0, "ants", 0))
+                    .include_x(0.0)
+                    .include_x(total)
+                    .include_y(0.0)
+                    .include_y(f64::from(app.engine_params.ants))
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        let bars = reports
+                            .iter()
+                            .map(|r| {
+                                Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
+                            })
+                            .collect();
+                        p.bar_chart(
+                            BarChart::new("reached the goal", bars).color(palette::OPTIMUM),
+                        );
+                    });
+            }
             heading(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
             let best = app.shown_snapshot().and_then(|s| s.best.clone());
+            legend_row(
+                ui,
+                &[
+                    ("flight altitude", palette::BEST),
+                    ("terrain", Color32::from_rgb(160, 130, 90)),
+                    ("ceiling", Color32::LIGHT_RED),
+                ],
+            );
+            let Some(b) = best else {
+                placeholder(ui, h, "No path yet");
+                return;
+            };
             Plot::new("profile")
                 .height(h)
-                .legend(Legend::default())
-                .x_axis_label("distance along path (km)")
+                .custom_x_axes(vec![x_axis("distance along path (km)")])
                 .y_axis_label("km")
+                .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                .label_formatter(hover_label("distance (km)", 1, "km", 2))
                 .include_y(0.0)
                 .include_y(app.doc.scenario.space.ceiling_km)
                 .allow_scroll(false)
@@ -737,7 +861,6 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                         HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
                             .color(Color32::LIGHT_RED),
                     );
-                    let Some(b) = best else { return };
                     let (mut ground, mut flight) = (Vec::new(), Vec::new());
                     let mut d = 0.0;
                     for (k, &n) in b.nodes.iter().enumerate() {

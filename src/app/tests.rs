@@ -1041,3 +1041,120 @@ fn tau0_and_tau_goal_reset_to_our_defaults_not_the_papers() {
         "α keeps the paper's"
     );
 }
+
+/// Every text painted last frame, with where it starts.
+fn painted_texts(h: &Harness<'static, IacaApp>) -> Vec<(egui::Pos2, String)> {
+    fn walk(s: &egui::Shape, out: &mut Vec<(egui::Pos2, String)>) {
+        match s {
+            egui::Shape::Text(t) => out.push((t.pos, t.galley.text().to_owned())),
+            egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for c in &h.output().shapes {
+        walk(&c.shape, &mut out);
+    }
+    out
+}
+
+/// The tour-length plot's tick labels: (y labels, x labels).
+fn length_plot_ticks(h: &Harness<'static, IacaApp>) -> (Vec<String>, Vec<String>) {
+    let top = h.get_by_label("Tour length per iteration").rect();
+    let bottom = h.get_by_label("Ants reaching the goal").rect().top();
+    let nums: Vec<(egui::Pos2, String)> = painted_texts(h)
+        .into_iter()
+        .filter(|(p, t)| {
+            p.y > top.bottom()
+                && p.y < bottom
+                && p.x >= top.left() - 2.0
+                && t.trim().replace('−', "-").parse::<f64>().is_ok()
+        })
+        .collect();
+    let x_row = nums.iter().map(|(p, _)| p.y).fold(f32::MIN, f32::max);
+    let (x, y): (Vec<_>, Vec<_>) = nums
+        .into_iter()
+        .partition(|(p, _)| (p.y - x_row).abs() < 1.0);
+    (
+        y.into_iter().map(|(_, t)| t).collect(),
+        x.into_iter().map(|(_, t)| t).collect(),
+    )
+}
+
+/// Guards: the tour-length plot has readable axes: at least three labels on each after a run.
+#[test]
+fn the_tour_length_plot_has_several_tick_labels() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    settle(&mut h);
+    let (y, x) = length_plot_ticks(&h);
+    eprintln!("TICKS y {y:?} x {x:?}");
+    assert!(y.len() >= 3, "y tick labels: {y:?}");
+    assert!(x.len() >= 3, "x tick labels: {x:?}");
+}
+
+/// Guards: before the first iteration the plots say so instead of showing empty axes.
+#[test]
+fn empty_plots_show_a_placeholder() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(
+        h.query_all_by_label("No iterations yet").count() >= 2,
+        "no placeholder before the first iteration"
+    );
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(h.query_all_by_label("No iterations yet").count(), 0);
+}
+
+/// Guards: the tour-length plot's legend sits outside the plot, never over the data.
+#[test]
+fn the_legend_does_not_cover_the_tour_length_plot() {
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    for name in ["best so far", "mean of iteration", "exact optimum"] {
+        let r = h.get_by_label(name).rect();
+        assert!(
+            !r.intersects(plot),
+            "{name} at {r:?} covers the plot {plot:?}"
+        );
+    }
+}
+
+/// Guards: hovering the tour-length plot shows the values under the pointer, in km.
+#[test]
+fn hovering_the_tour_length_plot_shows_values() {
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    h.hover_at(plot.center());
+    h.run_steps(3);
+    let texts = painted_texts(&h);
+    assert!(
+        texts
+            .iter()
+            .any(|(_, t)| t.contains("iteration ") && t.contains(" km")),
+        "no values on hover: {:?}",
+        texts.iter().map(|(_, t)| t).collect::<Vec<_>>()
+    );
+}
