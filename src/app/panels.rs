@@ -345,7 +345,14 @@ fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
 
 /// One parameter row: label, slider, the paper's value (our default where the paper
 /// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
-fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str, ignored: Option<&str>) -> bool {
+/// Text typed in the value box that is not a number goes to `invalid`, naming the parameter.
+fn param_row(
+    ui: &mut Ui,
+    p: &mut ColonyParams,
+    key: &str,
+    ignored: Option<&str>,
+    invalid: &mut Option<String>,
+) -> bool {
     let paper = ColonyParams::paper_defaults()
         .float(key)
         .unwrap_or_default();
@@ -369,14 +376,28 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str, ignored: Option<&str>
             + 2.0 * gap
             + 2.0;
         ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
+        let bad = std::cell::RefCell::new(None::<String>);
         let r = ui
             .add_enabled(
                 ignored.is_none(),
                 egui::Slider::new(&mut v, slider_range(key))
                     .logarithmic(log)
-                    .max_decimals(3),
+                    .max_decimals(3)
+                    .custom_parser(|t| {
+                        let n = parse_number(t);
+                        if n.is_none() {
+                            *bad.borrow_mut() = Some(t.trim().to_owned());
+                        }
+                        n
+                    }),
             )
             .labelled_by(label.id);
+        // As in the inspector: a half-typed number is fine until the box is left.
+        if let Some(t) = bad.into_inner()
+            && !r.has_focus()
+        {
+            *invalid = Some(format!("{}: \"{t}\" is not a number", label_of(key)));
+        }
         changed |= r.changed();
         if let Some(why) = ignored {
             r.on_disabled_hover_text(why);
@@ -407,6 +428,7 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str, ignored: Option<&str>
 fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     heading(ui, "Parameters");
     let alg = app.state.algorithm;
+    let mut invalid = None;
     let mut p = app.doc.scenario.colony.clone();
     let mut changed = false;
     egui::Grid::new("params")
@@ -414,7 +436,7 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
             for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row(ui, &mut p, key, ignored_by(alg, key));
+                changed |= param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -438,11 +460,16 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
                     ui.end_row();
                     for (key, _) in FLOAT_RANGES {
                         if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
-                            changed |= param_row(ui, &mut p, key, ignored_by(alg, key));
+                            changed |=
+                                param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
                         }
                     }
                 });
         });
+    if let Some(m) = invalid {
+        app.commands
+            .push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
+    }
     if changed {
         match p.validate() {
             Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),

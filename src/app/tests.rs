@@ -1158,3 +1158,25 @@ fn hovering_the_tour_length_plot_shows_values() {
         texts.iter().map(|(_, t)| t).collect::<Vec<_>>()
     );
 }
+
+/// Guards: text that is not a number in a parameter's value box is reported, naming the parameter.
+#[test]
+fn typing_letters_in_a_parameter_value_says_which_parameter() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().doc.scenario.colony.clone();
+    let label = "β  heuristic weight";
+    h.get_by_role_and_label(Role::SpinButton, label).focus();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::SpinButton, label)
+        .type_text("abc");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().doc.scenario.colony, before);
+    assert!(
+        h.query_by_label_contains(&format!("{label}: \"abc\" is not a number"))
+            .is_some(),
+        "no message names the parameter"
+    );
+}
