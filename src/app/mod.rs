@@ -121,6 +121,86 @@ pub enum AppCommand {
     Select(Option<Selection>),
     /// Answer to the unsaved-changes prompt.
     Unsaved(UnsavedChoice),
+    /// Show a message (a panel found something to say, e.g. an invalid field).
+    Tell(Message),
+}
+
+impl AppCommand {
+    /// Whether this command is an action of the user that makes the last message stale.
+    fn clears_message(&self) -> bool {
+        !matches!(
+            self,
+            Self::SetSpeed
+                | Self::BeginDrag
+                | Self::EndDrag
+                | Self::CameraTopDown
+                | Self::CameraReset
+                | Self::Tell(_)
+        )
+    }
+}
+
+/// How much a message matters; it picks the message's colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MessageKind {
+    /// Something was refused or failed.
+    Error,
+    /// Worth knowing before going on.
+    Warning,
+    /// What just happened (saved, paused…).
+    Info,
+}
+
+impl MessageKind {
+    /// The colour the message is drawn in.
+    pub fn color(self) -> egui::Color32 {
+        match self {
+            Self::Error => egui::Color32::LIGHT_RED,
+            Self::Warning => egui::Color32::from_rgb(255, 170, 60),
+            Self::Info => egui::Color32::from_rgb(150, 200, 255),
+        }
+    }
+}
+
+/// The one message of the status line; the next action or an undo/redo clears it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// Its kind (colour).
+    pub kind: MessageKind,
+    /// Its text, one line.
+    pub text: String,
+    /// What it is about (where else it shows, what replaces it).
+    pub topic: Topic,
+}
+
+/// What a [`Message`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Topic {
+    /// Anything else.
+    General,
+    /// The inspector's object: shown in the inspector too.
+    Edit,
+    /// Scrubbing the timeline paused the run: scrubbing on keeps it up to date.
+    ScrubPause,
+}
+
+impl Message {
+    /// A message of `kind`.
+    pub fn new(kind: MessageKind, text: impl Into<String>) -> Self {
+        Self {
+            kind,
+            text: text.into(),
+            topic: Topic::General,
+        }
+    }
+
+    /// An error about the edited object (also shown in the inspector).
+    pub fn edit_error(text: impl Into<String>) -> Self {
+        Self {
+            topic: Topic::Edit,
+            ..Self::new(MessageKind::Error, text)
+        }
+    }
 }
 
 /// What the unsaved-changes prompt offers.
@@ -244,7 +324,7 @@ pub struct IacaApp {
     overlays_key: Option<OverlayKey>,
     anim: (u32, Instant),
     has_wgpu: bool,
-    notice: Option<String>,
+    message: Option<Message>,
     top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
     commands: Vec<AppCommand>,
     /// Undo/redo of scenario edits.
@@ -265,6 +345,8 @@ pub struct IacaApp {
     pub top_tf: Option<topview::TopTransform>,
     /// Where the 3D view was last drawn.
     view3d_rect: Option<egui::Rect>,
+    /// Where the tour-length plot was last drawn (tests).
+    lengths_plot_rect: Option<egui::Rect>,
     title: String,
     allow_close: bool,
     /// The object drag under way.
@@ -294,16 +376,19 @@ impl IacaApp {
             .and_then(|s| eframe::get_value(s, APP_KEY))
             .unwrap_or_default();
         panels::style(&cc.egui_ctx);
-        let (doc, notice) = match Document::new(scenario, path.clone(), 0) {
+        let (doc, message) = match Document::new(scenario, path.clone(), 0) {
             Ok(d) => (d, None),
             Err(e) => {
                 let d = Document::new(Scenario::paper(), None, 0)
                     .unwrap_or_else(|_| unreachable!("the built-in scenario is valid"));
                 (
                     d,
-                    Some(format!(
-                        "{}: {e}; showing the built-in paper scenario",
-                        path.unwrap_or_default().display()
+                    Some(Message::new(
+                        MessageKind::Warning,
+                        format!(
+                            "{}: {e}; showing the built-in paper scenario",
+                            path.unwrap_or_default().display()
+                        ),
                     )),
                 )
             }
@@ -341,7 +426,7 @@ impl IacaApp {
             overlays_key: None,
             anim: (0, Instant::now()),
             has_wgpu,
-            notice,
+            message,
             top_texture: None,
             commands: Vec::new(),
             undo: History::default(),
@@ -353,6 +438,7 @@ impl IacaApp {
             error: None,
             top_tf: None,
             view3d_rect: None,
+            lengths_plot_rect: None,
             title: String::new(),
             allow_close: false,
             drag: None,
@@ -368,6 +454,12 @@ impl IacaApp {
         self.commands.push(cmd);
     }
 
+    /// The message on the status line: its kind and text (tests).
+    #[cfg(test)]
+    pub fn message(&self) -> Option<(MessageKind, &str)> {
+        self.message.as_ref().map(|m| (m.kind, m.text.as_str()))
+    }
+
     /// The unsaved-changes prompt is showing.
     #[cfg(test)]
     pub fn prompting(&self) -> bool {
@@ -380,7 +472,7 @@ impl IacaApp {
         let world = match world.map_or_else(|| World::new(&scenario), Ok) {
             Ok(w) => Arc::new(w),
             Err(e) => {
-                self.notice = Some(format!("edit refused: {e}"));
+                self.message = Some(Message::edit_error(format!("edit refused: {e}")));
                 return;
             }
         };
@@ -492,7 +584,7 @@ impl IacaApp {
                 self.doc = doc;
                 self.state.camera = None;
                 self.top_texture = None;
-                self.notice = None;
+                self.message = None;
                 self.undo.clear();
                 self.selection = None;
                 self.restart();
@@ -508,10 +600,27 @@ impl IacaApp {
     /// Act on every command the panels pushed this frame.
     fn apply(&mut self, ctx: &egui::Context) {
         for cmd in std::mem::take(&mut self.commands) {
+            let scrub_pause = matches!(
+                (&cmd, &self.message),
+                (
+                    AppCommand::ShowIteration(Some(_)),
+                    Some(Message {
+                        topic: Topic::ScrubPause,
+                        ..
+                    })
+                )
+            );
+            if cmd.clears_message() {
+                self.message = None;
+            }
             match cmd {
                 AppCommand::Play => {
                     if self.finished {
                         self.restart();
+                        self.message = Some(Message::new(
+                            MessageKind::Info,
+                            "The run had finished: a new run started",
+                        ));
                     }
                     self.shown = None;
                     self.engine.send(EngineCommand::Play);
@@ -545,7 +654,17 @@ impl IacaApp {
                 }
                 AppCommand::ShowIteration(k) => {
                     self.shown = k.filter(|&k| k + 1 < self.history.len());
-                    if self.shown.is_some() {
+                    if let Some(k) = self.shown {
+                        if self.playing || scrub_pause {
+                            let it = self.history.get(k).map_or(k as u32, |s| s.iteration);
+                            self.message = Some(Message {
+                                topic: Topic::ScrubPause,
+                                ..Message::new(
+                                    MessageKind::Info,
+                                    format!("Paused at iteration {it}"),
+                                )
+                            });
+                        }
                         self.engine.send(EngineCommand::Pause);
                     }
                 }
@@ -626,7 +745,10 @@ impl IacaApp {
                         self.doc.saved = self.doc.scenario.clone();
                         self.doc.path = Some(path.clone());
                         self.state.remember(&path);
-                        self.notice = Some(format!("saved {}", path.display()));
+                        self.message = Some(Message::new(
+                            MessageKind::Info,
+                            format!("saved {}", path.display()),
+                        ));
                         if let Some(next) = self.pending.take() {
                             self.commands.push(next);
                         }
@@ -673,10 +795,11 @@ impl IacaApp {
                             _ => {}
                         }
                         self.undo.record(self.doc.scenario.clone(), &next);
-                        self.notice = None;
                         self.set_scenario(next, Some(world));
                     }
-                    Err(err) => self.notice = Some(format!("edit refused: {err}")),
+                    Err(err) => {
+                        self.message = Some(Message::edit_error(format!("edit refused: {err}")))
+                    }
                 },
                 AppCommand::BeginDrag => self.undo.begin_drag(&self.doc.scenario),
                 AppCommand::EndDrag => self.undo.end_drag(&self.doc.scenario),
@@ -693,6 +816,7 @@ impl IacaApp {
                     }
                 }
                 AppCommand::Select(sel) => self.selection = sel,
+                AppCommand::Tell(m) => self.message = Some(m),
             }
         }
     }

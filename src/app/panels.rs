@@ -2,13 +2,15 @@
 //! timeline and status line (bottom). They read the app and push commands.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Legend, Line, Plot, PlotPoints};
+use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 use iaca::params::FLOAT_RANGES;
 use iaca::{ColonyParams, ParamChange};
 
 use super::edit::{Edit, Selection};
 use super::interact;
-use super::{AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Tool, ViewMode};
+use super::{
+    AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, Topic, ViewMode,
+};
 
 /// Colours shared by the panels and the top view.
 pub mod palette {
@@ -33,6 +35,25 @@ pub fn style(ctx: &egui::Context) {
             font.size *= 1.08;
         }
     });
+}
+
+/// Width of `text` in `style`, one line.
+fn text_width(ui: &Ui, text: &str, style: &egui::TextStyle) -> f32 {
+    let font = style.resolve(ui.style());
+    ui.painter()
+        .layout_no_wrap(text.to_owned(), font, Color32::WHITE)
+        .size()
+        .x
+}
+
+/// Width of a button showing `text` in `style`.
+fn button_width(ui: &Ui, text: &str, style: &egui::TextStyle) -> f32 {
+    text_width(ui, text, style) + 2.0 * ui.spacing().button_padding.x
+}
+
+/// Width of a slider's value box showing `text`.
+fn value_width(ui: &Ui, text: &str) -> f32 {
+    button_width(ui, text, &ui.style().drag_value_text_style).max(ui.spacing().interact_size.x)
 }
 
 fn heading(ui: &mut Ui, text: &str) {
@@ -142,6 +163,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
 pub fn controls(app: &mut IacaApp, ui: &mut Ui) {
     egui::Panel::left("controls")
         .exact_size(372.0)
+        .resizable(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 scenario_ui(app, ui);
@@ -174,7 +196,11 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
             }
         } else if ui
             .button("Play")
-            .on_hover_text("Run the colony iteration by iteration (Space)")
+            .on_hover_text(if app.finished {
+                "The run has finished: start a new run and play it (Space)"
+            } else {
+                "Run the colony iteration by iteration (Space)"
+            })
             .clicked()
         {
             app.commands.push(AppCommand::Play);
@@ -304,31 +330,89 @@ fn set_float(p: &mut ColonyParams, key: &str, v: f64) {
     }
 }
 
-/// One parameter row: label, slider, the paper's value and a reset button.
-fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
+/// Why the chosen algorithm ignores parameter `key`, if it does.
+fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
+    match (alg, key) {
+        (AlgorithmChoice::Aca, "q0") => Some(
+            "Conventional ACA ignores q0: every ant draws its next node in proportion to τ^α·η^β",
+        ),
+        (AlgorithmChoice::Aca, "xi") => {
+            Some("Conventional ACA ignores ξ: it has no local pheromone update")
+        }
+        _ => None,
+    }
+}
+
+/// One parameter row: label, slider, the paper's value (our default where the paper
+/// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
+/// Text typed in the value box that is not a number goes to `invalid`, naming the parameter.
+fn param_row(
+    ui: &mut Ui,
+    p: &mut ColonyParams,
+    key: &str,
+    ignored: Option<&str>,
+    invalid: &mut Option<String>,
+) -> bool {
     let paper = ColonyParams::paper_defaults()
         .float(key)
         .unwrap_or_default();
     let mut v = p.float(key).unwrap_or_default();
     let mut changed = false;
     let label = ui.label(label_of(key));
+    // The paper gives no τ0 and no τ goal: those are our defaults.
+    let ours = matches!(key, "tau0" | "tau_goal");
+    let reset_text = if ours {
+        format!("default {paper}")
+    } else {
+        format!("paper {paper}")
+    };
     ui.horizontal(|ui| {
         let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
-        changed |= ui
-            .add(
+        // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
+        let gap = ui.spacing().item_spacing.x;
+        let widest = format!("{:.3}", slider_range(key).end().max(v.abs()));
+        let room = value_width(ui, &widest)
+            + button_width(ui, &reset_text, &egui::TextStyle::Small)
+            + 2.0 * gap
+            + 2.0;
+        ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
+        let bad = std::cell::RefCell::new(None::<String>);
+        let r = ui
+            .add_enabled(
+                ignored.is_none(),
                 egui::Slider::new(&mut v, slider_range(key))
                     .logarithmic(log)
-                    .max_decimals(3),
+                    .max_decimals(3)
+                    .custom_parser(|t| {
+                        let n = parse_number(t);
+                        if n.is_none() {
+                            *bad.borrow_mut() = Some(t.trim().to_owned());
+                        }
+                        n
+                    }),
             )
-            .labelled_by(label.id)
-            .changed();
+            .labelled_by(label.id);
+        // As in the inspector: a half-typed number is fine until the box is left.
+        if let Some(t) = bad.into_inner()
+            && !r.has_focus()
+        {
+            *invalid = Some(format!("{}: \"{t}\" is not a number", label_of(key)));
+        }
+        changed |= r.changed();
+        if let Some(why) = ignored {
+            r.on_disabled_hover_text(why);
+        }
         let differs = (v - paper).abs() > 1e-12;
         let reset = ui
             .add_enabled(
-                differs,
-                egui::Button::new(RichText::new(format!("paper {paper}")).small()),
+                differs && ignored.is_none(),
+                egui::Button::new(RichText::new(&reset_text).small()),
             )
-            .on_hover_text(format!("Reset to the paper's value {paper}"));
+            .on_hover_text(if ours {
+                format!("Reset to our default {paper} (the paper gives no value)")
+            } else {
+                format!("Reset to the paper's value {paper}")
+            });
         if reset.clicked() {
             v = paper;
             changed = true;
@@ -343,6 +427,8 @@ fn param_row(ui: &mut Ui, p: &mut ColonyParams, key: &str) -> bool {
 
 fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     heading(ui, "Parameters");
+    let alg = app.state.algorithm;
+    let mut invalid = None;
     let mut p = app.doc.scenario.colony.clone();
     let mut changed = false;
     egui::Grid::new("params")
@@ -350,7 +436,7 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
             for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row(ui, &mut p, key);
+                changed |= param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -374,17 +460,23 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
                     ui.end_row();
                     for (key, _) in FLOAT_RANGES {
                         if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
-                            changed |= param_row(ui, &mut p, key);
+                            changed |=
+                                param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
                         }
                     }
                 });
         });
+    if let Some(m) = invalid {
+        app.commands
+            .push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
+    }
     if changed {
         match p.validate() {
             Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),
-            Err(e) => {
-                app.notice = Some(e.0.to_string());
-            }
+            Err(e) => app.commands.push(AppCommand::Tell(Message::new(
+                MessageKind::Error,
+                e.0.to_string(),
+            ))),
         }
     }
     match app.last_change {
@@ -451,7 +543,15 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
             let label = ui.label("Timeline");
             let last = app.history.len().saturating_sub(1);
             let mut k = app.shown.unwrap_or(last);
-            let w = (ui.available_width() - 120.0).max(100.0);
+            // The slider takes what is left once its value and "Latest" have their room.
+            let gap = ui.spacing().item_spacing.x;
+            let value = value_width(ui, &format!("iteration {}", last.max(1)));
+            let latest = if app.shown.is_some() {
+                button_width(ui, "Latest", &egui::TextStyle::Button) + gap
+            } else {
+                0.0
+            };
+            let w = (ui.available_width() - value - latest - gap - 4.0).max(60.0);
             ui.spacing_mut().slider_width = w;
             let r = ui
                 .add_enabled(
@@ -467,13 +567,43 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
                 app.commands.push(AppCommand::ShowIteration(None));
             }
         });
-        ui.horizontal_wrapped(|ui| status_line(app, ui));
+        ui.horizontal(|ui| status_line(app, ui));
         ui.add_space(2.0);
     });
 }
 
+/// The status line: one line; the message is cut with an ellipsis when it does not fit.
 fn status_line(app: &IacaApp, ui: &mut Ui) {
+    if app.playing {
+        // Time between frames while animating: the frame rate the user sees.
+        let dt = ui.input(|i| i.stable_dt);
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            ui.label(
+                RichText::new(format!(
+                    "{:.1} ms/frame ({:.0} fps)",
+                    dt * 1e3,
+                    1.0 / dt.max(1e-4)
+                ))
+                .weak(),
+            );
+            ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
+                status_parts(app, ui)
+            });
+        });
+    } else {
+        status_parts(app, ui);
+    }
+}
+
+fn status_parts(app: &IacaApp, ui: &mut Ui) {
+    let message = |ui: &mut Ui| {
+        if let Some(m) = &app.message {
+            ui.add(egui::Label::new(RichText::new(&m.text).color(m.kind.color())).truncate())
+                .on_hover_text(&m.text);
+        }
+    };
     let Some(snap) = app.shown_snapshot() else {
+        message(ui);
         return;
     };
     let mut parts: Vec<RichText> = Vec::new();
@@ -539,28 +669,98 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
             RichText::new(format!("viewing iteration {}", snap.iteration)).color(palette::MEAN),
         );
     }
+    if app.finished && !app.playing && app.shown.is_none() {
+        parts.push(
+            RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
+        );
+    }
     for (k, p) in parts.into_iter().enumerate() {
         if k > 0 {
             ui.label(RichText::new("·").weak());
         }
         ui.label(p);
     }
-    if let Some(n) = &app.notice {
-        ui.colored_label(Color32::LIGHT_RED, n);
+    if app.message.is_some() {
+        ui.label(RichText::new("·").weak());
     }
-    if app.playing {
-        // Time between frames while animating: the frame rate the user sees.
-        let dt = ui.input(|i| i.stable_dt);
-        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-            ui.label(
-                RichText::new(format!(
-                    "{:.1} ms/frame ({:.0} fps)",
-                    dt * 1e3,
-                    1.0 / dt.max(1e-4)
-                ))
-                .weak(),
-            );
-        });
+    message(ui);
+}
+
+/// Grid steps in a 1-2-5 progression where each step divides the next
+/// (1 → 2 → 10, 2 → 10 → 20, 5 → 10 → 20), so the labels of a level never crowd.
+fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
+    let base = input.base_step_size.abs().max(1e-9);
+    let p = 10f64.powf(base.log10().floor());
+    let first = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&s| s >= base * (1.0 - 1e-9))
+        .unwrap_or(10.0 * p);
+    let next = |s: f64| {
+        let m = s / 10f64.powf(s.log10().floor());
+        // 1 → 2 → 10 → 20 …, 5 → 10: every step divides the next.
+        if (m.round() - 2.0).abs() < 1e-6 {
+            s * 5.0
+        } else {
+            s * 2.0
+        }
+    };
+    let second = next(first);
+    [first, second, next(second)]
+}
+
+/// X axis hints: the 1-2-5 labels may sit closer than egui_plot's default 60 px.
+fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
+    egui_plot::AxisHints::new_x()
+        .label(label.to_owned())
+        .label_spacing(30.0..=50.0)
+}
+
+/// A plot's legend, drawn above it so that it never covers the data.
+fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        for (name, color) in entries {
+            let (r, _) = ui.allocate_exact_size(egui::vec2(16.0, 10.0), egui::Sense::hover());
+            ui.painter()
+                .hline(r.x_range(), r.center().y, egui::Stroke::new(2.5, *color));
+            ui.label(RichText::new(*name).small());
+            ui.add_space(6.0);
+        }
+    });
+}
+
+/// What an empty plot shows instead of meaningless axes.
+fn placeholder(ui: &mut Ui, height: f32, text: &str) {
+    let (rect, _) = ui.allocate_exact_size(
+        egui::vec2(ui.available_width(), height),
+        egui::Sense::hover(),
+    );
+    ui.painter()
+        .rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
+    ui.put(rect, egui::Label::new(RichText::new(text).weak()));
+}
+
+/// Hover text of a plot: the nearest point's series and values, else the pointer's.
+fn hover_label<'a>(
+    x_name: &'a str,
+    x_decimals: usize,
+    unit: &'a str,
+    y_decimals: usize,
+) -> impl Fn(&egui_plot::HoverPosition<'_>) -> Option<String> + 'a {
+    move |pos| match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => Some(format!(
+            "{plot_name}\n{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
+            position.x, position.y
+        )),
+        egui_plot::HoverPosition::Elsewhere { position } => Some(format!(
+            "{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
+            position.x, position.y
+        )),
     }
 }
 
@@ -569,21 +769,40 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
     egui::Panel::right("plots")
         .default_size(380.0)
         .show(ui, |ui| {
-            let h = ((ui.available_height() - 90.0) / 3.0).max(120.0);
+            let h = ((ui.available_height() - 150.0) / 3.0).max(110.0);
             let reports: Vec<_> = app
                 .history
                 .iter()
                 .filter_map(|s| s.report.clone())
                 .collect();
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
+            let total = f64::from(app.engine_params.iterations.max(1));
             heading(ui, "Tour length per iteration");
-            Plot::new("lengths")
-                .height(h)
-                .legend(Legend::default())
-                .x_axis_label("iteration")
-                .y_axis_label("km")
-                .allow_scroll(false)
-                .show(ui, |p| {
+            let mut entries = vec![
+                ("best so far", palette::BEST),
+                ("mean of iteration", palette::MEAN),
+            ];
+            if app.doc.optimum_km.is_some() {
+                entries.push(("exact optimum", palette::OPTIMUM));
+            }
+            legend_row(ui, &entries);
+            if reports.is_empty() {
+                placeholder(ui, h, "No iterations yet");
+            } else {
+                let mut plot = Plot::new("lengths")
+                    .height(h)
+                    .custom_x_axes(vec![x_axis("iteration")])
+                    .y_axis_label("km")
+                    .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .label_formatter(hover_label("iteration", 0, "km", 2))
+                    .include_x(0.0)
+                    .include_x(total)
+                    .allow_scroll(false);
+                if let Some(o) = app.doc.optimum_km {
+                    plot = plot.include_y(o);
+                }
+                let shown_plot = plot.show(ui, |p| {
                     let best: Vec<[f64; 2]> = reports
                         .iter()
                         .filter_map(|r| r.best_km.map(|b| [f64::from(r.iteration), b]))
@@ -610,30 +829,57 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                         );
                     }
                 });
+                app.lengths_plot_rect = Some(shown_plot.response.rect);
+            }
             heading(ui, "Ants reaching the goal");
-            Plot::new("successes")
-                .height(h * 0.8)
-                .x_axis_label("iteration")
-                .include_y(0.0)
-                .include_y(f64::from(app.engine_params.ants))
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    let bars = reports
-                        .iter()
-                        .map(|r| {
-                            Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
-                        })
-                        .collect();
-                    p.bar_chart(BarChart::new("reached the goal", bars).color(palette::OPTIMUM));
-                });
+            if reports.is_empty() {
+                placeholder(ui, h * 0.8, "No iterations yet");
+            } else {
+                Plot::new("successes")
+                    .height(h * 0.8)
+                    .custom_x_axes(vec![x_axis("iteration")])
+                    .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                    .label_formatter(hover_label("iteration", 0, "ants", 0))
+                    .include_x(0.0)
+                    .include_x(total)
+                    .include_y(0.0)
+                    .include_y(f64::from(app.engine_params.ants))
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        let bars = reports
+                            .iter()
+                            .map(|r| {
+                                Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
+                            })
+                            .collect();
+                        p.bar_chart(
+                            BarChart::new("reached the goal", bars).color(palette::OPTIMUM),
+                        );
+                    });
+            }
             heading(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
             let best = app.shown_snapshot().and_then(|s| s.best.clone());
+            legend_row(
+                ui,
+                &[
+                    ("flight altitude", palette::BEST),
+                    ("terrain", Color32::from_rgb(160, 130, 90)),
+                    ("ceiling", Color32::LIGHT_RED),
+                ],
+            );
+            let Some(b) = best else {
+                placeholder(ui, h, "No path yet");
+                return;
+            };
             Plot::new("profile")
                 .height(h)
-                .legend(Legend::default())
-                .x_axis_label("distance along path (km)")
+                .custom_x_axes(vec![x_axis("distance along path (km)")])
                 .y_axis_label("km")
+                .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+                .label_formatter(hover_label("distance (km)", 1, "km", 2))
                 .include_y(0.0)
                 .include_y(app.doc.scenario.space.ceiling_km)
                 .allow_scroll(false)
@@ -642,7 +888,6 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                         HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
                             .color(Color32::LIGHT_RED),
                     );
-                    let Some(b) = best else { return };
                     let (mut ground, mut flight) = (Vec::new(), Vec::new());
                     let mut d = 0.0;
                     for (k, &n) in b.nodes.iter().enumerate() {
@@ -704,25 +949,53 @@ struct FieldEvents {
     changed: bool,
     began: bool,
     ended: bool,
+    /// A field's text that is not a number, as a message naming the field.
+    invalid: Option<String>,
 }
 
 impl FieldEvents {
     /// One labelled number field in km.
     fn row(&mut self, ui: &mut Ui, label: &str, v: &mut f64, speed: f64) {
         let l = ui.label(label);
+        let bad = std::cell::RefCell::new(None::<String>);
         let r = ui
             .add(
                 egui::DragValue::new(v)
                     .speed(speed)
                     .max_decimals(3)
-                    .suffix(" km"),
+                    .suffix(" km")
+                    .custom_parser(|t| {
+                        let n = parse_number(t);
+                        if n.is_none() {
+                            *bad.borrow_mut() = Some(t.trim().to_owned());
+                        }
+                        n
+                    }),
             )
             .labelled_by(l.id);
+        // While typing, a half-written number is not an error; once the field is left it is.
+        if let Some(t) = bad.into_inner()
+            && !r.has_focus()
+        {
+            self.invalid = Some(format!("{label}: \"{t}\" is not a number"));
+        }
         self.changed |= r.changed();
         self.began |= r.drag_started();
         self.ended |= r.drag_stopped();
         ui.end_row();
     }
+}
+
+/// egui's number parsing: spaces ignored, the minus sign U+2212 read as '-', an optional " km".
+fn parse_number(text: &str) -> Option<f64> {
+    let t: String = text
+        .trim()
+        .trim_end_matches("km")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    t.parse().ok()
 }
 
 /// The selected object's exact numbers, editable and validated like the file.
@@ -802,10 +1075,13 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
     {
         app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
     }
-    if let Some(n) = &app.notice
-        && n.starts_with("edit refused")
+    if let Some(m) = &app.message
+        && m.topic == Topic::Edit
     {
-        ui.colored_label(Color32::LIGHT_RED, n);
+        ui.colored_label(m.kind.color(), &m.text);
+    }
+    if let Some(m) = ev.invalid {
+        app.commands.push(AppCommand::Tell(Message::edit_error(m)));
     }
 }
 

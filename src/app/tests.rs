@@ -1110,3 +1110,441 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     assert_eq!(cam, home, "the double-click reset the view");
     assert_eq!(h.state().selection, None, "and selected nothing");
 }
+
+// ---- Panel fixes: messages, clipped buttons, play/scrub feedback, ACA sliders, plots ----
+
+/// Guards: a refused edit's message (inspector and status line) goes away on Ctrl+Z.
+#[test]
+fn undo_clears_a_refused_edits_message() {
+    let mut h = harness();
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Peak(3), [40.0, 60.0]),
+    );
+    h.state_mut().push(super::AppCommand::Select(Some(
+        super::edit::Selection::Goal,
+    )));
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Goal, [58.0, 44.0]),
+    );
+    assert!(
+        h.query_all_by_label_contains("the goal node (29, 22) is blocked")
+            .count()
+            > 0
+    );
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.query_all_by_label_contains("is blocked").count() == 0,
+        "the refused edit's message stays after undo"
+    );
+    assert!(h.state().message().is_none());
+}
+
+/// Guards: "saved …" is an Info message, not shown in the error colour.
+#[test]
+fn saving_says_so_as_info() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("s.toml");
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    let (kind, text) = h.state().message().expect("a message after saving");
+    assert!(text.starts_with("saved "), "{text}");
+    assert_eq!(kind, super::MessageKind::Info);
+    assert!(h.query_by_label_contains("saved ").is_some());
+}
+
+/// Guards: text that is not a number in an inspector field is reported, naming the field.
+#[test]
+fn typing_letters_in_a_number_field_says_which_field() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Select(Some(
+        super::edit::Selection::Peak(0),
+    )));
+    h.run_steps(2);
+    let before = h.state().doc.scenario.clone();
+    h.get_by_label("centre x").focus();
+    h.run_steps(2);
+    h.get_by_label("centre x").type_text("abc");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().doc.scenario, before);
+    assert!(
+        h.query_all_by_label_contains("centre x: \"abc\" is not a number")
+            .count()
+            > 0,
+        "no message names the field"
+    );
+}
+
+/// Width of `text` laid out in the button font, plus the button's padding.
+fn button_width_for(h: &Harness<'static, IacaApp>, text: &str, small: bool) -> f32 {
+    let style = h.ctx.global_style();
+    let ts = if small {
+        egui::TextStyle::Small
+    } else {
+        egui::TextStyle::Button
+    };
+    let font = style.text_styles[&ts].clone();
+    let w = h.ctx.fonts_mut(|f| {
+        f.layout_no_wrap(text.to_owned(), font, egui::Color32::WHITE)
+            .size()
+            .x
+    });
+    w + 2.0 * style.spacing.button_padding.x
+}
+
+/// Guards: the timeline's "Latest" button shows its whole text inside the window.
+#[test]
+fn the_latest_button_is_not_clipped() {
+    let mut h = harness();
+    h.run_steps(1);
+    for _ in 0..12 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(10.0);
+    h.run_steps(3);
+    let r = h.get_by_label("Latest").rect();
+    let need = button_width_for(&h, "Latest", false);
+    assert!(r.width() + 0.5 >= need, "Latest is {r:?}, needs {need}");
+    assert!(r.right() <= 1500.0, "Latest ends outside the window: {r:?}");
+}
+
+/// Guards: the parameters' reset buttons fit in the left panel, whatever the value's decimals.
+#[test]
+fn the_reset_buttons_fit_the_left_panel() {
+    use egui_kittest::kittest::NodeT as _;
+    let mut h = harness();
+    h.run_steps(2);
+    for (label, v) in [
+        ("α  pheromone weight", 1.234),
+        ("β  heuristic weight", 7.777),
+        ("ρ  evaporation", 0.123),
+        ("ξ  local decay", 0.987),
+        ("q0  exploitation", 0.456),
+    ] {
+        h.get_by_role_and_label(Role::Slider, label)
+            .set_value_accesskit(v);
+        h.run_steps(2);
+    }
+    h.run_steps(2);
+    let panel_right = h.get_by_label("Reset").rect().left().max(0.0).max(372.0);
+    let mut seen = 0;
+    for n in h.query_all_by_label_contains("paper ") {
+        let Some(text) = n.accesskit_node().label() else {
+            continue;
+        };
+        if !text.starts_with("paper ") {
+            continue;
+        }
+        let r = n.rect();
+        let need = button_width_for(&h, &text, true);
+        assert!(r.width() + 0.5 >= need, "{text} is {r:?}, needs {need}");
+        assert!(
+            r.right() <= panel_right,
+            "{text} ends outside the panel: {r:?}"
+        );
+        seen += 1;
+    }
+    assert!(seen >= 5, "only {seen} reset buttons");
+}
+
+/// Right edge of the left panel's content (its full-width progress bar).
+fn left_content_right(h: &Harness<'static, IacaApp>) -> f32 {
+    h.get_by_role(Role::ProgressIndicator).rect().right()
+}
+
+/// Guards: selecting an object (the inspector appears) does not change the left panel's width.
+#[test]
+fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
+    let mut h = harness();
+    h.state_mut().state.show_help = false;
+    h.run_steps(3);
+    let before = left_content_right(&h);
+    let central = h.state().view3d_rect.expect("3D view laid out").left();
+    for sel in [
+        super::edit::Selection::Peak(0),
+        super::edit::Selection::WindShear(0),
+        super::edit::Selection::Goal,
+    ] {
+        h.state_mut().push(super::AppCommand::Select(Some(sel)));
+        h.run_steps(3);
+        assert_eq!(
+            left_content_right(&h),
+            before,
+            "the left panel's content changed width with {sel:?} selected"
+        );
+        assert_eq!(
+            h.state().view3d_rect.expect("3D view laid out").left(),
+            central
+        );
+    }
+}
+
+/// Guards: a finished run says that Play starts a new one (instead of silently restarting).
+#[test]
+fn a_finished_run_says_play_starts_a_new_one() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("Run finished — Play starts a new run")
+            .is_some(),
+        "the finished run is not announced"
+    );
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("Run finished").is_none(),
+        "a new run is under way"
+    );
+    assert_eq!(
+        h.state().message().map(|(_, t)| t),
+        Some("The run had finished: a new run started")
+    );
+}
+
+/// Guards: scrubbing the timeline while playing pauses and says at which iteration.
+#[test]
+fn scrubbing_while_playing_says_it_paused() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 3 {
+        assert!(t0.elapsed().as_secs() < 60, "the run does not play");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    assert!(h.state().playing);
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(!h.state().playing, "scrubbing pauses");
+    assert!(
+        h.query_by_label_contains("Paused at iteration 1").is_some(),
+        "the pause is not announced"
+    );
+    // Scrubbing on while paused keeps saying where it paused.
+    h.get_by_role_and_label(Role::Slider, "Timeline")
+        .set_value_accesskit(2.0);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(h.query_by_label_contains("Paused at iteration 2").is_some());
+}
+
+/// Guards: with the conventional ACA, the q0 and ξ sliders (which ACA ignores) are disabled and say why.
+#[test]
+fn aca_disables_the_sliders_it_ignores() {
+    use egui_kittest::kittest::NodeT as _;
+    let mut h = harness();
+    h.run_steps(2);
+    for label in ["q0  exploitation", "ξ  local decay"] {
+        let n = h.get_by_role_and_label(Role::Slider, label);
+        assert!(
+            !n.accesskit_node().is_disabled(),
+            "{label} enabled for IACA"
+        );
+    }
+    h.state_mut()
+        .push(super::AppCommand::SetAlgorithm(super::AlgorithmChoice::Aca));
+    h.run_steps(2);
+    settle(&mut h);
+    for label in ["q0  exploitation", "ξ  local decay", "α  pheromone weight"] {
+        let n = h.get_by_role_and_label(Role::Slider, label);
+        assert_eq!(
+            n.accesskit_node().is_disabled(),
+            label != "α  pheromone weight",
+            "{label} with ACA"
+        );
+    }
+    h.get_by_role_and_label(Role::Slider, "q0  exploitation")
+        .hover();
+    h.run_steps(60);
+    assert!(
+        h.query_by_label_contains("ACA ignores q0").is_some(),
+        "no hover text says why"
+    );
+}
+
+/// Guards: τ0 and τ goal's reset buttons say "default", since the paper gives no values.
+#[test]
+fn tau0_and_tau_goal_reset_to_our_defaults_not_the_papers() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("More parameters").click();
+    h.run_steps(3);
+    assert!(h.query_by_label("default 1").is_some(), "τ0's button");
+    assert!(h.query_by_label("default 6").is_some(), "τ goal's button");
+    assert!(h.query_by_label("paper 1").is_none());
+    assert_eq!(
+        h.query_all_by_label("paper 6").count(),
+        1,
+        "only τmax's (the paper's 6)"
+    );
+    assert!(
+        h.query_by_label("paper 2.5").is_some(),
+        "α keeps the paper's"
+    );
+}
+
+/// Every text painted last frame, with where it starts.
+fn painted_texts(h: &Harness<'static, IacaApp>) -> Vec<(egui::Pos2, String)> {
+    fn walk(s: &egui::Shape, out: &mut Vec<(egui::Pos2, String)>) {
+        match s {
+            egui::Shape::Text(t) => out.push((t.pos, t.galley.text().to_owned())),
+            egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for c in &h.output().shapes {
+        walk(&c.shape, &mut out);
+    }
+    out
+}
+
+/// The tour-length plot's tick labels: (y labels, x labels).
+fn length_plot_ticks(h: &Harness<'static, IacaApp>) -> (Vec<String>, Vec<String>) {
+    let top = h.get_by_label("Tour length per iteration").rect();
+    let bottom = h.get_by_label("Ants reaching the goal").rect().top();
+    let nums: Vec<(egui::Pos2, String)> = painted_texts(h)
+        .into_iter()
+        .filter(|(p, t)| {
+            p.y > top.bottom()
+                && p.y < bottom
+                && p.x >= top.left() - 2.0
+                && t.trim().replace('−', "-").parse::<f64>().is_ok()
+        })
+        .collect();
+    let x_row = nums.iter().map(|(p, _)| p.y).fold(f32::MIN, f32::max);
+    let (x, y): (Vec<_>, Vec<_>) = nums
+        .into_iter()
+        .partition(|(p, _)| (p.y - x_row).abs() < 1.0);
+    (
+        y.into_iter().map(|(_, t)| t).collect(),
+        x.into_iter().map(|(_, t)| t).collect(),
+    )
+}
+
+/// Guards: the tour-length plot has readable axes: at least three labels on each after a run.
+#[test]
+fn the_tour_length_plot_has_several_tick_labels() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(&mut h);
+    }
+    settle(&mut h);
+    let (y, x) = length_plot_ticks(&h);
+    eprintln!("TICKS y {y:?} x {x:?}");
+    assert!(y.len() >= 3, "y tick labels: {y:?}");
+    assert!(x.len() >= 3, "x tick labels: {x:?}");
+}
+
+/// Guards: before the first iteration the plots say so instead of showing empty axes.
+#[test]
+fn empty_plots_show_a_placeholder() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(
+        h.query_all_by_label("No iterations yet").count() >= 2,
+        "no placeholder before the first iteration"
+    );
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(h.query_all_by_label("No iterations yet").count(), 0);
+}
+
+/// Guards: the tour-length plot's legend sits outside the plot, never over the data.
+#[test]
+fn the_legend_does_not_cover_the_tour_length_plot() {
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    for name in ["best so far", "mean of iteration", "exact optimum"] {
+        let r = h.get_by_label(name).rect();
+        assert!(
+            !r.intersects(plot),
+            "{name} at {r:?} covers the plot {plot:?}"
+        );
+    }
+}
+
+/// Guards: hovering the tour-length plot shows the values under the pointer, in km.
+#[test]
+fn hovering_the_tour_length_plot_shows_values() {
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    h.hover_at(plot.center());
+    h.run_steps(3);
+    let texts = painted_texts(&h);
+    assert!(
+        texts
+            .iter()
+            .any(|(_, t)| t.contains("iteration ") && t.contains(" km")),
+        "no values on hover: {:?}",
+        texts.iter().map(|(_, t)| t).collect::<Vec<_>>()
+    );
+}
+
+/// Guards: text that is not a number in a parameter's value box is reported, naming the parameter.
+#[test]
+fn typing_letters_in_a_parameter_value_says_which_parameter() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().doc.scenario.colony.clone();
+    let label = "β  heuristic weight";
+    h.get_by_role_and_label(Role::SpinButton, label).focus();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::SpinButton, label)
+        .type_text("abc");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().doc.scenario.colony, before);
+    assert!(
+        h.query_by_label_contains(&format!("{label}: \"abc\" is not a number"))
+            .is_some(),
+        "no message names the parameter"
+    );
+}
