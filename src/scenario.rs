@@ -140,6 +140,11 @@ impl Scenario {
     /// FIFO or a device is refused before it is opened, and a larger file (or one
     /// that grows past the limit while it is read) is refused without reading it all.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        Self::load_with_text(path).map(|(s, _)| s)
+    }
+
+    /// [`Scenario::load`], also returning the file's text (to save over it later).
+    pub fn load_with_text(path: &Path) -> Result<(Self, String), ScenarioError> {
         let file = path.display().to_string();
         let text = String::from_utf8(read_limited(path)?).map_err(|e| {
             let valid = e.utf8_error().valid_up_to();
@@ -150,7 +155,7 @@ impl Scenario {
                 message: "invalid UTF-8: a scenario file must be UTF-8 text".into(),
             }
         })?;
-        Self::from_toml_str(&text, &file)
+        Self::from_toml_str(&text, &file).map(|s| (s, text))
     }
 
     /// Parse and validate scenario text; `file` names it in error messages.

@@ -255,6 +255,9 @@ pub struct Document {
     pub optimum_found: Option<bool>,
     /// The scenario as last saved or opened (unsaved changes = differs from it).
     pub saved: Scenario,
+    /// The text it was opened from or last saved as: saving writes over it, keeping
+    /// the file's comments and layout ([`Scenario::save_over`]). `None` for a new one.
+    pub saved_text: Option<String>,
 }
 
 impl Document {
@@ -270,6 +273,7 @@ impl Document {
             optimum_km,
             optimum,
             saved: scenario.clone(),
+            saved_text: None,
             scenario,
             path,
             world,
@@ -392,6 +396,18 @@ impl IacaApp {
                     )),
                 )
             }
+        };
+        let mut doc = doc;
+        // The text to save over: the file it was opened from, or the built-in file.
+        doc.saved_text = match &doc.path {
+            Some(p) => Scenario::load_with_text(p)
+                .ok()
+                .filter(|(s, _)| *s == doc.scenario)
+                .map(|(_, text)| text),
+            None if doc.scenario == Scenario::paper() => {
+                Some(iaca::scenario::PAPER_TOML.to_owned())
+            }
+            None => None,
         };
         let has_wgpu = if let Some(rs) = cc.wgpu_render_state.as_ref() {
             render::install(rs, &doc.world);
@@ -575,9 +591,20 @@ impl IacaApp {
         self.shown = None;
     }
 
-    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>) {
+    /// Save the document to `path` over the text it came from (comments and layout
+    /// kept), or plainly when it has none; returns the text written.
+    fn save_to(&self, path: &std::path::Path) -> Result<String, iaca::SaveError> {
+        let s = &self.doc.scenario;
+        match &self.doc.saved_text {
+            Some(original) => s.save_over(path, original),
+            None => s.save(path).map(|()| s.to_toml_string()),
+        }
+    }
+
+    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>, text: Option<String>) {
         match Document::new(scenario, path, self.doc.generation + 1) {
-            Ok(doc) => {
+            Ok(mut doc) => {
+                doc.saved_text = text;
                 if let Some(p) = &doc.path {
                     self.state.remember(p);
                 }
@@ -682,8 +709,8 @@ impl IacaApp {
                 AppCommand::CameraReset => self.state.camera = None,
                 AppCommand::Open(ref path) => {
                     if self.guard(cmd.clone()) {
-                        match Scenario::load(path) {
-                            Ok(s) => self.load_document(s, Some(path.clone())),
+                        match Scenario::load_with_text(path) {
+                            Ok((s, text)) => self.load_document(s, Some(path.clone()), Some(text)),
                             Err(e) => {
                                 self.error = Some(format!(
                                     "The scenario was not opened; the current one is unchanged.\n\n{e}"
@@ -697,7 +724,7 @@ impl IacaApp {
                         && let Some((_, text)) = BUNDLED.iter().find(|(n, _)| *n == name)
                     {
                         match Scenario::from_toml_str(text, &format!("{name}.toml")) {
-                            Ok(s) => self.load_document(s, None),
+                            Ok(s) => self.load_document(s, None, Some((*text).to_owned())),
                             Err(e) => self.error = Some(e.to_string()),
                         }
                     }
@@ -716,7 +743,7 @@ impl IacaApp {
                 }
                 AppCommand::New => {
                     if self.guard(cmd.clone()) {
-                        self.load_document(files::new_scenario(), None);
+                        self.load_document(files::new_scenario(), None, None);
                     }
                 }
                 AppCommand::Save => match self.doc.path.clone() {
@@ -740,9 +767,10 @@ impl IacaApp {
                         }
                     }
                 }
-                AppCommand::SaveTo(path) => match self.doc.scenario.save(&path) {
-                    Ok(()) => {
+                AppCommand::SaveTo(path) => match self.save_to(&path) {
+                    Ok(text) => {
                         self.doc.saved = self.doc.scenario.clone();
+                        self.doc.saved_text = Some(text);
                         self.doc.path = Some(path.clone());
                         self.state.remember(&path);
                         self.message = Some(Message::new(

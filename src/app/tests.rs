@@ -1548,3 +1548,43 @@ fn typing_letters_in_a_parameter_value_says_which_parameter() {
         "no message names the parameter"
     );
 }
+
+// ---- Saving keeps the file the user wrote ----
+
+/// Guards that saving an edit of a commented, hand-formatted file keeps its
+/// comments, key order and layout and rewrites only the edited value.
+#[test]
+fn saving_an_edit_keeps_the_files_comments_and_layout() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("hand.toml");
+    let original = iaca::scenario::PAPER_TOML
+        .replace("ceiling_km = 4.0", "ceiling_km = 4.0      # hand-set, keep")
+        .replace("grid = [50, 50]", "grid = [50,50]")
+        .replace(
+            "[[wind_shear]]\ncenter_km = [34.6, 83.0]",
+            "# the north cell\n[[wind_shear]]\ncenter_km = [34.6, 83.0]",
+        );
+    std::fs::write(&path, &original).expect("write");
+    let mut h = harness();
+    h.run_steps(1);
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    h.run_steps(2);
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Peak(3), [40.0, 60.0]),
+    );
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&path).expect("saved");
+    let expected = original.replace("center_km = [38.0, 67.8]", "center_km = [40.0, 60.0]");
+    assert_eq!(text, expected);
+    // And the next save, after another edit, writes over what was saved.
+    edit(
+        &mut h,
+        super::edit::Edit::Move(super::edit::Selection::Peak(3), [41.0, 60.0]),
+    );
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&path).expect("saved");
+    assert_eq!(text, expected.replace("[40.0, 60.0]", "[41.0, 60.0]"));
+}
