@@ -186,12 +186,12 @@ pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
     let mut exact: Option<Vec<f64>> = None;
     let mut lower_bound_km = 0.0_f64;
     loop {
-        let limit = if conflicts.count == 0 {
-            u64::MAX
-        } else {
-            budget.max_expanded_states
-        };
-        let walk = match search(world, &conflicts, exact.as_deref(), limit) {
+        let walk = match search(
+            world,
+            &conflicts,
+            exact.as_deref(),
+            budget.max_expanded_states,
+        ) {
             Search::Exhausted => {
                 return Answer::Unknown {
                     lower_bound_km,
@@ -261,6 +261,23 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
             }
         }
     };
+    if conflicts.count == 0 {
+        // The relaxed round: no visited set, a smaller state (it is the common case).
+        let found = astar(
+            &(world.start(), NO_HEADING),
+            |&(node, heading): &(NodeId, u8)| {
+                legs(world, node, heading)
+                    .filter(|&(next, d)| h(next, d).is_finite())
+                    .map(|(next, d)| ((next, d), OrderedFloat(world.leg_len_km(d))))
+            },
+            |&(node, heading)| OrderedFloat(h(node, heading)),
+            |&(node, _)| node == goal,
+        );
+        return match found {
+            Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _)| n).collect()),
+            None => Search::None,
+        };
+    }
     let mut expanded = 0u64;
     let mut over = false;
     let found = astar(
@@ -275,11 +292,9 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
                 over = true;
             }
             let open = !over;
-            let legs = world.legal_mask(node) & world.turn_mask(heading);
-            (0..8u8)
-                .filter(move |d| open && legs >> d & 1 == 1)
-                .filter_map(move |d| {
-                    let next = world.neighbor(node, d)?;
+            legs(world, node, heading)
+                .filter(move |_| open)
+                .filter_map(move |(next, d)| {
                     let mut mask = mask;
                     let b = conflicts.bit[next as usize];
                     if b != NOT_A_CONFLICT {
@@ -301,6 +316,14 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
         Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _, _)| n).collect()),
         None => Search::None,
     }
+}
+
+/// The legs allowed out of `node` after arriving with `heading`: (next node, direction).
+fn legs(world: &World, node: NodeId, heading: u8) -> impl Iterator<Item = (NodeId, u8)> + '_ {
+    let mask = world.legal_mask(node) & world.turn_mask(heading);
+    (0..8u8)
+        .filter(move |d| mask >> d & 1 == 1)
+        .filter_map(move |d| Some((world.neighbor(node, d)?, d)))
 }
 
 fn start_mask(start: NodeId, conflicts: &Conflicts) -> u128 {
