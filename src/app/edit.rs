@@ -35,7 +35,12 @@ impl Selection {
 pub enum Edit {
     /// Move a selectable object's centre to a ground point (km).
     Move(Selection, [f64; 2]),
-    /// Scale a peak's spread or a cylinder's radius by a factor.
+    /// Scale a peak's spread or a cylinder's radius by a factor. The mouse sends
+    /// rounded [`Edit::SetPeak`] / [`Edit::SetWindShear`] instead; kept for the property tests.
+    #[cfg_attr(
+        not(test),
+        expect(dead_code, reason = "the mouse sends rounded SetPeak/SetWindShear")
+    )]
     Scale(Selection, f64),
     /// Set a peak's or a cylinder's height (km).
     SetHeight(Selection, f64),

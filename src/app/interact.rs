@@ -79,9 +79,35 @@ fn wheel_gesture_edit(app: &mut IacaApp, ui: &Ui, sel: Selection, now_s: f64) {
         .request_repaint_after(std::time::Duration::from_secs_f64(WHEEL_GESTURE_S + 0.05));
 }
 
-/// Round to 0.1 km so that saved files stay tidy.
-fn tidy(v: f64) -> f64 {
-    (v * 10.0).round() / 10.0
+/// Round what the mouse makes to 0.01 km, so that the scenario holds round values
+/// and fields and saved files show `12.34`, not `12.340000000000002`.
+pub fn tidy(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
+
+/// The edit that scales `sel`'s size by `f`, every size rounded by [`tidy`] (a peak's
+/// x spread to `x_km` when given, its y spread by the same factor); `None` when
+/// nothing changes.
+fn scaled(app: &IacaApp, sel: Selection, f: f64, x_km: Option<f64>) -> Option<Edit> {
+    let s = &app.doc.scenario;
+    match sel {
+        Selection::Peak(i) => {
+            let p = s.peaks.get(i)?;
+            let x = tidy(x_km.unwrap_or(p.spread_km[0] * f)).max(0.01);
+            let y = tidy(p.spread_km[1] * f).max(0.01);
+            let mut new = p.clone();
+            new.spread_km = [x, y];
+            (new != *p).then_some(Edit::SetPeak(i, new))
+        }
+        Selection::WindShear(i) => {
+            let w = s.wind_shears.get(i)?;
+            let r = tidy(x_km.unwrap_or(w.radius_km * f)).max(0.01);
+            let mut new = w.clone();
+            new.radius_km = r;
+            (new != *w).then_some(Edit::SetWindShear(i, new))
+        }
+        Selection::Start | Selection::Goal => None,
+    }
 }
 
 /// Centre of a selectable object.
@@ -283,7 +309,10 @@ pub fn edit_input(
                     if matches!(d.selection, Selection::Start | Selection::Goal) {
                         // Start and goal sit on nodes: snap to the nearest one.
                         let [px, py] = app.doc.world.pitch_km();
-                        target = [(g[0] / px).round() * px, (g[1] / py).round() * py];
+                        target = [
+                            tidy((g[0] / px).round() * px),
+                            tidy((g[1] / py).round() * py),
+                        ];
                     }
                     (center_km(app, d.selection) != Some(target))
                         .then_some(Edit::Move(d.selection, target))
@@ -293,7 +322,7 @@ pub fn edit_input(
                     let new = tidy((g[0] - c[0]).hypot(g[1] - c[1]).max(0.2));
                     size_km(app, d.selection)
                         .filter(|old| (new - old).abs() > 1e-9)
-                        .map(|old| Edit::Scale(d.selection, new / old))
+                        .and_then(|old| scaled(app, d.selection, new / old, Some(new)))
                 }
             };
             if let Some(e) = edit {
@@ -352,14 +381,16 @@ pub fn edit_input(
             };
             h.map(|h| {
                 let new = h + WHEEL_HEIGHT_KM_PER_NOTCH * f64::from(notches);
-                Edit::SetHeight(sel, (new.max(0.0) * 1000.0).round() / 1000.0)
+                Edit::SetHeight(sel, tidy(new.max(0.0)))
             })
         } else {
-            // Each notch 10 % larger (away from the user) or smaller.
-            Some(Edit::Scale(
+            // Each notch 10 % larger (away from the user) or smaller, rounded.
+            scaled(
+                app,
                 sel,
                 WHEEL_SCALE_PER_NOTCH.powf(f64::from(notches)),
-            ))
+                None,
+            )
         };
         if let Some(e) = edit {
             wheel_gesture_edit(app, ui, sel, now_s);

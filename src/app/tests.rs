@@ -925,9 +925,11 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
     assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
     wheel(&mut h, pos, 2, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
-    let want = before.peaks[2].spread_km[0] * 1.1f64.powi(2);
+    // Each notch scales by 1.1 and rounds to 0.01 km.
+    let tidy = super::interact::tidy;
+    let want = tidy(tidy(before.peaks[2].spread_km[0] * 1.1) * 1.1);
     assert!(
-        (after.peaks[2].spread_km[0] - want).abs() < 1e-6,
+        (after.peaks[2].spread_km[0] - want).abs() < 1e-9,
         "two notches over the selected peak: spread {} → {}, want {want}",
         before.peaks[2].spread_km[0],
         after.peaks[2].spread_km[0]
@@ -1109,4 +1111,87 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     );
     assert_eq!(cam, home, "the double-click reset the view");
     assert_eq!(h.state().selection, None, "and selected nothing");
+}
+
+// ---- palette branch: rounding, tool mode, one palette ----
+
+/// Whether `v` is written with at most two decimals (a multiple of 0.01 as Rust and TOML print it).
+fn is_cents(v: f64) -> bool {
+    format!("{v}")
+        .split('.')
+        .nth(1)
+        .is_none_or(|d| d.len() <= 2)
+}
+
+/// Numbers in `toml` written with more than four decimals (such as `12.222222222222223`).
+fn long_decimals(toml: &str) -> Vec<String> {
+    toml.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+        .filter(|t| t.split('.').nth(1).is_some_and(|d| d.len() > 4))
+        .map(str::to_owned)
+        .collect()
+}
+
+/// Guards that what the mouse makes is round: a peak dragged in the top view, resized
+/// by its handle and by a wheel notch holds multiples of 0.01 km, and the saved TOML
+/// writes them so (no `12.222222222222223`).
+#[test]
+fn mouse_edits_hold_round_values_in_the_saved_file() {
+    use super::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    let tf = h.state().top_tf.expect("top view drawn");
+    let p = h.state().doc.scenario.peaks[2].center_km;
+    let from = tf.screen_from_km(p);
+    drag(&mut h, from, from + egui::vec2(-37.3, 21.7));
+    assert_eq!(h.state().selection, Some(Selection::Peak(2)));
+    let peak = h.state().doc.scenario.peaks[2].clone();
+    assert_ne!(peak.center_km, p, "the drag moved peak 2");
+    // Resize by the handle on the rim, then one wheel notch over the peak.
+    let handle = super::interact::handle_km(h.state(), Selection::Peak(2)).expect("a handle");
+    let hp = tf.screen_from_km(handle);
+    drag(&mut h, hp, hp + egui::vec2(13.3, 4.1));
+    let resized = h.state().doc.scenario.peaks[2].clone();
+    assert_ne!(
+        resized.spread_km, peak.spread_km,
+        "the handle resized peak 2"
+    );
+    wheel(
+        &mut h,
+        tf.screen_from_km(resized.center_km),
+        1,
+        egui::Modifiers::NONE,
+    );
+    wheel(
+        &mut h,
+        tf.screen_from_km(resized.center_km),
+        1,
+        egui::Modifiers::SHIFT,
+    );
+    let s = h.state().doc.scenario.clone();
+    let wheeled = &s.peaks[2];
+    assert_ne!(
+        wheeled.spread_km, resized.spread_km,
+        "the wheel resized peak 2"
+    );
+    assert_ne!(
+        wheeled.height_km, resized.height_km,
+        "Shift+wheel raised peak 2"
+    );
+    for v in [
+        peak.center_km[0],
+        peak.center_km[1],
+        resized.spread_km[0],
+        resized.spread_km[1],
+        wheeled.spread_km[0],
+        wheeled.spread_km[1],
+        wheeled.height_km,
+    ] {
+        assert!(is_cents(v), "{v} is not a multiple of 0.01 km: {wheeled:?}");
+    }
+    let toml = s.to_toml_string();
+    assert_eq!(
+        long_decimals(&toml),
+        Vec::<String>::new(),
+        "saved file:\n{toml}"
+    );
 }
