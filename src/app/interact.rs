@@ -343,6 +343,10 @@ pub fn edit_input(
         let p = [tidy(g[0]), tidy(g[1])];
         let add_peak = app.tool == Tool::AddPeak || modifiers.command;
         let add_shear = app.tool == Tool::AddWindShear || modifiers.alt;
+        // An add tool places one object, then it is back to Select; Shift keeps it.
+        if (add_peak || add_shear) && app.tool != Tool::Select && !modifiers.shift {
+            app.tool = Tool::Select;
+        }
         if add_peak {
             app.commands.push(AppCommand::Edit(Edit::AddPeak(Peak {
                 center_km: p,

@@ -1195,3 +1195,84 @@ fn mouse_edits_hold_round_values_in_the_saved_file() {
         "saved file:\n{toml}"
     );
 }
+
+/// A primary click at `pos` with `modifiers` held (e.g. Shift).
+fn click_with(h: &mut Harness<'static, IacaApp>, pos: egui::Pos2, modifiers: egui::Modifiers) {
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(egui::Event::ModifiersChanged(modifiers));
+    h.step();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        h.step();
+    }
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.step();
+    settle(h);
+}
+
+/// Guards the add tools: *+ Peak* / *+ Wind shear* place one object and return to
+/// Select, unless Shift is held while clicking (then the tool stays for the next one).
+#[test]
+fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
+    use super::Tool;
+    let mut h = harness();
+    h.run_steps(3);
+    let tf = h.state().top_tf.expect("top view drawn");
+    // Open ground in the top view, away from the objects of the paper scenario.
+    let mut spots: Vec<[f64; 2]> = Vec::new();
+    for j in 1..19 {
+        for i in 1..19 {
+            let p = [5.0 * f64::from(i), 5.0 * f64::from(j)];
+            let free = super::interact::hit_test(h.state(), p, 10.0).is_none();
+            let apart = spots
+                .iter()
+                .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > 10.0);
+            if free && apart && spots.len() < 4 {
+                spots.push(p);
+            }
+        }
+    }
+    assert_eq!(spots.len(), 4, "four free spots: {spots:?}");
+    let (peaks0, shears0) = {
+        let s = &h.state().doc.scenario;
+        (s.peaks.len(), s.wind_shears.len())
+    };
+    for (label, tool) in [
+        ("+ Peak", Tool::AddPeak),
+        ("+ Wind shear", Tool::AddWindShear),
+    ] {
+        h.get_by_label(label).click();
+        h.run_steps(2);
+        assert_eq!(h.state().tool, tool);
+    }
+    // + Wind shear is on: a Shift+click keeps it, a plain click ends it.
+    click_with(&mut h, tf.screen_from_km(spots[0]), egui::Modifiers::SHIFT);
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 1);
+    assert_eq!(h.state().tool, Tool::AddWindShear, "Shift keeps the tool");
+    click_with(&mut h, tf.screen_from_km(spots[1]), egui::Modifiers::NONE);
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
+    assert_eq!(
+        h.state().tool,
+        Tool::Select,
+        "a plain click returns to Select"
+    );
+    // The same for + Peak.
+    h.get_by_label("+ Peak").click();
+    h.run_steps(2);
+    click_with(&mut h, tf.screen_from_km(spots[2]), egui::Modifiers::SHIFT);
+    assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 1);
+    assert_eq!(h.state().tool, Tool::AddPeak, "Shift keeps the tool");
+    click_with(&mut h, tf.screen_from_km(spots[3]), egui::Modifiers::NONE);
+    assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 2);
+    assert_eq!(
+        h.state().tool,
+        Tool::Select,
+        "a plain click returns to Select"
+    );
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
+}
