@@ -718,27 +718,34 @@ impl IacaApp {
         }
         let world = &self.doc.world;
         let l = self.state.layers;
-        let ants = if animating {
+        let (ants, dead_ants) = if animating {
             self.ant_positions(&snap)
         } else {
-            Vec::new()
+            (Vec::new(), Vec::new())
         };
-        if self.overlays_key == Some(key) && ants == self.overlays.ants {
+        if self.overlays_key == Some(key)
+            && ants == self.overlays.ants
+            && dead_ants == self.overlays.dead_ants
+        {
             return;
         }
-        self.overlays = Arc::new(Overlays {
-            pheromone: l
-                .heatmap
-                .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
-            tours: if l.tours {
+        let tours = |reached: bool| {
+            if l.tours {
                 snap.tours
                     .iter()
-                    .filter(|t| t.nodes.len() >= 2)
+                    .filter(|t| t.reached == reached && t.nodes.len() >= 2)
                     .map(|t| render::path_polyline(world, &t.nodes))
                     .collect()
             } else {
                 Vec::new()
-            },
+            }
+        };
+        self.overlays = Arc::new(Overlays {
+            pheromone: l
+                .heatmap
+                .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
+            tours: tours(true),
+            dead_tours: tours(false),
             best: l
                 .best
                 .then(|| {
@@ -757,6 +764,7 @@ impl IacaApp {
                 })
                 .flatten(),
             ants,
+            dead_ants,
         });
         self.overlays_generation += 1;
         self.overlays_key = Some(key);
@@ -768,7 +776,8 @@ impl IacaApp {
         (self.anim.1.elapsed().as_secs_f32() / period).min(1.0)
     }
 
-    fn ant_positions(&self, snap: &IterSnapshot) -> Vec<[f32; 3]> {
+    /// Where the ants are now: those on tours that reach the goal, and those that do not.
+    fn ant_positions(&self, snap: &IterSnapshot) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
         let t = self.anim_fraction();
         let world = &self.doc.world;
         snap.tours
@@ -779,7 +788,7 @@ impl IacaApp {
                 let k = (f.floor() as usize).min(tour.nodes.len() - 1);
                 let a = render::path_polyline(world, &tour.nodes[k..(k + 2).min(tour.nodes.len())]);
                 let s = f - k as f32;
-                match a.as_slice() {
+                let at = match a.as_slice() {
                     [p, q] => [
                         p[0] + (q[0] - p[0]) * s,
                         p[1] + (q[1] - p[1]) * s,
@@ -787,9 +796,20 @@ impl IacaApp {
                     ],
                     [p] => *p,
                     _ => [0.0; 3],
-                }
+                };
+                (tour.reached, at)
             })
-            .collect()
+            .fold(
+                (Vec::new(), Vec::new()),
+                |(mut ok, mut dead), (reached, at)| {
+                    if reached {
+                        ok.push(at)
+                    } else {
+                        dead.push(at)
+                    }
+                    (ok, dead)
+                },
+            )
     }
 }
 

@@ -1276,3 +1276,27 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     );
     assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
 }
+
+/// Guards the 3D view's legend: it names every overlay both views draw (best path,
+/// optimum, ant tours, dead ants, the selection) besides start, goal and threats.
+#[test]
+fn the_legend_lists_every_overlay() {
+    let mut h = harness();
+    h.run_steps(3);
+    for label in [
+        "Start",
+        "Goal",
+        "Best path",
+        "Optimum",
+        "Ant tours",
+        "Dead ants",
+        "Selection",
+        "Wind-shear area",
+        "Blocked / above ceiling",
+    ] {
+        assert!(
+            h.query_all_by_label(label).next().is_some(),
+            "the legend has an entry {label:?}"
+        );
+    }
+}

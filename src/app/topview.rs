@@ -9,9 +9,9 @@ use egui::{
 use iaca::{NodeId, World};
 
 use super::edit::Selection;
-use super::panels::palette;
 use super::view3d::inferno;
 use super::{IacaApp, interact, normalized_pheromone};
+use crate::render::palette;
 use crate::render::{GOAL_COLOR, START_COLOR};
 
 /// Maps km on the ground to screen points, keeping the aspect ratio.
@@ -223,9 +223,9 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         if app.state.layers.tours {
             for t in &snap.tours {
                 let color = if t.reached {
-                    Color32::from_rgba_unmultiplied(255, 255, 255, 70)
+                    palette::TOUR.gamma_multiply(0.4)
                 } else {
-                    Color32::from_rgba_unmultiplied(255, 120, 120, 60)
+                    palette::DEAD_ANT.gamma_multiply(0.4)
                 };
                 painter.add(Shape::line(line(&t.nodes), Stroke::new(1.0, color)));
             }
@@ -246,17 +246,22 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             let pts = line(&b.nodes);
             painter.add(Shape::line(
                 pts.clone(),
-                Stroke::new(5.0, Color32::from_black_alpha(140)),
+                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
             ));
             painter.add(Shape::line(pts, Stroke::new(3.0, palette::BEST)));
         }
     }
-    for ant in &app.overlays.ants {
-        painter.circle_filled(
-            tf.screen_from_km([f64::from(ant[0]), f64::from(ant[1])]),
-            3.0,
-            Color32::from_rgb(255, 240, 120),
-        );
+    for (ants, color) in [
+        (&app.overlays.ants, palette::ANT),
+        (&app.overlays.dead_ants, palette::DEAD_ANT),
+    ] {
+        for ant in ants {
+            painter.circle_filled(
+                tf.screen_from_km([f64::from(ant[0]), f64::from(ant[1])]),
+                3.0,
+                color,
+            );
+        }
     }
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
     for (node, color, label) in [
@@ -349,7 +354,7 @@ fn highlight(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Sel
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };
-    let accent = palette::ACCENT;
+    let accent = palette::SELECTION;
     let centre = tf.screen_from_km(c);
     match sel {
         Selection::Peak(i) => {

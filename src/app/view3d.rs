@@ -4,8 +4,8 @@
 use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
 
 use super::edit::Selection;
-use super::panels::palette;
 use super::{AppCommand, IacaApp, interact};
+use crate::render::palette;
 use crate::render::{self, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
 
 /// Draw the 3D view into `rect` and handle orbit, pan and zoom.
@@ -217,10 +217,13 @@ fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel:
         })
         .collect();
     let p = ui.painter_at(rect);
-    p.add(egui::Shape::line(ring, Stroke::new(2.5, palette::ACCENT)));
+    p.add(egui::Shape::line(
+        ring,
+        Stroke::new(2.5, palette::SELECTION),
+    ));
     if let (Some(h), Some(cp)) = (interact::handle_km(app, sel).and_then(at), at(c)) {
-        p.line_segment([cp, h], Stroke::new(1.0, palette::ACCENT));
-        p.circle(h, 5.0, Color32::WHITE, Stroke::new(2.0, palette::ACCENT));
+        p.line_segment([cp, h], Stroke::new(1.0, palette::SELECTION));
+        p.circle(h, 5.0, Color32::WHITE, Stroke::new(2.0, palette::SELECTION));
     }
 }
 
@@ -228,8 +231,9 @@ fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel:
 fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
     let p = ui.painter_at(rect);
     let origin = rect.left_top() + vec2(12.0, 12.0);
-    let rows = 6.0;
-    let panel = Rect::from_min_size(origin, vec2(210.0, 30.0 + rows * 20.0));
+    let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
+    let rows = legend_keys().len() as f32;
+    let panel = Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0));
     p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
     let font = FontId::proportional(13.0);
     let mut y = panel.top() + 10.0;
@@ -289,18 +293,31 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
         }
         y += 28.0;
     }
-    let key = |y: f32, color: Color32, label: &str, line: bool| {
-        if line {
-            p.line_segment(
-                [pos2(x, y + 7.0), pos2(x + 18.0, y + 7.0)],
-                Stroke::new(4.0, color),
-            );
-        } else {
-            p.rect_filled(
-                Rect::from_min_size(pos2(x + 4.0, y + 1.0), vec2(10.0, 12.0)),
-                2.0,
-                color,
-            );
+    // Each key is painted, and named for accesskit (the tests query it by label).
+    let key = |y: f32, color: Color32, label: &str, kind: Key| {
+        let (a, b) = (pos2(x, y + 7.0), pos2(x + 18.0, y + 7.0));
+        match kind {
+            Key::Swatch => {
+                p.rect_filled(
+                    Rect::from_min_size(pos2(x + 4.0, y + 1.0), vec2(10.0, 12.0)),
+                    2.0,
+                    color,
+                );
+            }
+            Key::Line(w) => {
+                p.line_segment([a, b], Stroke::new(w, color));
+            }
+            Key::Dashed => {
+                p.extend(egui::Shape::dashed_line(
+                    &[a, b],
+                    Stroke::new(3.0, color),
+                    5.0,
+                    3.0,
+                ));
+            }
+            Key::Ring => {
+                p.circle_stroke(pos2(x + 9.0, y + 7.0), 6.0, Stroke::new(2.5, color));
+            }
         }
         p.text(
             pos2(x + 26.0, y),
@@ -309,23 +326,61 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
             font.clone(),
             Color32::WHITE,
         );
+        let row = Rect::from_min_size(pos2(x, y), vec2(panel.width() - 20.0, 16.0));
+        ui.interact(
+            row,
+            ui.scope_id().with(("legend", label)),
+            egui::Sense::hover(),
+        )
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label));
     };
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
-    key(y, rgb(START_COLOR), "Start", false);
-    key(y + 18.0, rgb(GOAL_COLOR), "Goal", false);
-    key(y + 36.0, palette::BEST, "Best path so far", true);
-    key(
-        y + 54.0,
-        Color32::from_rgba_unmultiplied(130, 160, 255, 170),
-        "Wind-shear area",
-        false,
-    );
-    key(
-        y + 72.0,
-        Color32::from_rgb(205, 30, 25),
-        "Blocked / above ceiling",
-        false,
-    );
+    for (k, (color, label, kind)) in legend_keys().into_iter().enumerate() {
+        let color = color.unwrap_or_else(|| {
+            if label == "Start" {
+                rgb(START_COLOR)
+            } else {
+                rgb(GOAL_COLOR)
+            }
+        });
+        key(y + 18.0 * k as f32, color, label, kind);
+    }
+}
+
+/// How a legend key is drawn.
+#[derive(Clone, Copy)]
+enum Key {
+    /// A filled square.
+    Swatch,
+    /// A line of this width.
+    Line(f32),
+    /// A dashed line.
+    Dashed,
+    /// A ring, as the selection's outline.
+    Ring,
+}
+
+/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label, look.
+fn legend_keys() -> [(Option<Color32>, &'static str, Key); 9] {
+    [
+        (None, "Start", Key::Swatch),
+        (None, "Goal", Key::Swatch),
+        (Some(palette::BEST), "Best path", Key::Line(4.0)),
+        (Some(palette::OPTIMUM), "Optimum", Key::Dashed),
+        (Some(palette::TOUR), "Ant tours", Key::Line(1.5)),
+        (Some(palette::DEAD_ANT), "Dead ants", Key::Line(1.5)),
+        (Some(palette::SELECTION), "Selection", Key::Ring),
+        (
+            Some(Color32::from_rgba_unmultiplied(130, 160, 255, 170)),
+            "Wind-shear area",
+            Key::Swatch,
+        ),
+        (
+            Some(Color32::from_rgb(205, 30, 25)),
+            "Blocked / above ceiling",
+            Key::Swatch,
+        ),
+    ]
 }
 
 /// The inferno colour map (the same polynomial as the terrain shader), t in 0..1.

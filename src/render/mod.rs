@@ -32,6 +32,45 @@ pub use headless::{headless_device, render_image, render_image_on};
 pub use mesh::marker_head_km;
 pub use scene::SceneRenderer;
 
+/// The named colours of what both views draw (the 3D overlays of [`SceneRenderer`],
+/// the top view and the legend), so that each thing has one colour everywhere.
+/// Gamma-encoded sRGB bytes, opaque; each view sets its own translucency.
+pub mod palette {
+    use egui::Color32;
+
+    /// The best path so far (a thick line over a dark halo). The plots use the same.
+    pub const BEST: Color32 = Color32::from_rgb(80, 220, 255);
+    /// The exact optimum (a dashed line). The plots use the same.
+    pub const OPTIMUM: Color32 = Color32::from_rgb(120, 255, 160);
+    /// This iteration's tours of the ants that reached the goal (thin, translucent).
+    pub const TOUR: Color32 = Color32::from_rgb(205, 225, 255);
+    /// Ants that did not reach the goal: their tours and their markers.
+    pub const DEAD_ANT: Color32 = Color32::from_rgb(255, 110, 110);
+    /// Ants on their way (markers).
+    pub const ANT: Color32 = Color32::from_rgb(255, 240, 120);
+    /// The selected object's outline and its resize handle.
+    pub const SELECTION: Color32 = Color32::from_rgb(225, 110, 255);
+    /// The dark halo under the best path.
+    pub const HALO: Color32 = Color32::from_rgb(5, 8, 13);
+
+    /// `c` as the renderer's `[r, g, b, a]` in 0..=1 (gamma-encoded, as egui's), with `alpha`.
+    pub fn rgba(c: Color32, alpha: f32) -> [f32; 4] {
+        let [r, g, b, _] = c.to_array();
+        [
+            f32::from(r) / 255.0,
+            f32::from(g) / 255.0,
+            f32::from(b) / 255.0,
+            alpha,
+        ]
+    }
+
+    /// `c` as `[r, g, b]` bytes.
+    pub const fn rgb(c: Color32) -> [u8; 3] {
+        let [r, g, b, _] = c.to_array();
+        [r, g, b]
+    }
+}
+
 /// Flat colour of the goal pillar (sRGB).
 pub const GOAL_COLOR: [u8; 3] = [255, 196, 0];
 /// Flat colour of the start pillar (sRGB).
@@ -42,14 +81,19 @@ pub const START_COLOR: [u8; 3] = [40, 230, 110];
 pub struct Overlays {
     /// Per node (`j·nx + i`, length nx·ny), normalised to 0..=1; `None` = heatmap off.
     pub pheromone: Option<Vec<f32>>,
-    /// This iteration's ant tours (thin translucent lines).
+    /// This iteration's tours of the ants that reached the goal (thin translucent
+    /// lines, [`palette::TOUR`]).
     pub tours: Vec<Vec<[f32; 3]>>,
-    /// The best path so far (thick, bright line).
+    /// This iteration's tours of the ants that did not ([`palette::DEAD_ANT`]).
+    pub dead_tours: Vec<Vec<[f32; 3]>>,
+    /// The best path so far (thick line, [`palette::BEST`]).
     pub best: Option<Vec<[f32; 3]>>,
-    /// The exact optimum (dashed cyan).
+    /// The exact optimum (dashed, [`palette::OPTIMUM`]).
     pub optimal: Option<Vec<[f32; 3]>>,
-    /// Ant positions (small bright markers).
+    /// Positions of the ants on tours that reach the goal (small markers, [`palette::ANT`]).
     pub ants: Vec<[f32; 3]>,
+    /// Positions of the ants on tours that do not ([`palette::DEAD_ANT`]).
+    pub dead_ants: Vec<[f32; 3]>,
 }
 
 /// How the view is drawn.
@@ -110,9 +154,10 @@ pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
 }
 
 /// Overlays of a colony's current state: τ normalised by [`normalized_pheromone`]
-/// (the goal, above the range, clamps to 1), this iteration's tours, the best path and
+/// (the goal, above the range, clamps to 1), this iteration's tours (split by whether
+/// they reached the goal), the best path and
 /// optionally the exact optimum.
-/// `ants` stays empty (the app animates them along `tours`).
+/// `ants` and `dead_ants` stay empty (the app animates them along the tours).
 pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Overlays {
     let world = colony.world();
     let tau: Vec<f32> = colony.pheromone().into_iter().map(|t| t as f32).collect();
@@ -121,11 +166,17 @@ pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Over
         pheromone: Some(pheromone),
         tours: colony
             .tours()
-            .filter(|t| t.nodes.len() >= 2)
+            .filter(|t| t.reached && t.nodes.len() >= 2)
+            .map(|t| path_polyline(world, t.nodes))
+            .collect(),
+        dead_tours: colony
+            .tours()
+            .filter(|t| !t.reached && t.nodes.len() >= 2)
             .map(|t| path_polyline(world, t.nodes))
             .collect(),
         best: colony.best().map(|b| path_polyline(world, &b.nodes)),
         optimal: optimal.map(|n| path_polyline(world, n)),
         ants: Vec::new(),
+        dead_ants: Vec::new(),
     }
 }

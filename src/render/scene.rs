@@ -8,7 +8,7 @@ use iaca::World;
 
 use super::camera::OrbitCamera;
 use super::mesh::{self, CylVertex, FlatVertex, Geometry, LineStyle, LineVertex, TerrainVertex};
-use super::{GOAL_COLOR, Overlays, START_COLOR, ViewSettings};
+use super::{GOAL_COLOR, Overlays, START_COLOR, ViewSettings, palette};
 
 /// Colour format of the resolved offscreen target (gamma-encoded bytes, as egui's textures).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -309,14 +309,17 @@ impl SceneRenderer {
 
         // Translucent lines: drawn without depth writes before the opaque ones.
         let mut under = Geometry::default();
-        let tour_style = LineStyle {
+        let tour_style = |color| LineStyle {
             width_px: 1.6,
-            color: [0.80, 0.88, 1.0, 0.38],
+            color: palette::rgba(color, 0.38),
             dash_km: 0.0,
             lift_km: 0.05,
         };
         for t in &overlays.tours {
-            mesh::push_polyline(&mut under, t, tour_style);
+            mesh::push_polyline(&mut under, t, tour_style(palette::TOUR));
+        }
+        for t in &overlays.dead_tours {
+            mesh::push_polyline(&mut under, t, tour_style(palette::DEAD_ANT));
         }
         if let Some(best) = &overlays.best {
             mesh::push_polyline(
@@ -324,7 +327,7 @@ impl SceneRenderer {
                 best,
                 LineStyle {
                     width_px: 10.0,
-                    color: [0.02, 0.03, 0.05, 0.75],
+                    color: palette::rgba(palette::HALO, 0.75),
                     dash_km: 0.0,
                     lift_km: 0.12,
                 },
@@ -337,7 +340,7 @@ impl SceneRenderer {
                 best,
                 LineStyle {
                     width_px: 6.0,
-                    color: [1.0, 1.0, 1.0, 1.0],
+                    color: palette::rgba(palette::BEST, 1.0),
                     dash_km: 0.0,
                     lift_km: 0.12,
                 },
@@ -349,23 +352,28 @@ impl SceneRenderer {
                 opt,
                 LineStyle {
                     width_px: 3.5,
-                    color: [0.0, 0.85, 1.0, 1.0],
+                    color: palette::rgba(palette::OPTIMUM, 1.0),
                     dash_km: 2.4,
                     lift_km: 0.2,
                 },
             );
         }
-        for a in &overlays.ants {
-            mesh::push_point(
-                &mut over,
-                *a,
-                LineStyle {
-                    width_px: 7.0,
-                    color: [1.0, 0.93, 0.55, 1.0],
-                    dash_km: 0.0,
-                    lift_km: 0.15,
-                },
-            );
+        for (ants, color) in [
+            (&overlays.ants, palette::ANT),
+            (&overlays.dead_ants, palette::DEAD_ANT),
+        ] {
+            for a in ants {
+                mesh::push_point(
+                    &mut over,
+                    *a,
+                    LineStyle {
+                        width_px: 7.0,
+                        color: palette::rgba(color, 1.0),
+                        dash_km: 0.0,
+                        lift_km: 0.15,
+                    },
+                );
+            }
         }
         self.lines_under = GpuMesh::new(device, "iaca lines (translucent)", &under);
         self.lines_over = GpuMesh::new(device, "iaca lines (opaque)", &over);

@@ -367,8 +367,9 @@ fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
     (sum as f64 / (3 * n) as f64, bad as f64 / n as f64)
 }
 
-/// Colour of the best path (the opaque line `SceneRenderer::set_overlays` draws over a dark halo).
-const BEST_PATH_COLOR: [u8; 3] = [255, 255, 255];
+/// Colour of the best path (the opaque line `SceneRenderer::set_overlays` draws over a
+/// dark halo): the palette's, as in the top view and the legend.
+const BEST_PATH_COLOR: [u8; 3] = palette::rgb(palette::BEST);
 /// How far above its points the best path is drawn (its `lift_km` in `set_overlays`).
 const BEST_PATH_LIFT_KM: f32 = 0.12;
 
@@ -517,5 +518,50 @@ fn pheromone_normalisation_spans_the_bounds() {
     assert!(tau.iter().all(|t| (0.0..=1.0).contains(t)));
     assert!(tau.iter().any(|&t| t > 0.9), "some node near τ_max");
     assert!(o.best.is_some());
-    assert_eq!(o.tours.len(), 20);
+    assert_eq!(
+        o.tours.len() + o.dead_tours.len(),
+        20,
+        "every ant's tour, split by whether it reached the goal"
+    );
+}
+
+/// How far above its points the optimum is drawn (its `lift_km` in `set_overlays`).
+const OPTIMUM_LIFT_KM: f32 = 0.2;
+
+/// Guards one palette for both views: the 3D view draws the exact optimum (dashed) in
+/// `palette::OPTIMUM`, the colour the top view and the legend use, along its projection.
+#[test]
+fn the_optimum_is_drawn_in_the_palette_colour() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let opt = optimal::shortest_path(&world);
+    let opt = opt.path().expect("a path");
+    let line = path_polyline(&world, &opt.nodes);
+    let only = Overlays {
+        optimal: Some(line.clone()),
+        ..Overlays::default()
+    };
+    let top = OrbitCamera::top_down(&world);
+    let color = palette::rgb(palette::OPTIMUM);
+    let coverage = |o: &Overlays| {
+        let shot = render(gpu, &world, o, &top, [480, 300]);
+        polyline_coverage(&shot, &top, &line, OPTIMUM_LIFT_KM, color)
+    };
+    let (drawn, samples) = coverage(&only);
+    assert!(
+        samples >= 50,
+        "the optimum spans the view ({samples} samples)"
+    );
+    assert!(
+        drawn >= 0.3,
+        "the dashed optimum is drawn in {color:?} along its projection: {:.1} % of {samples} \
+         samples (need 30 %)",
+        drawn * 100.0
+    );
+    let (absent, _) = coverage(&Overlays::default());
+    assert!(
+        absent < 0.05,
+        "without the optimum the check fails: {:.1} %",
+        absent * 100.0
+    );
 }
