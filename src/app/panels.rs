@@ -15,10 +15,8 @@ use super::{
 /// Colours shared by the panels and the top view.
 pub mod palette {
     use egui::Color32;
-    /// Best path so far.
-    pub const BEST: Color32 = Color32::from_rgb(80, 220, 255);
-    /// Exact optimum.
-    pub const OPTIMUM: Color32 = Color32::from_rgb(120, 255, 160);
+    /// The overlays' colours, one palette for both views, the legend and the plots.
+    pub use crate::render::palette::{BEST, OPTIMUM};
     /// Mean tour length.
     pub const MEAN: Color32 = Color32::from_rgb(255, 170, 60);
     /// Accent for headings.

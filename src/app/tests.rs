@@ -925,9 +925,11 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
     assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
     wheel(&mut h, pos, 2, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
-    let want = before.peaks[2].spread_km[0] * 1.1f64.powi(2);
+    // Each notch scales by 1.1 and rounds to 0.01 km.
+    let tidy = super::interact::tidy;
+    let want = tidy(tidy(before.peaks[2].spread_km[0] * 1.1) * 1.1);
     assert!(
-        (after.peaks[2].spread_km[0] - want).abs() < 1e-6,
+        (after.peaks[2].spread_km[0] - want).abs() < 1e-9,
         "two notches over the selected peak: spread {} → {}, want {want}",
         before.peaks[2].spread_km[0],
         after.peaks[2].spread_km[0]
@@ -1587,4 +1589,192 @@ fn saving_an_edit_keeps_the_files_comments_and_layout() {
     h.run_steps(2);
     let text = std::fs::read_to_string(&path).expect("saved");
     assert_eq!(text, expected.replace("[40.0, 60.0]", "[41.0, 60.0]"));
+}
+
+// ---- palette branch: rounding, tool mode, one palette ----
+
+/// Whether `v` is written with at most two decimals (a multiple of 0.01 as Rust and TOML print it).
+fn is_cents(v: f64) -> bool {
+    format!("{v}")
+        .split('.')
+        .nth(1)
+        .is_none_or(|d| d.len() <= 2)
+}
+
+/// Numbers in `toml` written with more than four decimals (such as `12.222222222222223`).
+fn long_decimals(toml: &str) -> Vec<String> {
+    toml.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+        .filter(|t| t.split('.').nth(1).is_some_and(|d| d.len() > 4))
+        .map(str::to_owned)
+        .collect()
+}
+
+/// Guards that what the mouse makes is round: a peak dragged in the top view, resized
+/// by its handle and by a wheel notch holds multiples of 0.01 km, and the saved TOML
+/// writes them so (no `12.222222222222223`).
+#[test]
+fn mouse_edits_hold_round_values_in_the_saved_file() {
+    use super::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    let tf = h.state().top_tf.expect("top view drawn");
+    let p = h.state().doc.scenario.peaks[2].center_km;
+    let from = tf.screen_from_km(p);
+    drag(&mut h, from, from + egui::vec2(-37.3, 21.7));
+    assert_eq!(h.state().selection, Some(Selection::Peak(2)));
+    let peak = h.state().doc.scenario.peaks[2].clone();
+    assert_ne!(peak.center_km, p, "the drag moved peak 2");
+    // Resize by the handle on the rim, then one wheel notch over the peak.
+    let handle = super::interact::handle_km(h.state(), Selection::Peak(2)).expect("a handle");
+    let hp = tf.screen_from_km(handle);
+    drag(&mut h, hp, hp + egui::vec2(13.3, 4.1));
+    let resized = h.state().doc.scenario.peaks[2].clone();
+    assert_ne!(
+        resized.spread_km, peak.spread_km,
+        "the handle resized peak 2"
+    );
+    wheel(
+        &mut h,
+        tf.screen_from_km(resized.center_km),
+        1,
+        egui::Modifiers::NONE,
+    );
+    wheel(
+        &mut h,
+        tf.screen_from_km(resized.center_km),
+        1,
+        egui::Modifiers::SHIFT,
+    );
+    let s = h.state().doc.scenario.clone();
+    let wheeled = &s.peaks[2];
+    assert_ne!(
+        wheeled.spread_km, resized.spread_km,
+        "the wheel resized peak 2"
+    );
+    assert_ne!(
+        wheeled.height_km, resized.height_km,
+        "Shift+wheel raised peak 2"
+    );
+    for v in [
+        peak.center_km[0],
+        peak.center_km[1],
+        resized.spread_km[0],
+        resized.spread_km[1],
+        wheeled.spread_km[0],
+        wheeled.spread_km[1],
+        wheeled.height_km,
+    ] {
+        assert!(is_cents(v), "{v} is not a multiple of 0.01 km: {wheeled:?}");
+    }
+    let toml = s.to_toml_string();
+    assert_eq!(
+        long_decimals(&toml),
+        Vec::<String>::new(),
+        "saved file:\n{toml}"
+    );
+}
+
+/// A primary click at `pos` with `modifiers` held (e.g. Shift).
+fn click_with(h: &mut Harness<'static, IacaApp>, pos: egui::Pos2, modifiers: egui::Modifiers) {
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(egui::Event::ModifiersChanged(modifiers));
+    h.step();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        h.step();
+    }
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.step();
+    settle(h);
+}
+
+/// Guards the add tools: *+ Peak* / *+ Wind shear* place one object and return to
+/// Select, unless Shift is held while clicking (then the tool stays for the next one).
+#[test]
+fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
+    use super::Tool;
+    let mut h = harness();
+    h.run_steps(3);
+    let tf = h.state().top_tf.expect("top view drawn");
+    // Open ground in the top view, away from the objects of the paper scenario.
+    let mut spots: Vec<[f64; 2]> = Vec::new();
+    for j in 1..19 {
+        for i in 1..19 {
+            let p = [5.0 * f64::from(i), 5.0 * f64::from(j)];
+            let free = super::interact::hit_test(h.state(), p, 10.0).is_none();
+            let apart = spots
+                .iter()
+                .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > 10.0);
+            if free && apart && spots.len() < 4 {
+                spots.push(p);
+            }
+        }
+    }
+    assert_eq!(spots.len(), 4, "four free spots: {spots:?}");
+    let (peaks0, shears0) = {
+        let s = &h.state().doc.scenario;
+        (s.peaks.len(), s.wind_shears.len())
+    };
+    for (label, tool) in [
+        ("+ Peak", Tool::AddPeak),
+        ("+ Wind shear", Tool::AddWindShear),
+    ] {
+        h.get_by_label(label).click();
+        h.run_steps(2);
+        assert_eq!(h.state().tool, tool);
+    }
+    // + Wind shear is on: a Shift+click keeps it, a plain click ends it.
+    click_with(&mut h, tf.screen_from_km(spots[0]), egui::Modifiers::SHIFT);
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 1);
+    assert_eq!(h.state().tool, Tool::AddWindShear, "Shift keeps the tool");
+    click_with(&mut h, tf.screen_from_km(spots[1]), egui::Modifiers::NONE);
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
+    assert_eq!(
+        h.state().tool,
+        Tool::Select,
+        "a plain click returns to Select"
+    );
+    // The same for + Peak.
+    h.get_by_label("+ Peak").click();
+    h.run_steps(2);
+    click_with(&mut h, tf.screen_from_km(spots[2]), egui::Modifiers::SHIFT);
+    assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 1);
+    assert_eq!(h.state().tool, Tool::AddPeak, "Shift keeps the tool");
+    click_with(&mut h, tf.screen_from_km(spots[3]), egui::Modifiers::NONE);
+    assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 2);
+    assert_eq!(
+        h.state().tool,
+        Tool::Select,
+        "a plain click returns to Select"
+    );
+    assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
+}
+
+/// Guards the 3D view's legend: it names every overlay both views draw (best path,
+/// optimum, ant tours, dead ants, the selection) besides start, goal and threats.
+#[test]
+fn the_legend_lists_every_overlay() {
+    let mut h = harness();
+    h.run_steps(3);
+    for label in [
+        "Start",
+        "Goal",
+        "Best path",
+        "Optimum",
+        "Ant tours",
+        "Dead ants",
+        "Selection",
+        "Wind-shear area",
+        "Blocked / above ceiling",
+    ] {
+        assert!(
+            h.query_all_by_label(label).next().is_some(),
+            "the legend has an entry {label:?}"
+        );
+    }
 }
