@@ -10,6 +10,7 @@ mod edit;
 mod files;
 mod interact;
 mod panels;
+mod present;
 mod state;
 #[cfg(test)]
 mod tests;
@@ -123,6 +124,10 @@ pub enum AppCommand {
     Unsaved(UnsavedChoice),
     /// Show a message (a panel found something to say, e.g. an invalid field).
     Tell(Message),
+    /// Enter (`true`) or leave presentation mode (full screen, panels hidden).
+    Presentation(bool),
+    /// Turn the presentation mode's auto-orbit on or off.
+    AutoOrbit(bool),
 }
 
 impl AppCommand {
@@ -136,6 +141,8 @@ impl AppCommand {
                 | Self::CameraTopDown
                 | Self::CameraReset
                 | Self::Tell(_)
+                | Self::Presentation(_)
+                | Self::AutoOrbit(_)
         )
     }
 }
@@ -357,6 +364,8 @@ pub struct IacaApp {
     drag: Option<interact::Drag>,
     /// Where the context menu was opened, km.
     context_km: Option<[f64; 2]>,
+    /// Presentation mode (not persisted).
+    present: present::Presentation,
 }
 
 /// What the overlays were built from.
@@ -459,6 +468,7 @@ impl IacaApp {
             allow_close: false,
             drag: None,
             context_km: None,
+            present: present::Presentation::default(),
         };
         app.pull();
         app
@@ -474,6 +484,12 @@ impl IacaApp {
     #[cfg(test)]
     pub fn message(&self) -> Option<(MessageKind, &str)> {
         self.message.as_ref().map(|m| (m.kind, m.text.as_str()))
+    }
+
+    /// The last full-screen state presentation mode asked of the window (tests).
+    #[cfg(test)]
+    pub fn fullscreen_requested(&self) -> Option<bool> {
+        self.present.fullscreen_requested
     }
 
     /// The unsaved-changes prompt is showing.
@@ -845,6 +861,8 @@ impl IacaApp {
                 }
                 AppCommand::Select(sel) => self.selection = sel,
                 AppCommand::Tell(m) => self.message = Some(m),
+                AppCommand::Presentation(on) => present::set(self, ctx, on),
+                AppCommand::AutoOrbit(on) => self.present.auto_orbit = on && self.present.on,
             }
         }
     }
@@ -1018,6 +1036,7 @@ impl eframe::App for IacaApp {
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        present::shortcuts(self, &ctx);
         self.shortcuts(&ctx);
         if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.doc.dirty() {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
@@ -1031,6 +1050,13 @@ impl eframe::App for IacaApp {
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
             self.title = title;
+        }
+        if self.present.on {
+            self.refresh_overlays();
+            present::ui(self, ui);
+            files::windows(self, &ctx);
+            self.apply(&ctx);
+            return;
         }
         panels::menu_bar(self, ui);
         panels::bottom_bar(self, ui);

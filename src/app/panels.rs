@@ -139,6 +139,11 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 ui.radio_value(&mut app.state.view_mode, ViewMode::Split, "3D + top view");
                 ui.separator();
                 ui.checkbox(&mut app.state.show_plots, "Plots panel");
+                ui.separator();
+                if ui.button("Presentation mode (F11)").clicked() {
+                    app.commands.push(AppCommand::Presentation(true));
+                    ui.close();
+                }
             });
             ui.separator();
             let dirty = if app.doc.dirty() { " •" } else { "" };

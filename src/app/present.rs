@@ -1,0 +1,157 @@
+//! Presentation mode (F11): full screen, every panel hidden, the 3D view filling the
+//! window with a small overlay (Play/Pause, Step, iteration, best length and gap,
+//! auto-orbit). Esc or F11 again leaves. Not persisted: the app never starts in it.
+
+use egui::{Color32, RichText, Ui};
+
+use super::{AppCommand, IacaApp, view3d};
+use crate::render::OrbitCamera;
+
+/// Auto-orbit speed: degrees of yaw per second.
+pub const ORBIT_DEG_PER_S: f32 = 6.0;
+
+/// The longest time step one frame may orbit by (a frame after a long idle does not jump).
+const MAX_ORBIT_DT_S: f32 = 0.25;
+
+/// Presentation-mode UI state (kept in the app, never saved).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Presentation {
+    /// Presentation mode is on.
+    pub on: bool,
+    /// The camera turns slowly around its target.
+    pub auto_orbit: bool,
+    /// The last full-screen state asked of the window (`None`: never asked).
+    pub fullscreen_requested: Option<bool>,
+}
+
+/// Turn `cam` around its target by the auto-orbit speed over `dt_s` seconds.
+pub fn orbit_step(cam: &mut OrbitCamera, dt_s: f32) {
+    let dt = dt_s.clamp(0.0, MAX_ORBIT_DT_S);
+    let yaw = cam.yaw_rad + ORBIT_DEG_PER_S.to_radians() * dt;
+    // Keep the angle in (-π, π] as the camera's own orbit does.
+    let mut a = yaw.rem_euclid(std::f32::consts::TAU);
+    if a > std::f32::consts::PI {
+        a -= std::f32::consts::TAU;
+    }
+    cam.yaw_rad = a;
+}
+
+/// F11 toggles presentation mode; Esc leaves it (and is consumed then).
+pub fn shortcuts(app: &mut IacaApp, ctx: &egui::Context) {
+    use egui::{Key, Modifiers};
+    if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::F11)) {
+        app.commands.push(AppCommand::Presentation(!app.present.on));
+    } else if app.present.on && ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Escape)) {
+        app.commands.push(AppCommand::Presentation(false));
+    }
+}
+
+/// Enter or leave presentation mode (called from [`IacaApp::apply`]).
+pub fn set(app: &mut IacaApp, ctx: &egui::Context, on: bool) {
+    app.present.on = on;
+    ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(on));
+    app.present.fullscreen_requested = Some(on);
+    if !on {
+        app.present.auto_orbit = false;
+    }
+}
+
+/// The whole window in presentation mode: the 3D view and the overlay.
+pub fn ui(app: &mut IacaApp, ui: &mut Ui) {
+    let ctx = ui.ctx().clone();
+    if app.present.auto_orbit {
+        let rect = app.view3d_rect.unwrap_or_else(|| ctx.content_rect());
+        let mut cam = app.state.camera.unwrap_or_else(|| {
+            OrbitCamera::default_fitted(&app.doc.world, [rect.width(), rect.height()])
+        });
+        orbit_step(&mut cam, ctx.input(|i| i.stable_dt));
+        app.state.camera = Some(cam);
+        ctx.request_repaint();
+    }
+    egui::CentralPanel::default()
+        .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
+        .show(ui, |ui| {
+            let rect = ui.available_rect_before_wrap();
+            view3d::view3d_ui(app, ui, rect);
+        });
+    overlay(app, &ctx);
+}
+
+/// "Best … km · gap …" as the status line says it (or why there is none).
+pub fn best_text(app: &IacaApp) -> String {
+    let best = app
+        .shown_snapshot()
+        .and_then(|s| s.best.as_ref())
+        .map(|b| b.length_km);
+    match (best, app.doc.optimum_km) {
+        (Some(b), Some(o)) => format!("Best {b:.2} km · gap {:+.1} %", (b - o) / o * 100.0),
+        (Some(b), None) if app.doc.optimum_found.is_none() => {
+            format!("Best {b:.2} km · optimum unknown")
+        }
+        (Some(b), None) => format!("Best {b:.2} km"),
+        (None, Some(o)) => format!("No path yet · optimum {o:.2} km"),
+        (None, None) if app.doc.optimum_found.is_none() => {
+            "No path yet · optimum unknown".to_owned()
+        }
+        (None, None) => "No feasible path exists".to_owned(),
+    }
+}
+
+fn overlay(app: &mut IacaApp, ctx: &egui::Context) {
+    egui::Area::new(egui::Id::unique("presentation overlay"))
+        .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(16.0, -16.0))
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style())
+                .fill(Color32::from_black_alpha(170))
+                .inner_margin(10.0)
+                .show(ui, |ui| overlay_contents(app, ui));
+        });
+}
+
+fn overlay_contents(app: &mut IacaApp, ui: &mut Ui) {
+    let total = app.engine_params.iterations;
+    let done = app.iterations_done();
+    ui.label(
+        RichText::new(format!("Iteration {done} / {total}"))
+            .size(20.0)
+            .strong(),
+    );
+    ui.label(RichText::new(best_text(app)).size(16.0));
+    ui.horizontal(|ui| {
+        if app.playing {
+            if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
+                app.commands.push(AppCommand::Pause);
+            }
+        } else if ui.button("Play").on_hover_text("Play (Space)").clicked() {
+            app.commands.push(AppCommand::Play);
+        }
+        if ui
+            .add_enabled(!app.finished, egui::Button::new("Step"))
+            .clicked()
+        {
+            app.commands.push(AppCommand::Step);
+        }
+        let mut orbit = app.present.auto_orbit;
+        if ui
+            .checkbox(&mut orbit, "Auto-orbit")
+            .on_hover_text(format!("Turn the camera {ORBIT_DEG_PER_S}°/s"))
+            .changed()
+        {
+            app.commands.push(AppCommand::AutoOrbit(orbit));
+        }
+        if ui
+            .button("Exit")
+            .on_hover_text("Leave (Esc or F11)")
+            .clicked()
+        {
+            app.commands.push(AppCommand::Presentation(false));
+        }
+    });
+    if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
+        app.commands.push(if app.playing {
+            AppCommand::Pause
+        } else {
+            AppCommand::Play
+        });
+    }
+}
