@@ -114,9 +114,14 @@ fn overlay_contents(app: &mut IacaApp, ui: &mut Ui) {
     ui.label(
         RichText::new(format!("Iteration {done} / {total}"))
             .size(20.0)
-            .strong(),
+            .strong()
+            .color(Color32::WHITE),
     );
-    ui.label(RichText::new(best_text(app)).size(16.0));
+    ui.label(
+        RichText::new(best_text(app))
+            .size(16.0)
+            .color(super::panels::palette::BEST),
+    );
     ui.horizontal(|ui| {
         if app.playing {
             if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
