@@ -14,9 +14,9 @@ use super::{
 
 /// Colours shared by the panels and the top view.
 pub mod palette {
-    use egui::Color32;
     /// The overlays' colours, one palette for both views, the legend and the plots.
     pub use crate::render::palette::{BEST, OPTIMUM};
+    use egui::Color32;
     /// Mean tour length.
     pub const MEAN: Color32 = Color32::from_rgb(255, 170, 60);
     /// Accent for headings.
@@ -137,6 +137,11 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 ui.radio_value(&mut app.state.view_mode, ViewMode::Split, "3D + top view");
                 ui.separator();
                 ui.checkbox(&mut app.state.show_plots, "Plots panel");
+                ui.separator();
+                if ui.button("Presentation mode (F11)").clicked() {
+                    app.commands.push(AppCommand::Presentation(true));
+                    ui.close();
+                }
             });
             ui.separator();
             let dirty = if app.doc.dirty() { " •" } else { "" };
