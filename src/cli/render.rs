@@ -1,28 +1,38 @@
-//! `iaca render`: run a colony for N iterations and write the 3D view as a PNG,
-//! headless, with the desktop app's renderer.
+//! `iaca render`: run a colony for N iterations and write the 3D view as a PNG and/or
+//! an animated GIF (one frame per iteration), headless, with the desktop app's renderer.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+use std::time::Instant;
 
 use anyhow::{Context as _, Result, bail};
 use clap::Args;
 use iaca::{Algorithm, Colony, World, optimal};
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::load_scenario;
 use crate::render;
 
 /// Arguments of `iaca render`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("output").required(true).multiple(true).args(["out", "gif"])))]
 pub struct RenderArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
     /// Colony iterations to run before the picture (0 = the initial pheromone).
     #[arg(long, default_value_t = 20)]
     iterations: u32,
-    /// Output PNG file.
+    /// Output PNG file (the view after the last iteration).
     #[arg(long)]
-    out: PathBuf,
+    out: Option<PathBuf>,
+    /// Output animated GIF: frame 0 = the initial state, then one frame per iteration.
+    #[arg(long)]
+    gif: Option<PathBuf>,
+    /// Delay between GIF frames, ms (10..=10000).
+    #[arg(long, default_value_t = render::gif::DEFAULT_FRAME_MS,
+          value_parser = clap::value_parser!(u32).range(10..=10_000))]
+    frame_ms: u32,
     /// Image size WIDTHxHEIGHT in pixels.
     #[arg(long, default_value = "1280x800", value_parser = parse_size)]
     size: ImageSize,
@@ -76,12 +86,8 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     let scenario = load_scenario(&args.scenario)?;
     let world = Arc::new(World::new(&scenario)?);
     let mut colony = Colony::new(world.clone(), variant, scenario.colony.clone(), args.seed)?;
-    for _ in 0..args.iterations {
-        colony.step();
-    }
     let optimum = optimal::shortest_path(&world).path().cloned();
-    let overlays =
-        render::overlays_from_colony(&colony, optimum.as_ref().map(|o| o.nodes.as_slice()));
+    let optimal_nodes = optimum.as_ref().map(|o| o.nodes.as_slice());
 
     let camera = if args.top_down {
         render::OrbitCamera::top_down(&world)
@@ -92,8 +98,69 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         vertical_exaggeration: args.exaggeration,
         ..render::ViewSettings::default()
     };
+    // Fail on an unwritable output before the (slow) rendering.
+    if let Some(out) = &args.out {
+        std::fs::OpenOptions::new()
+            .append(true)
+            .create(true)
+            .open(out)
+            .with_context(|| format!("writing {}", out.display()))?;
+    }
+    let mut gif = args
+        .gif
+        .as_deref()
+        .map(|p| render::gif::GifWriter::create(p, args.size.0, args.frame_ms))
+        .transpose()?;
     let (device, queue, info) = render::headless_device().map_err(anyhow::Error::msg)?;
     println!("adapter    {} ({:?})", info.name, info.backend);
+    if let (Some(gif), Some(path)) = (gif.as_mut(), args.gif.as_deref()) {
+        let total = u64::from(args.iterations) + 1;
+        let bar = ProgressBar::new(total).with_style(
+            ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} frames, {elapsed}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        bar.set_message("recording");
+        let rec = render::gif::Recording {
+            camera: &camera,
+            settings: &settings,
+            size_px: args.size.0,
+            iterations: args.iterations,
+            optimal: optimal_nodes,
+        };
+        let started = Instant::now();
+        render::gif::record_colony(&device, &queue, &mut colony, &rec, gif, &mut |done, _| {
+            bar.set_position(u64::from(done));
+            true
+        })
+        .with_context(|| format!("writing {}", path.display()))?;
+        bar.finish_and_clear();
+        println!(
+            "wrote      {} ({} frames of {}×{} px, {} ms each, in {:.1} s)",
+            path.display(),
+            gif.frames(),
+            args.size.0[0],
+            args.size.0[1],
+            args.frame_ms,
+            started.elapsed().as_secs_f64()
+        );
+    } else {
+        for _ in 0..args.iterations {
+            colony.step();
+        }
+    }
+    if let Some(gif) = gif.take() {
+        gif.finish().with_context(|| {
+            format!(
+                "writing {}",
+                args.gif.as_deref().unwrap_or(Path::new("")).display()
+            )
+        })?;
+    }
+    let Some(out) = &args.out else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let overlays = render::overlays_from_colony(&colony, optimal_nodes);
     let image = render::render_image_on(
         &device,
         &queue,
@@ -104,8 +171,8 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         args.size.0,
     )?;
     image
-        .save_with_format(&args.out, image::ImageFormat::Png)
-        .with_context(|| format!("writing {}", args.out.display()))?;
+        .save_with_format(out, image::ImageFormat::Png)
+        .with_context(|| format!("writing {}", out.display()))?;
     let best = colony.best().map_or_else(
         || "no path yet".to_owned(),
         |b| format!("best {:.2} km", b.length_km),
@@ -115,7 +182,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         .map_or_else(String::new, |o| format!(", optimum {:.2} km", o.length_km));
     println!(
         "wrote      {} ({}×{} px; {}, {} seed {}, {} iterations, {best}{opt})",
-        args.out.display(),
+        out.display(),
         args.size.0[0],
         args.size.0[1],
         scenario.name,

@@ -68,6 +68,27 @@ pub fn render_image_on(
         bail!("image size {w}×{h} is outside 1..={max} pixels per side on this adapter");
     }
     let mut scene = SceneRenderer::new(device, queue, world);
+    render_scene_on(
+        device, queue, &mut scene, overlays, camera, settings, size_px,
+    )
+}
+
+/// Render one frame with an existing [`SceneRenderer`] (kept across frames, e.g. for an
+/// animation) and read it back (gamma-encoded RGBA).
+pub fn render_scene_on(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    scene: &mut SceneRenderer,
+    overlays: &Overlays,
+    camera: &OrbitCamera,
+    settings: &ViewSettings,
+    size_px: [u32; 2],
+) -> Result<image::RgbaImage> {
+    let [w, h] = size_px;
+    let max = device.limits().max_texture_dimension_2d;
+    if w == 0 || h == 0 || w > max || h > max {
+        bail!("image size {w}×{h} is outside 1..={max} pixels per side on this adapter");
+    }
     scene.set_overlays(device, queue, overlays);
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("iaca headless"),

@@ -18,6 +18,7 @@
 
 mod camera;
 mod egui_view;
+pub mod gif;
 mod headless;
 mod mesh;
 mod scene;
@@ -28,7 +29,7 @@ use iaca::{Colony, NodeId, World};
 
 pub use camera::OrbitCamera;
 pub use egui_view::{FrameInput, install, paint_view};
-pub use headless::{headless_device, render_image, render_image_on};
+pub use headless::{headless_device, render_image, render_image_on, render_scene_on};
 pub use mesh::marker_head_km;
 pub use scene::SceneRenderer;
 
