@@ -206,4 +206,25 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
     if close_error {
         app.error = None;
     }
+    super::record::windows(app, ctx);
+}
+
+/// Ask where to save a file that is not a scenario (a GIF, a PNG): `title`, one filter
+/// (`kind`, `ext`), the proposed `file_name`; `blocker` as for [`pick_open`].
+pub fn pick_save_file(
+    blocker: Option<&str>,
+    title: &str,
+    kind: &str,
+    ext: &str,
+    file_name: &str,
+) -> Picked {
+    if let Some(why) = blocker {
+        return Picked::Unavailable(why.into());
+    }
+    let d = rfd::FileDialog::new()
+        .add_filter(kind, &[ext])
+        .set_title(title)
+        .set_file_name(file_name);
+    let t = Instant::now();
+    interpret(d.save_file(), t)
 }

@@ -10,6 +10,7 @@ mod edit;
 mod files;
 mod interact;
 mod panels;
+mod record;
 mod state;
 #[cfg(test)]
 mod tests;
@@ -123,6 +124,8 @@ pub enum AppCommand {
     Unsaved(UnsavedChoice),
     /// Show a message (a panel found something to say, e.g. an invalid field).
     Tell(Message),
+    /// Record GIF… / Export image… (see [`record`]).
+    Record(record::RecordCommand),
 }
 
 impl AppCommand {
@@ -357,6 +360,8 @@ pub struct IacaApp {
     drag: Option<interact::Drag>,
     /// Where the context menu was opened, km.
     context_km: Option<[f64; 2]>,
+    /// GIF recording / image export under way.
+    record: record::Recorder,
 }
 
 /// What the overlays were built from.
@@ -459,6 +464,7 @@ impl IacaApp {
             allow_close: false,
             drag: None,
             context_km: None,
+            record: record::Recorder::default(),
         };
         app.pull();
         app
@@ -845,6 +851,7 @@ impl IacaApp {
                 }
                 AppCommand::Select(sel) => self.selection = sel,
                 AppCommand::Tell(m) => self.message = Some(m),
+                AppCommand::Record(c) => record::apply(self, c),
             }
         }
     }

@@ -80,6 +80,19 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 item(ui, "Save", "Ctrl+S", AppCommand::Save);
                 item(ui, "Save As…", "Ctrl+Shift+S", AppCommand::SaveAs);
                 ui.separator();
+                item(
+                    ui,
+                    "Record GIF…",
+                    "",
+                    AppCommand::Record(super::record::RecordCommand::RecordDialog),
+                );
+                item(
+                    ui,
+                    "Export image…",
+                    "",
+                    AppCommand::Record(super::record::RecordCommand::ExportWindow),
+                );
+                ui.separator();
                 ui.menu_button("Bundled scenarios", |ui| {
                     for (name, _) in BUNDLED {
                         if ui.button(name).clicked() {

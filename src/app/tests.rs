@@ -1588,3 +1588,116 @@ fn saving_an_edit_keeps_the_files_comments_and_layout() {
     let text = std::fs::read_to_string(&path).expect("saved");
     assert_eq!(text, expected.replace("[40.0, 60.0]", "[41.0, 60.0]"));
 }
+
+// ---- File → Record GIF… / Export image… (src/app/record.rs) ----
+
+/// Run frames until the recording thread is done (bounded), then one more to collect it.
+fn finish_recording(h: &mut Harness<'static, IacaApp>) {
+    super::record::wait(h.state(), std::time::Duration::from_secs(120)).expect("recording ends");
+    h.run_steps(2);
+    assert!(!h.state().record.busy(), "the job was collected");
+}
+
+/// The app's last message; `None` (SKIPPED) when there is no GPU adapter outside CI.
+fn recorded_message(h: &Harness<'static, IacaApp>) -> Option<String> {
+    let text = h
+        .state()
+        .message
+        .as_ref()
+        .map(|m| m.text.clone())
+        .unwrap_or_default();
+    if text.contains("no wgpu adapter") {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "{text}\nCI=true: recording needs a wgpu adapter: install mesa-vulkan-drivers libvulkan1"
+        );
+        eprintln!("SKIPPED (no GPU adapter): {text}");
+        return None;
+    }
+    Some(text)
+}
+
+#[test]
+fn record_gif_writes_one_frame_per_iteration_off_the_ui_thread() {
+    use super::record::{GIF_SIZE, RecordCommand};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.gif");
+    let mut h = harness();
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.state_mut().push(super::AppCommand::Step);
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let iterations = h.state().history.len();
+    assert_eq!(iterations, 4, "iterations 0..=3 in the timeline");
+    h.state_mut()
+        .push(super::AppCommand::Record(RecordCommand::RecordTo(
+            path.clone(),
+        )));
+    h.run_steps(1);
+    assert_eq!(
+        super::record::job_path(h.state()),
+        Some(path.as_path()),
+        "recording runs on its own thread after the frame"
+    );
+    let (_, total) = h.state().record.progress().expect("progress");
+    assert_eq!(total as usize, iterations);
+    finish_recording(&mut h);
+    let Some(text) = recorded_message(&h) else {
+        return;
+    };
+    assert!(text.starts_with("Recorded "), "done message: {text}");
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&path).expect("the GIF"))
+        .expect("a GIF");
+    assert_eq!(
+        [u32::from(decoder.width()), u32::from(decoder.height())],
+        GIF_SIZE
+    );
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("a frame").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, iterations, "one frame per iteration, 0 included");
+}
+
+#[test]
+fn export_image_writes_a_png_of_the_chosen_size() {
+    use super::record::RecordCommand;
+    assert_eq!(
+        super::record::parse_size(" 1920", "1080 "),
+        Ok([1920, 1080])
+    );
+    assert!(super::record::parse_size("0", "1080").is_err());
+    assert!(super::record::parse_size("640", "tall").is_err());
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("view.png");
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(super::AppCommand::Record(RecordCommand::ExportWindow));
+    h.run_steps(2);
+    assert!(h.state().record.export_open(), "export fields");
+    h.run_steps(3); // the window fades in
+    assert!(
+        h.query_by_label_contains("A PNG of the 3D view").is_some(),
+        "the size window"
+    );
+    assert!(h.query_all_by_label("Width").count() >= 1, "a width field");
+    h.state_mut()
+        .push(super::AppCommand::Record(RecordCommand::ExportTo(
+            path.clone(),
+            [320, 200],
+        )));
+    h.run_steps(1);
+    finish_recording(&mut h);
+    let Some(text) = recorded_message(&h) else {
+        return;
+    };
+    assert!(text.starts_with("Exported "), "done message: {text}");
+    let img = image::open(&path).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (320, 200));
+}

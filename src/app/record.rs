@@ -1,0 +1,534 @@
+//! File → Record GIF… and Export image…: the 3D view written headless, on a thread of
+//! its own (never in a frame), with the same renderer as `iaca render`.
+//!
+//! The GIF is rendered from the app's timeline snapshots (pheromone, tours and best path
+//! of every iteration from 0 to the latest), so it shows exactly the run on screen,
+//! slider changes included, without re-running the colony.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, Result};
+use egui::{Align2, RichText};
+use iaca::{NodeId, World};
+
+use super::files::{self, Picked};
+use super::worker::IterSnapshot;
+use super::{AppCommand, IacaApp, Layers, Message, MessageKind};
+use crate::render::{self, OrbitCamera, Overlays, ViewSettings, normalized_pheromone};
+
+/// Size of the recorded GIF frames, px.
+pub const GIF_SIZE: [u32; 2] = [800, 500];
+/// Delay between recorded frames, ms.
+pub const GIF_FRAME_MS: u32 = render::gif::DEFAULT_FRAME_MS;
+/// Default size of an exported image, px.
+pub const EXPORT_SIZE: [u32; 2] = [1920, 1080];
+/// Largest side of an exported image, px.
+const MAX_SIDE: u32 = 8192;
+
+/// What File → Record GIF… / Export image… asks for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RecordCommand {
+    /// Ask where to write the GIF (dialog, or a path field without one).
+    RecordDialog,
+    /// Record the run (iteration 0 to the latest) into this GIF.
+    RecordTo(PathBuf),
+    /// Show the export window (size fields).
+    ExportWindow,
+    /// Ask where to write the PNG of this size.
+    ExportDialog([u32; 2]),
+    /// Write the 3D view at this size into this PNG.
+    ExportTo(PathBuf, [u32; 2]),
+    /// Stop the recording under way.
+    Cancel,
+}
+
+/// A GIF or PNG being written on its thread.
+struct Job {
+    gif: bool,
+    path: PathBuf,
+    done: Arc<AtomicU32>,
+    total: u32,
+    cancel: Arc<AtomicBool>,
+    handle: Option<JoinHandle<Result<u32>>>,
+    started: Instant,
+}
+
+/// The path field shown where no dialog can be.
+struct Prompt {
+    why: String,
+    text: String,
+    /// `None`: a GIF; `Some(size)`: a PNG of that size.
+    png: Option<[u32; 2]>,
+}
+
+/// The export window's fields.
+struct ExportFields {
+    width: String,
+    height: String,
+}
+
+/// Recording state of the app.
+#[derive(Default)]
+pub struct Recorder {
+    job: Option<Job>,
+    prompt: Option<Prompt>,
+    export: Option<ExportFields>,
+}
+
+impl Recorder {
+    /// Whether a GIF or PNG is being written.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Whether the export window is open (tests).
+    #[cfg(test)]
+    pub fn export_open(&self) -> bool {
+        self.export.is_some()
+    }
+
+    /// `(frames written, frames in all)` of the job under way.
+    #[cfg(test)]
+    pub fn progress(&self) -> Option<(u32, u32)> {
+        self.job
+            .as_ref()
+            .map(|j| (j.done.load(Ordering::Relaxed), j.total))
+    }
+}
+
+/// A file name from the scenario's name.
+fn file_name(app: &IacaApp, ext: &str) -> String {
+    let name: String = app
+        .doc
+        .scenario
+        .name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("{}.{ext}", if name.is_empty() { "iaca" } else { &name })
+}
+
+/// The camera of the picture: the app's, or the default fitted to `size`.
+fn camera_for(app: &IacaApp, size: [u32; 2]) -> OrbitCamera {
+    app.state.camera.unwrap_or_else(|| {
+        OrbitCamera::default_fitted(&app.doc.world, [size[0] as f32, size[1] as f32])
+    })
+}
+
+fn settings_of(app: &IacaApp) -> ViewSettings {
+    ViewSettings {
+        vertical_exaggeration: app.state.exaggeration,
+        show_cylinders: app.state.layers.cylinders,
+        show_blocked: app.state.layers.blocked,
+    }
+}
+
+/// The overlays of one snapshot with the app's layers (no ant markers).
+fn overlays_of(
+    world: &World,
+    snap: &IterSnapshot,
+    layers: Layers,
+    optimum: Option<&[NodeId]>,
+) -> Overlays {
+    Overlays {
+        pheromone: layers
+            .heatmap
+            .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
+        tours: if layers.tours {
+            snap.tours
+                .iter()
+                .filter(|t| t.nodes.len() >= 2)
+                .map(|t| render::path_polyline(world, &t.nodes))
+                .collect()
+        } else {
+            Vec::new()
+        },
+        best: layers
+            .best
+            .then(|| {
+                snap.best
+                    .as_ref()
+                    .map(|b| render::path_polyline(world, &b.nodes))
+            })
+            .flatten(),
+        optimal: layers
+            .optimum
+            .then(|| optimum.map(|n| render::path_polyline(world, n)))
+            .flatten(),
+        ants: Vec::new(),
+    }
+}
+
+/// Parse the export window's fields.
+pub fn parse_size(width: &str, height: &str) -> Result<[u32; 2], String> {
+    let side = |s: &str, what: &str| -> Result<u32, String> {
+        match s.trim().parse::<u32>() {
+            Ok(v) if (16..=MAX_SIDE).contains(&v) => Ok(v),
+            _ => Err(format!(
+                "{what} `{}`: a whole number of pixels from 16 to {MAX_SIDE}",
+                s.trim()
+            )),
+        }
+    };
+    Ok([side(width, "Width")?, side(height, "Height")?])
+}
+
+/// Carry out one [`RecordCommand`].
+pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
+    match cmd {
+        RecordCommand::RecordDialog => match files::pick_save_file(
+            app.no_dialog.as_deref(),
+            "Record GIF",
+            "Animated GIF",
+            "gif",
+            &file_name(app, "gif"),
+        ) {
+            Picked::Path(p) => app
+                .commands
+                .push(AppCommand::Record(RecordCommand::RecordTo(p))),
+            Picked::Cancelled => {}
+            Picked::Unavailable(why) => {
+                app.record.prompt = Some(Prompt {
+                    why,
+                    text: file_name(app, "gif"),
+                    png: None,
+                });
+            }
+        },
+        RecordCommand::ExportWindow => {
+            app.record.export = Some(ExportFields {
+                width: EXPORT_SIZE[0].to_string(),
+                height: EXPORT_SIZE[1].to_string(),
+            });
+        }
+        RecordCommand::ExportDialog(size) => match files::pick_save_file(
+            app.no_dialog.as_deref(),
+            "Export image",
+            "PNG image",
+            "png",
+            &file_name(app, "png"),
+        ) {
+            Picked::Path(p) => app
+                .commands
+                .push(AppCommand::Record(RecordCommand::ExportTo(p, size))),
+            Picked::Cancelled => {}
+            Picked::Unavailable(why) => {
+                app.record.prompt = Some(Prompt {
+                    why,
+                    text: file_name(app, "png"),
+                    png: Some(size),
+                });
+            }
+        },
+        RecordCommand::RecordTo(path) => start_gif(app, path),
+        RecordCommand::ExportTo(path, size) => start_png(app, path, size),
+        RecordCommand::Cancel => {
+            if let Some(job) = &app.record.job {
+                job.cancel.store(true, Ordering::Relaxed);
+            }
+        }
+    }
+}
+
+fn refuse_if_busy(app: &mut IacaApp) -> bool {
+    if app.record.busy() {
+        app.message = Some(Message::new(
+            MessageKind::Warning,
+            "A recording is under way: wait for it or cancel it first",
+        ));
+        return true;
+    }
+    false
+}
+
+fn start_gif(app: &mut IacaApp, path: PathBuf) {
+    if refuse_if_busy(app) {
+        return;
+    }
+    let snaps: Vec<Arc<IterSnapshot>> = app.history.clone();
+    if snaps.is_empty() {
+        app.message = Some(Message::new(
+            MessageKind::Warning,
+            "Nothing to record yet: the run has no iteration",
+        ));
+        return;
+    }
+    let world = app.doc.world.clone();
+    let layers = app.state.layers;
+    let optimum = app.doc.optimum.clone();
+    let camera = camera_for(app, GIF_SIZE);
+    let settings = settings_of(app);
+    let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
+    let done = Arc::new(AtomicU32::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (d, c, p) = (done.clone(), cancel.clone(), path.clone());
+    let handle = std::thread::Builder::new()
+        .name("iaca record".into())
+        .spawn(move || {
+            let mut gif = render::gif::GifWriter::create(&p, GIF_SIZE, GIF_FRAME_MS)?;
+            let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
+            let mut scene = render::SceneRenderer::new(&device, &queue, &world);
+            for snap in &snaps {
+                if c.load(Ordering::Relaxed) {
+                    break;
+                }
+                let overlays = overlays_of(&world, snap, layers, optimum.as_deref());
+                let image = render::render_scene_on(
+                    &device, &queue, &mut scene, &overlays, &camera, &settings, GIF_SIZE,
+                )?;
+                gif.push(&image)?;
+                d.fetch_add(1, Ordering::Relaxed);
+            }
+            let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
+            gif.finish()
+                .with_context(|| format!("writing {}", p.display()))?;
+            Ok(frames)
+        });
+    launch(app, true, path, done, total, cancel, handle);
+}
+
+fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
+    if refuse_if_busy(app) {
+        return;
+    }
+    let world = app.doc.world.clone();
+    let overlays = Overlays {
+        ants: Vec::new(),
+        ..(*app.overlays).clone()
+    };
+    let camera = camera_for(app, size);
+    let settings = settings_of(app);
+    let done = Arc::new(AtomicU32::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (d, p) = (done.clone(), path.clone());
+    let handle = std::thread::Builder::new()
+        .name("iaca export".into())
+        .spawn(move || {
+            let image = render::render_image(&world, &overlays, &camera, &settings, size)?;
+            image
+                .save_with_format(&p, image::ImageFormat::Png)
+                .with_context(|| format!("writing {}", p.display()))?;
+            d.store(1, Ordering::Relaxed);
+            Ok(1)
+        });
+    launch(app, false, path, done, 1, cancel, handle);
+}
+
+fn launch(
+    app: &mut IacaApp,
+    gif: bool,
+    path: PathBuf,
+    done: Arc<AtomicU32>,
+    total: u32,
+    cancel: Arc<AtomicBool>,
+    handle: std::io::Result<JoinHandle<Result<u32>>>,
+) {
+    match handle {
+        Ok(h) => {
+            app.record.job = Some(Job {
+                gif,
+                path,
+                done,
+                total,
+                cancel,
+                handle: Some(h),
+                started: Instant::now(),
+            });
+        }
+        Err(e) => {
+            app.message = Some(Message::new(
+                MessageKind::Error,
+                format!("cannot start a thread to write {}: {e}", path.display()),
+            ));
+        }
+    }
+}
+
+/// What a finished job says.
+fn outcome(job: &Job, result: Result<u32>) -> Message {
+    let secs = job.started.elapsed().as_secs_f64();
+    match result {
+        Ok(n) if job.gif && job.cancel.load(Ordering::Relaxed) => Message::new(
+            MessageKind::Warning,
+            format!(
+                "Recording cancelled: {} has the first {n} of {} frames",
+                job.path.display(),
+                job.total
+            ),
+        ),
+        Ok(n) if job.gif => Message::new(
+            MessageKind::Info,
+            format!(
+                "Recorded {} ({n} frames, {}×{} px, {secs:.1} s)",
+                job.path.display(),
+                GIF_SIZE[0],
+                GIF_SIZE[1]
+            ),
+        ),
+        Ok(_) => Message::new(
+            MessageKind::Info,
+            format!("Exported {} ({secs:.1} s)", job.path.display()),
+        ),
+        Err(e) => Message::new(
+            MessageKind::Error,
+            format!(
+                "{} failed: {e:#}",
+                if job.gif { "Recording" } else { "Export" }
+            ),
+        ),
+    }
+}
+
+/// Poll the job; the progress, path-field and export windows.
+pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
+    if let Some(job) = &mut app.record.job {
+        if job.handle.as_ref().is_some_and(JoinHandle::is_finished) {
+            let result = match job.handle.take().map(JoinHandle::join) {
+                Some(Ok(r)) => r,
+                Some(Err(_)) | None => Err(anyhow::anyhow!("the recording thread panicked")),
+            };
+            app.message = Some(outcome(job, result));
+            app.record.job = None;
+        } else {
+            ctx.request_repaint_after(Duration::from_millis(100));
+        }
+    }
+    if let Some(job) = &app.record.job {
+        let done = job.done.load(Ordering::Relaxed);
+        let mut cancel = false;
+        egui::Window::new(if job.gif { "Recording" } else { "Exporting" })
+            .collapsible(false)
+            .resizable(false)
+            .anchor(Align2::RIGHT_BOTTOM, [-12.0, -40.0])
+            .show(ctx, |ui| {
+                if job.gif {
+                    ui.label(format!("Recording {done}/{}…", job.total));
+                    ui.add(
+                        egui::ProgressBar::new(done as f32 / job.total.max(1) as f32)
+                            .desired_width(220.0),
+                    );
+                    if ui.button("Cancel").clicked() {
+                        cancel = true;
+                    }
+                } else {
+                    ui.label(format!("Exporting {}…", job.path.display()));
+                }
+            });
+        if cancel {
+            app.commands.push(AppCommand::Record(RecordCommand::Cancel));
+        }
+    }
+    let mut close = false;
+    if let Some(prompt) = &mut app.record.prompt {
+        let title = if prompt.png.is_some() {
+            "Export image"
+        } else {
+            "Record GIF"
+        };
+        egui::Window::new(title)
+            .collapsible(false)
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label(RichText::new(format!("{}: type a path instead.", prompt.why)).weak());
+                let label = ui.label("Path");
+                let r = ui
+                    .add(egui::TextEdit::singleline(&mut prompt.text).desired_width(420.0))
+                    .labelled_by(label.id);
+                let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                ui.horizontal(|ui| {
+                    let ok = if prompt.png.is_some() {
+                        "Export"
+                    } else {
+                        "Record"
+                    };
+                    if ui.button(ok).clicked() || enter {
+                        let path = PathBuf::from(prompt.text.trim());
+                        app.commands.push(AppCommand::Record(match prompt.png {
+                            Some(size) => RecordCommand::ExportTo(path, size),
+                            None => RecordCommand::RecordTo(path),
+                        }));
+                        close = true;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close = true;
+                    }
+                });
+            });
+    }
+    if close {
+        app.record.prompt = None;
+    }
+    let mut close = false;
+    if let Some(fields) = &mut app.record.export {
+        egui::Window::new("Export image")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .show(ctx, |ui| {
+                ui.label("A PNG of the 3D view, as it is now.");
+                egui::Grid::new("export size").show(ui, |ui| {
+                    let l = ui.label("Width");
+                    ui.add(egui::TextEdit::singleline(&mut fields.width).desired_width(80.0))
+                        .labelled_by(l.id);
+                    ui.end_row();
+                    let l = ui.label("Height");
+                    ui.add(egui::TextEdit::singleline(&mut fields.height).desired_width(80.0))
+                        .labelled_by(l.id);
+                    ui.end_row();
+                });
+                let size = parse_size(&fields.width, &fields.height);
+                if let Err(e) = &size {
+                    ui.label(RichText::new(e).color(MessageKind::Error.color()));
+                }
+                ui.horizontal(|ui| {
+                    if ui
+                        .add_enabled(size.is_ok(), egui::Button::new("Export…"))
+                        .clicked()
+                        && let Ok(size) = size
+                    {
+                        app.commands
+                            .push(AppCommand::Record(RecordCommand::ExportDialog(size)));
+                        close = true;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close = true;
+                    }
+                });
+            });
+    }
+    if close {
+        app.record.export = None;
+    }
+}
+
+/// Wait (bounded) for the job under way; tests.
+#[cfg(test)]
+pub fn wait(app: &IacaApp, limit: Duration) -> Result<()> {
+    let t = Instant::now();
+    while let Some(job) = &app.record.job {
+        if job.handle.as_ref().is_none_or(JoinHandle::is_finished) {
+            return Ok(());
+        }
+        if t.elapsed() > limit {
+            anyhow::bail!("still recording after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Ok(())
+}
+
+/// The path of the job under way (tests).
+#[cfg(test)]
+pub fn job_path(app: &IacaApp) -> Option<&std::path::Path> {
+    app.record.job.as_ref().map(|j| j.path.as_path())
+}
