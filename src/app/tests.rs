@@ -1701,3 +1701,59 @@ fn export_image_writes_a_png_of_the_chosen_size() {
     let img = image::open(&path).expect("a PNG").to_rgba8();
     assert_eq!(img.dimensions(), (320, 200));
 }
+
+#[test]
+fn record_gif_from_the_file_menu_through_the_path_field_shows_progress() {
+    let mut h = harness();
+    h.state_mut().no_dialog = super::files::dialog_blocker_in(fake_env(&[
+        ("IACA_NO_FILE_DIALOG", "1"),
+        ("DISPLAY", ":0"),
+    ]));
+    h.run_steps(2);
+    for _ in 0..2 {
+        h.state_mut().push(super::AppCommand::Step);
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("typed.gif");
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Record GIF…").click();
+    h.run_steps(4);
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(field.value().as_deref(), Some("paper.gif"), "offers a name");
+    field.focus();
+    h.run_steps(1);
+    press_command(&mut h, egui::Key::A);
+    h.event(egui::Event::Text(path.display().to_string()));
+    h.run_steps(2);
+    h.get_by_label("Record").click();
+    h.run_steps(2);
+    assert!(h.state().record.busy(), "recording started");
+    let mut seen = false;
+    for _ in 0..20 {
+        if h.query_by_label_contains("Recording ").is_some() {
+            seen = true;
+            break;
+        }
+        if !h.state().record.busy() {
+            break;
+        }
+        h.run_steps(1);
+    }
+    assert!(seen, "the progress window shows while recording");
+    finish_recording(&mut h);
+    let Some(text) = recorded_message(&h) else {
+        return;
+    };
+    assert!(text.contains("typed.gif"), "done message: {text}");
+    let mut decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(&path).expect("the GIF"))
+        .expect("a GIF");
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("a frame").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 3, "iterations 0..=2");
+}
