@@ -99,12 +99,17 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         ..render::ViewSettings::default()
     };
     // Fail on an unwritable output before the (slow) rendering.
+    // A probe file is removed again, so a later failure leaves no empty PNG behind.
     if let Some(out) = &args.out {
+        let existed = out.exists();
         std::fs::OpenOptions::new()
             .append(true)
             .create(true)
             .open(out)
             .with_context(|| format!("writing {}", out.display()))?;
+        if !existed {
+            let _ = std::fs::remove_file(out);
+        }
     }
     let mut gif = args
         .gif
