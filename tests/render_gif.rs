@@ -1,4 +1,6 @@
 //! `iaca render --gif` as a process: an animated GIF, one frame per iteration.
+//! (`render` exists only with the `gui` feature, the default.)
+#![cfg(feature = "gui")]
 
 use assert_cmd::Command;
 use predicates::prelude::*;
