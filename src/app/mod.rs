@@ -11,6 +11,7 @@ mod files;
 mod interact;
 mod panels;
 mod present;
+mod record;
 mod state;
 #[cfg(test)]
 mod tests;
@@ -128,6 +129,8 @@ pub enum AppCommand {
     Presentation(bool),
     /// Turn the presentation mode's auto-orbit on or off.
     AutoOrbit(bool),
+    /// Record GIF… / Export image… (see [`record`]).
+    Record(record::RecordCommand),
 }
 
 impl AppCommand {
@@ -313,6 +316,48 @@ fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>, Option<bool>)
     )
 }
 
+/// The overlays of one snapshot under the given layers, without ant markers: the
+/// app's 3D view and the GIF recorder draw the same thing.
+pub(crate) fn snapshot_overlays(
+    world: &World,
+    snap: &IterSnapshot,
+    l: Layers,
+    optimum: Option<&[NodeId]>,
+) -> Overlays {
+    let tours = |reached: bool| {
+        if l.tours {
+            snap.tours
+                .iter()
+                .filter(|t| t.reached == reached && t.nodes.len() >= 2)
+                .map(|t| render::path_polyline(world, &t.nodes))
+                .collect()
+        } else {
+            Vec::new()
+        }
+    };
+    Overlays {
+        pheromone: l
+            .heatmap
+            .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
+        tours: tours(true),
+        dead_tours: tours(false),
+        best: l
+            .best
+            .then(|| {
+                snap.best
+                    .as_ref()
+                    .map(|b| render::path_polyline(world, &b.nodes))
+            })
+            .flatten(),
+        optimal: l
+            .optimum
+            .then(|| optimum.map(|n| render::path_polyline(world, n)))
+            .flatten(),
+        ants: Vec::new(),
+        dead_ants: Vec::new(),
+    }
+}
+
 /// The app.
 pub struct IacaApp {
     /// Persisted UI state.
@@ -366,6 +411,8 @@ pub struct IacaApp {
     context_km: Option<[f64; 2]>,
     /// Presentation mode (not persisted).
     present: present::Presentation,
+    /// GIF recording / image export under way.
+    record: record::Recorder,
 }
 
 /// What the overlays were built from.
@@ -469,6 +516,7 @@ impl IacaApp {
             drag: None,
             context_km: None,
             present: present::Presentation::default(),
+            record: record::Recorder::default(),
         };
         app.pull();
         app
@@ -863,6 +911,7 @@ impl IacaApp {
                 AppCommand::Tell(m) => self.message = Some(m),
                 AppCommand::Presentation(on) => present::set(self, ctx, on),
                 AppCommand::AutoOrbit(on) => self.present.auto_orbit = on && self.present.on,
+                AppCommand::Record(c) => record::apply(self, c),
             }
         }
     }
@@ -899,43 +948,10 @@ impl IacaApp {
         {
             return;
         }
-        let tours = |reached: bool| {
-            if l.tours {
-                snap.tours
-                    .iter()
-                    .filter(|t| t.reached == reached && t.nodes.len() >= 2)
-                    .map(|t| render::path_polyline(world, &t.nodes))
-                    .collect()
-            } else {
-                Vec::new()
-            }
-        };
-        self.overlays = Arc::new(Overlays {
-            pheromone: l
-                .heatmap
-                .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
-            tours: tours(true),
-            dead_tours: tours(false),
-            best: l
-                .best
-                .then(|| {
-                    snap.best
-                        .as_ref()
-                        .map(|b| render::path_polyline(world, &b.nodes))
-                })
-                .flatten(),
-            optimal: l
-                .optimum
-                .then(|| {
-                    self.doc
-                        .optimum
-                        .as_ref()
-                        .map(|n| render::path_polyline(world, n))
-                })
-                .flatten(),
-            ants,
-            dead_ants,
-        });
+        let mut overlays = snapshot_overlays(world, &snap, l, self.doc.optimum.as_deref());
+        overlays.ants = ants;
+        overlays.dead_ants = dead_ants;
+        self.overlays = Arc::new(overlays);
         self.overlays_generation += 1;
         self.overlays_key = Some(key);
     }
