@@ -14,9 +14,9 @@ use super::{
 
 /// Colours shared by the panels and the top view.
 pub mod palette {
-    use egui::Color32;
     /// The overlays' colours, one palette for both views, the legend and the plots.
     pub use crate::render::palette::{BEST, OPTIMUM};
+    use egui::Color32;
     /// Mean tour length.
     pub const MEAN: Color32 = Color32::from_rgb(255, 170, 60);
     /// Accent for headings.

@@ -130,18 +130,19 @@ fn fs_terrain(in: TerrainOut) -> @location(0) vec4<f32> {
     var c = albedo * light;
 
     if (g.flags.x > 0.5) {
-        // A soft glow: the node's own τ, or a little less where a neighbour is rich.
+        // A soft glow: a binomial (1 2 1)² blur of the bilinearly sampled τ, one texel apart.
+        // Both it and the node's own τ peak on the node, so their maximum has a single peak
+        // (a max over offset samples drew a ring, i.e. double lines along a strong trail).
         let texel = 1.0 / g.grid.xy;
         var glow = 0.0;
         for (var dy = -1; dy <= 1; dy = dy + 1) {
             for (var dx = -1; dx <= 1; dx = dx + 1) {
-                if (dx != 0 || dy != 0) {
-                    let o = vec2<f32>(f32(dx), f32(dy)) * texel * 0.8;
-                    glow = max(glow, textureSampleLevel(node_tex, node_sampler, uv + o, 0.0).r);
-                }
+                let w = f32((2 - abs(dx)) * (2 - abs(dy))) / 16.0;
+                let o = vec2<f32>(f32(dx), f32(dy)) * texel;
+                glow = glow + w * textureSampleLevel(node_tex, node_sampler, uv + o, 0.0).r;
             }
         }
-        let tau = max(node.r, 0.75 * glow);
+        let tau = min(max(node.r, 1.6 * glow), 1.0);
         let wgt = smoothstep(0.02, 0.5, tau) * 0.9;
         let heat = linear_from_gamma(inferno(0.1 + 0.9 * tau));
         c = mix(c, heat * (0.55 + 0.6 * diffuse), wgt);

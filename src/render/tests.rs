@@ -565,3 +565,102 @@ fn the_optimum_is_drawn_in_the_palette_colour() {
         absent * 100.0
     );
 }
+
+/// Guards the heatmap against stripes: a single rich node (its neighbours at τ_min) draws one
+/// smooth spot centred on the node, not a ring or double lines around it.
+#[test]
+fn heatmap_spot_has_one_peak_on_its_node() {
+    let Some(gpu) = gpu() else { return };
+    let world = World::new(&Scenario::paper()).expect("world");
+    let (nx, ny) = (world.nx(), world.ny());
+    // An open node near the middle whose 9×9 neighbourhood is free and away from the goal.
+    let node = (0..ny)
+        .flat_map(|j| (0..nx).map(move |i| (i, j)))
+        .filter(|&(i, j)| i >= 5 && j >= 5 && i + 5 < nx && j + 5 < ny)
+        .min_by_key(|&(i, j)| {
+            let free = (i - 4..=i + 4)
+                .flat_map(|a| (j - 4..=j + 4).map(move |b| (a, b)))
+                .all(|(a, b)| {
+                    let n = world.node_at(a, b).expect("node");
+                    !world.is_blocked(n) && n != world.goal()
+                });
+            (!free, i.abs_diff(nx / 2) + j.abs_diff(ny / 2))
+        })
+        .map(|(i, j)| world.node_at(i, j).expect("node"))
+        .expect("an open node");
+    let mut tau = vec![0.0; world.node_count()];
+    tau[node as usize] = 1.0;
+    let heat = Overlays {
+        pheromone: Some(tau),
+        ..Overlays::default()
+    };
+    let cold = Overlays {
+        pheromone: Some(vec![0.0; world.node_count()]),
+        ..Overlays::default()
+    };
+    let cam = OrbitCamera::top_down(&world);
+    let size = [800, 800];
+    let vp = [size[0] as f32, size[1] as f32];
+    let hot_img = render(gpu, &world, &heat, &cam, size);
+    let cold_img = render(gpu, &world, &cold, &cam, size);
+    let [x, y] = world.node_pos_km(node);
+    let z = world.terrain_km(node);
+    let centre = cam.project_km([x, y, z], vp, 8.0).expect("visible");
+    let pitch = world.pitch_km();
+    let right = cam
+        .project_km([x + 4.0 * pitch[0], y, z], vp, 8.0)
+        .expect("visible");
+    let down = cam
+        .project_km([x, y + 4.0 * pitch[1], z], vp, 8.0)
+        .expect("visible");
+    for end in [right, down] {
+        // The profile along the line from −4 to +4 node pitches through the node.
+        let steps = 160;
+        let profile: Vec<f32> = (0..=steps)
+            .map(|k| {
+                let t = 2.0 * k as f32 / steps as f32 - 1.0;
+                let p = [
+                    centre[0] + t * (end[0] - centre[0]),
+                    centre[1] + t * (end[1] - centre[1]),
+                ];
+                let (a, b) = (pixel_at(&hot_img, p), pixel_at(&cold_img, p));
+                a.iter()
+                    .zip(b)
+                    .map(|(u, v)| f32::from(u.abs_diff(v)))
+                    .sum::<f32>()
+            })
+            .collect();
+        let peak = profile.iter().cloned().fold(0.0, f32::max);
+        assert!(peak > 60.0, "the rich node shows ({peak})");
+        // One peak: rising up to the maximum and falling after it (a little pixel noise allowed).
+        let top = profile.iter().position(|&v| v == peak).expect("max");
+        let tol = 0.08 * peak;
+        let mut run_max = 0.0f32;
+        for (k, &v) in profile[..=top].iter().enumerate() {
+            assert!(
+                v >= run_max - tol,
+                "a dip before the peak at sample {k}: {v} after {run_max}; profile {profile:?}"
+            );
+            run_max = run_max.max(v);
+        }
+        let mut run_max = 0.0f32;
+        for (k, &v) in profile[top..].iter().enumerate().rev() {
+            assert!(
+                v >= run_max - tol,
+                "a dip after the peak at sample {}: {v}; profile {profile:?}",
+                top + k
+            );
+            run_max = run_max.max(v);
+        }
+        // The plateau of the maximum is centred on the node's projected position (± 2 px).
+        let last = profile.iter().rposition(|&v| v >= peak - tol).expect("max");
+        let first = profile.iter().position(|&v| v >= peak - tol).expect("max");
+        let mid_t = (first + last) as f32 / steps as f32 - 1.0;
+        let len = ((end[0] - centre[0]).powi(2) + (end[1] - centre[1]).powi(2)).sqrt();
+        assert!(
+            (mid_t * len).abs() <= 2.0,
+            "peak {:.1} px off the node (len {len})",
+            mid_t * len
+        );
+    }
+}
