@@ -749,9 +749,10 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
 fn view3d(h: &Harness<'static, IacaApp>) -> (egui::Rect, crate::render::OrbitCamera) {
     let app = h.state();
     let rect = app.view3d_rect.expect("3D view laid out");
-    let cam = app.state.camera.unwrap_or_else(|| {
-        crate::render::OrbitCamera::default_fitted(&app.doc.world, [rect.width(), rect.height()])
-    });
+    let cam = app
+        .state
+        .camera
+        .unwrap_or_else(|| super::view3d::default_camera(app, rect));
     (rect, cam)
 }
 
@@ -1105,10 +1106,7 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     }
     settle(&mut h);
     let (rect, cam) = view3d(&h);
-    let home = crate::render::OrbitCamera::default_fitted(
-        &h.state().doc.world,
-        [rect.width(), rect.height()],
-    );
+    let home = super::view3d::default_camera(h.state(), rect);
     assert_eq!(cam, home, "the double-click reset the view");
     assert_eq!(h.state().selection, None, "and selected nothing");
 }
@@ -1775,6 +1773,96 @@ fn the_legend_lists_every_overlay() {
         assert!(
             h.query_all_by_label(label).next().is_some(),
             "the legend has an entry {label:?}"
+        );
+    }
+}
+
+// ---- framing: the 3D scene and the top view fill their panes ----
+
+/// The screen bounding box of the map (the terrain surface sampled on a 41 × 41 grid) in the 3D view.
+fn map_bbox_3d(h: &Harness<'static, IacaApp>) -> egui::Rect {
+    let (rect, cam) = view3d(h);
+    let app = h.state();
+    let [ex, ey] = app.doc.scenario.space.extent_km;
+    let mut bb = egui::Rect::NOTHING;
+    for a in 0..=40 {
+        for b in 0..=40 {
+            let p = [ex * f64::from(a) / 40.0, ey * f64::from(b) / 40.0];
+            let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
+            let q = cam
+                .project_km(
+                    [p[0], p[1], z],
+                    [rect.width(), rect.height()],
+                    app.state.exaggeration,
+                )
+                .expect("in front of the camera");
+            bb.extend_with(egui::pos2(rect.left() + q[0], rect.top() + q[1]));
+        }
+    }
+    bb
+}
+
+/// Guards the framing of Reset view: in the split and in the 3D-only layout the map fills
+/// at least 70 % of the 3D pane's width or height, lies inside the pane and clear of the
+/// legend.
+#[test]
+fn reset_view_fills_the_3d_pane_clear_of_the_legend() {
+    use super::state::ViewMode;
+    for mode in [ViewMode::Split, ViewMode::ThreeD] {
+        let mut h = harness();
+        h.state_mut().state.view_mode = mode;
+        h.run_steps(3);
+        h.get_by_label("Reset view").click();
+        h.run_steps(3);
+        let (rect, _) = view3d(&h);
+        let bb = map_bbox_3d(&h);
+        let legend = super::view3d::legend_rect(h.state(), rect);
+        let fill = (bb.width() / rect.width()).max(bb.height() / rect.height());
+        assert!(
+            fill >= 0.7,
+            "{mode:?}: the map {bb:?} fills {:.0} % of the pane {rect:?}",
+            100.0 * fill
+        );
+        assert!(
+            rect.contains_rect(bb),
+            "{mode:?}: the map {bb:?} is cut by {rect:?}"
+        );
+        assert!(
+            !bb.intersects(legend),
+            "{mode:?}: the map {bb:?} runs under the legend {legend:?}"
+        );
+    }
+}
+
+/// Guards the top view's framing: the map keeps its aspect, is centred, and fills at least
+/// 95 % of the pane's binding dimension (split and top-only layouts).
+#[test]
+fn the_top_view_map_fills_its_pane() {
+    use super::state::ViewMode;
+    for mode in [ViewMode::Split, ViewMode::Top] {
+        let mut h = harness();
+        h.state_mut().state.view_mode = mode;
+        h.run_steps(3);
+        let tf = h.state().top_tf.expect("top view laid out");
+        let (area, pane) = (tf.area, tf.pane);
+        let fill = (area.width() / pane.width()).max(area.height() / pane.height());
+        assert!(
+            fill >= 0.95,
+            "{mode:?}: the map {area:?} fills {:.0} % of the pane {pane:?}",
+            100.0 * fill
+        );
+        assert!(
+            pane.contains_rect(area),
+            "{mode:?}: {area:?} outside {pane:?}"
+        );
+        assert!(
+            (area.center() - pane.center()).length() < 1.0,
+            "{mode:?}: centred"
+        );
+        let [x, y] = tf.extent_km;
+        assert!(
+            (area.width() / area.height() - x / y).abs() < 0.01,
+            "{mode:?}: the map keeps its aspect"
         );
     }
 }

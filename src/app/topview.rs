@@ -21,19 +21,23 @@ pub struct TopTransform {
     pub area: Rect,
     /// `[X, Y]` in km.
     pub extent_km: [f32; 2],
+    /// The pane the area is fitted into.
+    pub pane: Rect,
 }
 
 impl TopTransform {
-    /// Fit the area of `world` into `rect`.
+    /// Fit the area of `world` into `rect`: centred, its aspect kept, as large as fits
+    /// with a 4 px margin.
     pub fn fit(world: &World, rect: Rect) -> Self {
         let [x, y] = world.scenario().space.extent_km.map(|v| v as f32);
-        let scale = ((rect.width() - 24.0) / x)
-            .min((rect.height() - 24.0) / y)
+        let scale = ((rect.width() - 8.0) / x)
+            .min((rect.height() - 8.0) / y)
             .max(0.01);
         let area = Rect::from_center_size(rect.center(), vec2(x * scale, y * scale));
         Self {
             area,
             extent_km: [x, y],
+            pane: rect,
         }
     }
     /// Screen position of a ground point.
@@ -145,8 +149,8 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         &|p| Some(tf.km_from_screen(p)),
         8.0 * km_per_px,
     );
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_rgb(18, 20, 26));
+    let painter = ui.painter_at(tf.pane);
+    painter.rect_filled(tf.pane, 0.0, Color32::from_rgb(18, 20, 26));
 
     // The texture follows what the overlays show (run, iteration, layers, world).
     let key = app.overlays_key;

@@ -15,7 +15,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     let mut cam = app
         .state
         .camera
-        .unwrap_or_else(|| default_camera(&app.doc.world, rect));
+        .unwrap_or_else(|| default_camera(app, rect));
     let before = cam;
     let viewport = [rect.width(), rect.height()];
     // Editing first: a press on an object drags it, anywhere else orbits.
@@ -59,7 +59,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         }
     }
     if resp.double_clicked() {
-        cam = default_camera(&app.doc.world, rect);
+        cam = default_camera(app, rect);
         let restored = ui
             .data(|d| d.get_temp::<Option<Selection>>(before_click))
             .unwrap_or(app.selection);
@@ -135,9 +135,18 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     }
 }
 
-/// The default 3/4 view, fitted to this view's size.
-fn default_camera(world: &iaca::World, rect: Rect) -> render::OrbitCamera {
-    render::OrbitCamera::default_fitted(world, [rect.width(), rect.height()])
+/// The default 3/4 view, fitted to this view's size and clear of the legend: the scene
+/// fills the larger of the parts of the pane right of and below the legend.
+pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
+    let world = &app.doc.world;
+    let vp = [rect.width(), rect.height()];
+    let legend = legend_rect(app, rect).translate(-rect.min.to_vec2());
+    let right = [legend.right() + 8.0, 0.0, vp[0], vp[1]];
+    let below = [0.0, legend.bottom() + 8.0, vp[0], vp[1]];
+    let exag = app.state.exaggeration;
+    let a = render::OrbitCamera::default_fitted_in(world, vp, right, exag);
+    let b = render::OrbitCamera::default_fitted_in(world, vp, below, exag);
+    if a.distance_km <= b.distance_km { a } else { b }
 }
 
 /// The ground point under a pixel: the first crossing of the pointer ray with the
@@ -227,13 +236,18 @@ fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel:
     }
 }
 
-/// A colour bar and marker keys in the view's top-left corner.
-fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
-    let p = ui.painter_at(rect);
+/// Where the legend sits in the 3D view `rect` (its top-left corner).
+pub(crate) fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
     let origin = rect.left_top() + vec2(12.0, 12.0);
     let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
     let rows = legend_keys().len() as f32;
-    let panel = Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0));
+    Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
+}
+
+/// A colour bar and marker keys in the view's top-left corner.
+fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
+    let p = ui.painter_at(rect);
+    let panel = legend_rect(app, rect);
     p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
     let font = FontId::proportional(13.0);
     let mut y = panel.top() + 10.0;

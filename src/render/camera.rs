@@ -74,33 +74,21 @@ impl OrbitCamera {
             pitch_rad: 38f32.to_radians(),
             distance_km: radius,
         };
-        // Back off until the task-space box and both pillar heads fit (default exaggeration,
-        // an aspect between 4:3 and 16:10).
-        let (z0, z1) = (s.space.base_altitude_km, s.space.ceiling_km);
-        let top = super::mesh::marker_top_km(world);
-        let mut points: Vec<[f64; 3]> = Vec::new();
-        for z in [z0, z1] {
-            for [x, y] in [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]] {
-                points.push([x * s.space.extent_km[0], y * s.space.extent_km[1], z]);
-            }
-        }
-        for n in [world.start(), world.goal()] {
-            let [x, y] = world.node_pos_km(n);
-            points.push([x, y, top]);
-        }
         let vp = [viewport_px[0].max(1.0), viewport_px[1].max(1.0)];
-        for _ in 0..200 {
-            let fits = points.iter().all(|&p| {
-                cam.project_km(p, vp, 8.0).is_some_and(|q| {
-                    (0.01 * vp[0]..0.99 * vp[0]).contains(&q[0])
-                        && (0.03 * vp[1]..0.97 * vp[1]).contains(&q[1])
-                })
-            });
-            if fits {
-                break;
-            }
-            cam.distance_km *= 1.02;
-        }
+        cam.fit_in(world, vp, [0.0, 0.0, vp[0], vp[1]], 8.0);
+        cam
+    }
+
+    /// Like [`OrbitCamera::default_fitted`], the scene framed in the part `region_px`
+    /// (`[x0, y0, x1, y1]`) of the viewport, e.g. the pane less a legend.
+    pub fn default_fitted_in(
+        world: &World,
+        viewport_px: [f32; 2],
+        region_px: [f32; 4],
+        exaggeration: f32,
+    ) -> Self {
+        let mut cam = Self::default_fitted(world, viewport_px);
+        cam.fit_in(world, viewport_px, region_px, exaggeration);
         cam
     }
 
@@ -128,6 +116,21 @@ impl OrbitCamera {
     /// pitch kept), at the least distance where the task-space box and both pillar heads
     /// fit a viewport of this size.
     pub fn fit(&mut self, world: &World, viewport_px: [f32; 2], exaggeration: f32) {
+        let vp = [viewport_px[0].max(1.0), viewport_px[1].max(1.0)];
+        self.fit_in(world, viewport_px, [0.0, 0.0, vp[0], vp[1]], exaggeration);
+    }
+
+    /// Like [`OrbitCamera::fit`], into the part `region_px` (`[x0, y0, x1, y1]`) of the
+    /// viewport: the least distance at which the task-space box and both pillar heads fit
+    /// it (a margin of 1 % of the width and 3 % of the height kept), the target panned so
+    /// that the framed scene is centred in the region.
+    pub fn fit_in(
+        &mut self,
+        world: &World,
+        viewport_px: [f32; 2],
+        region_px: [f32; 4],
+        exaggeration: f32,
+    ) {
         let s = world.scenario();
         let [ex, ey] = s.space.extent_km;
         self.target_km = [
@@ -148,34 +151,74 @@ impl OrbitCamera {
             points.push([x, y, top]);
         }
         let vp = [viewport_px[0].max(1.0), viewport_px[1].max(1.0)];
-        let fits = |d: f32| {
-            let cam = Self {
+        let (mx, my) = (0.01 * vp[0], 0.03 * vp[1]);
+        let [x0, y0, x1, y1] = region_px;
+        let (x0, y0) = (x0.max(0.0) + mx, y0.max(0.0) + my);
+        let (x1, y1) = (x1.min(vp[0]) - mx, y1.min(vp[1]) - my);
+        let centre = [0.5 * (x0 + x1), 0.5 * (y0 + y1)];
+        let bbox = |cam: &Self| {
+            let mut b = [
+                f32::INFINITY,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::NEG_INFINITY,
+            ];
+            for &p in &points {
+                let q = cam.project_km(p, vp, exaggeration)?;
+                b = [
+                    b[0].min(q[0]),
+                    b[1].min(q[1]),
+                    b[2].max(q[0]),
+                    b[3].max(q[1]),
+                ];
+            }
+            Some(b)
+        };
+        let base = *self;
+        // At distance d: the camera with the scene's box centred in the region, if it fits.
+        let placed = |d: f32| -> Option<Self> {
+            let mut cam = Self {
                 distance_km: d,
-                ..*self
+                ..base
             };
-            points.iter().all(|&p| {
-                cam.project_km(p, vp, exaggeration).is_some_and(|q| {
-                    (0.01 * vp[0]..0.99 * vp[0]).contains(&q[0])
-                        && (0.03 * vp[1]..0.97 * vp[1]).contains(&q[1])
-                })
-            })
+            for _ in 0..4 {
+                let b = bbox(&cam)?;
+                let (dx, dy) = (
+                    centre[0] - 0.5 * (b[0] + b[2]),
+                    centre[1] - 0.5 * (b[1] + b[3]),
+                );
+                if dx.abs() < 0.25 && dy.abs() < 0.25 {
+                    break;
+                }
+                cam.pan(dx, dy, vp);
+            }
+            let b = bbox(&cam)?;
+            (b[0] >= x0 && b[1] >= y0 && b[2] <= x1 && b[3] <= y1).then_some(cam)
         };
         // Bracket the least fitting distance, then bisect.
         let radius = 0.5 * (ex as f32).hypot(ey as f32).max(1e-3);
         let mut hi = radius;
-        while !fits(hi) && hi < MAX_DISTANCE_KM {
+        while placed(hi).is_none() && hi < MAX_DISTANCE_KM {
             hi *= 2.0;
         }
         let mut lo = (0.5 * hi).max(MIN_DISTANCE_KM);
-        while fits(lo) && lo > MIN_DISTANCE_KM {
+        while placed(lo).is_some() && lo > MIN_DISTANCE_KM {
             hi = lo;
             lo = (0.5 * lo).max(MIN_DISTANCE_KM);
         }
         for _ in 0..30 {
             let mid = 0.5 * (lo + hi);
-            if fits(mid) { hi = mid } else { lo = mid }
+            if placed(mid).is_some() {
+                hi = mid
+            } else {
+                lo = mid
+            }
         }
-        self.distance_km = hi.clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+        let d = hi.clamp(MIN_DISTANCE_KM, MAX_DISTANCE_KM);
+        *self = placed(d).unwrap_or(Self {
+            distance_km: d,
+            ..base
+        });
     }
 
     /// Orbit by a mouse drag of `(dx, dy)` pixels (right/down positive).
