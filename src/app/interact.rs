@@ -137,6 +137,24 @@ pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
     Some([c[0] + size_km(app, sel)?, c[1]])
 }
 
+/// Start moving `sel` by a drag that went down over ground point `g` (km; `None`: the
+/// pointer is over no ground, the object's centre stands in): selects it and opens one
+/// undo step.
+pub fn begin_move(app: &mut IacaApp, sel: Selection, g: Option<[f64; 2]>) {
+    let Some(c) = center_km(app, sel) else {
+        return;
+    };
+    let g = g.unwrap_or(c);
+    app.selection = Some(sel);
+    app.drag = Some(Drag {
+        selection: sel,
+        kind: DragKind::Move {
+            offset_km: [c[0] - g[0], c[1] - g[1]],
+        },
+    });
+    app.commands.push(AppCommand::BeginDrag);
+}
+
 /// Size factor of one wheel notch over the selected object.
 pub const WHEEL_SCALE_PER_NOTCH: f64 = 1.1;
 /// Height change of one Shift+wheel notch over the selected object, km.
@@ -265,7 +283,9 @@ pub fn edit_input(
     }
     // Drag start: a handle of the selection, else an object, picked where the button went
     // down (egui reports a drag only once the pointer has moved a little).
+    // (A view may have started a drag already, from its own grab handles.)
     if resp.drag_started_by(PointerButton::Primary)
+        && app.drag.is_none()
         && let Some(g) = ui
             .input(|i| i.pointer.press_origin())
             .and_then(ground_at)

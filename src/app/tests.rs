@@ -1866,3 +1866,93 @@ fn the_top_view_map_fills_its_pane() {
         );
     }
 }
+
+// ---- 3D grab handles ----
+
+/// Where a point (km, z = altitude) shows in the 3D view.
+fn screen_of_3d(h: &Harness<'static, IacaApp>, p: [f64; 3]) -> egui::Pos2 {
+    let (rect, cam) = view3d(h);
+    let q = cam
+        .project_km(
+            p,
+            [rect.width(), rect.height()],
+            h.state().state.exaggeration,
+        )
+        .expect("in front of the camera");
+    egui::pos2(rect.left() + q[0], rect.top() + q[1])
+}
+
+/// Guards grabbing in 3D: a press on peak 0's grab handle (floating over its top, where the
+/// old picking saw no peak) and a drag move the peak and leave the camera as it was; a press
+/// on the selected peak's slope moves it too; a press on open ground still orbits.
+#[test]
+fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
+    use super::edit::Selection;
+    let mut h = harness();
+    h.state_mut().state.view_mode = super::state::ViewMode::ThreeD;
+    h.run_steps(3);
+    let (_, cam0) = view3d(&h);
+    let c0 = h.state().doc.scenario.peaks[0].center_km;
+    let z = h.state().doc.world.terrain().altitude_km(c0[0], c0[1]);
+    let handle =
+        screen_of_3d(&h, [c0[0], c0[1], z]) - egui::vec2(0.0, super::view3d::HANDLE_LIFT_PX);
+    assert!(
+        ground_under(&h, handle).is_none_or(
+            |g| super::interact::hit_test(h.state(), g, 1.5) != Some(Selection::Peak(0))
+        ),
+        "the handle is not over peak 0's picked body"
+    );
+    drag(&mut h, handle, handle + egui::vec2(50.0, 10.0));
+    let c1 = h.state().doc.scenario.peaks[0].center_km;
+    assert!(
+        (c1[0] - c0[0]).hypot(c1[1] - c0[1]) > 1.0,
+        "dragging the handle moved peak 0: {c0:?} → {c1:?}"
+    );
+    // It follows the mouse at the peak's depth (not the ground far behind the handle).
+    let px_per_km = {
+        let a = screen_of_3d(&h, [c1[0], c1[1], z]);
+        let b = screen_of_3d(&h, [c0[0], c0[1], z]);
+        (a - b).length() / (c1[0] - c0[0]).hypot(c1[1] - c0[1]) as f32
+    };
+    assert!(
+        ((c1[0] - c0[0]).hypot(c1[1] - c0[1]) as f32 * px_per_km - 51.0).abs() < 8.0,
+        "peak 0 moved {c0:?} → {c1:?}, {px_per_km} px/km, for a drag of 51 px"
+    );
+    assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
+    assert_eq!(h.state().selection, Some(Selection::Peak(0)));
+    // The selected peak's slope: 0.8 spreads from its centre, where the old rule saw no peak.
+    let pk = h.state().doc.scenario.peaks[0].clone();
+    let pos = [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)]
+        .into_iter()
+        .find_map(|(dx, dy)| {
+            let p = [
+                pk.center_km[0] + 0.8 * dx * pk.spread_km[0],
+                pk.center_km[1] + 0.8 * dy * pk.spread_km[1],
+            ];
+            let z = h.state().doc.world.terrain().altitude_km(p[0], p[1]);
+            let pos = screen_of_3d(&h, [p[0], p[1], z]);
+            // Seen (the ray meets this slope first) and outside the old pick radius.
+            let g = ground_under(&h, pos)?;
+            let on_slope = ((g[0] - pk.center_km[0]) / pk.spread_km[0])
+                .hypot((g[1] - pk.center_km[1]) / pk.spread_km[1])
+                < 1.0;
+            let old_pick = super::interact::hit_test(h.state(), g, 1.5);
+            (on_slope && old_pick != Some(Selection::Peak(0))).then_some(pos)
+        })
+        .expect("a visible slope of peak 0");
+    drag(&mut h, pos, pos + egui::vec2(-40.0, 0.0));
+    let c2 = h.state().doc.scenario.peaks[0].center_km;
+    assert!(
+        (c2[0] - c1[0]).hypot(c2[1] - c1[1]) > 1.0,
+        "dragging the selected peak's slope moved it: {c1:?} → {c2:?}"
+    );
+    assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
+    // Open ground, away from every object and handle: orbits.
+    h.state_mut().selection = None;
+    h.run_steps(2);
+    let open = open_ground_pos(&h);
+    let scenario = h.state().doc.scenario.clone();
+    drag(&mut h, open, open + egui::vec2(60.0, 20.0));
+    assert_ne!(view3d(&h).1, cam0, "a drag on open ground orbits");
+    assert_eq!(h.state().doc.scenario, scenario, "and edits nothing");
+}

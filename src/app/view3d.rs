@@ -22,7 +22,26 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     let world = app.doc.world.clone();
     let exaggeration = app.state.exaggeration;
     let pick_cam = cam;
-    let ground_at = |p: egui::Pos2| {
+    // While a grab from the 3D view moves an object, the pointer moves it in the level plane
+    // of the point grabbed, so that it follows the mouse (not the terrain far behind).
+    let plane_id = resp.id.with("grab plane");
+    let plane_z: Option<f64> = if app.drag.is_some() {
+        ui.data(|d| d.get_temp(plane_id))
+    } else {
+        ui.data_mut(|d| d.remove::<f64>(plane_id));
+        None
+    };
+    let on_plane = |p: egui::Pos2, z: f64| {
+        let (o, d) = pick_cam.ray_km(
+            [p.x - rect.left(), p.y - rect.top()],
+            viewport,
+            exaggeration,
+        );
+        let (o, d) = (o.map(f64::from), d.map(f64::from));
+        let t = (z - o[2]) / d[2];
+        (d[2] < -1e-9 && t > 0.0).then(|| [o[0] + d[0] * t, o[1] + d[1] * t])
+    };
+    let terrain_at = |p: egui::Pos2| {
         pick_ground(
             &world,
             &pick_cam,
@@ -39,6 +58,42 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     if resp.clicked() && !resp.double_clicked() {
         ui.data_mut(|d| d.insert_temp(before_click, app.selection));
     }
+    // A press on a grab handle, or on the selected peak's body (its slopes included),
+    // moves that object instead of orbiting.
+    if resp.drag_started_by(PointerButton::Primary)
+        && app.drag.is_none()
+        && let Some(press) = ui.input(|i| i.pointer.press_origin())
+    {
+        let g = terrain_at(press);
+        let handle = grab_handles(app, rect, &pick_cam)
+            .into_iter()
+            .map(|h| (h, h.pos.distance(press)))
+            .filter(|&(_, d)| d <= HANDLE_PICK_PX)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(h, _)| (h.selection, h.altitude_km));
+        let body = match (app.selection, g) {
+            (Some(sel @ Selection::Peak(i)), Some(g)) => {
+                app.doc.scenario.peaks.get(i).and_then(|pk| {
+                    let dx = (g[0] - pk.center_km[0]) / pk.spread_km[0].max(1e-6);
+                    let dy = (g[1] - pk.center_km[1]) / pk.spread_km[1].max(1e-6);
+                    (dx.hypot(dy) <= 1.2).then(|| (sel, world.terrain().altitude_km(g[0], g[1])))
+                })
+            }
+            _ => None,
+        };
+        if let Some((sel, z)) = handle.or(body) {
+            ui.data_mut(|d| d.insert_temp(plane_id, z));
+            interact::begin_move(app, sel, on_plane(press, z).or(g));
+        }
+    }
+    let plane_z = plane_z.or_else(|| {
+        ui.data(|d| d.get_temp(plane_id))
+            .filter(|_| app.drag.is_some())
+    });
+    let ground_at = |p: egui::Pos2| match plane_z {
+        Some(z) => on_plane(p, z),
+        None => terrain_at(p),
+    };
     let edited = interact::edit_input(app, ui, &resp, &ground_at, 10.0 * km_per_px);
     let delta = resp.drag_delta();
     if resp.dragged_by(PointerButton::Primary) && !edited && app.drag.is_none() {
@@ -96,6 +151,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             Color32::GRAY,
         );
     }
+    draw_handles(app, ui, rect, &cam);
     if let Some(sel) = app.selection {
         highlight(app, ui, rect, &cam, sel);
     }
@@ -147,6 +203,99 @@ pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
     let a = render::OrbitCamera::default_fitted_in(world, vp, right, exag);
     let b = render::OrbitCamera::default_fitted_in(world, vp, below, exag);
     if a.distance_km <= b.distance_km { a } else { b }
+}
+
+/// How far above a peak's top its grab handle floats, px.
+pub const HANDLE_LIFT_PX: f32 = 18.0;
+/// A press this close to a grab handle (px) grabs its object.
+pub const HANDLE_PICK_PX: f32 = 9.0;
+
+/// A grab handle of the 3D view: a disc over a peak's top or at a cylinder's top centre.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GrabHandle {
+    pub selection: Selection,
+    /// Where the object's top shows (the stem's foot), screen.
+    pub top: egui::Pos2,
+    /// The disc, screen.
+    pub pos: egui::Pos2,
+    /// The object's height, km (a peak's own height, a cylinder's top altitude).
+    pub height_km: f64,
+    /// The altitude of the object's top, km.
+    pub altitude_km: f64,
+}
+
+/// The grab handles of the peaks and (when shown) the wind-shear cylinders, in `rect`.
+pub(crate) fn grab_handles(
+    app: &IacaApp,
+    rect: Rect,
+    cam: &render::OrbitCamera,
+) -> Vec<GrabHandle> {
+    let s = &app.doc.scenario;
+    let vp = [rect.width(), rect.height()];
+    let exag = app.state.exaggeration;
+    let at = |p: [f64; 3]| {
+        cam.project_km(p, vp, exag)
+            .map(|q| pos2(rect.left() + q[0], rect.top() + q[1]))
+    };
+    let terrain = app.doc.world.terrain();
+    let mut out = Vec::new();
+    for (i, pk) in s.peaks.iter().enumerate() {
+        let [x, y] = pk.center_km;
+        let z = terrain.altitude_km(x, y);
+        if let Some(top) = at([x, y, z]) {
+            out.push(GrabHandle {
+                selection: Selection::Peak(i),
+                top,
+                pos: top - vec2(0.0, HANDLE_LIFT_PX),
+                height_km: pk.height_km,
+                altitude_km: z,
+            });
+        }
+    }
+    if app.state.layers.cylinders {
+        for (i, w) in s.wind_shears.iter().enumerate() {
+            let [x, y] = w.center_km;
+            if let Some(top) = at([x, y, w.height_km]) {
+                out.push(GrabHandle {
+                    selection: Selection::WindShear(i),
+                    top,
+                    pos: top,
+                    height_km: w.height_km,
+                    altitude_km: w.height_km,
+                });
+            }
+        }
+    }
+    out.retain(|h| rect.contains(h.pos));
+    out
+}
+
+/// The grab handles with their height labels.
+fn draw_handles(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera) {
+    let p = ui.painter_at(rect);
+    let font = FontId::proportional(11.0);
+    for h in grab_handles(app, rect, cam) {
+        let selected = app.selection == Some(h.selection);
+        let ring = if selected {
+            palette::SELECTION
+        } else {
+            Color32::from_gray(40)
+        };
+        if h.top != h.pos {
+            p.line_segment(
+                [h.top, h.pos],
+                Stroke::new(1.5, Color32::from_white_alpha(200)),
+            );
+        }
+        p.circle(h.pos, 4.5, Color32::WHITE, Stroke::new(1.5, ring));
+        p.text(
+            h.pos + vec2(7.0, 0.0),
+            Align2::LEFT_CENTER,
+            format!("{:.1} km", h.height_km),
+            font.clone(),
+            Color32::WHITE,
+        );
+    }
 }
 
 /// The ground point under a pixel: the first crossing of the pointer ray with the
