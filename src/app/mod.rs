@@ -9,6 +9,7 @@
 mod edit;
 mod files;
 mod interact;
+mod loader;
 mod panels;
 mod present;
 mod record;
@@ -24,7 +25,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use iaca::{ColonyParams, NodeId, ParamChange, Scenario, World, optimal};
+use iaca::{ColonyParams, NodeId, ParamChange, Scenario, World};
+use loader::OptimumJobs;
+pub use loader::OptimumState;
 
 use edit::{Edit, History, Selection};
 pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
@@ -256,6 +259,9 @@ pub struct Document {
     pub world: Arc<World>,
     /// Increases whenever `world` is rebuilt.
     pub generation: u64,
+    /// The exact optimum as far as it is known: [`OptimumState::Computing`] until the
+    /// "optimum" thread answers for this generation; the three fields below follow it.
+    pub optimum_state: OptimumState,
     /// The exact optimum's nodes.
     pub optimum: Option<Vec<NodeId>>,
     /// The exact optimum's length.
@@ -277,11 +283,11 @@ impl Document {
         generation: u64,
     ) -> Result<Self, iaca::Invalid> {
         let world = Arc::new(World::new(&scenario)?);
-        let (optimum, optimum_km, optimum_found) = optimum_of(&world);
         Ok(Self {
-            optimum_found,
-            optimum_km,
-            optimum,
+            optimum_state: OptimumState::Computing,
+            optimum_found: None,
+            optimum_km: None,
+            optimum: None,
             saved: scenario.clone(),
             saved_text: None,
             scenario,
@@ -291,9 +297,10 @@ impl Document {
         })
     }
 
-    /// An edited scenario and its world: the optimum follows, the generation moves on.
+    /// An edited scenario and its world: the generation moves on and the optimum is
+    /// computing again (the app starts its job).
     fn replace(&mut self, scenario: Scenario, world: Arc<World>) {
-        (self.optimum, self.optimum_km, self.optimum_found) = optimum_of(&world);
+        self.set_optimum(OptimumState::Computing);
         self.scenario = scenario;
         self.world = world;
         self.generation += 1;
@@ -305,15 +312,21 @@ impl Document {
     }
 }
 
-/// The exact optimum's nodes and length (none when no path exists or the optimum
-/// is unknown), and whether one was found (see [`Document::optimum_found`]).
-fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>, Option<bool>) {
-    let answer = optimal::shortest_path(world);
-    (
-        answer.path().map(|o| o.nodes.clone()),
-        answer.length_km(),
-        answer.found(),
-    )
+impl Document {
+    /// Take the optimum's state and the fields derived from it.
+    fn set_optimum(&mut self, state: OptimumState) {
+        (self.optimum, self.optimum_km, self.optimum_found) = match &state {
+            OptimumState::Found { nodes, km } => (Some(nodes.clone()), Some(*km), Some(true)),
+            OptimumState::NoPath => (None, None, Some(false)),
+            OptimumState::Computing | OptimumState::Unknown => (None, None, None),
+        };
+        self.optimum_state = state;
+    }
+
+    /// Whether the exact search for this world is still running.
+    pub fn optimum_computing(&self) -> bool {
+        self.optimum_state == OptimumState::Computing
+    }
 }
 
 /// The overlays of one snapshot under the given layers, without ant markers: the
@@ -413,6 +426,8 @@ pub struct IacaApp {
     present: present::Presentation,
     /// GIF recording / image export under way.
     record: record::Recorder,
+    /// The exact optimum's background jobs.
+    optimum_jobs: OptimumJobs,
 }
 
 /// What the overlays were built from.
@@ -517,7 +532,13 @@ impl IacaApp {
             context_km: None,
             present: present::Presentation::default(),
             record: record::Recorder::default(),
+            optimum_jobs: OptimumJobs::new(Some(cc.egui_ctx.clone())),
         };
+        app.start_optimum();
+        // Tests start from a settled document (the paper's optimum takes milliseconds);
+        // the app itself never waits.
+        #[cfg(test)]
+        app.wait_optimum();
         app.pull();
         app
     }
@@ -561,6 +582,7 @@ impl IacaApp {
             .then(|| self.history_latest_pheromone())
             .flatten();
         self.doc.replace(scenario, world);
+        self.start_optimum();
         self.top_texture = None;
         let was_playing = self.playing;
         let mut spec = self.spec();
@@ -596,11 +618,47 @@ impl IacaApp {
         }
     }
 
-    /// Wait for the worker to handle every command and take its state (tests).
+    /// Wait for the worker to handle every command and for the exact optimum (bounded),
+    /// and take their state (tests).
     #[cfg(test)]
     pub fn sync(&mut self) {
         self.engine.sync();
+        self.wait_optimum();
         self.pull();
+    }
+
+    /// Wait (at most a minute) for the optimum of the current world (tests).
+    #[cfg(test)]
+    pub fn wait_optimum(&mut self) {
+        if self.doc.optimum_computing()
+            && let Some(s) = self
+                .optimum_jobs
+                .wait(self.doc.generation, std::time::Duration::from_secs(60))
+        {
+            self.take_optimum(s);
+        }
+    }
+
+    /// Ask the "optimum" thread for the current world's exact optimum.
+    fn start_optimum(&mut self) {
+        self.optimum_jobs
+            .start(self.doc.generation, self.doc.world.clone());
+    }
+
+    /// Take the answer of the "optimum" thread, if it has come for the current world.
+    fn poll_optimum(&mut self) {
+        if self.doc.optimum_computing()
+            && let Some(s) = self.optimum_jobs.poll(self.doc.generation)
+        {
+            self.take_optimum(s);
+        }
+    }
+
+    fn take_optimum(&mut self, s: OptimumState) {
+        self.doc.set_optimum(s);
+        // The optimum line is part of the overlays and the top view's texture.
+        self.overlays_key = None;
+        self.top_texture = None;
     }
 
     /// Copy what the worker published since the last frame.
@@ -673,6 +731,7 @@ impl IacaApp {
                     self.state.remember(p);
                 }
                 self.doc = doc;
+                self.start_optimum();
                 self.state.camera = None;
                 self.top_texture = None;
                 self.message = None;
@@ -1053,6 +1112,7 @@ fn speed_of(state: &AppState) -> f32 {
 impl eframe::App for IacaApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.pull();
+        self.poll_optimum();
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files

@@ -623,7 +623,19 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
         return;
     };
     let mut parts: Vec<RichText> = Vec::new();
+    if app.doc.optimum_computing() {
+        ui.add(egui::Spinner::new().size(12.0));
+    }
     match (&snap.best, app.doc.optimum_km) {
+        (best, _) if app.doc.optimum_computing() => {
+            parts.push(match best {
+                Some(b) => RichText::new(format!("Best {:.2} km", b.length_km))
+                    .strong()
+                    .color(palette::BEST),
+                None => RichText::new("No path yet"),
+            });
+            parts.push(RichText::new("optimum: computing…"));
+        }
         (Some(b), Some(o)) => {
             parts.push(
                 RichText::new(format!("Best {:.2} km", b.length_km))

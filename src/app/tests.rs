@@ -2316,3 +2316,119 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
     assert_ne!(view3d(&h).1, cam0, "a drag on open ground orbits");
     assert_eq!(h.state().doc.scenario, scenario, "and edits nothing");
 }
+
+// ---- Background jobs: the exact optimum never blocks a frame. ----
+
+/// The paper scenario on a `n × n` grid, written to a file in `dir`.
+fn paper_on_grid(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
+    let path = dir.join(format!("paper-{n}.toml"));
+    let text =
+        iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", &format!("grid = [{n}, {n}]"), 1);
+    assert!(text.contains(&format!("grid = [{n}, {n}]")));
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
+/// After opening a large scenario the UI keeps drawing frames while the exact optimum
+/// computes on its thread; the status line says so, and the answer, when it comes, is
+/// `optimal::shortest_path`'s.
+#[test]
+fn frames_keep_coming_while_the_optimum_computes() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let open_frame = t.elapsed();
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert_eq!(h.state().doc.world.nx(), 600);
+    assert!(h.state().doc.optimum_computing(), "the optimum was awaited");
+    h.state_mut().engine.sync();
+    let t = std::time::Instant::now();
+    let mut frames = Vec::new();
+    for _ in 0..4 {
+        let f = std::time::Instant::now();
+        h.run_steps(1);
+        frames.push(f.elapsed());
+    }
+    let computing = h.state().doc.optimum_computing();
+    if computing {
+        assert!(
+            h.query_by_label_contains("optimum: computing…").is_some(),
+            "the status line says the optimum is computing"
+        );
+    }
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while h.state().doc.optimum_computing() && std::time::Instant::now() < end {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    let expected = iaca::optimal::shortest_path(&h.state().doc.world);
+    let got = &h.state().doc;
+    assert_eq!(got.optimum_state, super::OptimumState::of(&expected));
+    assert_eq!(got.optimum_km, expected.length_km());
+    h.run_steps(1);
+    let o = expected.length_km().expect("the paper scenario has a path");
+    assert!(
+        h.query_by_label_contains(&format!("optimum {o:.2} km"))
+            .is_some(),
+        "the status line shows the optimum once it is known"
+    );
+    let waited = t.elapsed();
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    eprintln!(
+        "600²: Open frame {open_frame:?}; next frames {frames:?} (optimum computing: \
+         {computing}); optimum after {waited:?}; a frame after it: {:?}",
+        t.elapsed()
+    );
+}
+
+/// Two edits in a row: the optimum shown is that of the final world, whichever job ends first.
+#[test]
+fn an_outdated_optimum_is_dropped() {
+    use super::edit::{Edit, Selection};
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Goal,
+        [58.0, 44.0],
+    )));
+    h.run_steps(1);
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Peak(3),
+        [40.0, 60.0],
+    )));
+    h.run_steps(1);
+    settle(&mut h);
+    let doc = &h.state().doc;
+    assert!(!doc.optimum_computing());
+    let expected = iaca::optimal::shortest_path(&doc.world);
+    assert_eq!(doc.optimum_state, super::OptimumState::of(&expected));
+    assert_eq!(doc.optimum_km, expected.length_km());
+}
+
+/// The jobs hand back only the generation asked for: a late answer for an older world is dropped.
+#[test]
+fn optimum_jobs_drop_answers_for_other_generations() {
+    let old = std::sync::Arc::new(iaca::World::new(&Scenario::paper()).expect("paper"));
+    let text = iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", "grid = [40, 40]", 1);
+    let new = std::sync::Arc::new(
+        iaca::World::new(&Scenario::from_toml_str(&text, "p40.toml").expect("p40")).expect("world"),
+    );
+    let mut jobs = super::loader::OptimumJobs::new(None);
+    jobs.start(1, old.clone());
+    jobs.start(2, new.clone());
+    let got = jobs
+        .wait(2, std::time::Duration::from_secs(60))
+        .expect("an answer for generation 2");
+    assert_eq!(
+        got,
+        super::OptimumState::of(&iaca::optimal::shortest_path(&new))
+    );
+    // Generation 1's answer (whenever it came) is not taken for generation 2.
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    assert_eq!(jobs.poll(2), None);
+}
