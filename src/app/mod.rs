@@ -26,8 +26,8 @@ use std::time::Instant;
 
 use anyhow::anyhow;
 use iaca::{ColonyParams, NodeId, ParamChange, Scenario, World};
-use loader::OptimumJobs;
 pub use loader::OptimumState;
+use loader::{LoadJobs, OptimumJobs};
 
 use edit::{Edit, History, Selection};
 pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
@@ -282,8 +282,19 @@ impl Document {
         path: Option<PathBuf>,
         generation: u64,
     ) -> Result<Self, iaca::Invalid> {
-        let world = Arc::new(World::new(&scenario)?);
-        Ok(Self {
+        let world = World::new(&scenario)?;
+        Ok(Self::with_world(scenario, path, generation, world))
+    }
+
+    /// A document over a world already built (by the loader thread).
+    fn with_world(
+        scenario: Scenario,
+        path: Option<PathBuf>,
+        generation: u64,
+        world: World,
+    ) -> Self {
+        let world = Arc::new(world);
+        Self {
             optimum_state: OptimumState::Computing,
             optimum_found: None,
             optimum_km: None,
@@ -294,7 +305,7 @@ impl Document {
             path,
             world,
             generation,
-        })
+        }
     }
 
     /// An edited scenario and its world: the generation moves on and the optimum is
@@ -428,6 +439,11 @@ pub struct IacaApp {
     record: record::Recorder,
     /// The exact optimum's background jobs.
     optimum_jobs: OptimumJobs,
+    /// The scenario being opened (its world builds off the UI thread).
+    loader: LoadJobs,
+    /// Tests wait for the loader in the next frame (a test about the wait itself turns it off).
+    #[cfg(test)]
+    pub wait_loads: bool,
 }
 
 /// What the overlays were built from.
@@ -533,6 +549,9 @@ impl IacaApp {
             present: present::Presentation::default(),
             record: record::Recorder::default(),
             optimum_jobs: OptimumJobs::new(Some(cc.egui_ctx.clone())),
+            loader: LoadJobs::new(Some(cc.egui_ctx.clone())),
+            #[cfg(test)]
+            wait_loads: true,
         };
         app.start_optimum();
         // Tests start from a settled document (the paper's optimum takes milliseconds);
@@ -723,9 +742,34 @@ impl IacaApp {
         }
     }
 
-    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>, text: Option<String>) {
-        match Document::new(scenario, path, self.doc.generation + 1) {
-            Ok(mut doc) => {
+    /// What is being opened, while its world builds.
+    pub fn loading(&self) -> Option<&str> {
+        self.loader.pending()
+    }
+
+    /// Take the scenario being opened once its world is built.
+    fn poll_load(&mut self) {
+        #[cfg(test)]
+        let wait = self
+            .wait_loads
+            .then_some(std::time::Duration::from_secs(60));
+        #[cfg(not(test))]
+        let wait = None;
+        let Some(loaded) = self.loader.poll(wait) else {
+            return;
+        };
+        if self.doc.dirty() && loaded.result.is_ok() {
+            // Edited while it loaded (the unsaved-changes prompt came before the load).
+            self.message = Some(Message::new(
+                MessageKind::Warning,
+                "The scenario was edited while another one loaded: that one was not opened",
+            ));
+            return;
+        }
+        let loader::Loaded { path, result } = *loaded;
+        match result {
+            Ok((scenario, text, world)) => {
+                let mut doc = Document::with_world(scenario, path, self.doc.generation + 1, world);
                 doc.saved_text = text;
                 if let Some(p) = &doc.path {
                     self.state.remember(p);
@@ -832,24 +876,36 @@ impl IacaApp {
                 AppCommand::CameraReset => self.state.camera = None,
                 AppCommand::Open(ref path) => {
                     if self.guard(cmd.clone()) {
-                        match Scenario::load_with_text(path) {
-                            Ok((s, text)) => self.load_document(s, Some(path.clone()), Some(text)),
-                            Err(e) => {
-                                self.error = Some(format!(
-                                    "The scenario was not opened; the current one is unchanged.\n\n{e}"
-                                ));
-                            }
-                        }
+                        let p = path.clone();
+                        let what = path.file_name().map_or_else(
+                            || path.display().to_string(),
+                            |n| n.to_string_lossy().into_owned(),
+                        );
+                        self.loader.start(
+                            what,
+                            Some(path.clone()),
+                            Box::new(move || {
+                                Scenario::load_with_text(&p)
+                                    .map(|(s, text)| (s, Some(text)))
+                                    .map_err(|e| e.to_string())
+                            }),
+                        );
                     }
                 }
                 AppCommand::OpenBundled(name) => {
                     if self.guard(cmd.clone())
                         && let Some((_, text)) = BUNDLED.iter().find(|(n, _)| *n == name)
                     {
-                        match Scenario::from_toml_str(text, &format!("{name}.toml")) {
-                            Ok(s) => self.load_document(s, None, Some((*text).to_owned())),
-                            Err(e) => self.error = Some(e.to_string()),
-                        }
+                        let text: &'static str = text;
+                        self.loader.start(
+                            format!("{name}.toml"),
+                            None,
+                            Box::new(move || {
+                                Scenario::from_toml_str(text, &format!("{name}.toml"))
+                                    .map(|s| (s, Some(text.to_owned())))
+                                    .map_err(|e| e.to_string())
+                            }),
+                        );
                     }
                 }
                 AppCommand::OpenDialog => {
@@ -866,7 +922,11 @@ impl IacaApp {
                 }
                 AppCommand::New => {
                     if self.guard(cmd.clone()) {
-                        self.load_document(files::new_scenario(), None, None);
+                        self.loader.start(
+                            "new scenario".into(),
+                            None,
+                            Box::new(|| Ok((files::new_scenario(), None))),
+                        );
                     }
                 }
                 AppCommand::Save => match self.doc.path.clone() {
@@ -1112,6 +1172,7 @@ fn speed_of(state: &AppState) -> f32 {
 impl eframe::App for IacaApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.pull();
+        self.poll_load();
         self.poll_optimum();
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
@@ -1152,6 +1213,7 @@ impl eframe::App for IacaApp {
             present::ui(self, ui);
             files::windows(self, &ctx);
             self.apply(&ctx);
+            self.poll_load();
             return;
         }
         panels::menu_bar(self, ui);
@@ -1177,6 +1239,7 @@ impl eframe::App for IacaApp {
             });
         files::windows(self, &ctx);
         self.apply(&ctx);
+        self.poll_load();
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

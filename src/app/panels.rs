@@ -618,6 +618,10 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
                 .on_hover_text(&m.text);
         }
     };
+    if let Some(what) = app.loading() {
+        ui.add(egui::Spinner::new().size(12.0));
+        ui.label(format!("Loading scenario… ({what})"));
+    }
     let Some(snap) = app.shown_snapshot() else {
         message(ui);
         return;

@@ -2432,3 +2432,84 @@ fn optimum_jobs_drop_answers_for_other_generations() {
     std::thread::sleep(std::time::Duration::from_millis(200));
     assert_eq!(jobs.poll(2), None);
 }
+
+/// Opening a large file builds its world on the loader thread: the frame that opens it
+/// returns at once, the current scenario stays on screen with "Loading scenario…", and
+/// the new one replaces it when its world is ready.
+#[test]
+fn opening_a_large_file_builds_its_world_off_the_ui_thread() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().wait_loads = false;
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let plain_frame = t.elapsed();
+    let t = std::time::Instant::now();
+    Scenario::load_with_text(&path).expect("the file");
+    let parse = t.elapsed();
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let open_frame = t.elapsed();
+    assert!(
+        h.state().loading().is_some(),
+        "the world was built in the frame"
+    );
+    assert_eq!(h.state().doc.path, None, "the current document stays");
+    assert_eq!(h.state().doc.world.nx(), 50);
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let (mut frames, mut shown) = (0, false);
+    while h.state().loading().is_some() && std::time::Instant::now() < end {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.run_steps(1);
+        frames += 1;
+        if h.state().loading().is_some() {
+            shown |= h
+                .query_by_label_contains("Loading scenario… (paper-600.toml)")
+                .is_some();
+        }
+    }
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert_eq!(h.state().doc.world.nx(), 600);
+    assert!(frames <= 1 || shown, "the status line said it was loading");
+    eprintln!(
+        "600²: a frame before {plain_frame:?}; reading the file {parse:?}; the Open frame \
+         {open_frame:?}; {frames} frames drawn while the world built"
+    );
+}
+
+/// A scenario edited while another one loads keeps its edit: the load is dropped, with a warning.
+#[test]
+fn an_edit_during_a_load_keeps_the_edit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().wait_loads = false;
+    h.state_mut().push(super::AppCommand::Open(path));
+    h.run_steps(1);
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Move(
+            super::edit::Selection::Peak(3),
+            [40.0, 60.0],
+        )));
+    h.run_steps(1);
+    assert!(
+        h.state().loading().is_some(),
+        "the world was built in the frame"
+    );
+    h.state_mut().wait_loads = true;
+    h.run_steps(2);
+    assert!(h.state().loading().is_none());
+    assert_eq!(h.state().doc.world.nx(), 50);
+    assert_eq!(h.state().doc.scenario.peaks[3].center_km, [40.0, 60.0]);
+    assert!(
+        h.state()
+            .message()
+            .is_some_and(|(_, m)| m.contains("was not opened")),
+        "{:?}",
+        h.state().message()
+    );
+}
