@@ -1,11 +1,11 @@
-//! Background jobs that keep slow work off the UI thread: the exact optimum of each
+//! Background jobs that keep slow work off the UI thread: the exact optimum of the latest
 //! world generation runs on a named thread ("optimum") and comes back on a channel;
 //! the app drops answers for a world that has since changed. Opening a scenario builds
 //! its world on another ("loader") while the current document stays on screen.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use iaca::{NodeId, Scenario, World, optimal};
@@ -42,14 +42,25 @@ impl OptimumState {
     }
 }
 
-/// Runs the exact search for each world generation on its own thread.
+/// The request slot the "optimum" thread takes from: only the latest world waits there.
+#[derive(Default)]
+struct Slot {
+    /// The latest world asked for, not yet taken.
+    next: Option<(u64, Arc<World>)>,
+    /// The app is gone: the thread ends.
+    closed: bool,
+}
+
+/// Runs the exact search on one "optimum" thread, for the latest world asked for: while
+/// it computes, newer requests replace each other (a drag on a large grid queues one
+/// search, not one per frame).
 pub struct OptimumJobs {
     tx: Sender<(u64, OptimumState)>,
     rx: Receiver<(u64, OptimumState)>,
     /// Woken when an answer arrives.
     ctx: Option<egui::Context>,
-    /// The generation last asked for.
-    pub asked: Option<u64>,
+    slot: Arc<(Mutex<Slot>, Condvar)>,
+    started: bool,
 }
 
 impl OptimumJobs {
@@ -60,30 +71,58 @@ impl OptimumJobs {
             tx,
             rx,
             ctx,
-            asked: None,
+            slot: Arc::default(),
+            started: false,
         }
     }
 
-    /// Start the exact search for `world`, generation `generation`.
+    /// Ask for the exact optimum of `world`, generation `generation`.
     pub fn start(&mut self, generation: u64, world: Arc<World>) {
-        self.asked = Some(generation);
+        if !self.started && !self.spawn() {
+            // No thread: the app learns that the optimum is unknown.
+            let _ = self.tx.send((generation, OptimumState::Unknown));
+            return;
+        }
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).next = Some((generation, world));
+        cv.notify_one();
+    }
+
+    fn spawn(&mut self) -> bool {
         let tx = self.tx.clone();
         let ctx = self.ctx.clone();
+        let slot = self.slot.clone();
         let spawned = std::thread::Builder::new()
             .name("optimum".into())
             .spawn(move || {
-                let state = OptimumState::of(&optimal::shortest_path(&world));
-                // The app may be gone (closed window): nothing to tell then.
-                let _ = tx.send((generation, state));
-                if let Some(ctx) = ctx {
-                    ctx.request_repaint();
+                loop {
+                    let (generation, world) = {
+                        let (lock, cv) = &*slot;
+                        let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
+                        loop {
+                            if s.closed {
+                                return;
+                            }
+                            if let Some(next) = s.next.take() {
+                                break next;
+                            }
+                            s = cv.wait(s).unwrap_or_else(|e| e.into_inner());
+                        }
+                    };
+                    let state = OptimumState::of(&optimal::shortest_path(&world));
+                    if tx.send((generation, state)).is_err() {
+                        return;
+                    }
+                    if let Some(ctx) = &ctx {
+                        ctx.request_repaint();
+                    }
                 }
             });
-        if let Err(e) = spawned {
-            eprintln!("cannot start the optimum thread: {e}");
-            // The closure (and the world) is gone with the failed spawn: tell the app.
-            let _ = self.tx.send((generation, OptimumState::Unknown));
+        match spawned {
+            Ok(_) => self.started = true,
+            Err(e) => eprintln!("cannot start the optimum thread: {e}"),
         }
+        self.started
     }
 
     /// The answer for `generation` if it has arrived; answers for other generations are dropped.
@@ -204,5 +243,13 @@ impl LoadJobs {
                 None => return None,
             }
         }
+    }
+}
+
+impl Drop for OptimumJobs {
+    fn drop(&mut self) {
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).closed = true;
+        cv.notify_one();
     }
 }
