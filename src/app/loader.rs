@@ -61,6 +61,9 @@ pub struct OptimumJobs {
     ctx: Option<egui::Context>,
     slot: Arc<(Mutex<Slot>, Condvar)>,
     started: bool,
+    /// Searches run to the end (tests).
+    #[cfg(test)]
+    pub searches: Arc<std::sync::atomic::AtomicUsize>,
 }
 
 impl OptimumJobs {
@@ -73,6 +76,8 @@ impl OptimumJobs {
             ctx,
             slot: Arc::default(),
             started: false,
+            #[cfg(test)]
+            searches: Arc::default(),
         }
     }
 
@@ -92,6 +97,8 @@ impl OptimumJobs {
         let tx = self.tx.clone();
         let ctx = self.ctx.clone();
         let slot = self.slot.clone();
+        #[cfg(test)]
+        let searches = self.searches.clone();
         let spawned = std::thread::Builder::new()
             .name("optimum".into())
             .spawn(move || {
@@ -110,6 +117,8 @@ impl OptimumJobs {
                         }
                     };
                     let state = OptimumState::of(&optimal::shortest_path(&world));
+                    #[cfg(test)]
+                    searches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     if tx.send((generation, state)).is_err() {
                         return;
                     }

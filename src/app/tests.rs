@@ -2513,3 +2513,27 @@ fn an_edit_during_a_load_keeps_the_edit() {
         h.state().message()
     );
 }
+
+/// Requests made while a search runs replace each other: ten worlds asked for in a row
+/// cost at most a few searches, and the answer is the last world's.
+#[test]
+fn optimum_requests_made_while_it_computes_collapse_to_the_latest() {
+    let text = iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", "grid = [300, 300]", 1);
+    let scenario = Scenario::from_toml_str(&text, "p300.toml").expect("p300");
+    let big = std::sync::Arc::new(iaca::World::new(&scenario).expect("world"));
+    let last = std::sync::Arc::new(iaca::World::new(&Scenario::paper()).expect("paper"));
+    let mut jobs = super::loader::OptimumJobs::new(None);
+    for g in 1..10 {
+        jobs.start(g, big.clone());
+    }
+    jobs.start(10, last.clone());
+    let got = jobs
+        .wait(10, std::time::Duration::from_secs(120))
+        .expect("an answer for the last world");
+    assert_eq!(
+        got,
+        super::OptimumState::of(&iaca::optimal::shortest_path(&last))
+    );
+    let runs = jobs.searches.load(std::sync::atomic::Ordering::SeqCst);
+    assert!(runs <= 3, "{runs} searches for 10 requests");
+}
