@@ -9,6 +9,7 @@
 mod edit;
 mod files;
 mod interact;
+mod loader;
 mod panels;
 mod present;
 mod record;
@@ -24,7 +25,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use iaca::{ColonyParams, NodeId, ParamChange, Scenario, World, optimal};
+use iaca::{ColonyParams, NodeId, ParamChange, Scenario, World};
+pub use loader::OptimumState;
+use loader::{LoadJobs, OptimumJobs};
 
 use edit::{Edit, History, Selection};
 pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
@@ -256,6 +259,9 @@ pub struct Document {
     pub world: Arc<World>,
     /// Increases whenever `world` is rebuilt.
     pub generation: u64,
+    /// The exact optimum as far as it is known: [`OptimumState::Computing`] until the
+    /// "optimum" thread answers for this generation; the three fields below follow it.
+    pub optimum_state: OptimumState,
     /// The exact optimum's nodes.
     pub optimum: Option<Vec<NodeId>>,
     /// The exact optimum's length.
@@ -276,24 +282,36 @@ impl Document {
         path: Option<PathBuf>,
         generation: u64,
     ) -> Result<Self, iaca::Invalid> {
-        let world = Arc::new(World::new(&scenario)?);
-        let (optimum, optimum_km, optimum_found) = optimum_of(&world);
-        Ok(Self {
-            optimum_found,
-            optimum_km,
-            optimum,
+        let world = World::new(&scenario)?;
+        Ok(Self::with_world(scenario, path, generation, world))
+    }
+
+    /// A document over a world already built (by the loader thread).
+    fn with_world(
+        scenario: Scenario,
+        path: Option<PathBuf>,
+        generation: u64,
+        world: World,
+    ) -> Self {
+        let world = Arc::new(world);
+        Self {
+            optimum_state: OptimumState::Computing,
+            optimum_found: None,
+            optimum_km: None,
+            optimum: None,
             saved: scenario.clone(),
             saved_text: None,
             scenario,
             path,
             world,
             generation,
-        })
+        }
     }
 
-    /// An edited scenario and its world: the optimum follows, the generation moves on.
+    /// An edited scenario and its world: the generation moves on and the optimum is
+    /// computing again (the app starts its job).
     fn replace(&mut self, scenario: Scenario, world: Arc<World>) {
-        (self.optimum, self.optimum_km, self.optimum_found) = optimum_of(&world);
+        self.set_optimum(OptimumState::Computing);
         self.scenario = scenario;
         self.world = world;
         self.generation += 1;
@@ -305,15 +323,21 @@ impl Document {
     }
 }
 
-/// The exact optimum's nodes and length (none when no path exists or the optimum
-/// is unknown), and whether one was found (see [`Document::optimum_found`]).
-fn optimum_of(world: &World) -> (Option<Vec<NodeId>>, Option<f64>, Option<bool>) {
-    let answer = optimal::shortest_path(world);
-    (
-        answer.path().map(|o| o.nodes.clone()),
-        answer.length_km(),
-        answer.found(),
-    )
+impl Document {
+    /// Take the optimum's state and the fields derived from it.
+    fn set_optimum(&mut self, state: OptimumState) {
+        (self.optimum, self.optimum_km, self.optimum_found) = match &state {
+            OptimumState::Found { nodes, km } => (Some(nodes.clone()), Some(*km), Some(true)),
+            OptimumState::NoPath => (None, None, Some(false)),
+            OptimumState::Computing | OptimumState::Unknown => (None, None, None),
+        };
+        self.optimum_state = state;
+    }
+
+    /// Whether the exact search for this world is still running.
+    pub fn optimum_computing(&self) -> bool {
+        self.optimum_state == OptimumState::Computing
+    }
 }
 
 /// The overlays of one snapshot under the given layers, without ant markers: the
@@ -413,6 +437,13 @@ pub struct IacaApp {
     present: present::Presentation,
     /// GIF recording / image export under way.
     record: record::Recorder,
+    /// The exact optimum's background jobs.
+    optimum_jobs: OptimumJobs,
+    /// The scenario being opened (its world builds off the UI thread).
+    loader: LoadJobs,
+    /// Tests wait for the loader in the next frame (a test about the wait itself turns it off).
+    #[cfg(test)]
+    pub wait_loads: bool,
 }
 
 /// What the overlays were built from.
@@ -517,7 +548,16 @@ impl IacaApp {
             context_km: None,
             present: present::Presentation::default(),
             record: record::Recorder::default(),
+            optimum_jobs: OptimumJobs::new(Some(cc.egui_ctx.clone())),
+            loader: LoadJobs::new(Some(cc.egui_ctx.clone())),
+            #[cfg(test)]
+            wait_loads: true,
         };
+        app.start_optimum();
+        // Tests start from a settled document (the paper's optimum takes milliseconds);
+        // the app itself never waits.
+        #[cfg(test)]
+        app.wait_optimum();
         app.pull();
         app
     }
@@ -561,6 +601,7 @@ impl IacaApp {
             .then(|| self.history_latest_pheromone())
             .flatten();
         self.doc.replace(scenario, world);
+        self.start_optimum();
         self.top_texture = None;
         let was_playing = self.playing;
         let mut spec = self.spec();
@@ -596,11 +637,47 @@ impl IacaApp {
         }
     }
 
-    /// Wait for the worker to handle every command and take its state (tests).
+    /// Wait for the worker to handle every command and for the exact optimum (bounded),
+    /// and take their state (tests).
     #[cfg(test)]
     pub fn sync(&mut self) {
         self.engine.sync();
+        self.wait_optimum();
         self.pull();
+    }
+
+    /// Wait (at most a minute) for the optimum of the current world (tests).
+    #[cfg(test)]
+    pub fn wait_optimum(&mut self) {
+        if self.doc.optimum_computing()
+            && let Some(s) = self
+                .optimum_jobs
+                .wait(self.doc.generation, std::time::Duration::from_secs(60))
+        {
+            self.take_optimum(s);
+        }
+    }
+
+    /// Ask the "optimum" thread for the current world's exact optimum.
+    fn start_optimum(&mut self) {
+        self.optimum_jobs
+            .start(self.doc.generation, self.doc.world.clone());
+    }
+
+    /// Take the answer of the "optimum" thread, if it has come for the current world.
+    fn poll_optimum(&mut self) {
+        if self.doc.optimum_computing()
+            && let Some(s) = self.optimum_jobs.poll(self.doc.generation)
+        {
+            self.take_optimum(s);
+        }
+    }
+
+    fn take_optimum(&mut self, s: OptimumState) {
+        self.doc.set_optimum(s);
+        // The optimum line is part of the overlays and the top view's texture.
+        self.overlays_key = None;
+        self.top_texture = None;
     }
 
     /// Copy what the worker published since the last frame.
@@ -665,14 +742,40 @@ impl IacaApp {
         }
     }
 
-    fn load_document(&mut self, scenario: Scenario, path: Option<PathBuf>, text: Option<String>) {
-        match Document::new(scenario, path, self.doc.generation + 1) {
-            Ok(mut doc) => {
+    /// What is being opened, while its world builds.
+    pub fn loading(&self) -> Option<&str> {
+        self.loader.pending()
+    }
+
+    /// Take the scenario being opened once its world is built.
+    fn poll_load(&mut self) {
+        #[cfg(test)]
+        let wait = self
+            .wait_loads
+            .then_some(std::time::Duration::from_secs(60));
+        #[cfg(not(test))]
+        let wait = None;
+        let Some(loaded) = self.loader.poll(wait) else {
+            return;
+        };
+        if self.doc.dirty() && loaded.result.is_ok() {
+            // Edited while it loaded (the unsaved-changes prompt came before the load).
+            self.message = Some(Message::new(
+                MessageKind::Warning,
+                "The scenario was edited while another one loaded: that one was not opened",
+            ));
+            return;
+        }
+        let loader::Loaded { path, result } = *loaded;
+        match result {
+            Ok((scenario, text, world)) => {
+                let mut doc = Document::with_world(scenario, path, self.doc.generation + 1, world);
                 doc.saved_text = text;
                 if let Some(p) = &doc.path {
                     self.state.remember(p);
                 }
                 self.doc = doc;
+                self.start_optimum();
                 self.state.camera = None;
                 self.top_texture = None;
                 self.message = None;
@@ -773,24 +876,36 @@ impl IacaApp {
                 AppCommand::CameraReset => self.state.camera = None,
                 AppCommand::Open(ref path) => {
                     if self.guard(cmd.clone()) {
-                        match Scenario::load_with_text(path) {
-                            Ok((s, text)) => self.load_document(s, Some(path.clone()), Some(text)),
-                            Err(e) => {
-                                self.error = Some(format!(
-                                    "The scenario was not opened; the current one is unchanged.\n\n{e}"
-                                ));
-                            }
-                        }
+                        let p = path.clone();
+                        let what = path.file_name().map_or_else(
+                            || path.display().to_string(),
+                            |n| n.to_string_lossy().into_owned(),
+                        );
+                        self.loader.start(
+                            what,
+                            Some(path.clone()),
+                            Box::new(move || {
+                                Scenario::load_with_text(&p)
+                                    .map(|(s, text)| (s, Some(text)))
+                                    .map_err(|e| e.to_string())
+                            }),
+                        );
                     }
                 }
                 AppCommand::OpenBundled(name) => {
                     if self.guard(cmd.clone())
                         && let Some((_, text)) = BUNDLED.iter().find(|(n, _)| *n == name)
                     {
-                        match Scenario::from_toml_str(text, &format!("{name}.toml")) {
-                            Ok(s) => self.load_document(s, None, Some((*text).to_owned())),
-                            Err(e) => self.error = Some(e.to_string()),
-                        }
+                        let text: &'static str = text;
+                        self.loader.start(
+                            format!("{name}.toml"),
+                            None,
+                            Box::new(move || {
+                                Scenario::from_toml_str(text, &format!("{name}.toml"))
+                                    .map(|s| (s, Some(text.to_owned())))
+                                    .map_err(|e| e.to_string())
+                            }),
+                        );
                     }
                 }
                 AppCommand::OpenDialog => {
@@ -807,7 +922,11 @@ impl IacaApp {
                 }
                 AppCommand::New => {
                     if self.guard(cmd.clone()) {
-                        self.load_document(files::new_scenario(), None, None);
+                        self.loader.start(
+                            "new scenario".into(),
+                            None,
+                            Box::new(|| Ok((files::new_scenario(), None))),
+                        );
                     }
                 }
                 AppCommand::Save => match self.doc.path.clone() {
@@ -1053,6 +1172,8 @@ fn speed_of(state: &AppState) -> f32 {
 impl eframe::App for IacaApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.pull();
+        self.poll_load();
+        self.poll_optimum();
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
@@ -1092,6 +1213,7 @@ impl eframe::App for IacaApp {
             present::ui(self, ui);
             files::windows(self, &ctx);
             self.apply(&ctx);
+            self.poll_load();
             return;
         }
         panels::menu_bar(self, ui);
@@ -1117,6 +1239,7 @@ impl eframe::App for IacaApp {
             });
         files::windows(self, &ctx);
         self.apply(&ctx);
+        self.poll_load();
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -2316,3 +2316,224 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
     assert_ne!(view3d(&h).1, cam0, "a drag on open ground orbits");
     assert_eq!(h.state().doc.scenario, scenario, "and edits nothing");
 }
+
+// ---- Background jobs: the exact optimum never blocks a frame. ----
+
+/// The paper scenario on a `n × n` grid, written to a file in `dir`.
+fn paper_on_grid(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
+    let path = dir.join(format!("paper-{n}.toml"));
+    let text =
+        iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", &format!("grid = [{n}, {n}]"), 1);
+    assert!(text.contains(&format!("grid = [{n}, {n}]")));
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
+/// After opening a large scenario the UI keeps drawing frames while the exact optimum
+/// computes on its thread; the status line says so, and the answer, when it comes, is
+/// `optimal::shortest_path`'s.
+#[test]
+fn frames_keep_coming_while_the_optimum_computes() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let open_frame = t.elapsed();
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert_eq!(h.state().doc.world.nx(), 600);
+    assert!(h.state().doc.optimum_computing(), "the optimum was awaited");
+    h.state_mut().engine.sync();
+    let t = std::time::Instant::now();
+    let mut frames = Vec::new();
+    for _ in 0..4 {
+        let f = std::time::Instant::now();
+        h.run_steps(1);
+        frames.push(f.elapsed());
+    }
+    let computing = h.state().doc.optimum_computing();
+    if computing {
+        assert!(
+            h.query_by_label_contains("optimum: computing…").is_some(),
+            "the status line says the optimum is computing"
+        );
+    }
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while h.state().doc.optimum_computing() && std::time::Instant::now() < end {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    let expected = iaca::optimal::shortest_path(&h.state().doc.world);
+    let got = &h.state().doc;
+    assert_eq!(got.optimum_state, super::OptimumState::of(&expected));
+    assert_eq!(got.optimum_km, expected.length_km());
+    h.run_steps(1);
+    let o = expected.length_km().expect("the paper scenario has a path");
+    assert!(
+        h.query_by_label_contains(&format!("optimum {o:.2} km"))
+            .is_some(),
+        "the status line shows the optimum once it is known"
+    );
+    let waited = t.elapsed();
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    eprintln!(
+        "600²: Open frame {open_frame:?}; next frames {frames:?} (optimum computing: \
+         {computing}); optimum after {waited:?}; a frame after it: {:?}",
+        t.elapsed()
+    );
+}
+
+/// Two edits in a row: the optimum shown is that of the final world, whichever job ends first.
+#[test]
+fn an_outdated_optimum_is_dropped() {
+    use super::edit::{Edit, Selection};
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Goal,
+        [58.0, 44.0],
+    )));
+    h.run_steps(1);
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Peak(3),
+        [40.0, 60.0],
+    )));
+    h.run_steps(1);
+    settle(&mut h);
+    let doc = &h.state().doc;
+    assert!(!doc.optimum_computing());
+    let expected = iaca::optimal::shortest_path(&doc.world);
+    assert_eq!(doc.optimum_state, super::OptimumState::of(&expected));
+    assert_eq!(doc.optimum_km, expected.length_km());
+}
+
+/// The jobs hand back only the generation asked for: a late answer for an older world is dropped.
+#[test]
+fn optimum_jobs_drop_answers_for_other_generations() {
+    let old = std::sync::Arc::new(iaca::World::new(&Scenario::paper()).expect("paper"));
+    let text = iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", "grid = [40, 40]", 1);
+    let new = std::sync::Arc::new(
+        iaca::World::new(&Scenario::from_toml_str(&text, "p40.toml").expect("p40")).expect("world"),
+    );
+    let mut jobs = super::loader::OptimumJobs::new(None);
+    jobs.start(1, old.clone());
+    jobs.start(2, new.clone());
+    let got = jobs
+        .wait(2, std::time::Duration::from_secs(60))
+        .expect("an answer for generation 2");
+    assert_eq!(
+        got,
+        super::OptimumState::of(&iaca::optimal::shortest_path(&new))
+    );
+    // Generation 1's answer (whenever it came) is not taken for generation 2.
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    assert_eq!(jobs.poll(2), None);
+}
+
+/// Opening a large file builds its world on the loader thread: the frame that opens it
+/// returns at once, the current scenario stays on screen with "Loading scenario…", and
+/// the new one replaces it when its world is ready.
+#[test]
+fn opening_a_large_file_builds_its_world_off_the_ui_thread() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().wait_loads = false;
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let plain_frame = t.elapsed();
+    let t = std::time::Instant::now();
+    Scenario::load_with_text(&path).expect("the file");
+    let parse = t.elapsed();
+    h.state_mut().push(super::AppCommand::Open(path.clone()));
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    let open_frame = t.elapsed();
+    assert!(
+        h.state().loading().is_some(),
+        "the world was built in the frame"
+    );
+    assert_eq!(h.state().doc.path, None, "the current document stays");
+    assert_eq!(h.state().doc.world.nx(), 50);
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let (mut frames, mut shown) = (0, false);
+    while h.state().loading().is_some() && std::time::Instant::now() < end {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.run_steps(1);
+        frames += 1;
+        if h.state().loading().is_some() {
+            shown |= h
+                .query_by_label_contains("Loading scenario… (paper-600.toml)")
+                .is_some();
+        }
+    }
+    assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
+    assert_eq!(h.state().doc.world.nx(), 600);
+    assert!(frames <= 1 || shown, "the status line said it was loading");
+    eprintln!(
+        "600²: a frame before {plain_frame:?}; reading the file {parse:?}; the Open frame \
+         {open_frame:?}; {frames} frames drawn while the world built"
+    );
+}
+
+/// A scenario edited while another one loads keeps its edit: the load is dropped, with a warning.
+#[test]
+fn an_edit_during_a_load_keeps_the_edit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 600);
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().wait_loads = false;
+    h.state_mut().push(super::AppCommand::Open(path));
+    h.run_steps(1);
+    h.state_mut()
+        .push(super::AppCommand::Edit(super::edit::Edit::Move(
+            super::edit::Selection::Peak(3),
+            [40.0, 60.0],
+        )));
+    h.run_steps(1);
+    assert!(
+        h.state().loading().is_some(),
+        "the world was built in the frame"
+    );
+    h.state_mut().wait_loads = true;
+    h.run_steps(2);
+    assert!(h.state().loading().is_none());
+    assert_eq!(h.state().doc.world.nx(), 50);
+    assert_eq!(h.state().doc.scenario.peaks[3].center_km, [40.0, 60.0]);
+    assert!(
+        h.state()
+            .message()
+            .is_some_and(|(_, m)| m.contains("was not opened")),
+        "{:?}",
+        h.state().message()
+    );
+}
+
+/// Requests made while a search runs replace each other: ten worlds asked for in a row
+/// cost at most a few searches, and the answer is the last world's.
+#[test]
+fn optimum_requests_made_while_it_computes_collapse_to_the_latest() {
+    let text = iaca::scenario::PAPER_TOML.replacen("grid = [50, 50]", "grid = [300, 300]", 1);
+    let scenario = Scenario::from_toml_str(&text, "p300.toml").expect("p300");
+    let big = std::sync::Arc::new(iaca::World::new(&scenario).expect("world"));
+    let last = std::sync::Arc::new(iaca::World::new(&Scenario::paper()).expect("paper"));
+    let mut jobs = super::loader::OptimumJobs::new(None);
+    for g in 1..10 {
+        jobs.start(g, big.clone());
+    }
+    jobs.start(10, last.clone());
+    let got = jobs
+        .wait(10, std::time::Duration::from_secs(120))
+        .expect("an answer for the last world");
+    assert_eq!(
+        got,
+        super::OptimumState::of(&iaca::optimal::shortest_path(&last))
+    );
+    let runs = jobs.searches.load(std::sync::atomic::Ordering::SeqCst);
+    assert!(runs <= 3, "{runs} searches for 10 requests");
+}

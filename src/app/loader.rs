@@ -1,0 +1,264 @@
+//! Background jobs that keep slow work off the UI thread: the exact optimum of the latest
+//! world generation runs on a named thread ("optimum") and comes back on a channel;
+//! the app drops answers for a world that has since changed. Opening a scenario builds
+//! its world on another ("loader") while the current document stays on screen.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use iaca::{NodeId, Scenario, World, optimal};
+
+/// The exact optimum of the document's world, as far as it is known.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OptimumState {
+    /// The exact search is running on its thread.
+    Computing,
+    /// The shortest feasible path.
+    Found {
+        /// Its nodes.
+        nodes: Vec<NodeId>,
+        /// Its length, km.
+        km: f64,
+    },
+    /// The search proved that no feasible path exists.
+    NoPath,
+    /// The search's budget ran out.
+    Unknown,
+}
+
+impl OptimumState {
+    /// The state an engine answer stands for.
+    pub fn of(answer: &optimal::Answer) -> Self {
+        match answer {
+            optimal::Answer::Found(o) => Self::Found {
+                nodes: o.nodes.clone(),
+                km: o.length_km,
+            },
+            optimal::Answer::NoPath => Self::NoPath,
+            optimal::Answer::Unknown { .. } => Self::Unknown,
+        }
+    }
+}
+
+/// The request slot the "optimum" thread takes from: only the latest world waits there.
+#[derive(Default)]
+struct Slot {
+    /// The latest world asked for, not yet taken.
+    next: Option<(u64, Arc<World>)>,
+    /// The app is gone: the thread ends.
+    closed: bool,
+}
+
+/// Runs the exact search on one "optimum" thread, for the latest world asked for: while
+/// it computes, newer requests replace each other (a drag on a large grid queues one
+/// search, not one per frame).
+pub struct OptimumJobs {
+    tx: Sender<(u64, OptimumState)>,
+    rx: Receiver<(u64, OptimumState)>,
+    /// Woken when an answer arrives.
+    ctx: Option<egui::Context>,
+    slot: Arc<(Mutex<Slot>, Condvar)>,
+    started: bool,
+    /// Searches run to the end (tests).
+    #[cfg(test)]
+    pub searches: Arc<std::sync::atomic::AtomicUsize>,
+}
+
+impl OptimumJobs {
+    /// Jobs that wake `ctx` when an answer arrives.
+    pub fn new(ctx: Option<egui::Context>) -> Self {
+        let (tx, rx) = channel();
+        Self {
+            tx,
+            rx,
+            ctx,
+            slot: Arc::default(),
+            started: false,
+            #[cfg(test)]
+            searches: Arc::default(),
+        }
+    }
+
+    /// Ask for the exact optimum of `world`, generation `generation`.
+    pub fn start(&mut self, generation: u64, world: Arc<World>) {
+        if !self.started && !self.spawn() {
+            // No thread: the app learns that the optimum is unknown.
+            let _ = self.tx.send((generation, OptimumState::Unknown));
+            return;
+        }
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).next = Some((generation, world));
+        cv.notify_one();
+    }
+
+    fn spawn(&mut self) -> bool {
+        let tx = self.tx.clone();
+        let ctx = self.ctx.clone();
+        let slot = self.slot.clone();
+        #[cfg(test)]
+        let searches = self.searches.clone();
+        let spawned = std::thread::Builder::new()
+            .name("optimum".into())
+            .spawn(move || {
+                loop {
+                    let (generation, world) = {
+                        let (lock, cv) = &*slot;
+                        let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
+                        loop {
+                            if s.closed {
+                                return;
+                            }
+                            if let Some(next) = s.next.take() {
+                                break next;
+                            }
+                            s = cv.wait(s).unwrap_or_else(|e| e.into_inner());
+                        }
+                    };
+                    let state = OptimumState::of(&optimal::shortest_path(&world));
+                    #[cfg(test)]
+                    searches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    if tx.send((generation, state)).is_err() {
+                        return;
+                    }
+                    if let Some(ctx) = &ctx {
+                        ctx.request_repaint();
+                    }
+                }
+            });
+        match spawned {
+            Ok(_) => self.started = true,
+            Err(e) => eprintln!("cannot start the optimum thread: {e}"),
+        }
+        self.started
+    }
+
+    /// The answer for `generation` if it has arrived; answers for other generations are dropped.
+    pub fn poll(&self, generation: u64) -> Option<OptimumState> {
+        let mut found = None;
+        loop {
+            match self.rx.try_recv() {
+                Ok((g, s)) if g == generation => found = Some(s),
+                Ok(_) => {}
+                Err(TryRecvError::Empty | TryRecvError::Disconnected) => return found,
+            }
+        }
+    }
+
+    /// Wait (at most `limit`) for the answer for `generation` (tests).
+    #[cfg(test)]
+    pub fn wait(&self, generation: u64, limit: Duration) -> Option<OptimumState> {
+        let end = Instant::now() + limit;
+        loop {
+            let left = end.checked_duration_since(Instant::now())?;
+            match self.rx.recv_timeout(left) {
+                Ok((g, s)) if g == generation => return Some(s),
+                Ok(_) => {}
+                Err(_) => return None,
+            }
+        }
+    }
+}
+
+/// A scenario opened on the "loader" thread: read (and validated) there, its world built there.
+pub struct Loaded {
+    /// Where it came from.
+    pub path: Option<PathBuf>,
+    /// The scenario, the text it was read from and its world, or why it could not be opened.
+    pub result: Result<(Scenario, Option<String>, World), String>,
+}
+
+/// Reads a scenario on the loader thread: the scenario and its text, or the error to show.
+pub type Read = Box<dyn FnOnce() -> Result<(Scenario, Option<String>), String> + Send>;
+
+/// Reads the scenario being opened and builds its world on a thread of its own
+/// ("loader"); only the latest load counts.
+pub struct LoadJobs {
+    tx: Sender<(u64, Box<Loaded>)>,
+    rx: Receiver<(u64, Box<Loaded>)>,
+    ctx: Option<egui::Context>,
+    next: u64,
+    /// The load under way: its number and what is being opened.
+    pending: Option<(u64, String)>,
+}
+
+impl LoadJobs {
+    /// Jobs that wake `ctx` when a world is built.
+    pub fn new(ctx: Option<egui::Context>) -> Self {
+        let (tx, rx) = channel();
+        Self {
+            tx,
+            rx,
+            ctx,
+            next: 0,
+            pending: None,
+        }
+    }
+
+    /// What is being opened, while a load is under way.
+    pub fn pending(&self) -> Option<&str> {
+        self.pending.as_ref().map(|(_, what)| what.as_str())
+    }
+
+    /// Read a scenario with `read` and build its world on the loader thread; `what`
+    /// names it on the status line. Replaces any load under way.
+    pub fn start(&mut self, what: String, path: Option<PathBuf>, read: Read) {
+        self.next += 1;
+        let seq = self.next;
+        self.pending = Some((seq, what));
+        let tx = self.tx.clone();
+        let ctx = self.ctx.clone();
+        let job = move || {
+            let result = read().and_then(|(scenario, text)| match World::new(&scenario) {
+                Ok(world) => Ok((scenario, text, world)),
+                Err(e) => Err(e.to_string()),
+            });
+            let _ = tx.send((seq, Box::new(Loaded { path, result })));
+            if let Some(ctx) = ctx {
+                ctx.request_repaint();
+            }
+        };
+        if let Err(e) = std::thread::Builder::new().name("loader".into()).spawn(job) {
+            let _ = self.tx.send((
+                seq,
+                Box::new(Loaded {
+                    path: None,
+                    result: Err(format!("cannot start the loader thread: {e}")),
+                }),
+            ));
+        }
+    }
+    /// The latest load once its world is built (waiting at most `wait`, tests);
+    /// loads that were replaced are dropped.
+    pub fn poll(&mut self, wait: Option<Duration>) -> Option<Box<Loaded>> {
+        let (seq, _) = self.pending.as_ref()?;
+        let seq = *seq;
+        let end = wait.map(|w| Instant::now() + w);
+        loop {
+            let got = match end {
+                Some(end) => {
+                    let left = end.saturating_duration_since(Instant::now());
+                    self.rx.recv_timeout(left).ok()
+                }
+                None => self.rx.try_recv().ok(),
+            };
+            match got {
+                Some((s, loaded)) if s == seq => {
+                    self.pending = None;
+                    return Some(loaded);
+                }
+                Some(_) => {}
+                None => return None,
+            }
+        }
+    }
+}
+
+impl Drop for OptimumJobs {
+    fn drop(&mut self) {
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).closed = true;
+        cv.notify_one();
+    }
+}
