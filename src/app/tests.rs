@@ -2537,3 +2537,25 @@ fn optimum_requests_made_while_it_computes_collapse_to_the_latest() {
     let runs = jobs.searches.load(std::sync::atomic::Ordering::SeqCst);
     assert!(runs <= 3, "{runs} searches for 10 requests");
 }
+
+/// Guards that the presentation overlay says "computing" while the optimum is on its
+/// thread, not "unknown" (which means the budget ran out).
+#[test]
+fn the_presentation_overlay_tells_computing_from_unknown() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .doc
+        .set_optimum(super::loader::OptimumState::Computing);
+    assert_eq!(
+        super::present::best_text(h.state()),
+        "No path yet · optimum: computing…"
+    );
+    h.state_mut()
+        .doc
+        .set_optimum(super::loader::OptimumState::Unknown);
+    assert_eq!(
+        super::present::best_text(h.state()),
+        "No path yet · optimum unknown"
+    );
+}
