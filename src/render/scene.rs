@@ -32,7 +32,105 @@ struct Globals {
     viewport: [f32; 4],
 }
 
-/// A vertex + index buffer pair.
+/// Smallest capacity, bytes, of a [`GrowBuffer`] (so the first few frames of a run do not
+/// each outgrow the last).
+const MIN_GROW_BYTES: u64 = 16 * 1024;
+
+/// A GPU buffer kept across frames and rewritten in place with `queue.write_buffer`; it is
+/// recreated, with the next power-of-two capacity, only when the data outgrows it.
+struct GrowBuffer {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl GrowBuffer {
+    fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        Self {
+            label,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            buffer: None,
+        }
+    }
+
+    /// Capacity, bytes (0 before the first non-empty write).
+    fn capacity(&self) -> u64 {
+        self.buffer.as_ref().map_or(0, wgpu::Buffer::size)
+    }
+
+    /// Write `bytes` at offset 0 (a multiple of 4 long); returns whether the buffer was
+    /// (re)created. Empty data leaves the buffer as it is.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> bool {
+        let needed = bytes.len() as u64;
+        if needed == 0 {
+            return false;
+        }
+        let created = needed > self.capacity();
+        if created {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: needed.next_power_of_two().max(MIN_GROW_BYTES),
+                usage: self.usage,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(b) = &self.buffer {
+            queue.write_buffer(b, 0, bytes);
+        }
+        created
+    }
+}
+
+/// Growable vertex + index buffers whose contents change every frame (the overlays);
+/// draws only the indices of the last write.
+struct DynMesh {
+    vertices: GrowBuffer,
+    indices: GrowBuffer,
+    count: u32,
+}
+
+impl DynMesh {
+    fn new(label: &'static str) -> Self {
+        Self {
+            vertices: GrowBuffer::new(label, wgpu::BufferUsages::VERTEX),
+            indices: GrowBuffer::new(label, wgpu::BufferUsages::INDEX),
+            count: 0,
+        }
+    }
+
+    /// Upload `g`; returns how many buffers were (re)created (0..=2).
+    fn set<V: Pod>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, g: &Geometry<V>) -> u64 {
+        self.count = g.indices.len() as u32;
+        if self.count == 0 {
+            return 0;
+        }
+        let v = self
+            .vertices
+            .write(device, queue, bytemuck::cast_slice(&g.vertices));
+        let i = self
+            .indices
+            .write(device, queue, bytemuck::cast_slice(&g.indices));
+        u64::from(v) + u64::from(i)
+    }
+
+    fn clear(&mut self) {
+        self.count = 0;
+    }
+
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if self.count == 0 {
+            return;
+        }
+        let (Some(v), Some(i)) = (&self.vertices.buffer, &self.indices.buffer) else {
+            return;
+        };
+        pass.set_vertex_buffer(0, v.slice(..));
+        pass.set_index_buffer(i.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.count, 0, 0..1);
+    }
+}
+
+/// A vertex + index buffer pair, made once (the world's static meshes).
 struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
@@ -40,10 +138,16 @@ struct GpuMesh {
 }
 
 impl GpuMesh {
-    fn new<V: Pod>(device: &wgpu::Device, label: &str, g: &Geometry<V>) -> Option<Self> {
+    fn new<V: Pod>(
+        device: &wgpu::Device,
+        label: &str,
+        g: &Geometry<V>,
+        created: &mut u64,
+    ) -> Option<Self> {
         if g.indices.is_empty() {
             return None;
         }
+        *created += 2;
         Some(Self {
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -159,11 +263,14 @@ pub struct SceneRenderer {
     cylinders: Option<GpuMesh>,
     markers: Option<GpuMesh>,
     frame: Option<GpuMesh>,
-    lines_under: Option<GpuMesh>,
-    lines_over: Option<GpuMesh>,
+    /// Translucent overlay lines (tours, dead tours), rewritten in place every update.
+    lines_under: DynMesh,
+    /// Opaque overlay lines and points (best, optimum, ants), rewritten in place.
+    lines_over: DynMesh,
     heat_on: bool,
     target: Option<Target>,
     target_generation: u64,
+    buffers_created: u64,
 }
 
 impl SceneRenderer {
@@ -237,11 +344,12 @@ impl SceneRenderer {
             cylinders: None,
             markers: None,
             frame: None,
-            lines_under: None,
-            lines_over: None,
+            lines_under: DynMesh::new("iaca lines (translucent)"),
+            lines_over: DynMesh::new("iaca lines (opaque)"),
             heat_on: false,
             target: None,
             target_generation: 0,
+            buffers_created: 0,
         };
         me.set_world(device, queue, world);
         me
@@ -272,12 +380,14 @@ impl SceneRenderer {
             &self.sampler,
         );
         self.upload_nodes(queue, None);
-        self.terrain = GpuMesh::new(device, "iaca terrain", &mesh::terrain(world));
-        self.cylinders = GpuMesh::new(device, "iaca cylinders", &mesh::cylinders(world));
+        let n = &mut self.buffers_created;
+        self.terrain = GpuMesh::new(device, "iaca terrain", &mesh::terrain(world), n);
+        self.cylinders = GpuMesh::new(device, "iaca cylinders", &mesh::cylinders(world), n);
         self.markers = GpuMesh::new(
             device,
             "iaca markers",
             &mesh::markers(world, START_COLOR, GOAL_COLOR),
+            n,
         );
         self.frame = GpuMesh::new(
             device,
@@ -291,9 +401,10 @@ impl SceneRenderer {
                     lift_km: 0.0,
                 },
             ),
+            n,
         );
-        self.lines_under = None;
-        self.lines_over = None;
+        self.lines_under.clear();
+        self.lines_over.clear();
         self.heat_on = false;
     }
 
@@ -375,8 +486,8 @@ impl SceneRenderer {
                 );
             }
         }
-        self.lines_under = GpuMesh::new(device, "iaca lines (translucent)", &under);
-        self.lines_over = GpuMesh::new(device, "iaca lines (opaque)", &over);
+        self.buffers_created += self.lines_under.set(device, queue, &under);
+        self.buffers_created += self.lines_over.set(device, queue, &over);
     }
 
     fn upload_nodes(&self, queue: &wgpu::Queue, pheromone: Option<&[f32]>) {
@@ -502,13 +613,13 @@ impl SceneRenderer {
             pass.set_pipeline(&p.flat);
             m.draw(&mut pass);
         }
-        if let Some(m) = &self.lines_under {
+        if self.lines_under.count > 0 {
             pass.set_pipeline(&p.line_blend);
-            m.draw(&mut pass);
+            self.lines_under.draw(&mut pass);
         }
-        if let Some(m) = &self.lines_over {
+        if self.lines_over.count > 0 {
             pass.set_pipeline(&p.line_opaque);
-            m.draw(&mut pass);
+            self.lines_over.draw(&mut pass);
         }
         if let Some(m) = &self.frame {
             pass.set_pipeline(&p.line_blend);
@@ -540,6 +651,11 @@ impl SceneRenderer {
     /// The resolved colour texture, if rendered yet.
     pub(crate) fn target_texture(&self) -> Option<&wgpu::Texture> {
         self.target.as_ref().map(|t| &t.color)
+    }
+
+    /// How many GPU vertex/index buffers this renderer has created so far.
+    pub(crate) fn buffers_created(&self) -> u64 {
+        self.buffers_created
     }
 
     /// Bumped whenever the offscreen target is recreated (bind groups that sample it are stale).

@@ -664,3 +664,186 @@ fn heatmap_spot_has_one_peak_on_its_node() {
         );
     }
 }
+
+/// Ants moved along a tour of `overlays`, `k` steps in: one ant per tour, at point `k % len`.
+fn ants_at(overlays: &Overlays, k: usize) -> Vec<[f32; 3]> {
+    overlays.tours.iter().map(|t| t[k % t.len()]).collect()
+}
+
+/// Render with a kept [`SceneRenderer`] (as the app does frame after frame).
+fn render_kept(
+    gpu: &Gpu,
+    scene: &mut SceneRenderer,
+    overlays: &Overlays,
+    camera: &OrbitCamera,
+    size: [u32; 2],
+) -> image::RgbaImage {
+    headless::render_scene_on(
+        &gpu.0,
+        &gpu.1,
+        scene,
+        overlays,
+        camera,
+        &ViewSettings::default(),
+        size,
+    )
+    .expect("render")
+}
+
+/// Animated frames (the ants move, their count stays) rewrite the overlay buffers in place:
+/// no buffer is created after the first frame, and the image shows the latest positions.
+#[test]
+fn moving_ants_reuse_the_overlay_buffers() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let cam = OrbitCamera::top_down(&world);
+    let size = [400, 400];
+    let vp = [size[0] as f32, size[1] as f32];
+    let mut scene = SceneRenderer::new(&gpu.0, &gpu.1, &world);
+    // One ant at a fixed, distinct place; nothing else drawn, so its pixel is unambiguous.
+    let a = world.node_count() as u32 / 3 + 7;
+    let b = world.node_count() as u32 * 2 / 3 + 11;
+    let at = |n: u32| path_polyline(&world, &[n])[0];
+    let frame = |p: [f32; 3]| Overlays {
+        ants: vec![p],
+        ..Overlays::default()
+    };
+    let first = render_kept(gpu, &mut scene, &frame(at(a)), &cam, size);
+    let after_first = scene.buffers_created();
+    for k in 0..50 {
+        let t = k as f32 / 49.0;
+        let (pa, pb) = (at(a), at(b));
+        let p = [0, 1, 2].map(|i| pa[i] + (pb[i] - pa[i]) * t);
+        scene.set_overlays(&gpu.0, &gpu.1, &frame(p));
+    }
+    assert_eq!(
+        scene.buffers_created(),
+        after_first,
+        "50 frames of moving ants created new buffers"
+    );
+    let last = render_kept(gpu, &mut scene, &frame(at(b)), &cam, size);
+    assert_eq!(scene.buffers_created(), after_first);
+    let ant = palette::rgb(palette::ANT);
+    let px = |p: [f32; 3]| {
+        cam.project_km(p.map(f64::from), vp, 8.0)
+            .expect("ant in view")
+    };
+    let lift = |mut p: [f32; 3]| {
+        p[2] += 0.15;
+        p
+    };
+    let (pa, pb) = (px(lift(at(a))), px(lift(at(b))));
+    assert!(
+        close(pixel_at(&first, pa), ant, 12),
+        "first frame: ant at a"
+    );
+    assert!(
+        !close(pixel_at(&first, pb), ant, 40),
+        "first frame: no ant at b"
+    );
+    assert!(
+        close(pixel_at(&last, pb), ant, 12),
+        "last frame: ant at b {:?}",
+        pixel_at(&last, pb)
+    );
+    assert!(
+        !close(pixel_at(&last, pa), ant, 40),
+        "last frame: no ant left at a"
+    );
+}
+
+/// A tour list that outgrows the buffer's capacity recreates that buffer once, and the new
+/// tours are drawn.
+#[test]
+fn growing_tours_recreate_the_buffer_once() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let cam = OrbitCamera::top_down(&world);
+    let size = [400, 400];
+    let vp = [size[0] as f32, size[1] as f32];
+    let mut scene = SceneRenderer::new(&gpu.0, &gpu.1, &world);
+    let (nx, ny) = (world.nx(), world.ny());
+    // A tour along grid row `j` at flight altitude.
+    let row = |j: u32| path_polyline(&world, &(0..nx).map(|i| j * nx + i).collect::<Vec<_>>());
+    // One short tour along row 2, then many along rows ny/2..ny-3.
+    let small = Overlays {
+        tours: vec![row(2)[..3].to_vec()],
+        ..Overlays::default()
+    };
+    render_kept(gpu, &mut scene, &small, &cam, size);
+    let before = scene.buffers_created();
+    let rows: Vec<u32> = (ny / 2..ny - 2).collect();
+    let many: Vec<Vec<[f32; 3]>> = (0..2000).map(|k| row(rows[k % rows.len()])).collect();
+    let big = Overlays {
+        tours: many,
+        ..Overlays::default()
+    };
+    let img = render_kept(gpu, &mut scene, &big, &cam, size);
+    let grown = scene.buffers_created() - before;
+    assert!(
+        (1..=2).contains(&grown),
+        "outgrowing the capacity recreates the tour buffers (vertex + index) once: {grown}"
+    );
+    // Again the same size: fits now, nothing new.
+    render_kept(gpu, &mut scene, &big, &cam, size);
+    assert_eq!(scene.buffers_created() - before, grown);
+    // The new tours are drawn: on row ny - 3 the image differs from the background.
+    let bg = render_kept(gpu, &mut scene, &Overlays::default(), &cam, size);
+    let q = row(ny - 3)[nx as usize / 2];
+    let p = cam
+        .project_km([q[0], q[1], q[2] + 0.05].map(f64::from), vp, 8.0)
+        .expect("in view");
+    let (got, empty) = (pixel_at(&img, p), pixel_at(&bg, p));
+    assert!(
+        !close(got, empty, 20),
+        "a grown tour is drawn at {p:?}: {got:?} vs background {empty:?}"
+    );
+}
+
+/// CPU time of an animated frame (`set_overlays` with moved ants + render + submit):
+/// `WGPU_BACKEND=vulkan cargo test --release --bin iaca render::tests::animated_frame_timing -- --ignored --nocapture`
+#[test]
+#[ignore = "timing, prints numbers"]
+fn animated_frame_timing() {
+    let Some(gpu) = gpu() else { return };
+    let (device, queue) = (&gpu.0, &gpu.1);
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let colony = colony_after(&world, 10, 1);
+    let mut overlays = overlays_from_colony(&colony, None);
+    let cam = OrbitCamera::default_for(&world);
+    let settings = ViewSettings::default();
+    let mut scene = SceneRenderer::new(device, queue, &world);
+    let frames = 300;
+    let mut upload = std::time::Duration::ZERO;
+    let mut total = std::time::Duration::ZERO;
+    for k in 0..frames + 20 {
+        overlays.ants = ants_at(&overlays, k);
+        let t0 = std::time::Instant::now();
+        scene.set_overlays(device, queue, &overlays);
+        let t1 = std::time::Instant::now();
+        let mut encoder =
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        scene.render(device, queue, &mut encoder, [800, 600], &cam, &settings);
+        let index = queue.submit([encoder.finish()]);
+        let t2 = std::time::Instant::now();
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
+            .expect("poll");
+        if k >= 20 {
+            upload += t1 - t0;
+            total += t2 - t0;
+        }
+    }
+    let per = |d: std::time::Duration| d.as_secs_f64() * 1e6 / frames as f64;
+    eprintln!(
+        "animated frame ({} tours, {} ants): set_overlays {:.1} µs, set_overlays + render + submit {:.1} µs (CPU, mean of {frames}); buffers created {}",
+        overlays.tours.len() + overlays.dead_tours.len(),
+        overlays.ants.len(),
+        per(upload),
+        per(total),
+        scene.buffers_created()
+    );
+}
