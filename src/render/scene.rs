@@ -268,6 +268,10 @@ pub struct SceneRenderer {
     /// Opaque overlay lines and points (best, optimum, ants), rewritten in place.
     lines_over: DynMesh,
     heat_on: bool,
+    /// The pheromone last written into `node_tex` (`None`: none, or the texture is fresh),
+    /// so frames that only move the ants skip the texel rebuild and upload.
+    uploaded_pheromone: Option<Vec<f32>>,
+    node_uploads: u64,
     target: Option<Target>,
     target_generation: u64,
     buffers_created: u64,
@@ -347,6 +351,8 @@ impl SceneRenderer {
             lines_under: DynMesh::new("iaca lines (translucent)"),
             lines_over: DynMesh::new("iaca lines (opaque)"),
             heat_on: false,
+            uploaded_pheromone: None,
+            node_uploads: 0,
             target: None,
             target_generation: 0,
             buffers_created: 0,
@@ -380,6 +386,7 @@ impl SceneRenderer {
             &self.sampler,
         );
         self.upload_nodes(queue, None);
+        self.uploaded_pheromone = None;
         let n = &mut self.buffers_created;
         self.terrain = GpuMesh::new(device, "iaca terrain", &mesh::terrain(world), n);
         self.cylinders = GpuMesh::new(device, "iaca cylinders", &mesh::cylinders(world), n);
@@ -416,7 +423,14 @@ impl SceneRenderer {
         overlays: &Overlays,
     ) {
         self.heat_on = overlays.pheromone.is_some();
-        self.upload_nodes(queue, overlays.pheromone.as_deref());
+        // The texture is written in place (it is recreated only by `set_world`), and only
+        // when the pheromone changed: animated frames of one iteration share it.
+        if let Some(p) = overlays.pheromone.as_deref()
+            && self.uploaded_pheromone.as_deref() != Some(p)
+        {
+            self.upload_nodes(queue, Some(p));
+            self.uploaded_pheromone = Some(p.to_vec());
+        }
 
         // Translucent lines: drawn without depth writes before the opaque ones.
         let mut under = Geometry::default();
@@ -490,7 +504,8 @@ impl SceneRenderer {
         self.buffers_created += self.lines_over.set(device, queue, &over);
     }
 
-    fn upload_nodes(&self, queue: &wgpu::Queue, pheromone: Option<&[f32]>) {
+    fn upload_nodes(&mut self, queue: &wgpu::Queue, pheromone: Option<&[f32]>) {
+        self.node_uploads += 1;
         let n = self.info.blocked.len();
         let mut data = vec![0u8; n * 4];
         for (k, texel) in data.chunks_exact_mut(4).enumerate() {
@@ -656,6 +671,11 @@ impl SceneRenderer {
     /// How many GPU vertex/index buffers this renderer has created so far.
     pub(crate) fn buffers_created(&self) -> u64 {
         self.buffers_created
+    }
+
+    /// How many times the node texture (pheromone, blocked) has been written.
+    pub(crate) fn node_uploads(&self) -> u64 {
+        self.node_uploads
     }
 
     /// Bumped whenever the offscreen target is recreated (bind groups that sample it are stale).

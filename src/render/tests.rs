@@ -847,3 +847,55 @@ fn animated_frame_timing() {
         scene.buffers_created()
     );
 }
+
+/// Frames that only move the ants leave the heatmap texture alone; a new pheromone is
+/// written (in place) and shown.
+#[test]
+fn unchanged_pheromone_is_not_uploaded_again() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let mut scene = SceneRenderer::new(&gpu.0, &gpu.1, &world);
+    let mut o = overlays_from_colony(&colony_after(&world, 10, 1), None);
+    scene.set_overlays(&gpu.0, &gpu.1, &o);
+    let n = scene.node_uploads();
+    for k in 0..20 {
+        o.ants = ants_at(&o, k);
+        scene.set_overlays(&gpu.0, &gpu.1, &o);
+    }
+    assert_eq!(
+        scene.node_uploads(),
+        n,
+        "moving ants re-uploaded the heatmap"
+    );
+    let heat_only = |c: &Colony| Overlays {
+        pheromone: overlays_from_colony(c, None).pheromone,
+        ..Overlays::default()
+    };
+    let cam = OrbitCamera::top_down(&world);
+    let size = [200, 200];
+    let a = render_kept(
+        gpu,
+        &mut scene,
+        &heat_only(&colony_after(&world, 0, 1)),
+        &cam,
+        size,
+    );
+    assert_eq!(scene.node_uploads(), n + 1);
+    let b = render_kept(
+        gpu,
+        &mut scene,
+        &heat_only(&colony_after(&world, 10, 1)),
+        &cam,
+        size,
+    );
+    assert_eq!(scene.node_uploads(), n + 2);
+    let fresh = render(
+        gpu,
+        &world,
+        &heat_only(&colony_after(&world, 10, 1)),
+        &cam,
+        size,
+    );
+    assert!(image_diff(&a, &b).0 > 1.0, "the new pheromone is shown");
+    assert!(image_diff(&b, &fresh).0 < 0.5, "as on a fresh renderer");
+}
