@@ -815,6 +815,7 @@ fn animated_frame_timing() {
     let mut scene = SceneRenderer::new(device, queue, &world);
     let frames = 300;
     let mut upload = std::time::Duration::ZERO;
+    let mut encode = std::time::Duration::ZERO;
     let mut total = std::time::Duration::ZERO;
     for k in 0..frames + 20 {
         overlays.ants = ants_at(&overlays, k);
@@ -824,6 +825,7 @@ fn animated_frame_timing() {
         let mut encoder =
             device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
         scene.render(device, queue, &mut encoder, [800, 600], &cam, &settings);
+        let te = std::time::Instant::now();
         let index = queue.submit([encoder.finish()]);
         let t2 = std::time::Instant::now();
         device
@@ -834,15 +836,17 @@ fn animated_frame_timing() {
             .expect("poll");
         if k >= 20 {
             upload += t1 - t0;
+            encode += te - t1;
             total += t2 - t0;
         }
     }
     let per = |d: std::time::Duration| d.as_secs_f64() * 1e6 / frames as f64;
     eprintln!(
-        "animated frame ({} tours, {} ants): set_overlays {:.1} µs, set_overlays + render + submit {:.1} µs (CPU, mean of {frames}); buffers created {}",
+        "animated frame ({} tours, {} ants): set_overlays {:.1} µs, render (encode) {:.1} µs, set_overlays + render + submit {:.1} µs (CPU, mean of {frames}); buffers created {}",
         overlays.tours.len() + overlays.dead_tours.len(),
         overlays.ants.len(),
         per(upload),
+        per(encode),
         per(total),
         scene.buffers_created()
     );
