@@ -16,6 +16,18 @@ fn harness() -> Harness<'static, IacaApp> {
         .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None))
 }
 
+/// Click "Run to end" and wait (bounded) until all 50 iterations are on the timeline.
+fn run_to_end(h: &mut Harness<'static, IacaApp>) {
+    h.get_by_label("Run to end").click();
+    h.run_steps(1);
+    let t0 = std::time::Instant::now();
+    while h.state().iterations_done() < 50 {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(h);
+    }
+}
+
 /// Let the worker finish what it was asked, then run frames until the UI is settled.
 fn settle(h: &mut Harness<'static, IacaApp>) {
     h.state_mut().sync();
@@ -692,14 +704,7 @@ fn closing_with_unsaved_changes_asks_and_cancel_keeps_the_window() {
 fn run_to_end_finishes_the_run_and_reset_starts_over() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("Run to end").click();
-    h.run_steps(1);
-    let t0 = std::time::Instant::now();
-    while h.state().iterations_done() < 50 {
-        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        settle(&mut h);
-    }
+    run_to_end(&mut h);
     settle(&mut h);
     assert!(h.query_by_label("Iteration 50 / 50").is_some());
     assert!(h.query_by_label("Play").is_some(), "stopped at the end");
@@ -1297,14 +1302,7 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
 fn a_finished_run_says_play_starts_a_new_one() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("Run to end").click();
-    h.run_steps(1);
-    let t0 = std::time::Instant::now();
-    while h.state().iterations_done() < 50 {
-        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        settle(&mut h);
-    }
+    run_to_end(&mut h);
     settle(&mut h);
     assert!(
         h.query_by_label_contains("Run finished — Play starts a new run")
@@ -1454,14 +1452,7 @@ fn length_plot_ticks(h: &Harness<'static, IacaApp>) -> (Vec<String>, Vec<String>
 fn the_tour_length_plot_has_several_tick_labels() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("Run to end").click();
-    h.run_steps(1);
-    let t0 = std::time::Instant::now();
-    while h.state().iterations_done() < 50 {
-        assert!(t0.elapsed().as_secs() < 60, "the run did not finish");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        settle(&mut h);
-    }
+    run_to_end(&mut h);
     settle(&mut h);
     let (y, x) = length_plot_ticks(&h);
     eprintln!("TICKS y {y:?} x {x:?}");
