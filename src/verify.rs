@@ -352,7 +352,20 @@ struct Rules<'a> {
     pitch_km: [f64; 2],
 }
 
-impl Rules<'_> {
+impl<'a> Rules<'a> {
+    /// The rules of `s`, from the file's values alone (not the `World`'s).
+    fn new(s: &'a Scenario) -> Self {
+        let [nx, ny] = s.space.grid;
+        Rules {
+            s,
+            t: Terrain::new(s),
+            grid: [nx, ny],
+            pitch_km: [
+                s.space.extent_km[0] / f64::from(nx),
+                s.space.extent_km[1] / f64::from(ny),
+            ],
+        }
+    }
     fn pos_km(&self, n: [i64; 2]) -> [f64; 2] {
         [
             n[0] as f64 * self.pitch_km[0],
@@ -397,15 +410,7 @@ impl Rules<'_> {
 pub fn violations(world: &World, nodes: &[[i64; 2]]) -> Vec<Violation> {
     let s = world.scenario();
     let [nx, ny] = s.space.grid;
-    let r = Rules {
-        s,
-        t: Terrain::new(s),
-        grid: [nx, ny],
-        pitch_km: [
-            s.space.extent_km[0] / f64::from(nx),
-            s.space.extent_km[1] / f64::from(ny),
-        ],
-    };
+    let r = Rules::new(s);
     let a = &s.aircraft;
     let mut out = Vec::new();
     let (Some(&first), Some(&last)) = (nodes.first(), nodes.last()) else {
@@ -577,12 +582,7 @@ pub fn check_plan(world: &World, plan: &PlanRecord) -> Vec<Violation> {
     }
     out.extend(violations(world, &plan.nodes));
     let s = world.scenario();
-    let r = Rules {
-        s,
-        t: Terrain::new(s),
-        grid: s.space.grid,
-        pitch_km: world.pitch_km(),
-    };
+    let r = Rules::new(s);
     let points: Vec<[f64; 3]> = plan
         .nodes
         .iter()

@@ -1,16 +1,10 @@
 //! `iaca check SCENARIO --plan PLAN.json` as a process, and the exact optimum's
 //! three answers (optimal, no path, unknown) in `check`, `plan` and `compare`.
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn iaca() -> Command {
-    Command::cargo_bin("iaca").expect("binary")
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{iaca, scenario};
 
 struct Run {
     code: i32,
@@ -75,16 +69,26 @@ fn every_violated_rule_is_printed_with_its_numbers() {
     let n5 = j["nodes"][5].clone();
     j["nodes"][5] = serde_json::json!([n5[0].as_i64().expect("i") + 2, n5[1]]);
     j["length_km"] = serde_json::json!(1.0);
-    let bad = write(&path, &j);
+    rejected_with(
+        &path,
+        &j,
+        &[
+            "invalid plan",
+            "leg 5 ",
+            "not grid neighbours",
+            "waypoint 5",
+            "length_km is stated as 1 km",
+        ],
+    );
+}
+
+/// Write the plan `j` to `path`; `check --plan` must exit 1 and print every needle.
+#[track_caller]
+fn rejected_with(path: &std::path::Path, j: &Value, needles: &[&str]) {
+    let bad = write(path, j);
     let r = run(&["check", &scenario("paper"), "--plan", &bad]);
     assert_eq!(r.code, 1, "{}", r.out);
-    assert!(r.out.contains("invalid plan"), "{}", r.out);
-    for needle in [
-        "leg 5 ",
-        "not grid neighbours",
-        "waypoint 5",
-        "length_km is stated as 1 km",
-    ] {
+    for needle in needles {
         assert!(r.out.contains(needle), "{needle:?} missing in\n{}", r.out);
     }
 }
@@ -101,17 +105,16 @@ fn a_revisit_a_turn_and_a_wrong_goal_are_named() {
     j["waypoints_km"] = Value::Array(Vec::new());
     j["length_km"] = Value::Null;
     j["length_3d_km"] = Value::Null;
-    let bad = write(&path, &j);
-    let r = run(&["check", &scenario("paper"), "--plan", &bad]);
-    assert_eq!(r.code, 1, "{}", r.out);
-    for needle in [
-        "revisit:",
-        "turn of 180.000°",
-        "max_turn_deg = 45°",
-        "wrong goal",
-    ] {
-        assert!(r.out.contains(needle), "{needle:?} missing in\n{}", r.out);
-    }
+    rejected_with(
+        &path,
+        &j,
+        &[
+            "revisit:",
+            "turn of 180.000°",
+            "max_turn_deg = 45°",
+            "wrong goal",
+        ],
+    );
 }
 
 #[test]

@@ -1,16 +1,10 @@
 //! The `iaca` binary as a process: `plan`, `compare`, `check`, and bad input.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-fn iaca() -> Command {
-    Command::cargo_bin("iaca").expect("binary")
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{iaca, scenario};
 
 fn json_of(args: &[&str]) -> Value {
     let out = iaca().args(args).output().expect("run");

@@ -15,30 +15,11 @@ use std::sync::Arc;
 use iaca::colony::{HeuristicKind, eta};
 use iaca::{Colony, ColonyParams, NodeId, Scenario, Variant, World};
 
+mod common;
+use common::tiny;
+
 /// Absolute tolerance of every τ comparison.
 const TOL: f64 = 1e-12;
-
-/// A 5 × 5 grid over 10 km (2 km pitch) with one peak and one wind-shear area
-/// (the helper of `tests/engine.rs`).
-fn tiny() -> Scenario {
-    let mut s = Scenario::paper();
-    s.name = "tiny".into();
-    s.space.extent_km = [10.0, 10.0];
-    s.space.grid = [5, 5];
-    s.mission.start_km = [0.0, 0.0];
-    s.mission.goal_km = [8.0, 8.0];
-    s.peaks = vec![iaca::scenario::Peak {
-        center_km: [6.0, 2.0],
-        height_km: 0.5,
-        spread_km: [3.0, 3.0],
-    }];
-    s.wind_shears = vec![iaca::scenario::WindShear {
-        center_km: [2.0, 8.0],
-        radius_km: 1.0,
-        height_km: 1.0,
-    }];
-    s
-}
 
 /// ξ ≠ ρ, bounds far away from every value a few iterations can reach, and a goal
 /// pheromone different from τ0.

@@ -9,6 +9,9 @@ use iaca::{
     Algorithm, Colony, ColonyParams, Scenario, Variant, World, optimal, plan, stats, verify,
 };
 
+mod common;
+use common::tiny;
+
 fn shipped() -> Vec<(String, Arc<World>)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let mut v: Vec<_> = std::fs::read_dir(dir)
@@ -22,26 +25,6 @@ fn shipped() -> Vec<(String, Arc<World>)> {
         .collect();
     v.sort_by(|a, b| a.0.cmp(&b.0));
     v
-}
-
-/// A 5 × 5 grid over 10 km (2 km pitch) with one peak and one wind-shear area.
-fn tiny() -> Scenario {
-    let mut s = Scenario::paper();
-    s.space.extent_km = [10.0, 10.0];
-    s.space.grid = [5, 5];
-    s.mission.start_km = [0.0, 0.0];
-    s.mission.goal_km = [8.0, 8.0];
-    s.peaks = vec![iaca::scenario::Peak {
-        center_km: [6.0, 2.0],
-        height_km: 0.5,
-        spread_km: [3.0, 3.0],
-    }];
-    s.wind_shears = vec![iaca::scenario::WindShear {
-        center_km: [2.0, 8.0],
-        radius_km: 1.0,
-        height_km: 1.0,
-    }];
-    s
 }
 
 #[test]

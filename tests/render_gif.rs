@@ -2,16 +2,10 @@
 //! (`render` exists only with the `gui` feature, the default.)
 #![cfg(feature = "gui")]
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
-fn iaca() -> Command {
-    Command::cargo_bin("iaca").expect("binary")
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{iaca, scenario};
 
 /// Run `iaca` with `args`; `false` when there is no GPU adapter (SKIPPED; a failure under CI=true).
 fn run_or_skip(args: &[&str]) -> bool {

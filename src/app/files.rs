@@ -154,42 +154,24 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                 });
             });
     }
-    let mut close_prompt = false;
     if let Some(prompt) = &mut app.path_prompt {
-        let title = if prompt.saving {
-            "Save scenario as"
+        let (title, ok) = if prompt.saving {
+            ("Save scenario as", "Save")
         } else {
-            "Open scenario"
+            ("Open scenario", "Open")
         };
-        egui::Window::new(title)
-            .collapsible(false)
-            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
-            .show(ctx, |ui| {
-                ui.label(RichText::new(format!("{}: type a path instead.", prompt.why)).weak());
-                let label = ui.label("Path");
-                let r = ui
-                    .add(egui::TextEdit::singleline(&mut prompt.text).desired_width(420.0))
-                    .labelled_by(label.id);
-                let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-                ui.horizontal(|ui| {
-                    let ok = if prompt.saving { "Save" } else { "Open" };
-                    if ui.button(ok).clicked() || enter {
-                        let path = PathBuf::from(prompt.text.trim());
-                        app.commands.push(if prompt.saving {
-                            AppCommand::SaveTo(path)
-                        } else {
-                            AppCommand::Open(path)
-                        });
-                        close_prompt = true;
-                    }
-                    if ui.button("Cancel").clicked() {
-                        close_prompt = true;
-                    }
+        match path_field_window(ctx, title, ok, &prompt.why, &mut prompt.text) {
+            PathField::Open => {}
+            PathField::Confirmed(path) => {
+                app.commands.push(if prompt.saving {
+                    AppCommand::SaveTo(path)
+                } else {
+                    AppCommand::Open(path)
                 });
-            });
-    }
-    if close_prompt {
-        app.path_prompt = None;
+                app.path_prompt = None;
+            }
+            PathField::Cancelled => app.path_prompt = None,
+        }
     }
     let mut close_error = false;
     if let Some(err) = &app.error {
@@ -227,4 +209,46 @@ pub fn pick_save_file(
         .set_file_name(file_name);
     let t = Instant::now();
     interpret(d.save_file(), t)
+}
+
+/// What the user did with a path-field window this frame.
+pub enum PathField {
+    /// Still typing.
+    Open,
+    /// Confirmed (the button or Enter) with this path.
+    Confirmed(PathBuf),
+    /// Cancelled.
+    Cancelled,
+}
+
+/// The window that asks for a path where no file dialog can be shown: `why` says
+/// why, `ok` names the confirming button (Enter confirms too).
+pub fn path_field_window(
+    ctx: &egui::Context,
+    title: &str,
+    ok: &str,
+    why: &str,
+    text: &mut String,
+) -> PathField {
+    let mut outcome = PathField::Open;
+    egui::Window::new(title)
+        .collapsible(false)
+        .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.label(RichText::new(format!("{why}: type a path instead.")).weak());
+            let label = ui.label("Path");
+            let r = ui
+                .add(egui::TextEdit::singleline(text).desired_width(420.0))
+                .labelled_by(label.id);
+            let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            ui.horizontal(|ui| {
+                if ui.button(ok).clicked() || enter {
+                    outcome = PathField::Confirmed(PathBuf::from(text.trim()));
+                }
+                if ui.button("Cancel").clicked() {
+                    outcome = PathField::Cancelled;
+                }
+            });
+        });
+    outcome
 }

@@ -260,15 +260,9 @@ pub struct Document {
     /// Increases whenever `world` is rebuilt.
     pub generation: u64,
     /// The exact optimum as far as it is known: [`OptimumState::Computing`] until the
-    /// "optimum" thread answers for this generation; the three fields below follow it.
+    /// "optimum" thread answers for this generation ([`Document::optimum`],
+    /// [`Document::optimum_km`] and [`Document::optimum_found`] read it).
     pub optimum_state: OptimumState,
-    /// The exact optimum's nodes.
-    pub optimum: Option<Vec<NodeId>>,
-    /// The exact optimum's length.
-    pub optimum_km: Option<f64>,
-    /// `Some(false)` when the exact search proved that no path exists, `None` when its
-    /// budget ran out (optimum unknown), `Some(true)` when it found the optimum.
-    pub optimum_found: Option<bool>,
     /// The scenario as last saved or opened (unsaved changes = differs from it).
     pub saved: Scenario,
     /// The text it was opened from or last saved as: saving writes over it, keeping
@@ -296,9 +290,6 @@ impl Document {
         let world = Arc::new(world);
         Self {
             optimum_state: OptimumState::Computing,
-            optimum_found: None,
-            optimum_km: None,
-            optimum: None,
             saved: scenario.clone(),
             saved_text: None,
             scenario,
@@ -324,14 +315,35 @@ impl Document {
 }
 
 impl Document {
-    /// Take the optimum's state and the fields derived from it.
+    /// Take the optimum's state.
     fn set_optimum(&mut self, state: OptimumState) {
-        (self.optimum, self.optimum_km, self.optimum_found) = match &state {
-            OptimumState::Found { nodes, km } => (Some(nodes.clone()), Some(*km), Some(true)),
-            OptimumState::NoPath => (None, None, Some(false)),
-            OptimumState::Computing | OptimumState::Unknown => (None, None, None),
-        };
         self.optimum_state = state;
+    }
+
+    /// The exact optimum's nodes, when it is known.
+    pub fn optimum(&self) -> Option<&[NodeId]> {
+        match &self.optimum_state {
+            OptimumState::Found { nodes, .. } => Some(nodes),
+            _ => None,
+        }
+    }
+
+    /// The exact optimum's length, when it is known.
+    pub fn optimum_km(&self) -> Option<f64> {
+        match self.optimum_state {
+            OptimumState::Found { km, .. } => Some(km),
+            _ => None,
+        }
+    }
+
+    /// `Some(true)` the optimum was found, `Some(false)` the search proved that no path
+    /// exists, `None` the optimum is not known (still computing, or the budget ran out).
+    pub fn optimum_found(&self) -> Option<bool> {
+        match self.optimum_state {
+            OptimumState::Found { .. } => Some(true),
+            OptimumState::NoPath => Some(false),
+            OptimumState::Computing | OptimumState::Unknown => None,
+        }
     }
 
     /// Whether the exact search for this world is still running.
@@ -1067,7 +1079,7 @@ impl IacaApp {
         {
             return;
         }
-        let mut overlays = snapshot_overlays(world, &snap, l, self.doc.optimum.as_deref());
+        let mut overlays = snapshot_overlays(world, &snap, l, self.doc.optimum());
         overlays.ants = ants;
         overlays.dead_ants = dead_ants;
         self.overlays = Arc::new(overlays);

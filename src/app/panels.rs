@@ -630,7 +630,7 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
     if app.doc.optimum_computing() {
         ui.add(egui::Spinner::new().size(12.0));
     }
-    match (&snap.best, app.doc.optimum_km) {
+    match (&snap.best, app.doc.optimum_km()) {
         (best, _) if app.doc.optimum_computing() => {
             parts.push(match best {
                 Some(b) => RichText::new(format!("Best {:.2} km", b.length_km))
@@ -653,14 +653,14 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
         }
         (Some(b), None) => {
             parts.push(RichText::new(format!("Best {:.2} km", b.length_km)).strong());
-            if app.doc.optimum_found.is_none() {
+            if app.doc.optimum_found().is_none() {
                 parts.push(RichText::new(
                     "optimum unknown (exact search budget ran out)",
                 ));
             }
         }
         (None, Some(o)) => parts.push(RichText::new(format!("No path yet · optimum {o:.2} km"))),
-        (None, None) if app.doc.optimum_found.is_none() => parts.push(RichText::new(
+        (None, None) if app.doc.optimum_found().is_none() => parts.push(RichText::new(
             "No path yet · optimum unknown (exact search budget ran out)",
         )),
         (None, None) => parts.push(
@@ -814,7 +814,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                 ("best so far", palette::BEST),
                 ("mean of iteration", palette::MEAN),
             ];
-            if app.doc.optimum_km.is_some() {
+            if app.doc.optimum_km().is_some() {
                 entries.push(("exact optimum", palette::OPTIMUM));
             }
             legend_row(ui, &entries);
@@ -831,7 +831,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     .include_x(0.0)
                     .include_x(total)
                     .allow_scroll(false);
-                if let Some(o) = app.doc.optimum_km {
+                if let Some(o) = app.doc.optimum_km() {
                     plot = plot.include_y(o);
                 }
                 let shown_plot = plot.show(ui, |p| {
@@ -851,7 +851,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                             .color(palette::BEST)
                             .width(2.5),
                     );
-                    if let Some(o) = app.doc.optimum_km {
+                    if let Some(o) = app.doc.optimum_km() {
                         p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
                     }
                     if app.shown.is_some() {

@@ -84,16 +84,16 @@ pub fn best_text(app: &IacaApp) -> String {
         .and_then(|s| s.best.as_ref())
         .map(|b| b.length_km);
     let computing = app.doc.optimum_computing();
-    match (best, app.doc.optimum_km) {
+    match (best, app.doc.optimum_km()) {
         (Some(b), Some(o)) => format!("Best {b:.2} km · gap {:+.1} %", (b - o) / o * 100.0),
         (Some(b), None) if computing => format!("Best {b:.2} km · optimum: computing…"),
         (None, None) if computing => "No path yet · optimum: computing…".to_owned(),
-        (Some(b), None) if app.doc.optimum_found.is_none() => {
+        (Some(b), None) if app.doc.optimum_found().is_none() => {
             format!("Best {b:.2} km · optimum unknown")
         }
         (Some(b), None) => format!("Best {b:.2} km"),
         (None, Some(o)) => format!("No path yet · optimum {o:.2} km"),
-        (None, None) if app.doc.optimum_found.is_none() => {
+        (None, None) if app.doc.optimum_found().is_none() => {
             "No path yet · optimum unknown".to_owned()
         }
         (None, None) => "No feasible path exists".to_owned(),

@@ -228,7 +228,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
     }
     let world = app.doc.world.clone();
     let layers = app.state.layers;
-    let optimum = app.doc.optimum.clone();
+    let optimum = app.doc.optimum().map(<[iaca::NodeId]>::to_vec);
     let camera = camera_for(app, GIF_SIZE);
     let settings = settings_of(app);
     let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
@@ -392,45 +392,23 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
             app.commands.push(AppCommand::Record(RecordCommand::Cancel));
         }
     }
-    let mut close = false;
     if let Some(prompt) = &mut app.record.prompt {
-        let title = if prompt.png.is_some() {
-            "Export image"
+        let (title, ok) = if prompt.png.is_some() {
+            ("Export image", "Export")
         } else {
-            "Record GIF"
+            ("Record GIF", "Record")
         };
-        egui::Window::new(title)
-            .collapsible(false)
-            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
-            .show(ctx, |ui| {
-                ui.label(RichText::new(format!("{}: type a path instead.", prompt.why)).weak());
-                let label = ui.label("Path");
-                let r = ui
-                    .add(egui::TextEdit::singleline(&mut prompt.text).desired_width(420.0))
-                    .labelled_by(label.id);
-                let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-                ui.horizontal(|ui| {
-                    let ok = if prompt.png.is_some() {
-                        "Export"
-                    } else {
-                        "Record"
-                    };
-                    if ui.button(ok).clicked() || enter {
-                        let path = PathBuf::from(prompt.text.trim());
-                        app.commands.push(AppCommand::Record(match prompt.png {
-                            Some(size) => RecordCommand::ExportTo(path, size),
-                            None => RecordCommand::RecordTo(path),
-                        }));
-                        close = true;
-                    }
-                    if ui.button("Cancel").clicked() {
-                        close = true;
-                    }
-                });
-            });
-    }
-    if close {
-        app.record.prompt = None;
+        match files::path_field_window(ctx, title, ok, &prompt.why, &mut prompt.text) {
+            files::PathField::Open => {}
+            files::PathField::Confirmed(path) => {
+                app.commands.push(AppCommand::Record(match prompt.png {
+                    Some(size) => RecordCommand::ExportTo(path, size),
+                    None => RecordCommand::RecordTo(path),
+                }));
+                app.record.prompt = None;
+            }
+            files::PathField::Cancelled => app.record.prompt = None,
+        }
     }
     let mut close = false;
     if let Some(fields) = &mut app.record.export {

@@ -729,17 +729,18 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
         h.query_by_label_contains("No path yet · optimum 110.71 km")
             .is_some()
     );
-    let doc = &mut h.state_mut().doc;
-    doc.optimum = None;
-    doc.optimum_km = None;
-    doc.optimum_found = None;
+    h.state_mut()
+        .doc
+        .set_optimum(super::loader::OptimumState::Unknown);
     h.run_steps(2);
     assert!(
         h.query_by_label_contains("optimum unknown (exact search budget ran out)")
             .is_some(),
         "unknown optimum not shown"
     );
-    h.state_mut().doc.optimum_found = Some(false);
+    h.state_mut()
+        .doc
+        .set_optimum(super::loader::OptimumState::NoPath);
     h.run_steps(2);
     assert!(
         h.query_by_label_contains("No feasible path exists (exact search)")
@@ -2359,7 +2360,7 @@ fn frames_keep_coming_while_the_optimum_computes() {
     let expected = iaca::optimal::shortest_path(&h.state().doc.world);
     let got = &h.state().doc;
     assert_eq!(got.optimum_state, super::OptimumState::of(&expected));
-    assert_eq!(got.optimum_km, expected.length_km());
+    assert_eq!(got.optimum_km(), expected.length_km());
     h.run_steps(1);
     let o = expected.length_km().expect("the paper scenario has a path");
     assert!(
@@ -2398,7 +2399,7 @@ fn an_outdated_optimum_is_dropped() {
     assert!(!doc.optimum_computing());
     let expected = iaca::optimal::shortest_path(&doc.world);
     assert_eq!(doc.optimum_state, super::OptimumState::of(&expected));
-    assert_eq!(doc.optimum_km, expected.length_km());
+    assert_eq!(doc.optimum_km(), expected.length_km());
 }
 
 /// The jobs hand back only the generation asked for: a late answer for an older world is dropped.

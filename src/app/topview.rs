@@ -235,7 +235,7 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             }
         }
         if app.state.layers.optimum
-            && let Some(o) = &app.doc.optimum
+            && let Some(o) = app.doc.optimum()
         {
             painter.extend(Shape::dashed_line(
                 &line(o),
