@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use egui::{Align2, RichText};
 use iaca::Scenario;
 
-use super::{AppCommand, IacaApp, UnsavedChoice};
+use super::{AppCommand, CommandSink, IacaApp, UnsavedChoice};
 
 /// What a dialog gave.
 pub enum Picked {
@@ -125,8 +125,8 @@ impl PathPrompt {
     }
 }
 
-/// The modal windows: unsaved changes, path field, file error.
-pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
+/// The modal windows: unsaved changes, path field, file error (and the recorder's).
+pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     if app.pending.is_some() {
         egui::Window::new("Unsaved changes")
             .collapsible(false)
@@ -141,39 +141,41 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                 ui.add_space(6.0);
                 ui.horizontal(|ui| {
                     if ui.button("Save").clicked() {
-                        app.commands.push(AppCommand::Unsaved(UnsavedChoice::Save));
+                        sink.push(AppCommand::Unsaved(UnsavedChoice::Save));
                     }
                     if ui.button("Discard").clicked() {
-                        app.commands
-                            .push(AppCommand::Unsaved(UnsavedChoice::Discard));
+                        sink.push(AppCommand::Unsaved(UnsavedChoice::Discard));
                     }
                     if ui.button("Cancel").clicked() {
-                        app.commands
-                            .push(AppCommand::Unsaved(UnsavedChoice::Cancel));
+                        sink.push(AppCommand::Unsaved(UnsavedChoice::Cancel));
                     }
                 });
             });
     }
-    if let Some(prompt) = &mut app.path_prompt {
+    if let Some(prompt) = &app.path_prompt {
         let (title, ok) = if prompt.saving {
             ("Save scenario as", "Save")
         } else {
             ("Open scenario", "Open")
         };
-        match path_field_window(ctx, title, ok, &prompt.why, &mut prompt.text) {
-            PathField::Open => {}
+        let mut text = prompt.text.clone();
+        match path_field_window(ctx, title, ok, &prompt.why, &mut text) {
+            PathField::Open => {
+                if text != prompt.text {
+                    sink.push(AppCommand::PathPromptText(text));
+                }
+            }
             PathField::Confirmed(path) => {
-                app.commands.push(if prompt.saving {
+                sink.push(AppCommand::ClosePathPrompt);
+                sink.push(if prompt.saving {
                     AppCommand::SaveTo(path)
                 } else {
                     AppCommand::Open(path)
                 });
-                app.path_prompt = None;
             }
-            PathField::Cancelled => app.path_prompt = None,
+            PathField::Cancelled => sink.push(AppCommand::ClosePathPrompt),
         }
     }
-    let mut close_error = false;
     if let Some(err) = &app.error {
         egui::Window::new("Problem with the file")
             .collapsible(false)
@@ -181,14 +183,11 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
             .show(ctx, |ui| {
                 ui.label(RichText::new(err.as_str()).monospace());
                 if ui.button("OK").clicked() {
-                    close_error = true;
+                    sink.push(AppCommand::DismissError);
                 }
             });
     }
-    if close_error {
-        app.error = None;
-    }
-    super::record::windows(app, ctx);
+    super::record::windows_ui(app, sink, ctx);
 }
 
 /// Ask where to save a file that is not a scenario (a GIF, a PNG): `title`, one filter

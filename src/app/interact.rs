@@ -1,12 +1,16 @@
 //! Mouse editing shared by the top view and the 3D view: both turn the pointer
 //! into a ground point (km) and hand it here. Picking, dragging (a whole drag is
 //! one undo step), resize handles, the wheel, adding and deleting.
+//!
+//! Nothing here writes the app: input becomes commands in a [`CommandSink`], and the
+//! view's [`PointerEdit`] (a copy of the edit state for this frame) follows them, so that
+//! later input in the same frame sees the grab or selection it made.
 
 use egui::{PointerButton, Response, Ui};
 use iaca::scenario::{Peak, WindShear};
 
 use super::edit::{Edit, Selection};
-use super::{AppCommand, IacaApp, Tool};
+use super::{AppCommand, CommandSink, EditState, IacaApp, Tool};
 
 /// What a drag under way changes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +33,42 @@ pub struct Drag {
     pub kind: DragKind,
 }
 
+/// A view's working copy of the edit state for one frame: what its input changed is
+/// pushed as commands and kept here too, until the handlers apply them after the views.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointerEdit {
+    /// The selected object.
+    pub selection: Option<Selection>,
+    /// The object drag under way.
+    pub drag: Option<Drag>,
+    /// The editing tool.
+    pub tool: Tool,
+}
+
+impl PointerEdit {
+    /// The edit state as the frame began.
+    pub fn of(edit: &EditState) -> Self {
+        Self {
+            selection: edit.selection,
+            drag: edit.drag,
+            tool: edit.tool,
+        }
+    }
+
+    /// Grab an object: it is selected and dragged.
+    fn grab(&mut self, sink: &mut CommandSink, drag: Drag) {
+        self.selection = Some(drag.selection);
+        self.drag = Some(drag);
+        sink.push(AppCommand::Grab(drag));
+    }
+
+    /// Let the object go.
+    fn release(&mut self, sink: &mut CommandSink) {
+        self.drag = None;
+        sink.push(AppCommand::Release);
+    }
+}
+
 /// Wheel edits on one object closer together than this (s) are one gesture.
 pub const WHEEL_GESTURE_S: f64 = 0.6;
 
@@ -47,23 +87,23 @@ fn wheel_gesture_id() -> egui::Id {
 
 /// End the wheel gesture under way, if any: its edits become one undo step. The
 /// step is closed before anything else asked for this frame.
-fn end_wheel_gesture(app: &mut IacaApp, ui: &Ui) {
+fn end_wheel_gesture(sink: &mut CommandSink, ui: &Ui) {
     let open = ui.data_mut(|d| {
         let g = d.get_temp::<WheelGesture>(wheel_gesture_id());
         d.remove::<WheelGesture>(wheel_gesture_id());
         g
     });
     if open.is_some() {
-        app.commands.insert(0, AppCommand::EndDrag);
+        sink.push_first(AppCommand::EndDrag);
     }
 }
 
 /// A wheel edit on `sel` at `now_s`: open a gesture (one undo step) or go on with it.
-fn wheel_gesture_edit(app: &mut IacaApp, ui: &Ui, sel: Selection, now_s: f64) {
+fn wheel_gesture_edit(sink: &mut CommandSink, ui: &Ui, sel: Selection, now_s: f64) {
     let open = ui.data(|d| d.get_temp::<WheelGesture>(wheel_gesture_id()));
     if open.is_none_or(|g| g.selection != sel) {
-        end_wheel_gesture(app, ui);
-        app.commands.push(AppCommand::BeginDrag);
+        end_wheel_gesture(sink, ui);
+        sink.push(AppCommand::BeginDrag);
     }
     ui.data_mut(|d| {
         d.insert_temp(
@@ -140,19 +180,26 @@ pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
 /// Start moving `sel` by a drag that went down over ground point `g` (km; `None`: the
 /// pointer is over no ground, the object's centre stands in): selects it and opens one
 /// undo step.
-pub fn begin_move(app: &mut IacaApp, sel: Selection, g: Option<[f64; 2]>) {
+pub fn begin_move(
+    app: &IacaApp,
+    edit: &mut PointerEdit,
+    sink: &mut CommandSink,
+    sel: Selection,
+    g: Option<[f64; 2]>,
+) {
     let Some(c) = center_km(app, sel) else {
         return;
     };
     let g = g.unwrap_or(c);
-    app.selection = Some(sel);
-    app.drag = Some(Drag {
-        selection: sel,
-        kind: DragKind::Move {
-            offset_km: [c[0] - g[0], c[1] - g[1]],
+    edit.grab(
+        sink,
+        Drag {
+            selection: sel,
+            kind: DragKind::Move {
+                offset_km: [c[0] - g[0], c[1] - g[1]],
+            },
         },
-    });
-    app.commands.push(AppCommand::BeginDrag);
+    );
 }
 
 /// Size factor of one wheel notch over the selected object.
@@ -251,11 +298,14 @@ pub fn hit_test(app: &IacaApp, p: [f64; 2], tol_km: f64) -> Option<Selection> {
         .map(|(i, _)| Selection::WindShear(i))
 }
 
-/// Handle pointer input on a view. `ground_at` maps a screen position to the ground
-/// point under it (km), `tol_km` is the pick tolerance. Returns whether the input was
-/// an edit (so that a 3D view does not also orbit).
+/// Handle pointer input on a view: commands into `sink`, and `edit` kept in step with
+/// them. `ground_at` maps a screen position to the ground point under it (km), `tol_km`
+/// is the pick tolerance. Returns whether the input was an edit (so that a 3D view does
+/// not also orbit).
 pub fn edit_input(
-    app: &mut IacaApp,
+    app: &IacaApp,
+    edit: &mut PointerEdit,
+    sink: &mut CommandSink,
     ui: &Ui,
     resp: &Response,
     ground_at: &dyn Fn(egui::Pos2) -> Option<[f64; 2]>,
@@ -263,7 +313,7 @@ pub fn edit_input(
 ) -> bool {
     let mut consumed = false;
     let modifiers = ui.input(|i| i.modifiers);
-    let active = resp.hovered() || resp.dragged() || app.drag.is_some();
+    let active = resp.hovered() || resp.dragged() || edit.drag.is_some();
     let ground = ui
         .input(|i| i.pointer.latest_pos())
         .filter(|_| active)
@@ -277,21 +327,21 @@ pub fn edit_input(
                     .iter()
                     .any(|e| matches!(e, egui::Event::Key { pressed: true, .. }))
         });
-        if other || now_s - g.last_s > WHEEL_GESTURE_S || app.selection != Some(g.selection) {
-            end_wheel_gesture(app, ui);
+        if other || now_s - g.last_s > WHEEL_GESTURE_S || edit.selection != Some(g.selection) {
+            end_wheel_gesture(sink, ui);
         }
     }
     // Drag start: a handle of the selection, else an object, picked where the button went
     // down (egui reports a drag only once the pointer has moved a little).
     // (A view may have started a drag already, from its own grab handles.)
     if resp.drag_started_by(PointerButton::Primary)
-        && app.drag.is_none()
+        && edit.drag.is_none()
         && let Some(g) = ui
             .input(|i| i.pointer.press_origin())
             .and_then(ground_at)
             .or(ground)
     {
-        let on_handle = app
+        let on_handle = edit
             .selection
             .and_then(|sel| handle_km(app, sel).map(|h| (sel, h)))
             .filter(|(_, h)| (g[0] - h[0]).hypot(g[1] - h[1]) <= tol_km * 1.2);
@@ -312,18 +362,16 @@ pub fn edit_input(
             })
         };
         if let Some(d) = drag {
-            app.selection = Some(d.selection);
-            app.drag = Some(d);
-            app.commands.push(AppCommand::BeginDrag);
+            edit.grab(sink, d);
             consumed = true;
         }
     }
-    if let Some(d) = app.drag {
+    if let Some(d) = edit.drag {
         consumed = true;
         if resp.dragged_by(PointerButton::Primary)
             && let Some(g) = ground
         {
-            let edit = match d.kind {
+            let change = match d.kind {
                 DragKind::Move { offset_km } => {
                     let mut target = [tidy(g[0] + offset_km[0]), tidy(g[1] + offset_km[1])];
                     if matches!(d.selection, Selection::Start | Selection::Goal) {
@@ -345,13 +393,12 @@ pub fn edit_input(
                         .and_then(|old| scaled(app, d.selection, new / old, Some(new)))
                 }
             };
-            if let Some(e) = edit {
-                app.commands.push(AppCommand::Edit(e));
+            if let Some(e) = change {
+                sink.push(AppCommand::Edit(e));
             }
         }
         if resp.drag_stopped() || !ui.input(|i| i.pointer.primary_down()) {
-            app.drag = None;
-            app.commands.push(AppCommand::EndDrag);
+            edit.release(sink);
         }
     }
     // Clicks: add with a tool or a modifier, else select. The second click of a
@@ -361,28 +408,27 @@ pub fn edit_input(
         && let Some(g) = ground
     {
         let p = [tidy(g[0]), tidy(g[1])];
-        let add_peak = app.tool == Tool::AddPeak || modifiers.command;
-        let add_shear = app.tool == Tool::AddWindShear || modifiers.alt;
+        let add_peak = edit.tool == Tool::AddPeak || modifiers.command;
+        let add_shear = edit.tool == Tool::AddWindShear || modifiers.alt;
         // An add tool places one object, then it is back to Select; Shift keeps it.
-        if (add_peak || add_shear) && app.tool != Tool::Select && !modifiers.shift {
-            app.tool = Tool::Select;
+        if (add_peak || add_shear) && edit.tool != Tool::Select && !modifiers.shift {
+            edit.tool = Tool::Select;
+            sink.push(AppCommand::SetTool(Tool::Select));
         }
         if add_peak {
-            app.commands.push(AppCommand::Edit(Edit::AddPeak(Peak {
+            sink.push(AppCommand::Edit(Edit::AddPeak(Peak {
                 center_km: p,
                 height_km: 2.5,
                 spread_km: [6.0, 6.0],
             })));
         } else if add_shear {
-            app.commands
-                .push(AppCommand::Edit(Edit::AddWindShear(WindShear {
-                    center_km: p,
-                    radius_km: 4.0,
-                    height_km: 3.0,
-                })));
+            sink.push(AppCommand::Edit(Edit::AddWindShear(WindShear {
+                center_km: p,
+                radius_km: 4.0,
+                height_km: 3.0,
+            })));
         } else {
-            app.commands
-                .push(AppCommand::Select(hit_test(app, g, tol_km)));
+            sink.push(AppCommand::Select(hit_test(app, g, tol_km)));
         }
         consumed = true;
     }
@@ -390,12 +436,12 @@ pub fn edit_input(
     // anything else the wheel is left to the view (the 3D view zooms).
     if resp.hovered()
         && let Some(g) = ground
-        && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = app.selection
+        && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection
         && is_over(app, sel, g, tol_km)
     {
         // egui turns Shift+wheel into horizontal scrolling: read the raw notches.
         let (notches, mods) = wheel_notches(ui);
-        let edit = if notches == 0.0 {
+        let change = if notches == 0.0 {
             None
         } else if mods.shift {
             let h = match sel {
@@ -416,32 +462,38 @@ pub fn edit_input(
                 None,
             )
         };
-        if let Some(e) = edit {
-            wheel_gesture_edit(app, ui, sel, now_s);
-            app.commands.push(AppCommand::Edit(e));
+        if let Some(e) = change {
+            wheel_gesture_edit(sink, ui, sel, now_s);
+            sink.push(AppCommand::Edit(e));
             consumed = true;
         }
     }
     // Context menu at the right-click point.
+    let mut context_km = app.edit.context_km;
     if resp.secondary_clicked() {
-        app.context_km = ground;
-        if let Some(g) = ground {
-            app.selection = hit_test(app, g, tol_km);
+        context_km = ground;
+        let selection = ground.and_then(|g| hit_test(app, g, tol_km));
+        if ground.is_some() {
+            edit.selection = selection;
         }
+        sink.push(AppCommand::ContextMenu {
+            at_km: ground,
+            selection,
+        });
     }
     resp.context_menu(|ui| {
-        let Some(p) = app.context_km.map(|g| [tidy(g[0]), tidy(g[1])]) else {
+        let Some(p) = context_km.map(|g| [tidy(g[0]), tidy(g[1])]) else {
             return;
         };
         ui.label(format!("({:.1}, {:.1}) km", p[0], p[1]));
-        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = app.selection
+        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection
             && ui.button(format!("Delete {}", sel.name())).clicked()
         {
-            app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+            sink.push(AppCommand::Edit(Edit::Delete(sel)));
             ui.close();
         }
         if ui.button("Add a peak here").clicked() {
-            app.commands.push(AppCommand::Edit(Edit::AddPeak(Peak {
+            sink.push(AppCommand::Edit(Edit::AddPeak(Peak {
                 center_km: p,
                 height_km: 2.5,
                 spread_km: [6.0, 6.0],
@@ -449,12 +501,11 @@ pub fn edit_input(
             ui.close();
         }
         if ui.button("Add a wind-shear area here").clicked() {
-            app.commands
-                .push(AppCommand::Edit(Edit::AddWindShear(WindShear {
-                    center_km: p,
-                    radius_km: 4.0,
-                    height_km: 3.0,
-                })));
+            sink.push(AppCommand::Edit(Edit::AddWindShear(WindShear {
+                center_km: p,
+                radius_km: 4.0,
+                height_km: 3.0,
+            })));
             ui.close();
         }
     });

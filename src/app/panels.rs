@@ -1,5 +1,7 @@
 //! Panels: menu bar, run controls and parameter sliders (left), plots (right),
-//! timeline and status line (bottom). They read the app and push commands.
+//! timeline and status line (bottom). They read the app (`&IacaApp`) and push
+//! commands into a `&mut CommandSink`; a widget that needs a `&mut` value gets a local
+//! copy, and a change becomes a command.
 
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
@@ -9,7 +11,8 @@ use iaca::{ColonyParams, ParamChange};
 use super::edit::{Edit, Selection};
 use super::interact;
 use super::{
-    AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, Topic, ViewMode,
+    AlgorithmChoice, AppCommand, BUNDLED, CommandSink, IacaApp, Message, MessageKind, Pheromone,
+    Shown, Speed, Tool, Topic, ViewMode,
 };
 
 /// Colours shared by the panels and the top view.
@@ -60,7 +63,7 @@ fn heading(ui: &mut Ui, text: &str) {
 }
 
 /// The menu bar: File (open, bundled scenarios, recent), View.
-pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
+pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
@@ -69,7 +72,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                         .add(egui::Button::new(label).shortcut_text(shortcut))
                         .clicked()
                     {
-                        app.commands.push(cmd);
+                        sink.push(cmd);
                         ui.close();
                     }
                 };
@@ -94,7 +97,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 ui.menu_button("Bundled scenarios", |ui| {
                     for (name, _) in BUNDLED {
                         if ui.button(name).clicked() {
-                            app.commands.push(AppCommand::OpenBundled(name));
+                            sink.push(AppCommand::OpenBundled(name));
                             ui.close();
                         }
                     }
@@ -103,7 +106,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                     ui.menu_button("Recent", |ui| {
                         for p in app.state.recent_files.clone() {
                             if ui.button(p.display().to_string()).clicked() {
-                                app.commands.push(AppCommand::Open(p));
+                                sink.push(AppCommand::Open(p));
                                 ui.close();
                             }
                         }
@@ -111,25 +114,25 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 });
                 ui.separator();
                 if ui.button("Quit").clicked() {
-                    app.commands.push(AppCommand::Quit);
+                    sink.push(AppCommand::Quit);
                     ui.close();
                 }
             });
             ui.menu_button("Edit", |ui| {
-                let undo = egui::Button::new(format!("Undo ({})", app.undo.undo_len()))
+                let undo = egui::Button::new(format!("Undo ({})", app.edit.undo.undo_len()))
                     .shortcut_text("Ctrl+Z");
-                if ui.add_enabled(app.undo.undo_len() > 0, undo).clicked() {
-                    app.commands.push(AppCommand::Undo);
+                if ui.add_enabled(app.edit.undo.undo_len() > 0, undo).clicked() {
+                    sink.push(AppCommand::Undo);
                     ui.close();
                 }
-                let redo = egui::Button::new(format!("Redo ({})", app.undo.redo_len()))
+                let redo = egui::Button::new(format!("Redo ({})", app.edit.undo.redo_len()))
                     .shortcut_text("Ctrl+Shift+Z");
-                if ui.add_enabled(app.undo.redo_len() > 0, redo).clicked() {
-                    app.commands.push(AppCommand::Redo);
+                if ui.add_enabled(app.edit.undo.redo_len() > 0, redo).clicked() {
+                    sink.push(AppCommand::Redo);
                     ui.close();
                 }
                 let deletable = matches!(
-                    app.selection,
+                    app.edit.selection,
                     Some(Selection::Peak(_) | Selection::WindShear(_))
                 );
                 if ui
@@ -138,21 +141,28 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                         egui::Button::new("Delete selection").shortcut_text("Del"),
                     )
                     .clicked()
-                    && let Some(sel) = app.selection
+                    && let Some(sel) = app.edit.selection
                 {
-                    app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+                    sink.push(AppCommand::Edit(Edit::Delete(sel)));
                     ui.close();
                 }
             });
             ui.menu_button("View", |ui| {
-                ui.radio_value(&mut app.state.view_mode, ViewMode::ThreeD, "3D view");
-                ui.radio_value(&mut app.state.view_mode, ViewMode::Top, "Top view");
-                ui.radio_value(&mut app.state.view_mode, ViewMode::Split, "3D + top view");
+                let mut mode = app.state.view_mode;
+                ui.radio_value(&mut mode, ViewMode::ThreeD, "3D view");
+                ui.radio_value(&mut mode, ViewMode::Top, "Top view");
+                ui.radio_value(&mut mode, ViewMode::Split, "3D + top view");
+                if mode != app.state.view_mode {
+                    sink.push(AppCommand::SetViewMode(mode));
+                }
                 ui.separator();
-                ui.checkbox(&mut app.state.show_plots, "Plots panel");
+                let mut plots = app.state.show_plots;
+                if ui.checkbox(&mut plots, "Plots panel").changed() {
+                    sink.push(AppCommand::SetPlotsPanel(Shown::from_open(plots)));
+                }
                 ui.separator();
                 if ui.button("Presentation mode (F11)").clicked() {
-                    app.commands.push(AppCommand::Presentation(true));
+                    sink.push(AppCommand::Presentation(true));
                     ui.close();
                 }
             });
@@ -163,12 +173,16 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 ui.label(RichText::new(p.display().to_string()).weak());
             }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let mut shown = app.state.view_mode;
                 for (mode, label) in [
                     (ViewMode::Top, "Top"),
                     (ViewMode::Split, "Split"),
                     (ViewMode::ThreeD, "3D"),
                 ] {
-                    ui.selectable_value(&mut app.state.view_mode, mode, label);
+                    ui.selectable_value(&mut shown, mode, label);
+                }
+                if shown != app.state.view_mode {
+                    sink.push(AppCommand::SetViewMode(shown));
                 }
             });
         });
@@ -176,28 +190,28 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
 }
 
 /// Left panel: run controls, parameters, layers.
-pub fn controls(app: &mut IacaApp, ui: &mut Ui) {
+pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::left("controls")
         .exact_size(372.0)
         .resizable(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                scenario_ui(app, ui);
+                scenario_ui(app, sink, ui);
                 ui.separator();
-                run_controls(app, ui);
+                run_controls(app, sink, ui);
                 ui.separator();
-                params_ui(app, ui);
+                params_ui(app, sink, ui);
                 ui.separator();
-                layers_ui(app, ui);
+                layers_ui(app, sink, ui);
                 ui.separator();
-                help_ui(app, ui);
+                help_ui(app, sink, ui);
             });
         });
 }
 
-fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
+fn run_controls(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading(ui, "Colony");
-    let total = app.engine_params.iterations;
+    let total = app.engine_params().iterations;
     let done = app.iterations_done();
     ui.label(
         RichText::new(format!("Iteration {done} / {total}"))
@@ -206,44 +220,44 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
     );
     ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
     ui.horizontal(|ui| {
-        if app.playing {
+        if app.run.playing {
             if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
-                app.commands.push(AppCommand::Pause);
+                sink.push(AppCommand::Pause);
             }
         } else if ui
             .button("Play")
-            .on_hover_text(if app.finished {
+            .on_hover_text(if app.run.finished {
                 "The run has finished: start a new run and play it (Space)"
             } else {
                 "Run the colony iteration by iteration (Space)"
             })
             .clicked()
         {
-            app.commands.push(AppCommand::Play);
+            sink.push(AppCommand::Play);
         }
         if ui
-            .add_enabled(!app.finished, egui::Button::new("Step"))
+            .add_enabled(!app.run.finished, egui::Button::new("Step"))
             .on_hover_text("One iteration")
             .clicked()
         {
-            app.commands.push(AppCommand::Step);
+            sink.push(AppCommand::Step);
         }
         if ui
-            .add_enabled(!app.finished, egui::Button::new("Run to end"))
+            .add_enabled(!app.run.finished, egui::Button::new("Run to end"))
             .clicked()
         {
-            app.commands.push(AppCommand::RunToEnd);
+            sink.push(AppCommand::RunToEnd);
         }
         if ui
             .button("Reset")
             .on_hover_text("Start a new run (same seed)")
             .clicked()
         {
-            app.commands.push(AppCommand::Reset);
+            sink.push(AppCommand::Reset);
         }
     });
     if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
-        app.commands.push(if app.playing {
+        sink.push(if app.run.playing {
             AppCommand::Pause
         } else {
             AppCommand::Play
@@ -255,17 +269,22 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
         .show(ui, |ui| {
             let label = ui.label("Speed");
             ui.horizontal(|ui| {
+                let (mut ips, mut max) = (app.state.speed_ips, app.state.max_speed);
                 let r = ui
                     .add_enabled(
-                        !app.state.max_speed,
-                        egui::Slider::new(&mut app.state.speed_ips, 0.5..=30.0)
+                        !max,
+                        egui::Slider::new(&mut ips, 0.5..=30.0)
                             .logarithmic(true)
                             .suffix(" it/s"),
                     )
                     .labelled_by(label.id);
-                let m = ui.checkbox(&mut app.state.max_speed, "max");
+                let m = ui.checkbox(&mut max, "max");
                 if r.changed() || m.changed() {
-                    app.commands.push(AppCommand::SetSpeed);
+                    sink.push(AppCommand::SetSpeed(if max {
+                        Speed::Max { kept_ips: ips }
+                    } else {
+                        Speed::IterationsPerSecond(ips)
+                    }));
                 }
             });
             ui.end_row();
@@ -280,7 +299,7 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
                 });
             let _ = combo.response.labelled_by(label.id);
             if alg != app.state.algorithm {
-                app.commands.push(AppCommand::SetAlgorithm(alg));
+                sink.push(AppCommand::SetAlgorithm(alg));
             }
             ui.end_row();
             let label = ui.label("Seed");
@@ -291,7 +310,7 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
             if r.on_hover_text("Changing the seed restarts the run")
                 .changed()
             {
-                app.commands.push(AppCommand::SetSeed(seed));
+                sink.push(AppCommand::SetSeed(seed));
             }
             ui.end_row();
         });
@@ -441,7 +460,7 @@ fn param_row(
     changed
 }
 
-fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
+fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading(ui, "Parameters");
     let alg = app.state.algorithm;
     let mut invalid = None;
@@ -483,24 +502,23 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
                 });
         });
     if let Some(m) = invalid {
-        app.commands
-            .push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
+        sink.push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
     }
     if changed {
         match p.validate() {
-            Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),
-            Err(e) => app.commands.push(AppCommand::Tell(Message::new(
+            Ok(()) => sink.push(AppCommand::SetParams(Box::new(p))),
+            Err(e) => sink.push(AppCommand::Tell(Message::new(
                 MessageKind::Error,
                 e.0.to_string(),
             ))),
         }
     }
-    match app.last_change {
+    match app.run.last_change {
         ParamChange::NeedsRestart => {
             ui.horizontal(|ui| {
                 ui.colored_label(palette::MEAN, "τ0 / τ goal apply from the next reset.");
                 if ui.small_button("Reset now").clicked() {
-                    app.commands.push(AppCommand::Reset);
+                    sink.push(AppCommand::Reset);
                 }
             });
         }
@@ -515,9 +533,10 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     }
 }
 
-fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
+fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading(ui, "View");
-    let l = &mut app.state.layers;
+    let mut layers = app.state.layers;
+    let l = &mut layers;
     egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
         ui.checkbox(&mut l.heatmap, "Pheromone heatmap");
         ui.checkbox(&mut l.tours, "Ant tours");
@@ -531,17 +550,26 @@ fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
         ui.checkbox(&mut l.animate_ants, "Animate ants");
         ui.end_row();
     });
+    if layers != app.state.layers {
+        sink.push(AppCommand::SetLayers(layers));
+    }
     ui.horizontal(|ui| {
         let label = ui.label("Vertical exaggeration");
-        ui.add(egui::Slider::new(&mut app.state.exaggeration, 1.0..=20.0).suffix("×"))
-            .labelled_by(label.id);
+        let mut x = app.state.exaggeration;
+        if ui
+            .add(egui::Slider::new(&mut x, 1.0..=20.0).suffix("×"))
+            .labelled_by(label.id)
+            .changed()
+        {
+            sink.push(AppCommand::SetExaggeration(x));
+        }
     });
     ui.horizontal(|ui| {
         if ui.button("Top-down").clicked() {
-            app.commands.push(AppCommand::CameraTopDown);
+            sink.push(AppCommand::CameraTopDown);
         }
         if ui.button("Reset view").clicked() {
-            app.commands.push(AppCommand::CameraReset);
+            sink.push(AppCommand::CameraReset);
         }
     });
     ui.label(
@@ -552,17 +580,17 @@ fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
 }
 
 /// Bottom bar: timeline slider and status line.
-pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
+pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::bottom("status").show(ui, |ui| {
         ui.add_space(4.0);
         ui.horizontal(|ui| {
             let label = ui.label("Timeline");
-            let last = app.history.len().saturating_sub(1);
-            let mut k = app.shown.unwrap_or(last);
+            let last = app.run.history.len().saturating_sub(1);
+            let mut k = app.run.shown.unwrap_or(last);
             // The slider takes what is left once its value and "Latest" have their room.
             let gap = ui.spacing().item_spacing.x;
             let value = value_width(ui, &format!("iteration {}", last.max(1)));
-            let latest = if app.shown.is_some() {
+            let latest = if app.run.shown.is_some() {
                 button_width(ui, "Latest", &egui::TextStyle::Button) + gap
             } else {
                 0.0
@@ -576,21 +604,20 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
                 )
                 .labelled_by(label.id);
             if r.changed() {
-                app.commands
-                    .push(AppCommand::ShowIteration((k < last).then_some(k)));
+                sink.push(AppCommand::ShowIteration((k < last).then_some(k)));
             }
-            if app.shown.is_some() && ui.button("Latest").clicked() {
-                app.commands.push(AppCommand::ShowIteration(None));
+            if app.run.shown.is_some() && ui.button("Latest").clicked() {
+                sink.push(AppCommand::ShowIteration(None));
             }
         });
-        ui.horizontal(|ui| status_line(app, ui));
+        ui.horizontal(|ui| status_line_ui(app, ui));
         ui.add_space(2.0);
     });
 }
 
 /// The status line: one line; the message is cut with an ellipsis when it does not fit.
-fn status_line(app: &IacaApp, ui: &mut Ui) {
-    if app.playing {
+fn status_line_ui(app: &IacaApp, ui: &mut Ui) {
+    if app.run.playing {
         // Time between frames while animating: the frame rate the user sees.
         let dt = ui.input(|i| i.stable_dt);
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -603,15 +630,15 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
                 .weak(),
             );
             ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
-                status_parts(app, ui)
+                status_parts_ui(app, ui)
             });
         });
     } else {
-        status_parts(app, ui);
+        status_parts_ui(app, ui);
     }
 }
 
-fn status_parts(app: &IacaApp, ui: &mut Ui) {
+fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
     let message = |ui: &mut Ui| {
         if let Some(m) = &app.message {
             ui.add(egui::Label::new(RichText::new(&m.text).color(m.kind.color())).truncate())
@@ -679,12 +706,14 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
         )));
     }
     let runs: u32 = app
+        .run
         .history
         .iter()
         .filter_map(|s| s.report.as_ref())
         .map(|r| r.succeeded)
         .sum();
     let all: u32 = app
+        .run
         .history
         .iter()
         .filter_map(|s| s.report.as_ref())
@@ -696,12 +725,12 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
             f64::from(runs) / f64::from(all) * 100.0
         )));
     }
-    if app.shown.is_some() {
+    if app.run.shown.is_some() {
         parts.push(
             RichText::new(format!("viewing iteration {}", snap.iteration)).color(palette::MEAN),
         );
     }
-    if app.finished && !app.playing && app.shown.is_none() {
+    if app.run.finished && !app.run.playing && app.run.shown.is_none() {
         parts.push(
             RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
         );
@@ -797,18 +826,21 @@ fn hover_label<'a>(
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.
-pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
+/// Returns where the tour-length plot was drawn, when it was.
+pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
+    let mut lengths_rect = None;
     egui::Panel::right("plots")
         .default_size(380.0)
         .show(ui, |ui| {
             let h = ((ui.available_height() - 150.0) / 3.0).max(110.0);
             let reports: Vec<_> = app
+                .run
                 .history
                 .iter()
                 .filter_map(|s| s.report.clone())
                 .collect();
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
-            let total = f64::from(app.engine_params.iterations.max(1));
+            let total = f64::from(app.engine_params().iterations.max(1));
             heading(ui, "Tour length per iteration");
             let mut entries = vec![
                 ("best so far", palette::BEST),
@@ -854,14 +886,14 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     if let Some(o) = app.doc.optimum_km() {
                         p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
                     }
-                    if app.shown.is_some() {
+                    if app.run.shown.is_some() {
                         p.vline(
                             egui_plot::VLine::new("shown iteration", f64::from(shown))
                                 .color(Color32::from_white_alpha(60)),
                         );
                     }
                 });
-                app.lengths_plot_rect = Some(shown_plot.response.rect);
+                lengths_rect = Some(shown_plot.response.rect);
             }
             heading(ui, "Ants reaching the goal");
             if reports.is_empty() {
@@ -876,7 +908,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     .include_x(0.0)
                     .include_x(total)
                     .include_y(0.0)
-                    .include_y(f64::from(app.engine_params.ants))
+                    .include_y(f64::from(app.engine_params().ants))
                     .allow_scroll(false)
                     .show(ui, |p| {
                         let bars = reports
@@ -941,38 +973,53 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     );
                 });
         });
+    lengths_rect
 }
 
 /// Scenario section: editing tools, undo/redo, keep pheromone, and the inspector.
-fn scenario_ui(app: &mut IacaApp, ui: &mut Ui) {
+fn scenario_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading(ui, "Scenario");
     ui.horizontal(|ui| {
-        ui.selectable_value(&mut app.tool, Tool::Select, "Select")
+        let mut tool = app.edit.tool;
+        ui.selectable_value(&mut tool, Tool::Select, "Select")
             .on_hover_text("Click to select, drag to move (Esc)");
-        ui.selectable_value(&mut app.tool, Tool::AddPeak, "+ Peak")
+        ui.selectable_value(&mut tool, Tool::AddPeak, "+ Peak")
             .on_hover_text("Click a view to add a peak (or Ctrl+click)");
-        ui.selectable_value(&mut app.tool, Tool::AddWindShear, "+ Wind shear")
+        ui.selectable_value(&mut tool, Tool::AddWindShear, "+ Wind shear")
             .on_hover_text("Click a view to add a wind-shear area (or Alt+click)");
+        if tool != app.edit.tool {
+            sink.push(AppCommand::SetTool(tool));
+        }
     });
     ui.horizontal(|ui| {
         if ui
-            .add_enabled(app.undo.undo_len() > 0, egui::Button::new("Undo"))
+            .add_enabled(app.edit.undo.undo_len() > 0, egui::Button::new("Undo"))
             .clicked()
         {
-            app.commands.push(AppCommand::Undo);
+            sink.push(AppCommand::Undo);
         }
         if ui
-            .add_enabled(app.undo.redo_len() > 0, egui::Button::new("Redo"))
+            .add_enabled(app.edit.undo.redo_len() > 0, egui::Button::new("Redo"))
             .clicked()
         {
-            app.commands.push(AppCommand::Redo);
+            sink.push(AppCommand::Redo);
         }
-        ui.checkbox(&mut app.state.keep_pheromone, "Keep pheromone")
+        let mut keep = app.state.keep_pheromone;
+        if ui
+            .checkbox(&mut keep, "Keep pheromone")
             .on_hover_text(
                 "After an edit, go on from the current pheromone instead of restarting from τ0",
-            );
+            )
+            .changed()
+        {
+            sink.push(AppCommand::SetKeepPheromone(if keep {
+                Pheromone::Keep
+            } else {
+                Pheromone::Restart
+            }));
+        }
     });
-    inspector(app, ui);
+    inspector_ui(app, sink, ui);
 }
 
 /// What the inspector's number fields did this frame.
@@ -1031,8 +1078,8 @@ fn parse_number(text: &str) -> Option<f64> {
 }
 
 /// The selected object's exact numbers, editable and validated like the file.
-fn inspector(app: &mut IacaApp, ui: &mut Ui) {
-    let Some(sel) = app.selection else {
+fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    let Some(sel) = app.edit.selection else {
         ui.label(
             RichText::new("Click a peak, a wind-shear area, the start or the goal to edit it.")
                 .weak()
@@ -1076,15 +1123,15 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
             }
         });
     if ev.began {
-        app.commands.push(AppCommand::BeginDrag);
+        sink.push(AppCommand::BeginDrag);
     }
     if ev.changed
         && let Some(e) = edit.inner
     {
-        app.commands.push(AppCommand::Edit(e));
+        sink.push(AppCommand::Edit(e));
     }
     if ev.ended {
-        app.commands.push(AppCommand::EndDrag);
+        sink.push(AppCommand::EndDrag);
     }
     if let Some(node) = interact::center_km(app, sel).and_then(|c| {
         let [px, py] = app.doc.world.pitch_km();
@@ -1105,7 +1152,7 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
     }
     if matches!(sel, Selection::Peak(_) | Selection::WindShear(_)) && ui.button("Delete").clicked()
     {
-        app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+        sink.push(AppCommand::Edit(Edit::Delete(sel)));
     }
     if let Some(m) = &app.message
         && m.topic == Topic::Edit
@@ -1113,12 +1160,12 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
         ui.colored_label(m.kind.color(), &m.text);
     }
     if let Some(m) = ev.invalid {
-        app.commands.push(AppCommand::Tell(Message::edit_error(m)));
+        sink.push(AppCommand::Tell(Message::edit_error(m)));
     }
 }
 
 /// What the colony does, in a paragraph a newcomer can read while it runs.
-fn help_ui(app: &mut IacaApp, ui: &mut Ui) {
+fn help_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     let r = egui::CollapsingHeader::new(RichText::new("How it works").strong().color(palette::ACCENT))
         .id_salt("help")
         .open(Some(app.state.show_help))
@@ -1145,6 +1192,6 @@ fn help_ui(app: &mut IacaApp, ui: &mut Ui) {
             );
         });
     if r.header_response.clicked() {
-        app.state.show_help = !app.state.show_help;
+        sink.push(AppCommand::SetHelp(Shown::from_open(!app.state.show_help)));
     }
 }

@@ -4,7 +4,7 @@
 
 use egui::{Color32, RichText, Ui};
 
-use super::{AppCommand, IacaApp, view3d};
+use super::{AppCommand, CommandSink, IacaApp, view3d};
 use crate::render::OrbitCamera;
 
 /// Auto-orbit speed: degrees of yaw per second.
@@ -37,16 +37,16 @@ pub fn orbit_step(cam: &mut OrbitCamera, dt_s: f32) {
 }
 
 /// F11 toggles presentation mode; Esc leaves it (and is consumed then).
-pub fn shortcuts(app: &mut IacaApp, ctx: &egui::Context) {
+pub fn shortcuts(present: &Presentation, sink: &mut CommandSink, ctx: &egui::Context) {
     use egui::{Key, Modifiers};
     if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::F11)) {
-        app.commands.push(AppCommand::Presentation(!app.present.on));
-    } else if app.present.on && ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Escape)) {
-        app.commands.push(AppCommand::Presentation(false));
+        sink.push(AppCommand::Presentation(!present.on));
+    } else if present.on && ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Escape)) {
+        sink.push(AppCommand::Presentation(false));
     }
 }
 
-/// Enter or leave presentation mode (called from [`IacaApp::apply`]).
+/// Enter or leave presentation mode (the handler of [`AppCommand::Presentation`]).
 pub fn set(app: &mut IacaApp, ctx: &egui::Context, on: bool) {
     app.present.on = on;
     ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(on));
@@ -56,11 +56,11 @@ pub fn set(app: &mut IacaApp, ctx: &egui::Context, on: bool) {
     }
 }
 
-/// The whole window in presentation mode: the 3D view and the overlay.
-pub fn ui(app: &mut IacaApp, ui: &mut Ui) {
-    let ctx = ui.ctx().clone();
+/// Turn the camera by this frame's share of the auto-orbit, when it is on (the app
+/// calls it before drawing: it is time passing, not a panel).
+pub fn advance_orbit(app: &mut IacaApp, ctx: &egui::Context) {
     if app.present.auto_orbit {
-        let rect = app.view3d_rect.unwrap_or_else(|| ctx.content_rect());
+        let rect = app.view.view3d_rect.unwrap_or_else(|| ctx.content_rect());
         let mut cam = app.state.camera.unwrap_or_else(|| {
             OrbitCamera::default_fitted(&app.doc.world, [rect.width(), rect.height()])
         });
@@ -68,13 +68,22 @@ pub fn ui(app: &mut IacaApp, ui: &mut Ui) {
         app.state.camera = Some(cam);
         ctx.request_repaint();
     }
-    egui::CentralPanel::default()
+}
+
+/// The whole window in presentation mode: the 3D view and the overlay; returns where
+/// the 3D view was drawn.
+pub fn presentation_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> egui::Rect {
+    let ctx = ui.ctx().clone();
+    let rect = egui::CentralPanel::default()
         .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
         .show(ui, |ui| {
             let rect = ui.available_rect_before_wrap();
-            view3d::view3d_ui(app, ui, rect);
-        });
-    overlay(app, &ctx);
+            view3d::view3d_ui(app, sink, ui, rect);
+            rect
+        })
+        .inner;
+    overlay_ui(app, sink, &ctx);
+    rect
 }
 
 /// "Best … km · gap …" as the status line says it (or why there is none).
@@ -100,19 +109,19 @@ pub fn best_text(app: &IacaApp) -> String {
     }
 }
 
-fn overlay(app: &mut IacaApp, ctx: &egui::Context) {
+fn overlay_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     egui::Area::new(egui::Id::unique("presentation overlay"))
         .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(16.0, -16.0))
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style())
                 .fill(Color32::from_black_alpha(170))
                 .inner_margin(10.0)
-                .show(ui, |ui| overlay_contents(app, ui));
+                .show(ui, |ui| overlay_contents_ui(app, sink, ui));
         });
 }
 
-fn overlay_contents(app: &mut IacaApp, ui: &mut Ui) {
-    let total = app.engine_params.iterations;
+fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    let total = app.engine_params().iterations;
     let done = app.iterations_done();
     ui.label(
         RichText::new(format!("Iteration {done} / {total}"))
@@ -126,18 +135,18 @@ fn overlay_contents(app: &mut IacaApp, ui: &mut Ui) {
             .color(super::panels::palette::BEST),
     );
     ui.horizontal(|ui| {
-        if app.playing {
+        if app.run.playing {
             if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
-                app.commands.push(AppCommand::Pause);
+                sink.push(AppCommand::Pause);
             }
         } else if ui.button("Play").on_hover_text("Play (Space)").clicked() {
-            app.commands.push(AppCommand::Play);
+            sink.push(AppCommand::Play);
         }
         if ui
-            .add_enabled(!app.finished, egui::Button::new("Step"))
+            .add_enabled(!app.run.finished, egui::Button::new("Step"))
             .clicked()
         {
-            app.commands.push(AppCommand::Step);
+            sink.push(AppCommand::Step);
         }
         let mut orbit = app.present.auto_orbit;
         if ui
@@ -145,18 +154,18 @@ fn overlay_contents(app: &mut IacaApp, ui: &mut Ui) {
             .on_hover_text(format!("Turn the camera {ORBIT_DEG_PER_S}°/s"))
             .changed()
         {
-            app.commands.push(AppCommand::AutoOrbit(orbit));
+            sink.push(AppCommand::AutoOrbit(orbit));
         }
         if ui
             .button("Exit")
             .on_hover_text("Leave (Esc or F11)")
             .clicked()
         {
-            app.commands.push(AppCommand::Presentation(false));
+            sink.push(AppCommand::Presentation(false));
         }
     });
     if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
-        app.commands.push(if app.playing {
+        sink.push(if app.run.playing {
             AppCommand::Pause
         } else {
             AppCommand::Play

@@ -16,7 +16,7 @@ use egui::{Align2, RichText};
 
 use super::files::{self, Picked};
 use super::worker::IterSnapshot;
-use super::{AppCommand, IacaApp, Message, MessageKind};
+use super::{AppCommand, CommandSink, IacaApp, Message, MessageKind};
 use crate::render::{self, OrbitCamera, Overlays, ViewSettings};
 
 /// Size of the recorded GIF frames, px.
@@ -43,6 +43,19 @@ pub enum RecordCommand {
     ExportTo(PathBuf, [u32; 2]),
     /// Stop the recording under way.
     Cancel,
+    /// The text typed in the path field.
+    PromptText(String),
+    /// Close the path field.
+    ClosePrompt,
+    /// The export window's fields as typed.
+    ExportFields {
+        /// Width, px, as typed.
+        width: String,
+        /// Height, px, as typed.
+        height: String,
+    },
+    /// Close the export window.
+    CloseExport,
 }
 
 /// A GIF or PNG being written on its thread.
@@ -200,6 +213,18 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
                 job.cancel.store(true, Ordering::Relaxed);
             }
         }
+        RecordCommand::PromptText(text) => {
+            if let Some(p) = &mut app.record.prompt {
+                p.text = text;
+            }
+        }
+        RecordCommand::ClosePrompt => app.record.prompt = None,
+        RecordCommand::ExportFields { width, height } => {
+            if let Some(f) = &mut app.record.export {
+                *f = ExportFields { width, height };
+            }
+        }
+        RecordCommand::CloseExport => app.record.export = None,
     }
 }
 
@@ -218,7 +243,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
     if refuse_if_busy(app) {
         return;
     }
-    let snaps: Vec<Arc<IterSnapshot>> = app.history.clone();
+    let snaps: Vec<Arc<IterSnapshot>> = app.run.history.clone();
     if snaps.is_empty() {
         app.message = Some(Message::new(
             MessageKind::Warning,
@@ -268,7 +293,7 @@ fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
     let world = app.doc.world.clone();
     let overlays = Overlays {
         ants: Vec::new(),
-        ..(*app.overlays).clone()
+        ..(*app.view.overlays).clone()
     };
     let camera = camera_for(app, size);
     let settings = settings_of(app);
@@ -353,20 +378,26 @@ fn outcome(job: &Job, result: Result<u32>) -> Message {
     }
 }
 
-/// Poll the job; the progress, path-field and export windows.
-pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
-    if let Some(job) = &mut app.record.job {
-        if job.handle.as_ref().is_some_and(JoinHandle::is_finished) {
-            let result = match job.handle.take().map(JoinHandle::join) {
-                Some(Ok(r)) => r,
-                Some(Err(_)) | None => Err(anyhow::anyhow!("the recording thread panicked")),
-            };
-            app.message = Some(outcome(job, result));
-            app.record.job = None;
-        } else {
-            ctx.request_repaint_after(Duration::from_millis(100));
-        }
+/// Take the job's outcome once its thread has finished (a message); until then, look
+/// again in a tenth of a second.
+pub fn poll(app: &mut IacaApp, ctx: &egui::Context) {
+    let Some(job) = &mut app.record.job else {
+        return;
+    };
+    if job.handle.as_ref().is_some_and(JoinHandle::is_finished) {
+        let result = match job.handle.take().map(JoinHandle::join) {
+            Some(Ok(r)) => r,
+            Some(Err(_)) | None => Err(anyhow::anyhow!("the recording thread panicked")),
+        };
+        app.message = Some(outcome(job, result));
+        app.record.job = None;
+    } else {
+        ctx.request_repaint_after(Duration::from_millis(100));
     }
+}
+
+/// The progress, path-field and export windows.
+pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     if let Some(job) = &app.record.job {
         let done = job.done.load(Ordering::Relaxed);
         let mut cancel = false;
@@ -389,29 +420,37 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                 }
             });
         if cancel {
-            app.commands.push(AppCommand::Record(RecordCommand::Cancel));
+            sink.push(AppCommand::Record(RecordCommand::Cancel));
         }
     }
-    if let Some(prompt) = &mut app.record.prompt {
+    if let Some(prompt) = &app.record.prompt {
         let (title, ok) = if prompt.png.is_some() {
             ("Export image", "Export")
         } else {
             ("Record GIF", "Record")
         };
-        match files::path_field_window(ctx, title, ok, &prompt.why, &mut prompt.text) {
-            files::PathField::Open => {}
+        let mut text = prompt.text.clone();
+        match files::path_field_window(ctx, title, ok, &prompt.why, &mut text) {
+            files::PathField::Open => {
+                if text != prompt.text {
+                    sink.push(AppCommand::Record(RecordCommand::PromptText(text)));
+                }
+            }
             files::PathField::Confirmed(path) => {
-                app.commands.push(AppCommand::Record(match prompt.png {
+                sink.push(AppCommand::Record(RecordCommand::ClosePrompt));
+                sink.push(AppCommand::Record(match prompt.png {
                     Some(size) => RecordCommand::ExportTo(path, size),
                     None => RecordCommand::RecordTo(path),
                 }));
-                app.record.prompt = None;
             }
-            files::PathField::Cancelled => app.record.prompt = None,
+            files::PathField::Cancelled => {
+                sink.push(AppCommand::Record(RecordCommand::ClosePrompt));
+            }
         }
     }
     let mut close = false;
-    if let Some(fields) = &mut app.record.export {
+    if let Some(fields) = &app.record.export {
+        let (mut width, mut height) = (fields.width.clone(), fields.height.clone());
         egui::Window::new("Export image")
             .collapsible(false)
             .resizable(false)
@@ -420,15 +459,15 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                 ui.label("A PNG of the 3D view, as it is now.");
                 egui::Grid::new("export size").show(ui, |ui| {
                     let l = ui.label("Width");
-                    ui.add(egui::TextEdit::singleline(&mut fields.width).desired_width(80.0))
+                    ui.add(egui::TextEdit::singleline(&mut width).desired_width(80.0))
                         .labelled_by(l.id);
                     ui.end_row();
                     let l = ui.label("Height");
-                    ui.add(egui::TextEdit::singleline(&mut fields.height).desired_width(80.0))
+                    ui.add(egui::TextEdit::singleline(&mut height).desired_width(80.0))
                         .labelled_by(l.id);
                     ui.end_row();
                 });
-                let size = parse_size(&fields.width, &fields.height);
+                let size = parse_size(&width, &height);
                 if let Err(e) = &size {
                     ui.label(RichText::new(e).color(MessageKind::Error.color()));
                 }
@@ -438,8 +477,7 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                         .clicked()
                         && let Ok(size) = size
                     {
-                        app.commands
-                            .push(AppCommand::Record(RecordCommand::ExportDialog(size)));
+                        sink.push(AppCommand::Record(RecordCommand::ExportDialog(size)));
                         close = true;
                     }
                     if ui.button("Cancel").clicked() {
@@ -447,9 +485,15 @@ pub fn windows(app: &mut IacaApp, ctx: &egui::Context) {
                     }
                 });
             });
+        if width != fields.width || height != fields.height {
+            sink.push(AppCommand::Record(RecordCommand::ExportFields {
+                width,
+                height,
+            }));
+        }
     }
     if close {
-        app.record.export = None;
+        sink.push(AppCommand::Record(RecordCommand::CloseExport));
     }
 }
 

@@ -149,26 +149,27 @@ fn changing_the_algorithm_restarts() {
     h.run_steps(1);
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 1);
-    h.state_mut().commands.push(super::AppCommand::SetAlgorithm(
+    h.state_mut().push(super::AppCommand::SetAlgorithm(
         super::AlgorithmChoice::FormerIaca,
     ));
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 0);
-    assert_eq!(h.state().engine.shared().variant, iaca::Variant::FormerIaca);
+    assert_eq!(
+        h.state().run.engine.shared().variant,
+        iaca::Variant::FormerIaca
+    );
 }
 
 #[test]
 fn bundled_scenarios_open_from_the_menu() {
     let mut h = harness();
     h.run_steps(1);
-    h.state_mut()
-        .commands
-        .push(super::AppCommand::OpenBundled("maze"));
+    h.state_mut().push(super::AppCommand::OpenBundled("maze"));
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().doc.scenario.name, "maze");
-    assert_eq!(h.state().engine.shared().world.scenario().name, "maze");
+    assert_eq!(h.state().run.engine.shared().world.scenario().name, "maze");
 }
 
 /// Press at `from`, move in steps to `to`, release: a real pointer drag.
@@ -246,7 +247,7 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
     let before = h.state().doc.scenario.clone();
     let blocked_before = blocked_nodes(h.state());
     // peak[2] is the 5.3 km peak at (60.9, 63.2): drag it 10 km west.
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     let p = before.peaks[2].center_km;
     let from = tf.screen_from_km(p);
     let to = tf.screen_from_km([p[0] - 10.0, p[1]]);
@@ -270,12 +271,12 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
         h.state().title()
     );
     assert_eq!(
-        h.state().undo.undo_len(),
+        h.state().edit.undo.undo_len(),
         1,
         "a whole drag is one undo step"
     );
     assert_eq!(
-        h.state().engine.shared().world.scenario(),
+        h.state().run.engine.shared().world.scenario(),
         &after,
         "the colony runs on the edited world"
     );
@@ -611,7 +612,7 @@ fn the_app_draws_its_3d_view_through_wgpu() {
         .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None));
     h.run_steps(4);
     assert!(h.state().has_wgpu, "the app found the wgpu render state");
-    let rect = h.state().view3d_rect.expect("3D view laid out");
+    let rect = h.state().view.view3d_rect.expect("3D view laid out");
     let img = h.render().expect("render the whole app");
     let ppp = img.width() as f32 / 1500.0;
     let [gr, gg, gb] = crate::render::GOAL_COLOR;
@@ -671,7 +672,7 @@ fn dropping_a_toml_file_on_the_window_opens_it() {
     assert_eq!(h.state().doc.scenario, maze);
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(
-        h.state().engine.shared().world.scenario().name,
+        h.state().run.engine.shared().world.scenario().name,
         "dropped maze"
     );
     assert!(
@@ -709,7 +710,7 @@ fn run_to_end_finishes_the_run_and_reset_starts_over() {
     assert!(h.query_by_label("Iteration 50 / 50").is_some());
     assert!(h.query_by_label("Play").is_some(), "stopped at the end");
     assert_eq!(
-        h.state().history.len(),
+        h.state().run.history.len(),
         51,
         "every iteration is on the timeline"
     );
@@ -754,7 +755,7 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
 /// The 3D view's rect and camera (the default one until the user moved it).
 fn view3d(h: &Harness<'static, IacaApp>) -> (egui::Rect, crate::render::OrbitCamera) {
     let app = h.state();
-    let rect = app.view3d_rect.expect("3D view laid out");
+    let rect = app.view.view3d_rect.expect("3D view laid out");
     let cam = app
         .state
         .camera
@@ -919,7 +920,7 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
         before,
         "the wheel over an unselected peak edits nothing"
     );
-    assert_eq!(h.state().undo.undo_len(), 0);
+    assert_eq!(h.state().edit.undo.undo_len(), 0);
     let (_, cam1) = view3d(&h);
     let ratio = cam1.distance_km / cam0.distance_km;
     assert!(
@@ -929,7 +930,10 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
     // Select the peak: now the wheel over it resizes it, and the camera stays.
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     wheel(&mut h, pos, 2, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
     // Each notch scales by 1.1 and rounds to 0.01 km.
@@ -951,7 +955,10 @@ fn shift_wheel_changes_the_selected_peaks_height() {
     h.run_steps(3);
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     let before = h.state().doc.scenario.clone();
     let (_, cam0) = view3d(&h);
     wheel(&mut h, pos, 3, egui::Modifiers::SHIFT);
@@ -984,16 +991,27 @@ fn a_wheel_gesture_is_one_undo_step() {
     h.run_steps(3);
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     let before = h.state().doc.scenario.clone();
     wheel(&mut h, pos, 3, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
     assert_ne!(after, before, "the notches resized the peak");
-    assert_eq!(h.state().undo.undo_len(), 1, "three notches, one undo step");
+    assert_eq!(
+        h.state().edit.undo.undo_len(),
+        1,
+        "three notches, one undo step"
+    );
     // A later gesture is a step of its own.
     h.run_steps(4);
     wheel(&mut h, pos, 1, egui::Modifiers::SHIFT);
-    assert_eq!(h.state().undo.undo_len(), 2, "a new gesture, a new step");
+    assert_eq!(
+        h.state().edit.undo.undo_len(),
+        2,
+        "a new gesture, a new step"
+    );
     press_command(&mut h, egui::Key::Z);
     h.run_steps(2);
     settle(&mut h);
@@ -1010,7 +1028,7 @@ fn a_wheel_gesture_is_one_undo_step() {
         before,
         "undo restores the exact original scenario"
     );
-    assert_eq!(h.state().undo.undo_len(), 0);
+    assert_eq!(h.state().edit.undo.undo_len(), 0);
 }
 
 /// The map's four corners (on the terrain) and the start, as the 3D view shows them,
@@ -1094,7 +1112,7 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     let pos = open_ground_pos(&h);
     wheel(&mut h, pos, 4, egui::Modifiers::NONE);
     assert!(h.state().state.camera.is_some(), "zoomed in");
-    assert_eq!(h.state().selection, None);
+    assert_eq!(h.state().edit.selection, None);
     let pos = peak2_pos(&h);
     h.event(egui::Event::PointerMoved(pos));
     h.step();
@@ -1114,7 +1132,7 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     let (rect, cam) = view3d(&h);
     let home = super::view3d::default_camera(h.state(), rect);
     assert_eq!(cam, home, "the double-click reset the view");
-    assert_eq!(h.state().selection, None, "and selected nothing");
+    assert_eq!(h.state().edit.selection, None, "and selected nothing");
 }
 
 // ---- Panel fixes: messages, clipped buttons, play/scrub feedback, ACA sliders, plots ----
@@ -1278,7 +1296,7 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
     h.state_mut().state.show_help = false;
     h.run_steps(3);
     let before = left_content_right(&h);
-    let central = h.state().view3d_rect.expect("3D view laid out").left();
+    let central = h.state().view.view3d_rect.expect("3D view laid out").left();
     for sel in [
         super::edit::Selection::Peak(0),
         super::edit::Selection::WindShear(0),
@@ -1292,7 +1310,7 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
             "the left panel's content changed width with {sel:?} selected"
         );
         assert_eq!(
-            h.state().view3d_rect.expect("3D view laid out").left(),
+            h.state().view.view3d_rect.expect("3D view laid out").left(),
             central
         );
     }
@@ -1336,12 +1354,12 @@ fn scrubbing_while_playing_says_it_paused() {
         std::thread::sleep(std::time::Duration::from_millis(20));
         settle(&mut h);
     }
-    assert!(h.state().playing);
+    assert!(h.state().run.playing);
     h.get_by_role_and_label(Role::Slider, "Timeline")
         .set_value_accesskit(1.0);
     h.run_steps(2);
     settle(&mut h);
-    assert!(!h.state().playing, "scrubbing pauses");
+    assert!(!h.state().run.playing, "scrubbing pauses");
     assert!(
         h.query_by_label_contains("Paused at iteration 1").is_some(),
         "the pause is not announced"
@@ -1486,7 +1504,7 @@ fn the_legend_does_not_cover_the_tour_length_plot() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    let plot = h.state().view.lengths_plot_rect.expect("the plot is drawn");
     for name in ["best so far", "mean of iteration", "exact optimum"] {
         let r = h.get_by_label(name).rect();
         assert!(
@@ -1506,7 +1524,7 @@ fn hovering_the_tour_length_plot_shows_values() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    let plot = h.state().view.lengths_plot_rect.expect("the plot is drawn");
     h.hover_at(plot.center());
     h.run_steps(3);
     let texts = painted_texts(&h);
@@ -1607,11 +1625,11 @@ fn mouse_edits_hold_round_values_in_the_saved_file() {
     use super::edit::Selection;
     let mut h = harness();
     h.run_steps(3);
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     let p = h.state().doc.scenario.peaks[2].center_km;
     let from = tf.screen_from_km(p);
     drag(&mut h, from, from + egui::vec2(-37.3, 21.7));
-    assert_eq!(h.state().selection, Some(Selection::Peak(2)));
+    assert_eq!(h.state().edit.selection, Some(Selection::Peak(2)));
     let peak = h.state().doc.scenario.peaks[2].clone();
     assert_ne!(peak.center_km, p, "the drag moved peak 2");
     // Resize by the handle on the rim, then one wheel notch over the peak.
@@ -1690,7 +1708,7 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     use super::Tool;
     let mut h = harness();
     h.run_steps(3);
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     // Open ground in the top view, away from the objects of the paper scenario.
     let mut spots: Vec<[f64; 2]> = Vec::new();
     for j in 1..19 {
@@ -1716,16 +1734,20 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     ] {
         h.get_by_label(label).click();
         h.run_steps(2);
-        assert_eq!(h.state().tool, tool);
+        assert_eq!(h.state().edit.tool, tool);
     }
     // + Wind shear is on: a Shift+click keeps it, a plain click ends it.
     click_with(&mut h, tf.screen_from_km(spots[0]), egui::Modifiers::SHIFT);
     assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 1);
-    assert_eq!(h.state().tool, Tool::AddWindShear, "Shift keeps the tool");
+    assert_eq!(
+        h.state().edit.tool,
+        Tool::AddWindShear,
+        "Shift keeps the tool"
+    );
     click_with(&mut h, tf.screen_from_km(spots[1]), egui::Modifiers::NONE);
     assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
     assert_eq!(
-        h.state().tool,
+        h.state().edit.tool,
         Tool::Select,
         "a plain click returns to Select"
     );
@@ -1734,11 +1756,11 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     h.run_steps(2);
     click_with(&mut h, tf.screen_from_km(spots[2]), egui::Modifiers::SHIFT);
     assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 1);
-    assert_eq!(h.state().tool, Tool::AddPeak, "Shift keeps the tool");
+    assert_eq!(h.state().edit.tool, Tool::AddPeak, "Shift keeps the tool");
     click_with(&mut h, tf.screen_from_km(spots[3]), egui::Modifiers::NONE);
     assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 2);
     assert_eq!(
-        h.state().tool,
+        h.state().edit.tool,
         Tool::Select,
         "a plain click returns to Select"
     );
@@ -1857,7 +1879,7 @@ fn the_presentation_overlay_plays_and_steps() {
         std::thread::sleep(std::time::Duration::from_millis(20));
         settle(&mut h);
     }
-    assert!(h.state().playing);
+    assert!(h.state().run.playing);
     assert!(h.query_by_label("Pause").is_some(), "Play became Pause");
     assert!(
         h.query_all_by_label_contains("Best ").next().is_some()
@@ -1875,7 +1897,7 @@ fn the_presentation_overlay_plays_and_steps() {
         h.query_by_label(&format!("Iteration {k} / 50")).is_some(),
         "overlay counter at {k}"
     );
-    assert!(!h.state().playing);
+    assert!(!h.state().run.playing);
 }
 
 /// Esc (and F11 again) leaves presentation mode: windowed again and the panels back.
@@ -2000,7 +2022,7 @@ fn record_gif_writes_one_frame_per_iteration_off_the_ui_thread() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let iterations = h.state().history.len();
+    let iterations = h.state().run.history.len();
     assert_eq!(iterations, 4, "iterations 0..=3 in the timeline");
     h.state_mut()
         .push(super::AppCommand::Record(RecordCommand::RecordTo(
@@ -2195,7 +2217,7 @@ fn the_top_view_map_fills_its_pane() {
         let mut h = harness();
         h.state_mut().state.view_mode = mode;
         h.run_steps(3);
-        let tf = h.state().top_tf.expect("top view laid out");
+        let tf = h.state().view.top_tf.expect("top view laid out");
         let (area, pane) = (tf.area, tf.pane);
         let fill = (area.width() / pane.width()).max(area.height() / pane.height());
         assert!(
@@ -2271,7 +2293,7 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
         "peak 0 moved {c0:?} → {c1:?}, {px_per_km} px/km, for a drag of 51 px"
     );
     assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
-    assert_eq!(h.state().selection, Some(Selection::Peak(0)));
+    assert_eq!(h.state().edit.selection, Some(Selection::Peak(0)));
     // The selected peak's slope: 0.8 spreads from its centre, where the old rule saw no peak.
     let pk = h.state().doc.scenario.peaks[0].clone();
     let pos = [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)]
@@ -2300,7 +2322,7 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
     );
     assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
     // Open ground, away from every object and handle: orbits.
-    h.state_mut().selection = None;
+    h.state_mut().edit.selection = None;
     h.run_steps(2);
     let open = open_ground_pos(&h);
     let scenario = h.state().doc.scenario.clone();
@@ -2337,7 +2359,7 @@ fn frames_keep_coming_while_the_optimum_computes() {
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(h.state().doc.world.nx(), 600);
     assert!(h.state().doc.optimum_computing(), "the optimum was awaited");
-    h.state_mut().engine.sync();
+    h.state_mut().run.engine.sync();
     let t = std::time::Instant::now();
     let mut frames = Vec::new();
     for _ in 0..4 {

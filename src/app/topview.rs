@@ -2,15 +2,15 @@
 //! threats, paths and ants drawn with egui's painter, and a hover readout of
 //! what is under the cursor (position, altitude, blocked and why, τ).
 
-use egui::{
-    Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, TextureOptions, Ui,
-    pos2, vec2,
-};
+use egui::{Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, Ui, pos2, vec2};
 use iaca::{NodeId, World};
 
 use super::edit::Selection;
+use super::state::Layers;
 use super::view3d::inferno;
-use super::{IacaApp, interact, normalized_pheromone};
+use super::worker::IterSnapshot;
+use super::{CommandSink, IacaApp, interact};
+use crate::render::normalized_pheromone;
 use crate::render::palette;
 use crate::render::{GOAL_COLOR, START_COLOR};
 
@@ -95,12 +95,16 @@ fn terrain_color(world: &World, node: NodeId) -> [f32; 3] {
     c.map(|v| (v * shade).clamp(0.0, 1.0))
 }
 
-fn node_image(app: &IacaApp) -> ColorImage {
-    let world = &app.doc.world;
+/// The top view's texture at grid resolution: terrain, the pheromone of `snap` and the
+/// blocked nodes, as `layers` asks (the app's [`super::ViewCache`] makes it).
+pub fn node_image(
+    world: &World,
+    snap: Option<&std::sync::Arc<IterSnapshot>>,
+    layers: Layers,
+) -> ColorImage {
     let (nx, ny) = (world.nx() as usize, world.ny() as usize);
-    let tau = app
-        .shown_snapshot()
-        .filter(|_| app.state.layers.heatmap)
+    let tau = snap
+        .filter(|_| layers.heatmap)
         .map(|s| normalized_pheromone(&s.pheromone, world.goal()).0);
     let mut pixels = Vec::with_capacity(nx * ny);
     for r in 0..ny {
@@ -121,7 +125,7 @@ fn node_image(app: &IacaApp) -> ColorImage {
                     .try_into()
                     .unwrap_or(c);
             }
-            if app.state.layers.blocked && world.is_blocked(node) {
+            if layers.blocked && world.is_blocked(node) {
                 c = [
                     c[0] * 0.35 + 0.8 * 0.65,
                     c[1] * 0.35 + 0.05,
@@ -135,15 +139,18 @@ fn node_image(app: &IacaApp) -> ColorImage {
     ColorImage::new([nx, ny], pixels)
 }
 
-/// Draw the top view into `rect`.
-pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+/// Draw the top view into `rect` and turn its pointer input into commands; returns
+/// where the area was drawn.
+pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) -> TopTransform {
     let world = app.doc.world.clone();
     let tf = TopTransform::fit(&world, rect);
     let resp = ui.interact(rect, ui.scope_id().with("topview"), Sense::click_and_drag());
-    app.top_tf = Some(tf);
     let km_per_px = f64::from(tf.extent_km[0] / tf.area.width().max(1.0));
+    let mut edit = interact::PointerEdit::of(&app.edit);
     interact::edit_input(
         app,
+        &mut edit,
+        sink,
         ui,
         &resp,
         &|p| Some(tf.km_from_screen(p)),
@@ -152,21 +159,14 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     let painter = ui.painter_at(tf.pane);
     painter.rect_filled(tf.pane, 0.0, Color32::from_rgb(18, 20, 26));
 
-    // The texture follows what the overlays show (run, iteration, layers, world).
-    let key = app.overlays_key;
-    if app.top_texture.as_ref().is_none_or(|(k, _)| *k != key) {
-        let image = node_image(app);
-        let tex = ui
-            .ctx()
-            .load_texture("top-view", image, TextureOptions::NEAREST);
-        app.top_texture = Some((key, tex));
-    }
+    // The texture follows what the overlays show (run, iteration, layers, world); the
+    // app remade it before the views ran.
     let [px, py] = world.pitch_km();
     let img_rect = Rect::from_min_max(
         tf.screen_from_km([-px / 2.0, world.ny() as f64 * py - py / 2.0]),
         tf.screen_from_km([world.nx() as f64 * px - px / 2.0, -py / 2.0]),
     );
-    if let Some((_, tex)) = &app.top_texture {
+    if let Some((_, tex)) = &app.view.top_texture {
         painter.image(
             tex.id(),
             img_rect,
@@ -211,7 +211,7 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         );
     }
 
-    if let Some(sel) = app.selection {
+    if let Some(sel) = edit.selection {
         highlight(app, &painter, &tf, sel);
     }
 
@@ -256,8 +256,8 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         }
     }
     for (ants, color) in [
-        (&app.overlays.ants, palette::ANT),
-        (&app.overlays.dead_ants, palette::DEAD_ANT),
+        (&app.view.overlays.ants, palette::ANT),
+        (&app.view.overlays.dead_ants, palette::DEAD_ANT),
     ] {
         for ant in ants {
             painter.circle_filled(
@@ -291,8 +291,9 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     );
 
     if let Some(pos) = resp.hover_pos() {
-        hover_readout(app, ui, &painter, &tf, pos);
+        hover_readout_ui(app, ui, &painter, &tf, pos);
     }
+    tf
 }
 
 /// A painter above the panels, so that a readout is never cut by its view.
@@ -303,7 +304,7 @@ pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
     ))
 }
 
-fn hover_readout(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
+fn hover_readout_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
     let ground = tf.km_from_screen(pos);
     if let Some(node) = hover_box(app, &tooltip_painter(ui), pos, ground) {
         let c = tf.screen_from_km(app.doc.world.node_pos_km(node));

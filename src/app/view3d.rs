@@ -1,17 +1,21 @@
 //! The 3D view inside egui: mouse input for the orbit camera, the paint callback
 //! of [`crate::render`], and a legend drawn on top.
+//!
+//! The view reads the app and pushes commands; its orbit camera is a local copy for the
+//! frame (orbit, pan, zoom and Fit change it, and it is painted at once), pushed as
+//! [`AppCommand::SetCamera`] when it moved.
 
 use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
 
 use super::edit::Selection;
-use super::{AppCommand, IacaApp, interact};
+use super::{AppCommand, CommandSink, IacaApp, interact};
 use crate::render::palette;
 use crate::render::{self, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
 
 /// Draw the 3D view into `rect` and handle orbit, pan and zoom.
-pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) {
     let resp = ui.interact(rect, ui.scope_id().with("view3d"), Sense::click_and_drag());
-    app.view3d_rect = Some(rect);
+    let mut edit = interact::PointerEdit::of(&app.edit);
     let mut cam = app
         .state
         .camera
@@ -25,7 +29,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     // While a grab from the 3D view moves an object, the pointer moves it in the level plane
     // of the point grabbed, so that it follows the mouse (not the terrain far behind).
     let plane_id = resp.id.with("grab plane");
-    let plane_z: Option<f64> = if app.drag.is_some() {
+    let plane_z: Option<f64> = if edit.drag.is_some() {
         ui.data(|d| d.get_temp(plane_id))
     } else {
         ui.data_mut(|d| d.remove::<f64>(plane_id));
@@ -56,12 +60,12 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     // click has selected already: remember the selection before each single click.
     let before_click = resp.id.with("selection before click");
     if resp.clicked() && !resp.double_clicked() {
-        ui.data_mut(|d| d.insert_temp(before_click, app.selection));
+        ui.data_mut(|d| d.insert_temp(before_click, edit.selection));
     }
     // A press on a grab handle, or on the selected peak's body (its slopes included),
     // moves that object instead of orbiting.
     if resp.drag_started_by(PointerButton::Primary)
-        && app.drag.is_none()
+        && edit.drag.is_none()
         && let Some(press) = ui.input(|i| i.pointer.press_origin())
     {
         let g = terrain_at(press);
@@ -71,7 +75,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             .filter(|&(_, d)| d <= HANDLE_PICK_PX)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(h, _)| (h.selection, h.altitude_km));
-        let body = match (app.selection, g) {
+        let body = match (edit.selection, g) {
             (Some(sel @ Selection::Peak(i)), Some(g)) => {
                 app.doc.scenario.peaks.get(i).and_then(|pk| {
                     let dx = (g[0] - pk.center_km[0]) / pk.spread_km[0].max(1e-6);
@@ -83,20 +87,28 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         };
         if let Some((sel, z)) = handle.or(body) {
             ui.data_mut(|d| d.insert_temp(plane_id, z));
-            interact::begin_move(app, sel, on_plane(press, z).or(g));
+            interact::begin_move(app, &mut edit, sink, sel, on_plane(press, z).or(g));
         }
     }
     let plane_z = plane_z.or_else(|| {
         ui.data(|d| d.get_temp(plane_id))
-            .filter(|_| app.drag.is_some())
+            .filter(|_| edit.drag.is_some())
     });
     let ground_at = |p: egui::Pos2| match plane_z {
         Some(z) => on_plane(p, z),
         None => terrain_at(p),
     };
-    let edited = interact::edit_input(app, ui, &resp, &ground_at, 10.0 * km_per_px);
+    let edited = interact::edit_input(
+        app,
+        &mut edit,
+        sink,
+        ui,
+        &resp,
+        &ground_at,
+        10.0 * km_per_px,
+    );
     let delta = resp.drag_delta();
-    if resp.dragged_by(PointerButton::Primary) && !edited && app.drag.is_none() {
+    if resp.dragged_by(PointerButton::Primary) && !edited && edit.drag.is_none() {
         cam.orbit(delta.x, delta.y);
     }
     if resp.dragged_by(PointerButton::Secondary) || resp.dragged_by(PointerButton::Middle) {
@@ -117,11 +129,11 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         cam = default_camera(app, rect);
         let restored = ui
             .data(|d| d.get_temp::<Option<Selection>>(before_click))
-            .unwrap_or(app.selection);
-        app.commands.push(AppCommand::Select(restored));
+            .unwrap_or(edit.selection);
+        sink.push(AppCommand::Select(restored));
     }
     if cam != before {
-        app.state.camera = Some(cam);
+        sink.push(AppCommand::SetCamera(Some(cam)));
     }
     if app.has_wgpu {
         render::paint_view(
@@ -130,8 +142,8 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             FrameInput {
                 world: app.doc.world.clone(),
                 world_generation: app.doc.generation,
-                overlays: app.overlays.clone(),
-                overlays_generation: app.overlays_generation,
+                overlays: app.view.overlays.clone(),
+                overlays_generation: app.view.overlays_generation,
                 camera: cam,
                 settings: ViewSettings {
                     vertical_exaggeration: app.state.exaggeration,
@@ -151,8 +163,8 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             Color32::GRAY,
         );
     }
-    draw_handles(app, ui, rect, &cam);
-    if let Some(sel) = app.selection {
+    draw_handles(app, edit.selection, ui, rect, &cam);
+    if let Some(sel) = edit.selection {
         highlight(app, ui, rect, &cam, sel);
     }
     legend(app, ui, rect);
@@ -165,9 +177,9 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         .clicked()
     {
         cam.fit(&app.doc.world, viewport, exaggeration);
-        app.state.camera = Some(cam);
+        sink.push(AppCommand::SetCamera(Some(cam)));
     }
-    if app.iterations_done() == 0 && !app.playing {
+    if app.iterations_done() == 0 && !app.run.playing {
         let p = ui.painter_at(rect);
         let at = rect.center_bottom() - vec2(0.0, 40.0);
         let text = "Press Play (Space) to start the colony";
@@ -271,11 +283,17 @@ pub(crate) fn grab_handles(
 }
 
 /// The grab handles with their height labels.
-fn draw_handles(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera) {
+fn draw_handles(
+    app: &IacaApp,
+    selected: Option<Selection>,
+    ui: &Ui,
+    rect: Rect,
+    cam: &render::OrbitCamera,
+) {
     let p = ui.painter_at(rect);
     let font = FontId::proportional(11.0);
     for h in grab_handles(app, rect, cam) {
-        let selected = app.selection == Some(h.selection);
+        let selected = selected == Some(h.selection);
         let ring = if selected {
             palette::SELECTION
         } else {
@@ -425,7 +443,7 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
         }
         let range = app
             .shown_snapshot()
-            .map(|snap| super::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
+            .map(|snap| render::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
             .unwrap_or([0.0, 1.0]);
         let small = FontId::proportional(11.0);
         let below = pos2(bar.left(), bar.bottom() + 2.0);
