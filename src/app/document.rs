@@ -110,3 +110,39 @@ impl Document {
         self.optimum_state == OptimumState::Computing
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_edit_moves_the_generation_on_and_the_optimum_back_to_computing() {
+        let mut doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        doc.set_optimum(OptimumState::Found {
+            nodes: vec![0, 1],
+            km: 2.5,
+        });
+        assert_eq!(
+            (doc.optimum(), doc.optimum_km(), doc.optimum_found()),
+            (Some(&[0, 1][..]), Some(2.5), Some(true))
+        );
+        assert!(!doc.dirty());
+        let mut edited = doc.scenario.clone();
+        edited.name = "edited".into();
+        let world = Arc::new(World::new(&edited).expect("a world"));
+        doc.replace(edited, world);
+        assert_eq!(doc.generation, 1);
+        assert!(doc.optimum_computing() && doc.dirty());
+        assert_eq!(doc.optimum_found(), None);
+    }
+
+    #[test]
+    fn no_path_and_unknown_are_told_apart() {
+        let mut doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        doc.set_optimum(OptimumState::NoPath);
+        assert_eq!(doc.optimum_found(), Some(false));
+        doc.set_optimum(OptimumState::Unknown);
+        assert_eq!((doc.optimum_found(), doc.optimum_km()), (None, None));
+        assert!(!doc.optimum_computing());
+    }
+}

@@ -284,7 +284,7 @@ impl IacaApp {
     /// and take their state (tests).
     #[cfg(test)]
     pub fn sync(&mut self) {
-        self.run.engine.sync();
+        self.run.engine().sync();
         self.wait_optimum();
         self.run.pull();
     }

@@ -57,7 +57,7 @@ fn value_width(ui: &Ui, text: &str) -> f32 {
     button_width(ui, text, &ui.style().drag_value_text_style).max(ui.spacing().interact_size.x)
 }
 
-fn heading(ui: &mut Ui, text: &str) {
+fn heading_ui(ui: &mut Ui, text: &str) {
     ui.add_space(4.0);
     ui.label(RichText::new(text).strong().color(palette::ACCENT));
 }
@@ -198,7 +198,7 @@ pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 scenario_ui(app, sink, ui);
                 ui.separator();
-                run_controls(app, sink, ui);
+                run_controls_ui(app, sink, ui);
                 ui.separator();
                 params_ui(app, sink, ui);
                 ui.separator();
@@ -209,8 +209,8 @@ pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         });
 }
 
-fn run_controls(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    heading(ui, "Colony");
+fn run_controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    heading_ui(ui, "Colony");
     let total = app.engine_params().iterations;
     let done = app.iterations_done();
     ui.label(
@@ -381,7 +381,7 @@ fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
 /// One parameter row: label, slider, the paper's value (our default where the paper
 /// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
 /// Text typed in the value box that is not a number goes to `invalid`, naming the parameter.
-fn param_row(
+fn param_row_ui(
     ui: &mut Ui,
     p: &mut ColonyParams,
     key: &str,
@@ -461,7 +461,7 @@ fn param_row(
 }
 
 fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    heading(ui, "Parameters");
+    heading_ui(ui, "Parameters");
     let alg = app.state.algorithm;
     let mut invalid = None;
     let mut p = app.doc.scenario.colony.clone();
@@ -471,7 +471,7 @@ fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
             for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+                changed |= param_row_ui(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -496,7 +496,7 @@ fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                     for (key, _) in FLOAT_RANGES {
                         if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
                             changed |=
-                                param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+                                param_row_ui(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
                         }
                     }
                 });
@@ -534,7 +534,7 @@ fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
 }
 
 fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    heading(ui, "View");
+    heading_ui(ui, "View");
     let mut layers = app.state.layers;
     let l = &mut layers;
     egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
@@ -778,7 +778,7 @@ fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
 }
 
 /// A plot's legend, drawn above it so that it never covers the data.
-fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
+fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         for (name, color) in entries {
@@ -792,7 +792,7 @@ fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
 }
 
 /// What an empty plot shows instead of meaningless axes.
-fn placeholder(ui: &mut Ui, height: f32, text: &str) {
+fn placeholder_ui(ui: &mut Ui, height: f32, text: &str) {
     let (rect, _) = ui.allocate_exact_size(
         egui::vec2(ui.available_width(), height),
         egui::Sense::hover(),
@@ -841,7 +841,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                 .collect();
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
             let total = f64::from(app.engine_params().iterations.max(1));
-            heading(ui, "Tour length per iteration");
+            heading_ui(ui, "Tour length per iteration");
             let mut entries = vec![
                 ("best so far", palette::BEST),
                 ("mean of iteration", palette::MEAN),
@@ -849,9 +849,9 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
             if app.doc.optimum_km().is_some() {
                 entries.push(("exact optimum", palette::OPTIMUM));
             }
-            legend_row(ui, &entries);
+            legend_row_ui(ui, &entries);
             if reports.is_empty() {
-                placeholder(ui, h, "No iterations yet");
+                placeholder_ui(ui, h, "No iterations yet");
             } else {
                 let mut plot = Plot::new("lengths")
                     .height(h)
@@ -895,9 +895,9 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                 });
                 lengths_rect = Some(shown_plot.response.rect);
             }
-            heading(ui, "Ants reaching the goal");
+            heading_ui(ui, "Ants reaching the goal");
             if reports.is_empty() {
-                placeholder(ui, h * 0.8, "No iterations yet");
+                placeholder_ui(ui, h * 0.8, "No iterations yet");
             } else {
                 Plot::new("successes")
                     .height(h * 0.8)
@@ -922,10 +922,10 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                         );
                     });
             }
-            heading(ui, "Altitude profile of the best path");
+            heading_ui(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
             let best = app.shown_snapshot().and_then(|s| s.best.clone());
-            legend_row(
+            legend_row_ui(
                 ui,
                 &[
                     ("flight altitude", palette::BEST),
@@ -934,7 +934,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                 ],
             );
             let Some(b) = best else {
-                placeholder(ui, h, "No path yet");
+                placeholder_ui(ui, h, "No path yet");
                 return;
             };
             Plot::new("profile")
@@ -978,7 +978,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
 
 /// Scenario section: editing tools, undo/redo, keep pheromone, and the inspector.
 fn scenario_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    heading(ui, "Scenario");
+    heading_ui(ui, "Scenario");
     ui.horizontal(|ui| {
         let mut tool = app.edit.tool;
         ui.selectable_value(&mut tool, Tool::Select, "Select")

@@ -15,8 +15,9 @@ use super::worker::{EngineCommand, EngineHandle, IterSnapshot, RunSpec};
 
 /// A run of the colony on its own worker thread, and what the UI copied of it.
 pub struct RunState {
-    /// The worker ("colony" thread); dropping the run stops it.
-    pub(super) engine: EngineHandle,
+    /// The worker ("colony" thread); dropping the run stops it. Private: whatever sends
+    /// to it takes `&mut self`, so a `&RunState` (a panel's view) cannot drive the run.
+    engine: EngineHandle,
     /// Local copy of the worker's timeline (one snapshot per iteration, from 0).
     pub(super) history: Vec<Arc<IterSnapshot>>,
     /// The worker's run id the history belongs to (a reset starts a new one).
@@ -79,6 +80,12 @@ impl RunState {
         self.last_change = sh.last_change;
     }
 
+    /// The worker's handle, to look at what it publishes (tests).
+    #[cfg(test)]
+    pub fn engine(&self) -> &EngineHandle {
+        &self.engine
+    }
+
     /// Wait until the worker has handled every command, then copy its state (tests).
     #[cfg(test)]
     pub fn sync(&mut self) {
@@ -99,7 +106,7 @@ impl RunState {
     }
 
     /// Stop stepping.
-    pub fn pause(&self) {
+    pub fn pause(&mut self) {
         self.engine.send(EngineCommand::Pause);
     }
 
@@ -131,12 +138,12 @@ impl RunState {
     }
 
     /// Iterations per second while playing (`f32::INFINITY`: as fast as possible).
-    pub fn set_speed(&self, ips: f32) {
+    pub fn set_speed(&mut self, ips: f32) {
         self.engine.send(EngineCommand::SetSpeed(ips));
     }
 
     /// New parameters from the next iteration on.
-    pub fn set_params(&self, params: Box<ColonyParams>) {
+    pub fn set_params(&mut self, params: Box<ColonyParams>) {
         self.engine.send(EngineCommand::SetParams(params));
     }
 

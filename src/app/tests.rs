@@ -156,7 +156,7 @@ fn changing_the_algorithm_restarts() {
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 0);
     assert_eq!(
-        h.state().run.engine.shared().variant,
+        h.state().run.engine().shared().variant,
         iaca::Variant::FormerIaca
     );
 }
@@ -169,7 +169,10 @@ fn bundled_scenarios_open_from_the_menu() {
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().doc.scenario.name, "maze");
-    assert_eq!(h.state().run.engine.shared().world.scenario().name, "maze");
+    assert_eq!(
+        h.state().run.engine().shared().world.scenario().name,
+        "maze"
+    );
 }
 
 /// Press at `from`, move in steps to `to`, release: a real pointer drag.
@@ -276,7 +279,7 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
         "a whole drag is one undo step"
     );
     assert_eq!(
-        h.state().run.engine.shared().world.scenario(),
+        h.state().run.engine().shared().world.scenario(),
         &after,
         "the colony runs on the edited world"
     );
@@ -672,7 +675,7 @@ fn dropping_a_toml_file_on_the_window_opens_it() {
     assert_eq!(h.state().doc.scenario, maze);
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(
-        h.state().run.engine.shared().world.scenario().name,
+        h.state().run.engine().shared().world.scenario().name,
         "dropped maze"
     );
     assert!(
@@ -2359,7 +2362,7 @@ fn frames_keep_coming_while_the_optimum_computes() {
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(h.state().doc.world.nx(), 600);
     assert!(h.state().doc.optimum_computing(), "the optimum was awaited");
-    h.state_mut().run.engine.sync();
+    h.state_mut().run.engine().sync();
     let t = std::time::Instant::now();
     let mut frames = Vec::new();
     for _ in 0..4 {

@@ -212,7 +212,7 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
     }
 
     if let Some(sel) = edit.selection {
-        highlight(app, &painter, &tf, sel);
+        highlight_ui(app, &painter, &tf, sel);
     }
 
     // Paths.
@@ -306,7 +306,7 @@ pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
 
 fn hover_readout_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
     let ground = tf.km_from_screen(pos);
-    if let Some(node) = hover_box(app, &tooltip_painter(ui), pos, ground) {
+    if let Some(node) = hover_box_ui(app, &tooltip_painter(ui), pos, ground) {
         let c = tf.screen_from_km(app.doc.world.node_pos_km(node));
         painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
     }
@@ -314,7 +314,7 @@ fn hover_readout_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTra
 
 /// What is under the cursor at ground point `ground_km`: position, node, terrain and
 /// flight altitude, blocked and why, τ. Drawn next to `pos`; returns the node.
-pub fn hover_box(
+pub fn hover_box_ui(
     app: &IacaApp,
     painter: &egui::Painter,
     pos: Pos2,
@@ -355,7 +355,7 @@ pub fn hover_box(
 }
 
 /// Outline of the selected object and its resize handle.
-fn highlight(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
+fn highlight_ui(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };

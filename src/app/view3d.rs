@@ -163,11 +163,11 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
             Color32::GRAY,
         );
     }
-    draw_handles(app, edit.selection, ui, rect, &cam);
+    handles_ui(app, edit.selection, ui, rect, &cam);
     if let Some(sel) = edit.selection {
-        highlight(app, ui, rect, &cam, sel);
+        highlight_ui(app, ui, rect, &cam, sel);
     }
-    legend(app, ui, rect);
+    legend_ui(app, ui, rect);
     // Fit, over the view's top-right corner, beside Top-down and Reset view in the panel.
     let fit_rect = Rect::from_min_size(rect.right_top() + vec2(-62.0, 10.0), vec2(50.0, 24.0));
     let mut bar = ui.new_child(egui::UiBuilder::new().max_rect(fit_rect));
@@ -199,7 +199,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         && let Some(pos) = resp.hover_pos()
         && let Some(g) = ground_at(pos)
     {
-        super::topview::hover_box(app, &super::topview::tooltip_painter(ui), pos, g);
+        super::topview::hover_box_ui(app, &super::topview::tooltip_painter(ui), pos, g);
     }
 }
 
@@ -283,7 +283,7 @@ pub(crate) fn grab_handles(
 }
 
 /// The grab handles with their height labels.
-fn draw_handles(
+fn handles_ui(
     app: &IacaApp,
     selected: Option<Selection>,
     ui: &Ui,
@@ -373,7 +373,7 @@ pub fn pick_ground(
 }
 
 /// Outline of the selected object on the terrain, drawn over the 3D view.
-fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
+fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };
@@ -412,7 +412,7 @@ pub(crate) fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
 }
 
 /// A colour bar and marker keys in the view's top-left corner.
-fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
+fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
     let p = ui.painter_at(rect);
     let panel = legend_rect(app, rect);
     p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));

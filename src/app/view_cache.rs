@@ -199,3 +199,39 @@ fn ant_positions(world: &World, snap: &IterSnapshot, t: f32) -> (Vec<[f32; 3]>, 
             },
         )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::worker::RunSpec;
+    use iaca::Scenario;
+
+    #[test]
+    fn overlays_are_rebuilt_only_when_what_they_show_changed() {
+        let doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        let spec = RunSpec {
+            world: doc.world.clone(),
+            variant: iaca::Variant::Iaca,
+            params: doc.scenario.colony.clone(),
+            seed: 1,
+            pheromone: None,
+        };
+        let mut run = RunState::spawn(spec, 10.0, Box::new(|| {})).expect("a worker");
+        let mut state = AppState::default();
+        let mut cache = ViewCache::default();
+        cache.refresh_overlays(&doc, &mut run, &state);
+        assert_eq!(cache.overlays_generation, 1);
+        cache.refresh_overlays(&doc, &mut run, &state);
+        assert_eq!(
+            cache.overlays_generation, 1,
+            "same run, iteration, layers, world"
+        );
+        state.layers.heatmap = false;
+        cache.refresh_overlays(&doc, &mut run, &state);
+        assert_eq!(cache.overlays_generation, 2, "a layer changed");
+        assert!(cache.overlays.pheromone.is_none());
+        cache.invalidate();
+        cache.refresh_overlays(&doc, &mut run, &state);
+        assert_eq!(cache.overlays_generation, 3, "invalidated");
+    }
+}
