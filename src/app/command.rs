@@ -226,11 +226,6 @@ impl CommandSink {
     pub fn pending(&self) -> &[AppCommand] {
         &self.queue
     }
-
-    /// Append everything waiting in `other` (emptying it).
-    pub fn append(&mut self, other: &mut Self) {
-        self.queue.append(&mut other.queue);
-    }
 }
 
 /// How much a message matters; it picks the message's colour.

@@ -395,11 +395,12 @@ impl IacaApp {
         }
     }
 
-    /// Draw the panels and views: they read `self` and push into a sink, which joins
-    /// the queue afterwards.
+    /// Draw the panels and views: they read `self` and push into the queue, moved out
+    /// of `self` while they run (so that a view's `push_first` still goes before the
+    /// shortcuts' commands of this frame).
     fn draw(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        let mut sink = CommandSink::default();
+        let mut sink = std::mem::take(&mut self.commands);
         if self.present.on {
             self.view
                 .refresh_overlays(&self.doc, &mut self.run, &self.state);
@@ -407,7 +408,7 @@ impl IacaApp {
             let rect = present::presentation_ui(self, &mut sink, ui);
             self.view.view3d_rect = Some(rect);
             files::windows_ui(self, &mut sink, &ctx);
-            self.commands.append(&mut sink);
+            self.commands = sink;
             return;
         }
         panels::menu_bar_ui(self, &mut sink, ui);
@@ -451,7 +452,7 @@ impl IacaApp {
             self.view.top_tf = top_tf;
         }
         files::windows_ui(self, &mut sink, &ctx);
-        self.commands.append(&mut sink);
+        self.commands = sink;
     }
 }
 
