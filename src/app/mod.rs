@@ -4,8 +4,10 @@
 //! [`IacaApp`] is a composition: the persisted UI state (`state`), the open
 //! [`Document`], the colony [`RunState`], the views' [`ViewCache`] and the
 //! [`EditState`]. Panels and views read `&IacaApp` and push [`AppCommand`]s into a
-//! `&mut CommandSink`; the handlers (`handlers.rs`) are the only code that changes the
-//! app, and they run in the same frame (see ARCHITECTURE.md).
+//! `&mut CommandSink`; the handlers (`handlers.rs`), which run in the same frame, and
+//! the app's own frame steps (pulling the worker, polling the background jobs,
+//! rebuilding the view cache) are the only code that changes the app (see
+//! ARCHITECTURE.md).
 
 mod command;
 mod document;
