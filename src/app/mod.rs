@@ -389,8 +389,7 @@ pub(crate) fn snapshot_overlays(
             .optimum
             .then(|| optimum.map(|n| render::path_polyline(world, n)))
             .flatten(),
-        ants: Vec::new(),
-        dead_ants: Vec::new(),
+        ..Overlays::default()
     }
 }
 

@@ -53,6 +53,11 @@ pub mod palette {
     pub const SELECTION: Color32 = Color32::from_rgb(225, 110, 255);
     /// The dark halo under the best path.
     pub const HALO: Color32 = Color32::from_rgb(5, 8, 13);
+    /// The side-by-side run's best path (the rival colony: another algorithm or a
+    /// pinned parameter set). The plots use the same.
+    pub const RIVAL: Color32 = Color32::from_rgb(255, 150, 40);
+    /// The previous run's best path, kept as a faint ghost after a parameter change.
+    pub const GHOST: Color32 = Color32::from_rgb(200, 200, 215);
 
     /// `c` as the renderer's `[r, g, b, a]` in 0..=1 (gamma-encoded, as egui's), with `alpha`.
     pub fn rgba(c: Color32, alpha: f32) -> [f32; 4] {
@@ -91,6 +96,10 @@ pub struct Overlays {
     pub best: Option<Vec<[f32; 3]>>,
     /// The exact optimum (dashed, [`palette::OPTIMUM`]).
     pub optimal: Option<Vec<[f32; 3]>>,
+    /// The side-by-side run's best path so far (thick line, [`palette::RIVAL`]).
+    pub rival_best: Option<Vec<[f32; 3]>>,
+    /// The previous run's best path (thin translucent line, [`palette::GHOST`]).
+    pub ghost: Option<Vec<[f32; 3]>>,
     /// Positions of the ants on tours that reach the goal (small markers, [`palette::ANT`]).
     pub ants: Vec<[f32; 3]>,
     /// Positions of the ants on tours that do not ([`palette::DEAD_ANT`]).
@@ -177,7 +186,6 @@ pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Over
             .collect(),
         best: colony.best().map(|b| path_polyline(world, &b.nodes)),
         optimal: optimal.map(|n| path_polyline(world, n)),
-        ants: Vec::new(),
-        dead_ants: Vec::new(),
+        ..Overlays::default()
     }
 }

@@ -35,6 +35,9 @@ struct Globals {
 /// Smallest capacity, bytes, of a [`GrowBuffer`] (so the first few frames of a run do not
 /// each outgrow the last).
 const MIN_GROW_BYTES: u64 = 16 * 1024;
+/// How far above its points the side-by-side run's best path is drawn, km (below the
+/// colony's own best path at 0.12 km, so shared legs show the colony's colour).
+pub const RIVAL_LIFT_KM: f32 = 0.1;
 
 /// A GPU buffer kept across frames and rewritten in place with `queue.write_buffer`; it is
 /// recreated, with the next power-of-two capacity, only when the data outgrows it.
@@ -415,7 +418,8 @@ impl SceneRenderer {
         self.heat_on = false;
     }
 
-    /// Upload the per-iteration overlays: heatmap, tours, best and optimal paths, ants.
+    /// Upload the per-iteration overlays: heatmap, tours, the ghost, the rival's and the
+    /// colony's best paths, the optimum, ants.
     pub fn set_overlays(
         &mut self,
         device: &wgpu::Device,
@@ -446,10 +450,22 @@ impl SceneRenderer {
         for t in &overlays.dead_tours {
             mesh::push_polyline(&mut under, t, tour_style(palette::DEAD_ANT));
         }
-        if let Some(best) = &overlays.best {
+        if let Some(ghost) = &overlays.ghost {
             mesh::push_polyline(
                 &mut under,
-                best,
+                ghost,
+                LineStyle {
+                    width_px: 4.0,
+                    color: palette::rgba(palette::GHOST, 0.45),
+                    dash_km: 0.0,
+                    lift_km: 0.08,
+                },
+            );
+        }
+        for path in [&overlays.rival_best, &overlays.best].into_iter().flatten() {
+            mesh::push_polyline(
+                &mut under,
+                path,
                 LineStyle {
                     width_px: 10.0,
                     color: palette::rgba(palette::HALO, 0.75),
@@ -459,6 +475,19 @@ impl SceneRenderer {
             );
         }
         let mut over = Geometry::default();
+        // The rival first, so where both paths share legs the colony's own is on top.
+        if let Some(rival) = &overlays.rival_best {
+            mesh::push_polyline(
+                &mut over,
+                rival,
+                LineStyle {
+                    width_px: 6.0,
+                    color: palette::rgba(palette::RIVAL, 1.0),
+                    dash_km: 0.0,
+                    lift_km: RIVAL_LIFT_KM,
+                },
+            );
+        }
         if let Some(best) = &overlays.best {
             mesh::push_polyline(
                 &mut over,

@@ -903,3 +903,78 @@ fn unchanged_pheromone_is_not_uploaded_again() {
     assert!(image_diff(&a, &b).0 > 1.0, "the new pheromone is shown");
     assert!(image_diff(&b, &fresh).0 < 0.5, "as on a fresh renderer");
 }
+
+/// Side by side: the rival colony's best path is drawn in `palette::RIVAL` along its
+/// projection (a colour of its own, not the colony's), and the previous run's ghost
+/// changes the pixels along its line.
+#[test]
+fn the_rival_path_and_the_ghost_are_drawn() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let colony = colony_after(&world, 10, 4);
+    let line = path_polyline(&world, &colony.best().expect("a best path").nodes);
+    let top = OrbitCamera::top_down(&world);
+    let rival = Overlays {
+        rival_best: Some(line.clone()),
+        ..Overlays::default()
+    };
+    let rival_color = palette::rgb(palette::RIVAL);
+    let coverage = |o: &Overlays, color| {
+        let shot = render(gpu, &world, o, &top, [480, 300]);
+        polyline_coverage(
+            &shot,
+            &top,
+            &line,
+            crate::render::scene::RIVAL_LIFT_KM,
+            color,
+        )
+    };
+    let (drawn, samples) = coverage(&rival, rival_color);
+    assert!(samples >= 50, "the path spans the view ({samples} samples)");
+    assert!(
+        drawn >= 0.8,
+        "the rival is drawn in {rival_color:?}: {:.1} % of {samples} samples (need 80 %)",
+        drawn * 100.0
+    );
+    let (as_best, _) = coverage(&rival, palette::rgb(palette::BEST));
+    assert!(
+        as_best < 0.1,
+        "the rival is not drawn in the colony's colour ({:.1} %)",
+        as_best * 100.0
+    );
+    let (absent, _) = coverage(&Overlays::default(), rival_color);
+    assert!(absent < 0.1, "without the rival: {:.1} %", absent * 100.0);
+
+    let plain = render(gpu, &world, &Overlays::default(), &top, [480, 300]);
+    let ghost = render(
+        gpu,
+        &world,
+        &Overlays {
+            ghost: Some(line.clone()),
+            ..Overlays::default()
+        },
+        &top,
+        [480, 300],
+    );
+    let vp = [480.0, 300.0];
+    let exag = ViewSettings::default().vertical_exaggeration;
+    let (mut changed, mut n) = (0, 0);
+    for p in &line {
+        let Some(q) = top.project_km([p[0], p[1], p[2] + 0.08].map(f64::from), vp, exag) else {
+            continue;
+        };
+        if !(2.0..vp[0] - 2.0).contains(&q[0]) || !(2.0..vp[1] - 2.0).contains(&q[1]) {
+            continue;
+        }
+        n += 1;
+        let (a, b) = (pixel_at(&plain, q), pixel_at(&ghost, q));
+        if a.iter().zip(b).any(|(x, y)| x.abs_diff(y) > 20) {
+            changed += 1;
+        }
+    }
+    assert!(n >= 10, "the ghost spans the view ({n} nodes)");
+    assert!(
+        changed * 10 >= n * 7,
+        "the ghost changes the pixels at {changed} of its {n} nodes (need 70 %)"
+    );
+}
