@@ -24,6 +24,7 @@
 
 pub mod colony;
 pub mod error;
+pub mod keys;
 pub mod layout;
 pub mod optimal;
 pub mod params;
@@ -37,6 +38,7 @@ pub mod world;
 
 pub use colony::{BestPath, Colony, IterationReport, ParamChange, TourView, Variant};
 pub use error::{Invalid, KeyPath, Location, ParamError, PlanError, SaveError, ScenarioError};
+pub use keys::Key;
 pub use params::ColonyParams;
 pub use plan::{Algorithm, PlanOutcome, plan, plan_with};
 pub use scenario::Scenario;

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Invalid, KeyPath, ParamError};
+use crate::keys::{Key, Section};
 
 /// Parameters of every colony variant (`iaca`, `former-iaca`, `aca`).
 ///
@@ -164,20 +165,9 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
-/// The allowed range of every floating-point colony parameter, by TOML key.
-pub const FLOAT_RANGES: [(&str, Interval); 11] = [
-    ("xi", Interval::open(0.0, 1.0)),
-    ("rho", Interval::open(0.0, 1.0)),
-    ("q", Interval::POSITIVE),
-    ("tau_min", Interval::POSITIVE),
-    ("tau_max", Interval::POSITIVE),
-    ("w", Interval::open(0.0, 1.0)),
-    ("alpha", Interval::closed(0.0, 20.0)),
-    ("beta", Interval::closed(0.0, 20.0)),
-    ("q0", Interval::closed(0.0, 1.0)),
-    ("tau0", Interval::POSITIVE),
-    ("tau_goal", Interval::POSITIVE),
-];
+/// The allowed range of every floating-point colony parameter, by TOML key,
+/// in table order: derived from [`Key`]'s table (the one place ranges are written).
+pub const FLOAT_RANGES: [(&str, Interval); 11] = crate::keys::colony_float_ranges();
 
 /// Largest number of ants per iteration.
 pub const MAX_ANTS: u32 = 100_000;
@@ -185,41 +175,36 @@ pub const MAX_ANTS: u32 = 100_000;
 pub const MAX_ITERATIONS: u32 = 1_000_000;
 
 impl ColonyParams {
-    /// The paper's Section 4 values, plus our documented `tau0 = 1` and `tau_goal = tau_max`.
+    /// The paper's Section 4 values, plus our documented `tau0 = 1` and `tau_goal = tau_max`:
+    /// the defaults of [`Key`]'s table.
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "the table's integer defaults are small whole numbers (tested)"
+    )]
     pub const fn paper_defaults() -> Self {
         Self {
-            iterations: 50,
-            ants: 20,
-            xi: 0.3,
-            rho: 0.3,
-            q: 60.0,
-            tau_min: 0.4,
-            tau_max: 6.0,
-            w: 0.3,
-            alpha: 2.5,
-            beta: 1.5,
-            q0: 0.8,
-            tau0: 1.0,
-            tau_goal: 6.0,
+            iterations: Key::Iterations.default_value() as u32,
+            ants: Key::Ants.default_value() as u32,
+            xi: Key::Xi.default_value(),
+            rho: Key::Rho.default_value(),
+            q: Key::Q.default_value(),
+            tau_min: Key::TauMin.default_value(),
+            tau_max: Key::TauMax.default_value(),
+            w: Key::W.default_value(),
+            alpha: Key::Alpha.default_value(),
+            beta: Key::Beta.default_value(),
+            q0: Key::Q0.default_value(),
+            tau0: Key::Tau0.default_value(),
+            tau_goal: Key::TauGoal.default_value(),
         }
     }
 
-    /// The value of a floating-point parameter by TOML key.
+    /// The value of a floating-point parameter by TOML key (through [`Key`]'s table).
     pub fn float(&self, key: &str) -> Option<f64> {
-        Some(match key {
-            "xi" => self.xi,
-            "rho" => self.rho,
-            "q" => self.q,
-            "tau_min" => self.tau_min,
-            "tau_max" => self.tau_max,
-            "w" => self.w,
-            "alpha" => self.alpha,
-            "beta" => self.beta,
-            "q0" => self.q0,
-            "tau0" => self.tau0,
-            "tau_goal" => self.tau_goal,
-            _ => return None,
-        })
+        Key::find(Section::Colony, key)
+            .filter(|k| !k.is_integer())
+            .and_then(|k| k.get_colony(self))
     }
 
     /// Check every parameter against its range; keys are reported under `colony.`.
@@ -237,24 +222,9 @@ impl ColonyParams {
 
     fn check(&self) -> Result<(), Invalid> {
         let key = |k: &'static str| KeyPath::keys(&["colony", k]);
-        if !(1..=MAX_ITERATIONS).contains(&self.iterations) {
-            return Err(Invalid {
-                key: key("iterations"),
-                value: self.iterations.to_string(),
-                reason: format!("must be in [1, {MAX_ITERATIONS}]"),
-            });
-        }
-        if !(1..=MAX_ANTS).contains(&self.ants) {
-            return Err(Invalid {
-                key: key("ants"),
-                value: self.ants.to_string(),
-                reason: format!("must be in [1, {MAX_ANTS}]"),
-            });
-        }
-        for (name, range) in FLOAT_RANGES {
-            let v = self.float(name).unwrap_or(f64::NAN);
-            let static_name: &'static str = name;
-            range.check(key(static_name), v)?;
+        // Each key's own range, from the table, in table order.
+        for k in Key::in_section(Section::Colony) {
+            k.check(k.get_colony(self).unwrap_or(f64::NAN))?;
         }
         if self.tau_min >= self.tau_max {
             return Err(Invalid {

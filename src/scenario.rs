@@ -13,6 +13,7 @@ use serde::de::{self, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Invalid, KeyPath, KeySeg, Location, SaveError, ScenarioError};
+use crate::keys::{Key, Section};
 use crate::params::{ColonyParams, Interval, fmt_num};
 use crate::world::World;
 
@@ -202,16 +203,12 @@ impl Scenario {
                 *v,
             )?;
         }
-        // Each value's own range first: a bad base altitude must not be blamed on the
-        // ceiling, whose range starts at it.
-        Interval::closed(-1.0e3, 1.0e3)
-            .check(k(&["space", "base_altitude_km"]), s.base_altitude_km)?;
-        Interval::open(s.base_altitude_km, f64::INFINITY)
-            .check(k(&["space", "ceiling_km"]), s.ceiling_km)
-            .map_err(|mut e| {
-                e.reason.push_str(" (above base_altitude_km)");
-                e
-            })?;
+        // Each value's own range first (table order: the base altitude before the
+        // ceiling): a bad base altitude must not be blamed on the ceiling, whose range
+        // starts at it.
+        for key in Key::in_section(Section::Space) {
+            key.validate(self)?;
+        }
         for (axis, n) in s.grid.iter().enumerate() {
             if !(2..=MAX_GRID_SIDE).contains(n) {
                 return Err(Invalid {
@@ -244,12 +241,9 @@ impl Scenario {
                 });
             }
         }
-        let a = &self.aircraft;
-        Interval::NON_NEGATIVE.check(k(&["aircraft", "clearance_km"]), a.clearance_km)?;
-        Interval::left_open(0.0, 180.0).check(k(&["aircraft", "max_turn_deg"]), a.max_turn_deg)?;
-        Interval::open(0.0, 90.0).check(k(&["aircraft", "max_climb_deg"]), a.max_climb_deg)?;
-        Interval::open(0.0, 90.0).check(k(&["aircraft", "max_dive_deg"]), a.max_dive_deg)?;
-        Interval::POSITIVE.check(k(&["aircraft", "max_range_km"]), a.max_range_km)?;
+        for key in Key::in_section(Section::Aircraft) {
+            key.validate(self)?;
+        }
         for (i, p) in self.peaks.iter().enumerate() {
             p.validate(i)?;
         }

@@ -11,6 +11,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context as _, Result, bail};
 use clap::{Args, Parser, Subcommand};
+use iaca::keys::{Key, Section};
 use iaca::{ColonyParams, Scenario};
 
 /// IACA Studio: fixed-wing UAV path planning with an improved ant colony algorithm.
@@ -69,73 +70,74 @@ impl ExactBudget {
     }
 }
 
-/// Overrides of every colony parameter; unset flags keep the scenario's values.
+/// Overrides of every colony parameter (`--alpha 2`, `--tau-min 0.5`, …), one flag
+/// per colony key of [`Key`]'s table; unset flags keep the scenario's values.
 ///
 /// Every flag takes negative numbers (`--xi -0.5`), so that out-of-range values reach
-/// [`ColonyParams::validate`] and get its message with the allowed range instead of
+/// the table's check and get its message with the allowed range instead of
 /// clap's "unexpected argument".
-#[derive(Debug, Clone, Args, Default)]
-pub struct ParamOverrides {
-    /// Iterations per run (I_max).
-    #[arg(long, allow_negative_numbers = true)]
-    iterations: Option<u32>,
-    /// Ants per iteration (N).
-    #[arg(long, allow_negative_numbers = true)]
-    ants: Option<u32>,
-    /// Local pheromone decay ξ, in (0, 1).
-    #[arg(long, allow_hyphen_values = true)]
-    xi: Option<f64>,
-    /// Pheromone volatility ρ, in (0, 1).
-    #[arg(long, allow_hyphen_values = true)]
-    rho: Option<f64>,
-    /// Pheromone strength Q.
-    #[arg(long, allow_hyphen_values = true)]
-    q: Option<f64>,
-    /// Lower pheromone bound.
-    #[arg(long, allow_hyphen_values = true)]
-    tau_min: Option<f64>,
-    /// Upper pheromone bound.
-    #[arg(long, allow_hyphen_values = true)]
-    tau_max: Option<f64>,
-    /// Distance weight w of eq. (7), in (0, 1).
-    #[arg(long, allow_hyphen_values = true)]
-    w: Option<f64>,
-    /// Pheromone importance α.
-    #[arg(long, allow_hyphen_values = true)]
-    alpha: Option<f64>,
-    /// Heuristic importance β.
-    #[arg(long, allow_hyphen_values = true)]
-    beta: Option<f64>,
-    /// Exploitation threshold q0, in [0, 1].
-    #[arg(long, allow_hyphen_values = true)]
-    q0: Option<f64>,
-    /// Initial pheromone of every node but the goal.
-    #[arg(long, allow_hyphen_values = true)]
-    tau0: Option<f64>,
-    /// Initial pheromone of the goal node.
-    #[arg(long, allow_hyphen_values = true)]
-    tau_goal: Option<f64>,
+#[derive(Debug, Clone, Default)]
+pub struct ParamOverrides(Vec<(Key, f64)>);
+
+impl clap::FromArgMatches for ParamOverrides {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let values = Key::in_section(Section::Colony)
+            .filter_map(|key| {
+                let v = if key.is_integer() {
+                    m.get_one::<u32>(key.name()).map(|&n| f64::from(n))
+                } else {
+                    m.get_one::<f64>(key.name()).copied()
+                };
+                v.map(|v| (key, v))
+            })
+            .collect();
+        Ok(Self(values))
+    }
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl Args for ParamOverrides {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        Key::in_section(Section::Colony).fold(cmd, |cmd, key| {
+            let arg = clap::Arg::new(key.name())
+                .long(key.flag())
+                .value_name(key.name().to_uppercase())
+                .help(key.help())
+                .action(clap::ArgAction::Set);
+            cmd.arg(if key.is_integer() {
+                arg.value_parser(clap::value_parser!(u32))
+                    .allow_negative_numbers(true)
+            } else {
+                arg.value_parser(clap::value_parser!(f64))
+                    .allow_hyphen_values(true)
+            })
+        })
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }
 
 impl ParamOverrides {
     /// The scenario's parameters with these overrides applied and validated.
     fn apply(&self, base: &ColonyParams) -> Result<ColonyParams> {
-        let mut p = base.clone();
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
-        }
-        set!(
-            iterations, ants, xi, rho, q, tau_min, tau_max, w, alpha, beta, q0, tau0, tau_goal
-        );
-        if let Err(e) = p.validate() {
-            let key = e.0.key.to_string();
+        let flag_error = |e: &iaca::Invalid| {
+            let key = e.key.to_string();
             let flag = key.trim_start_matches("colony.").replace('_', "-");
-            bail!(
+            anyhow::anyhow!(
                 "--{flag} {}: {} (after applying the command-line overrides)",
-                e.0.value,
-                e.0.reason
-            );
+                e.value,
+                e.reason
+            )
+        };
+        let mut p = base.clone();
+        for &(key, v) in &self.0 {
+            key.set_colony(&mut p, v).map_err(|e| flag_error(&e))?;
         }
+        p.validate().map_err(|e| flag_error(&e.0))?;
         Ok(p)
     }
 }
