@@ -5,7 +5,7 @@
 
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
-use iaca::params::FLOAT_RANGES;
+use iaca::keys::{Key, Scale, Section};
 use iaca::{ColonyParams, ParamChange};
 
 use super::edit::{Edit, Selection};
@@ -316,162 +316,131 @@ fn run_controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         });
 }
 
-/// Slider ranges in the UI (wide enough to explore; inside the validated ranges).
-fn slider_range(key: &str) -> std::ops::RangeInclusive<f64> {
-    match key {
-        "alpha" => 0.0..=5.0,
-        "beta" => 0.0..=10.0,
-        "rho" | "xi" | "w" => 0.01..=0.99,
-        "q0" => 0.0..=1.0,
-        "q" => 1.0..=500.0,
-        "tau_min" => 0.01..=5.0,
-        "tau_max" => 0.5..=50.0,
-        "tau0" | "tau_goal" => 0.01..=50.0,
-        _ => 0.0..=1.0,
-    }
-}
-
-fn label_of(key: &str) -> &'static str {
-    match key {
-        "alpha" => "α  pheromone weight",
-        "beta" => "β  heuristic weight",
-        "rho" => "ρ  evaporation",
-        "xi" => "ξ  local decay",
-        "q0" => "q0  exploitation",
-        "q" => "Q  strength",
-        "w" => "w  leg weight",
-        "tau_min" => "τmin",
-        "tau_max" => "τmax",
-        "tau0" => "τ0  initial",
-        "tau_goal" => "τ goal",
-        _ => "?",
-    }
-}
-
-fn set_float(p: &mut ColonyParams, key: &str, v: f64) {
-    match key {
-        "alpha" => p.alpha = v,
-        "beta" => p.beta = v,
-        "rho" => p.rho = v,
-        "xi" => p.xi = v,
-        "q0" => p.q0 = v,
-        "q" => p.q = v,
-        "w" => p.w = v,
-        "tau_min" => p.tau_min = v,
-        "tau_max" => p.tau_max = v,
-        "tau0" => p.tau0 = v,
-        "tau_goal" => p.tau_goal = v,
-        _ => {}
-    }
-}
-
 /// Why the chosen algorithm ignores parameter `key`, if it does.
-fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
+fn ignored_by(alg: AlgorithmChoice, key: Key) -> Option<&'static str> {
     match (alg, key) {
-        (AlgorithmChoice::Aca, "q0") => Some(
+        (AlgorithmChoice::Aca, Key::Q0) => Some(
             "Conventional ACA ignores q0: every ant draws its next node in proportion to τ^α·η^β",
         ),
-        (AlgorithmChoice::Aca, "xi") => {
+        (AlgorithmChoice::Aca, Key::Xi) => {
             Some("Conventional ACA ignores ξ: it has no local pheromone update")
         }
         _ => None,
     }
 }
 
-/// One parameter row: label, slider, the paper's value (our default where the paper
-/// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
-/// Text typed in the value box that is not a number goes to `invalid`, naming the parameter.
-fn param_row_ui(
-    ui: &mut Ui,
-    p: &mut ColonyParams,
-    key: &str,
-    ignored: Option<&str>,
-    invalid: &mut Option<String>,
-) -> bool {
-    let paper = ColonyParams::paper_defaults()
-        .float(key)
-        .unwrap_or_default();
-    let mut v = p.float(key).unwrap_or_default();
-    let mut changed = false;
-    let label = ui.label(label_of(key));
+/// What a parameter row shows after a change: nothing new, a new value, or a refusal.
+enum RowChange {
+    Unchanged,
+    Changed,
+    Refused(String),
+}
+
+/// One parameter row of the typed table [`Key`]: label, slider (the key's slider range
+/// and scale, whole numbers for integer keys), the paper's value (our default where the
+/// paper gives none) and a reset button; disabled when `ignored` says why the algorithm
+/// ignores it. Text typed in the value box that is not a number, or a number outside the
+/// key's allowed range, is refused with a message naming the parameter.
+fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&str>) -> RowChange {
+    let reference = key.paper_value().unwrap_or(key.default_value());
+    let shown = |v: f64| format!("{v}");
+    let Some(mut v) = key.get_colony(p) else {
+        return RowChange::Unchanged;
+    };
+    let mut change = RowChange::Unchanged;
+    let label = ui.label(key.label());
     // The paper gives no τ0 and no τ goal: those are our defaults.
-    let ours = matches!(key, "tau0" | "tau_goal");
-    let reset_text = if ours {
-        format!("default {paper}")
-    } else {
-        format!("paper {paper}")
+    let reset_text = match key.paper_value() {
+        Some(_) => format!("paper {}", shown(reference)),
+        None => format!("default {}", shown(reference)),
     };
     ui.horizontal(|ui| {
-        let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
         // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
         let gap = ui.spacing().item_spacing.x;
-        let widest = format!("{:.3}", slider_range(key).end().max(v.abs()));
+        let widest = format!("{:.3}", key.slider_range().end().max(v.abs()));
         let room = value_width(ui, &widest)
             + button_width(ui, &reset_text, &egui::TextStyle::Small)
             + 2.0 * gap
             + 2.0;
         ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
         let bad = std::cell::RefCell::new(None::<String>);
+        let mut slider = egui::Slider::new(&mut v, key.slider_range())
+            .logarithmic(key.scale() == Scale::Log)
+            .max_decimals(3)
+            .custom_parser(|t| {
+                let n = parse_number(t);
+                if n.is_none() {
+                    *bad.borrow_mut() = Some(t.trim().to_owned());
+                }
+                n
+            });
+        if key.is_integer() {
+            slider = slider.integer();
+        }
         let r = ui
-            .add_enabled(
-                ignored.is_none(),
-                egui::Slider::new(&mut v, slider_range(key))
-                    .logarithmic(log)
-                    .max_decimals(3)
-                    .custom_parser(|t| {
-                        let n = parse_number(t);
-                        if n.is_none() {
-                            *bad.borrow_mut() = Some(t.trim().to_owned());
-                        }
-                        n
-                    }),
-            )
+            .add_enabled(ignored.is_none(), slider)
             .labelled_by(label.id);
         // As in the inspector: a half-typed number is fine until the box is left.
         if let Some(t) = bad.into_inner()
             && !r.has_focus()
         {
-            *invalid = Some(format!("{}: \"{t}\" is not a number", label_of(key)));
+            change = RowChange::Refused(format!("{}: \"{t}\" is not a number", key.label()));
         }
-        changed |= r.changed();
+        if r.changed() {
+            change = RowChange::Changed;
+        }
         if let Some(why) = ignored {
             r.on_disabled_hover_text(why);
         }
-        let differs = (v - paper).abs() > 1e-12;
+        let differs = (v - reference).abs() > 1e-12;
         let reset = ui
             .add_enabled(
                 differs && ignored.is_none(),
                 egui::Button::new(RichText::new(&reset_text).small()),
             )
-            .on_hover_text(if ours {
-                format!("Reset to our default {paper} (the paper gives no value)")
-            } else {
-                format!("Reset to the paper's value {paper}")
+            .on_hover_text(match key.paper_value() {
+                Some(_) => format!("Reset to the paper's value {}", shown(reference)),
+                None => format!(
+                    "Reset to our default {} (the paper gives no value)",
+                    shown(reference)
+                ),
             });
         if reset.clicked() {
-            v = paper;
-            changed = true;
+            v = reference;
+            change = RowChange::Changed;
         }
     });
     ui.end_row();
-    if changed {
-        set_float(p, key, v);
+    if matches!(change, RowChange::Changed)
+        && let Err(e) = key.set_colony(p, v)
+    {
+        change = RowChange::Refused(e.to_string());
     }
-    changed
+    change
 }
 
 fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading_ui(ui, "Parameters");
     let alg = app.state.algorithm;
-    let mut invalid = None;
+    let mut refused = None;
     let mut p = app.doc.scenario.colony.clone();
     let mut changed = false;
+    let mut row = |ui: &mut Ui, p: &mut ColonyParams, key: Key| match param_row_ui(
+        ui,
+        p,
+        key,
+        ignored_by(alg, key),
+    ) {
+        RowChange::Unchanged => {}
+        RowChange::Changed => changed = true,
+        RowChange::Refused(why) => refused = Some(why),
+    };
     egui::Grid::new("params")
         .num_columns(2)
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
-            for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row_ui(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+            for key in Key::COLONY_SLIDERS {
+                row(ui, &mut p, key);
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -481,27 +450,14 @@ fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 .num_columns(2)
                 .spacing([8.0, 4.0])
                 .show(ui, |ui| {
-                    let label = ui.label("Ants N");
-                    changed |= ui
-                        .add(egui::Slider::new(&mut p.ants, 1..=200))
-                        .labelled_by(label.id)
-                        .changed();
-                    ui.end_row();
-                    let label = ui.label("Iterations");
-                    changed |= ui
-                        .add(egui::Slider::new(&mut p.iterations, 1..=1000).logarithmic(true))
-                        .labelled_by(label.id)
-                        .changed();
-                    ui.end_row();
-                    for (key, _) in FLOAT_RANGES {
-                        if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
-                            changed |=
-                                param_row_ui(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+                    for key in Key::in_section(Section::Colony) {
+                        if !Key::COLONY_SLIDERS.contains(&key) {
+                            row(ui, &mut p, key);
                         }
                     }
                 });
         });
-    if let Some(m) = invalid {
+    if let Some(m) = refused {
         sink.push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
     }
     if changed {

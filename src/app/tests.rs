@@ -2576,3 +2576,27 @@ fn the_presentation_overlay_tells_computing_from_unknown() {
         "No path yet · optimum unknown"
     );
 }
+
+/// Guards the one parameter table: every colony key of `iaca::keys::Key` has a slider
+/// labelled as the table says, and the reset button shows the table's paper value.
+#[test]
+fn every_colony_key_of_the_table_has_its_slider() {
+    use iaca::keys::{Key, Section};
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("More parameters").click();
+    h.run_steps(3);
+    for key in Key::in_section(Section::Colony) {
+        assert!(
+            h.query_by_role_and_label(Role::Slider, key.label())
+                .is_some(),
+            "no slider for {key}"
+        );
+        if let Some(paper) = key.paper_value() {
+            assert!(
+                h.query_all_by_label(&format!("paper {paper}")).count() >= 1,
+                "{key}: no \"paper {paper}\" reset"
+            );
+        }
+    }
+}
