@@ -7,7 +7,7 @@
 //! one, whether it is a whole number, what a change to it invalidates, and how to
 //! read and write it in a [`Scenario`]. The file validation, the command-line
 //! flags (`--alpha`, `--set colony.alpha=…`, `iaca sweep --vary …`) and the app's
-//! sliders all read this table: adding a parameter is one row in [`keys!`].
+//! sliders all read this table: adding a parameter is one row in the `keys!` table below.
 //!
 //! ```
 //! use iaca::keys::Key;

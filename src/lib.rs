@@ -31,6 +31,7 @@ pub mod params;
 pub mod plan;
 pub mod scenario;
 pub mod stats;
+pub mod sweep;
 pub mod terrain;
 pub mod tolerance;
 pub mod verify;

@@ -1,5 +1,5 @@
 //! `iaca`: the IACA Studio binary. With no subcommand it opens the desktop app;
-//! `plan`, `compare`, `check` and `render` are headless.
+//! `plan`, `compare`, `sweep`, `merge`, `check` and `render` are headless.
 
 #[cfg(feature = "gui")]
 mod app;

@@ -72,6 +72,13 @@ pub struct PlanOutcome {
     pub length_3d_km: Option<f64>,
     /// Best so far after each iteration (empty for `optimal`).
     pub best_per_iteration_km: Vec<Option<f64>>,
+    /// The shortest tour of the final iteration, km (`None` when no ant of that
+    /// iteration reached the goal; the path's length for `optimal`).
+    pub last_iteration_km: Option<f64>,
+    /// Ants that reached the goal, over every iteration (0 for `optimal`).
+    pub ants_reached: u64,
+    /// Ants that walked, over every iteration (0 for `optimal`).
+    pub ants_walked: u64,
     /// Wall time, seconds.
     pub elapsed_s: f64,
     /// `optimal` only: its budget ran out ([`optimal::Answer::Unknown`]), so no path
@@ -128,6 +135,8 @@ pub fn plan_with(
 ) -> Result<PlanOutcome, PlanError> {
     let t0 = Instant::now();
     let mut optimum_unknown = false;
+    let mut last_iteration_km = None;
+    let (mut ants_reached, mut ants_walked) = (0, 0);
     let (nodes, best_per_iteration_km) = match algorithm {
         Algorithm::Optimal => {
             let answer = optimal::shortest_path_with(world, budget);
@@ -148,18 +157,31 @@ pub fn plan_with(
                 .run_to_end()
                 .map(|b| b.nodes.clone())
                 .unwrap_or_default();
-            (nodes, colony.reports().iter().map(|r| r.best_km).collect())
+            let reports = colony.reports();
+            last_iteration_km = reports.last().and_then(|r| r.iteration_best_km);
+            for r in reports {
+                ants_reached += u64::from(r.succeeded);
+                ants_walked += u64::from(r.succeeded) + u64::from(r.dead_ants);
+            }
+            (nodes, reports.iter().map(|r| r.best_km).collect())
         }
     };
     let elapsed_s = t0.elapsed().as_secs_f64();
     let found = !nodes.is_empty();
+    let length_km = found.then(|| world.path_length_km(&nodes));
+    if algorithm == Algorithm::Optimal {
+        last_iteration_km = length_km;
+    }
     Ok(PlanOutcome {
         algorithm,
         seed,
-        length_km: found.then(|| world.path_length_km(&nodes)),
+        length_km,
         length_3d_km: found.then(|| world.path_length_3d_km(&nodes)),
         nodes,
         best_per_iteration_km,
+        last_iteration_km,
+        ants_reached,
+        ants_walked,
         elapsed_s,
         optimum_unknown,
     })

@@ -2,15 +2,96 @@
 //! run k seeded with `seed + k`, in parallel with rayon, gathered in run order
 //! so that the statistics are identical for any number of threads.
 
+use std::fmt;
+use std::str::FromStr;
 use std::sync::Arc;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::colony::Colony;
 use crate::error::PlanError;
 use crate::params::ColonyParams;
 use crate::plan::{Algorithm, PlanOutcome, plan};
 use crate::world::World;
+
+/// Which length of a run the statistics take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Statistic {
+    /// The run's best path so far after its last iteration (the paper's Table 1).
+    #[default]
+    Best,
+    /// The best path of the run's final iteration; a run whose final iteration
+    /// has no successful ant counts as not found.
+    Last,
+}
+
+impl Statistic {
+    /// The name on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Best => "best",
+            Self::Last => "last",
+        }
+    }
+}
+
+impl fmt::Display for Statistic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Statistic {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "best" => Ok(Self::Best),
+            "last" => Ok(Self::Last),
+            _ => Err(format!("unknown statistic `{s}`; expected best or last")),
+        }
+    }
+}
+
+/// What the statistics need of one run (a [`PlanOutcome`] without its path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSummary {
+    /// Length of the best path so far, km.
+    pub best_km: Option<f64>,
+    /// Length of the final iteration's best tour, km.
+    pub last_km: Option<f64>,
+    /// Wall time, seconds.
+    pub elapsed_s: f64,
+    /// `optimal`'s budget ran out.
+    pub optimum_unknown: bool,
+    /// Ants that reached the goal, over every iteration.
+    pub ants_reached: u64,
+    /// Ants that walked, over every iteration.
+    pub ants_walked: u64,
+}
+
+impl RunSummary {
+    /// The summary of one run.
+    pub fn of(r: &PlanOutcome) -> Self {
+        Self {
+            best_km: r.length_km,
+            last_km: r.last_iteration_km,
+            elapsed_s: r.elapsed_s,
+            optimum_unknown: r.optimum_unknown,
+            ants_reached: r.ants_reached,
+            ants_walked: r.ants_walked,
+        }
+    }
+
+    /// The run's length under `statistic`.
+    pub fn length_km(&self, statistic: Statistic) -> Option<f64> {
+        match statistic {
+            Statistic::Best => self.best_km,
+            Statistic::Last => self.last_km,
+        }
+    }
+}
 
 /// Statistics of one algorithm over the runs (lengths over the runs that found a path).
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +112,56 @@ pub struct AlgorithmStats {
     pub min_km: Option<f64>,
     /// Mean wall time per run, ms (measured, so not deterministic).
     pub mean_ms: f64,
+    /// Percentage of the ants that reached the goal, over every iteration of
+    /// every run (`None` for `optimal`, which has no ants).
+    pub ants_reached_pct: Option<f64>,
+}
+
+/// One algorithm's row as `compare --json` and `sweep --json` write it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResultRecord {
+    /// The planner's name.
+    pub algorithm: String,
+    /// Runs that found a path.
+    pub found: u32,
+    /// `optimal` only: `"optimal"`, `"no-path"` or `"unknown"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum_status: Option<String>,
+    /// Mean length, km.
+    pub mean_km: Option<f64>,
+    /// Longest, km.
+    pub max_km: Option<f64>,
+    /// Shortest, km.
+    pub min_km: Option<f64>,
+    /// Mean wall time per run, ms.
+    pub mean_ms: f64,
+    /// Percentage of the ants that reached the goal (`null` for `optimal`).
+    pub ants_reached_pct: Option<f64>,
+}
+
+impl ResultRecord {
+    /// The record of `s`.
+    pub fn new(s: &AlgorithmStats) -> Self {
+        Self {
+            algorithm: s.algorithm.name().to_owned(),
+            found: s.found,
+            optimum_status: (s.algorithm == Algorithm::Optimal).then(|| {
+                if s.unknown > 0 {
+                    "unknown"
+                } else if s.found > 0 {
+                    "optimal"
+                } else {
+                    "no-path"
+                }
+                .to_owned()
+            }),
+            mean_km: s.mean_km,
+            max_km: s.max_km,
+            min_km: s.min_km,
+            mean_ms: s.mean_ms,
+            ants_reached_pct: s.ants_reached_pct,
+        }
+    }
 }
 
 /// Run `algorithm` `runs` times with seeds `seed, seed+1, …`; `on_run` is called after each run.
@@ -75,9 +206,30 @@ pub fn monte_carlo(
 /// assert_eq!(s.min_km, s.max_km);
 /// ```
 pub fn summarize(algorithm: Algorithm, runs: &[PlanOutcome]) -> AlgorithmStats {
-    let lengths: Vec<f64> = runs.iter().filter_map(|r| r.length_km).collect();
+    summarize_with(algorithm, runs, Statistic::Best)
+}
+
+/// [`summarize`] with the length each run contributes chosen by `statistic`.
+pub fn summarize_with(
+    algorithm: Algorithm,
+    runs: &[PlanOutcome],
+    statistic: Statistic,
+) -> AlgorithmStats {
+    let runs: Vec<RunSummary> = runs.iter().map(RunSummary::of).collect();
+    summarize_runs(algorithm, &runs, statistic)
+}
+
+/// Summarise run summaries in run order: the one place the statistics are computed.
+pub fn summarize_runs(
+    algorithm: Algorithm,
+    runs: &[RunSummary],
+    statistic: Statistic,
+) -> AlgorithmStats {
+    let lengths: Vec<f64> = runs.iter().filter_map(|r| r.length_km(statistic)).collect();
     let found = lengths.len() as u32;
     let mean_km = (found > 0).then(|| lengths.iter().sum::<f64>() / f64::from(found));
+    let walked: u64 = runs.iter().map(|r| r.ants_walked).sum();
+    let reached: u64 = runs.iter().map(|r| r.ants_reached).sum();
     AlgorithmStats {
         algorithm,
         runs: runs.len() as u32,
@@ -91,6 +243,8 @@ pub fn summarize(algorithm: Algorithm, runs: &[PlanOutcome]) -> AlgorithmStats {
         } else {
             runs.iter().map(|r| r.elapsed_s).sum::<f64>() * 1e3 / runs.len() as f64
         },
+        ants_reached_pct: (algorithm != Algorithm::Optimal && walked > 0)
+            .then(|| reached as f64 * 100.0 / walked as f64),
     }
 }
 

@@ -7,12 +7,12 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use clap::Args;
-use iaca::stats::{self, AlgorithmStats, percent_longer};
-use iaca::{Algorithm, Variant, World};
+use iaca::stats::{self, AlgorithmStats, ResultRecord, Statistic, percent_longer};
+use iaca::{Algorithm, Variant};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use super::{ExactBudget, ParamOverrides, load_scenario, write_output};
+use super::{ExactBudget, ParamOverrides, apply_set, load_scenario, write_output};
 
 /// Arguments of `iaca compare`.
 #[derive(Debug, Args)]
@@ -38,6 +38,16 @@ pub struct CompareArgs {
     /// Write the statistics as JSON to this file (`-` for stdout).
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Which length of each run counts: `best`, the best path so far (the paper's
+    /// Table 1), or `last`, the best path of the final iteration (a run whose final
+    /// iteration has no successful ant counts as not found).
+    #[arg(long, default_value_t = Statistic::Best)]
+    statistic: Statistic,
+    /// Set any numeric key of [aircraft], [colony] or [space] (not grid), named by
+    /// its path in the file: `--set aircraft.max_turn_deg=60` (repeatable; validated
+    /// as the file is; the colony flags apply after it).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    set: Vec<String>,
     #[command(flatten)]
     params: ParamOverrides,
     #[command(flatten)]
@@ -49,26 +59,20 @@ struct CompareJson<'a> {
     scenario: &'a str,
     runs: u32,
     seed: u64,
-    results: Vec<ResultJson>,
-}
-
-#[derive(Serialize)]
-struct ResultJson {
-    algorithm: &'static str,
-    found: u32,
-    /// `optimal` only: `"optimal"`, `"no-path"` or `"unknown"`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    optimum_status: Option<&'static str>,
-    mean_km: Option<f64>,
-    max_km: Option<f64>,
-    min_km: Option<f64>,
-    mean_ms: f64,
+    statistic: Statistic,
+    results: Vec<ResultRecord>,
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    let scenario = load_scenario(&args.scenario)?;
+    let mut scenario = load_scenario(&args.scenario)?;
+    apply_set(&mut scenario, &args.set)?;
     let params = args.params.apply(&scenario.colony)?;
-    let world = Arc::new(World::new(&scenario)?);
+    scenario.colony = params.clone();
+    let world = Arc::new(
+        scenario
+            .world()
+            .context("the scenario after the command-line settings")?,
+    );
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
         pool = pool.num_threads(n);
@@ -96,7 +100,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
                 stats::monte_carlo(&world, alg, &params, args.runs, args.seed, &|| bar.inc(1))
             })?
         };
-        table.push(stats::summarize(alg, &runs));
+        table.push(stats::summarize_with(alg, &runs, args.statistic));
     }
     bar.finish_and_clear();
     let wall_s = t0.elapsed().as_secs_f64();
@@ -106,26 +110,8 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             scenario: &scenario.name,
             runs: args.runs,
             seed: args.seed,
-            results: table
-                .iter()
-                .map(|s| ResultJson {
-                    algorithm: s.algorithm.name(),
-                    found: s.found,
-                    optimum_status: (s.algorithm == Algorithm::Optimal).then_some(
-                        if s.unknown > 0 {
-                            "unknown"
-                        } else if s.found > 0 {
-                            "optimal"
-                        } else {
-                            "no-path"
-                        },
-                    ),
-                    mean_km: s.mean_km,
-                    max_km: s.max_km,
-                    min_km: s.min_km,
-                    mean_ms: s.mean_ms,
-                })
-                .collect(),
+            statistic: args.statistic,
+            results: table.iter().map(ResultRecord::new).collect(),
         };
         write_output(path, &serde_json::to_string_pretty(&json)?)?;
         if path.as_os_str() == "-" {
@@ -180,12 +166,17 @@ fn format_table(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Table 1 on \"{name}\": {} runs per algorithm, seeds {}..={}, {} iterations × {} ants",
+        "Table 1 on \"{name}\": {} runs per algorithm, seeds {}..={}, {} iterations × {} ants{}",
         args.runs,
         args.seed,
         args.seed + u64::from(args.runs) - 1,
         params.iterations,
-        params.ants
+        params.ants,
+        if args.statistic == Statistic::Last {
+            ", lengths of each run's final iteration"
+        } else {
+            ""
+        }
     );
     let _ = writeln!(
         s,

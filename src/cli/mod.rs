@@ -2,9 +2,11 @@
 
 mod check;
 mod compare;
+mod merge;
 mod plan;
 #[cfg(feature = "gui")]
 mod render;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -28,6 +30,10 @@ enum Command {
     Plan(plan::PlanArgs),
     /// The paper's Monte-Carlo experiment: Table 1 for several algorithms.
     Compare(compare::CompareArgs),
+    /// Run compare's experiment at every point of a grid of parameter values.
+    Sweep(sweep::SweepArgs),
+    /// Join the JSON results of sweep shards into one.
+    Merge(merge::MergeArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
     /// Open the desktop app on a scenario file.
@@ -142,6 +148,22 @@ impl ParamOverrides {
     }
 }
 
+/// Apply `--set KEY=VALUE` settings to `scenario` (each checked against its key's
+/// range; the whole scenario is validated when its world is built).
+pub fn apply_set(scenario: &mut Scenario, settings: &[String]) -> Result<()> {
+    for s in settings {
+        let (key, v) = iaca::sweep::parse_set(s).with_context(|| format!("--set {s}"))?;
+        key.set(scenario, v).with_context(|| format!("--set {s}"))?;
+    }
+    if !settings.is_empty() {
+        scenario
+            .colony
+            .validate()
+            .map_err(|e| anyhow::anyhow!("{} (after --set)", e.0))?;
+    }
+    Ok(())
+}
+
 /// Parse the command line and run it.
 ///
 /// A bad command line exits with status 1 like every other bad input (clap's own
@@ -159,6 +181,8 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Plan(a)) => plan::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Merge(a)) => merge::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Render(a)) => render::run(&a),
         #[cfg(feature = "gui")]

@@ -1,0 +1,208 @@
+//! `iaca sweep`: compare's experiment at every point of a grid of parameter values.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context as _, Result, bail};
+use clap::Args;
+use iaca::Algorithm;
+use iaca::stats::Statistic;
+use iaca::sweep::{Experiment, Shard, SweepResult, Vary};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::{ExactBudget, load_scenario, write_output};
+
+/// Arguments of `iaca sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// A key and its values, `KEY=v1,v2,...` or `KEY=START:STOP:COUNT` (COUNT evenly
+    /// spaced values, both ends included); once or twice (the grid of all combinations).
+    /// KEY is any numeric key of [aircraft], [colony] or [space] but grid, by its path:
+    /// `colony.alpha`, `aircraft.max_turn_deg`, `space.ceiling_km`.
+    #[arg(
+        long,
+        value_name = "KEY=LIST",
+        required = true,
+        allow_hyphen_values = true
+    )]
+    vary: Vec<String>,
+    /// Comma-separated algorithms.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "former-iaca,iaca,aca,optimal"
+    )]
+    algorithms: Vec<Algorithm>,
+    /// Runs per point and algorithm; run k uses seed `seed + k`.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    runs: u32,
+    /// Seed of run 0.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Which length of each run counts: `best` (the best so far) or `last` (the best of
+    /// the final iteration; none there counts as not found).
+    #[arg(long, default_value_t = Statistic::Best)]
+    statistic: Statistic,
+    /// Worker threads, 1 to 256 (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=256))]
+    threads: Option<usize>,
+    /// Write the results as JSON to this file (`-` for stdout).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write the results as CSV to this file (`-` for stdout).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Run only the points p with p mod N = K − 1 (join the shards with `iaca merge`).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    budget: ExactBudget,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
+        .map_err(|e: iaca::sweep::SweepError| e.to_string())
+}
+
+pub fn run(args: &SweepArgs) -> Result<ExitCode> {
+    let scenario = load_scenario(&args.scenario)?;
+    if args.vary.len() > 2 {
+        bail!(
+            "--vary is given {} times; a sweep varies one or two keys",
+            args.vary.len()
+        );
+    }
+    let vary = args
+        .vary
+        .iter()
+        .map(|s| Vary::parse(s).with_context(|| format!("--vary {s}")))
+        .collect::<Result<Vec<_>>>()?;
+    let experiment = Experiment {
+        scenario,
+        vary,
+        algorithms: args.algorithms.clone(),
+        runs: args.runs,
+        seed: args.seed,
+        statistic: args.statistic,
+        budget: args.budget.budget(),
+        shard: args.shard,
+    };
+    let prepared = experiment.prepare()?;
+
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("starting the worker threads")?;
+
+    // Ctrl+C: no new run starts; what has finished is written, exit status 130.
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
+            .context("installing the Ctrl+C handler")?;
+    }
+    let total = prepared.total_runs();
+    eprintln!(
+        "sweep: {} point(s){} × {} algorithm(s) × {} run(s) = {total} runs, {} world(s), {} thread(s)",
+        prepared.shard_points(),
+        args.shard
+            .map(|s| format!(" of {} (shard {s})", prepared.grid_points()))
+            .unwrap_or_default(),
+        args.algorithms.len(),
+        args.runs,
+        prepared.world_count(),
+        pool.current_num_threads()
+    );
+    let bar = ProgressBar::new(total).with_style(
+        ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} runs, {elapsed}, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let t0 = Instant::now();
+    let result = pool.install(|| prepared.run(&|n| bar.inc(n), &stop))?;
+    bar.finish_and_clear();
+    let wall_s = t0.elapsed().as_secs_f64();
+    let interrupted = stop.load(Ordering::SeqCst);
+
+    let mut to_stdout = false;
+    if let Some(path) = &args.json {
+        write_output(path, &serde_json::to_string_pretty(&result)?)?;
+        to_stdout |= path.as_os_str() == "-";
+    }
+    if let Some(path) = &args.csv {
+        write_output(path, result.to_csv().trim_end())?;
+        to_stdout |= path.as_os_str() == "-";
+    }
+    if !to_stdout {
+        print!("{}", format_table(&result));
+        println!(
+            "wall time {wall_s:.3} s on {} thread(s){}",
+            pool.current_num_threads(),
+            if result.complete {
+                ""
+            } else {
+                " (interrupted: incomplete)"
+            }
+        );
+    }
+    if interrupted {
+        eprintln!(
+            "sweep: interrupted; {} point(s) finished, written with \"complete\": false",
+            result.points.len()
+        );
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn format_table(r: &SweepResult) -> String {
+    use std::fmt::Write as _;
+    let km = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), |v| format!("{v:.2}"));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "sweep on \"{}\": {} runs per point and algorithm, seeds {}..={}, statistic {}",
+        r.scenario,
+        r.runs,
+        r.seed,
+        r.seed + u64::from(r.runs) - 1,
+        r.statistic
+    );
+    for v in &r.vary {
+        let _ = write!(s, "{:>22} ", v.key);
+    }
+    let _ = writeln!(
+        s,
+        "{:<12} {:>9} {:>10} {:>10} {:>10} {:>8}",
+        "algorithm", "success", "mean km", "max km", "min km", "ants %"
+    );
+    for p in &r.points {
+        for x in &p.results {
+            for v in &r.vary {
+                let _ = write!(
+                    s,
+                    "{:>22} ",
+                    p.set.get(&v.key).map(f64::to_string).unwrap_or_default()
+                );
+            }
+            let _ = writeln!(
+                s,
+                "{:<12} {:>9} {:>10} {:>10} {:>10} {:>8}",
+                x.algorithm,
+                format!("{}/{}", x.found, r.runs),
+                km(x.mean_km),
+                km(x.max_km),
+                km(x.min_km),
+                x.ants_reached_pct
+                    .map_or_else(|| "—".to_owned(), |v| format!("{v:.1}"))
+            );
+        }
+    }
+    s
+}
