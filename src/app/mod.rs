@@ -8,6 +8,7 @@
 
 mod edit;
 mod files;
+pub mod frame_bench;
 mod interact;
 mod loader;
 mod panels;
@@ -574,8 +575,7 @@ impl IacaApp {
         app
     }
 
-    /// Push a command as a panel would (tests).
-    #[cfg(test)]
+    /// Push a command as a panel would (tests, `iaca bench-frames`).
     pub fn push(&mut self, cmd: AppCommand) {
         self.commands.push(cmd);
     }

@@ -35,6 +35,9 @@ enum Command {
     /// Run a colony and write the 3D view as a PNG (headless GPU rendering).
     #[cfg(feature = "gui")]
     Render(render::RenderArgs),
+    /// Render frames of the app headless while the colony plays; report CPU/GPU frame times.
+    #[cfg(feature = "gui")]
+    BenchFrames(crate::app::frame_bench::BenchArgs),
 }
 
 /// Arguments of `iaca open`.
@@ -159,6 +162,8 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Check(a)) => check::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Render(a)) => render::run(&a),
+        #[cfg(feature = "gui")]
+        Some(Command::BenchFrames(a)) => crate::app::frame_bench::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Open(a)) => {
             let scenario = load_scenario(&a.scenario)?;
