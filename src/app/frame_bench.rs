@@ -128,6 +128,11 @@ pub struct FrameReport {
     pub gpu_wait_ms: Stats,
     /// GPU: from before the 3D view's passes to the end of egui's pass (timestamps).
     pub gpu_ms: Option<Stats>,
+    /// GPU: the 3D view's own passes (scene into its offscreen target), from the
+    /// paint callback's `prepare`.
+    pub gpu_scene_ms: Option<Stats>,
+    /// GPU: egui's pass (the panels, plots, top view and the 3D view's blit).
+    pub gpu_egui_ms: Option<Stats>,
     /// Why there is no GPU time.
     pub gpu_note: Option<String>,
     /// Measured frames in which a new colony iteration (or a new run) was shown.
@@ -171,8 +176,14 @@ impl FrameReport {
         row("CPU render", &self.cpu_render_ms);
         row("CPU total", &self.cpu_total_ms);
         row("GPU wait", &self.gpu_wait_ms);
-        if let Some(g) = &self.gpu_ms {
-            row("GPU", g);
+        for (name, g) in [
+            ("GPU", &self.gpu_ms),
+            ("  3D scene", &self.gpu_scene_ms),
+            ("  egui pass", &self.gpu_egui_ms),
+        ] {
+            if let Some(g) = g {
+                row(name, g);
+            }
         }
         if let Some(note) = &self.gpu_note {
             let _ = writeln!(s, "{note}");
@@ -257,7 +268,8 @@ fn render_state() -> Result<(egui_wgpu::RenderState, wgpu::AdapterInfo)> {
     Ok((rs, info))
 }
 
-/// Two timestamps per frame: before the 3D view's passes, after egui's pass.
+/// Three timestamps per frame: before the 3D view's passes, at the start and at the end
+/// of egui's pass.
 struct Timestamps {
     set: wgpu::QuerySet,
     resolve: wgpu::Buffer,
@@ -273,7 +285,7 @@ impl Timestamps {
         let buffer = |label, usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
-                size: 16,
+                size: 24,
                 usage,
                 mapped_at_creation: false,
             })
@@ -282,7 +294,7 @@ impl Timestamps {
             set: device.create_query_set(&wgpu::QuerySetDescriptor {
                 label: Some("iaca bench timestamps"),
                 ty: wgpu::QueryType::Timestamp,
-                count: 2,
+                count: 3,
             }),
             resolve: buffer(
                 "iaca bench timestamps resolve",
@@ -296,8 +308,8 @@ impl Timestamps {
         })
     }
 
-    /// Milliseconds between the two timestamps of the frame just waited for.
-    fn read_ms(&self, device: &wgpu::Device) -> Result<f64> {
+    /// Milliseconds of the 3D scene and of egui's pass in the frame just waited for.
+    fn read_ms(&self, device: &wgpu::Device) -> Result<[f64; 2]> {
         let (tx, rx) = std::sync::mpsc::channel();
         self.read.map_async(wgpu::MapMode::Read, .., move |r| {
             let _ = tx.send(r);
@@ -321,10 +333,10 @@ impl Timestamps {
                 b.copy_from_slice(&view[8 * i..8 * i + 8]);
                 u64::from_le_bytes(b)
             };
-            t(1).saturating_sub(t(0))
+            [t(1).saturating_sub(t(0)), t(2).saturating_sub(t(1))]
         };
         self.read.unmap();
-        Ok(ticks as f64 * self.period_ns / 1e6)
+        Ok(ticks.map(|d| d as f64 * self.period_ns / 1e6))
     }
 }
 
@@ -392,14 +404,14 @@ pub fn bench(args: &BenchArgs) -> Result<FrameReport> {
     let total_frames = args.warmup + args.frames;
     let dt = 1.0 / 60.0;
     let n = args.frames as usize;
-    let (mut ui_ms, mut prep_ms, mut render_ms, mut total_ms, mut wait_ms, mut gpu_ms) = (
-        Vec::with_capacity(n),
+    let (mut ui_ms, mut prep_ms, mut render_ms, mut total_ms, mut wait_ms) = (
         Vec::with_capacity(n),
         Vec::with_capacity(n),
         Vec::with_capacity(n),
         Vec::with_capacity(n),
         Vec::with_capacity(n),
     );
+    let (mut gpu_ms, mut scene_ms, mut egui_ms) = (Vec::new(), Vec::new(), Vec::new());
     let (mut new_iteration, mut advanced, mut restarts) = (0, 0, 0);
     let mut restarting = false;
     let mut last_iteration = app.iterations_done();
@@ -473,8 +485,8 @@ pub fn bench(args: &BenchArgs) -> Result<FrameReport> {
                     timestamp_writes: timestamps.as_ref().map(|ts| {
                         wgpu::RenderPassTimestampWrites {
                             query_set: &ts.set,
-                            beginning_of_pass_write_index: None,
-                            end_of_pass_write_index: Some(1),
+                            beginning_of_pass_write_index: Some(1),
+                            end_of_pass_write_index: Some(2),
                         }
                     }),
                     ..Default::default()
@@ -487,8 +499,8 @@ pub fn bench(args: &BenchArgs) -> Result<FrameReport> {
         }
         drop(renderer);
         if let Some(ts) = &timestamps {
-            encoder.resolve_query_set(&ts.set, 0..2, &ts.resolve, 0);
-            encoder.copy_buffer_to_buffer(&ts.resolve, 0, &ts.read, 0, 16);
+            encoder.resolve_query_set(&ts.set, 0..3, &ts.resolve, 0);
+            encoder.copy_buffer_to_buffer(&ts.resolve, 0, &ts.read, 0, 24);
         }
         let index = rs
             .queue
@@ -535,7 +547,11 @@ pub fn bench(args: &BenchArgs) -> Result<FrameReport> {
             render_ms.push(ms(t3 - t2));
             total_ms.push(ms(t3 - t0));
             wait_ms.push(ms(t4 - t3));
-            gpu_ms.extend(gpu);
+            if let Some([scene, egui]) = gpu {
+                gpu_ms.push(scene + egui);
+                scene_ms.push(scene);
+                egui_ms.push(egui);
+            }
         }
         if !args.no_pace {
             let next = t_start + Duration::from_secs_f64((i + 1) as f64 * dt);
@@ -558,6 +574,8 @@ pub fn bench(args: &BenchArgs) -> Result<FrameReport> {
         cpu_total_ms: Stats::of(&total_ms),
         gpu_wait_ms: Stats::of(&wait_ms),
         gpu_ms: timestamps.is_some().then(|| Stats::of(&gpu_ms)),
+        gpu_scene_ms: timestamps.is_some().then(|| Stats::of(&scene_ms)),
+        gpu_egui_ms: timestamps.is_some().then(|| Stats::of(&egui_ms)),
         gpu_note: timestamps
             .is_none()
             .then(|| format!("GPU timestamps: not supported by {}", info.name)),
