@@ -14,6 +14,7 @@ mod document;
 mod edit;
 mod edit_state;
 mod files;
+pub mod frame_bench;
 mod handlers;
 mod interact;
 mod loader;
@@ -258,8 +259,8 @@ impl IacaApp {
         (app, ctx)
     }
 
-    /// Push a command as a panel would (tests); it runs in the next frame's command passes.
-    #[cfg(test)]
+    /// Push a command as a panel would (tests, `iaca bench-frames`); it runs in the
+    /// next frame's command passes.
     pub fn push(&mut self, cmd: AppCommand) {
         self.commands.push(cmd);
     }
