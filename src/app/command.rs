@@ -12,6 +12,7 @@ use iaca::ColonyParams;
 use super::edit::{Edit, Selection};
 use super::interact::Drag;
 use super::record::RecordCommand;
+use super::rival::RivalChoice;
 use super::state::{AlgorithmChoice, Layers, ViewMode};
 use super::{Tool, UnsavedChoice};
 use crate::render::OrbitCamera;
@@ -44,6 +45,12 @@ pub enum AppCommand {
     SetSeed(u64),
     /// Show iteration `k` of the timeline (`None`: follow the latest).
     ShowIteration(Option<usize>),
+    /// Side by side on or off: a second colony (the rival) in lockstep with this one.
+    SetSideBySide(bool),
+    /// What the side-by-side rival runs (restarts it in step with the colony).
+    SetRival(RivalChoice),
+    /// Keep the current parameters and algorithm as the rival's pinned set.
+    PinParameters,
     /// Which view fills the central area.
     SetViewMode(ViewMode),
     /// Show or hide the plots panel.

@@ -10,9 +10,10 @@ use iaca::{Scenario, World};
 
 use super::command::MAX_PASSES;
 use super::edit;
+use super::rival::{Pinned, RivalChoice, ghost_of};
 use super::{
-    AppCommand, BUNDLED, Document, IacaApp, Message, MessageKind, Pheromone, Shown, Speed, Topic,
-    UnsavedChoice, files, loader, present, record, speed_of,
+    AppCommand, BUNDLED, Document, IacaApp, Message, MessageKind, Pheromone, RunState, Shown,
+    Speed, Topic, UnsavedChoice, files, loader, present, record, speed_of,
 };
 use crate::render::OrbitCamera;
 
@@ -60,6 +61,9 @@ impl IacaApp {
             | AppCommand::SetAlgorithm(_)
             | AppCommand::SetSeed(_)
             | AppCommand::ShowIteration(_) => self.handle_run(cmd, scrub_pause),
+            AppCommand::SetSideBySide(_) | AppCommand::SetRival(_) | AppCommand::PinParameters => {
+                self.handle_rival(cmd, ctx);
+            }
             AppCommand::SetViewMode(_)
             | AppCommand::SetPlotsPanel(_)
             | AppCommand::SetHelp(_)
@@ -99,47 +103,178 @@ impl IacaApp {
         }
     }
 
-    /// The colony run: playback, parameters, algorithm, seed, the timeline.
+    /// The colony run: playback, parameters, algorithm, seed, the timeline. Each is
+    /// applied to the side-by-side rival too (lockstep), except a parameter change when
+    /// the rival runs a pinned set. A parameter, algorithm or seed change keeps the run's
+    /// best path as the ghost.
     fn handle_run(&mut self, cmd: AppCommand, scrub_pause: bool) {
         match cmd {
             AppCommand::Play => {
                 let spec = self.spec();
+                let restart = self.run.finished;
                 if let Some(m) = self.run.play(|| spec) {
                     self.message = Some(m);
                 }
+                let rspec = self.rival_spec();
+                if let Some(r) = self.rival.run_mut() {
+                    if restart {
+                        r.reset(rspec.clone());
+                    }
+                    // A rival that had finished alone (a pinned set of fewer iterations)
+                    // starts over too.
+                    let _ = r.play(|| rspec);
+                }
             }
-            AppCommand::Pause => self.run.pause(),
-            AppCommand::Step => self.run.step(),
-            AppCommand::RunToEnd => self.run.run_to_end(),
-            AppCommand::Reset => self.run.reset(self.spec()),
+            AppCommand::Pause => {
+                self.run.pause();
+                self.on_rival(RunState::pause);
+            }
+            AppCommand::Step => {
+                self.run.step();
+                self.on_rival(RunState::step);
+            }
+            AppCommand::RunToEnd => {
+                self.run.run_to_end();
+                self.on_rival(RunState::run_to_end);
+            }
+            AppCommand::Reset => {
+                self.run.reset(self.spec());
+                let rspec = self.rival_spec();
+                self.on_rival(|r| r.reset(rspec));
+            }
             AppCommand::SetSpeed(speed) => {
                 (self.state.speed_ips, self.state.max_speed) = match speed {
                     Speed::IterationsPerSecond(ips) => (ips, false),
                     Speed::Max { kept_ips } => (kept_ips, true),
                 };
-                self.run.set_speed(speed_of(&self.state));
+                let ips = speed_of(&self.state);
+                self.run.set_speed(ips);
+                self.on_rival(|r| r.set_speed(ips));
             }
             AppCommand::SetParams(p) => {
                 if p.validate().is_ok() {
+                    if *p != self.doc.scenario.colony {
+                        self.keep_ghost(true);
+                    }
                     self.doc.scenario.colony = (*p).clone();
+                    if self.rival.follows_parameters() {
+                        let rp = p.clone();
+                        self.on_rival(|r| r.set_params(rp));
+                    }
                     self.run.set_params(p);
                 }
             }
             AppCommand::SetAlgorithm(a) => {
+                self.keep_ghost(false);
                 self.state.algorithm = a;
                 self.run.reset(self.spec());
+                let rspec = self.rival_spec();
+                self.on_rival(|r| r.reset(rspec));
             }
             AppCommand::SetSeed(s) => {
+                self.keep_ghost(false);
                 self.state.seed = s;
                 self.run.reset(self.spec());
+                let rspec = self.rival_spec();
+                self.on_rival(|r| r.reset(rspec));
             }
             AppCommand::ShowIteration(k) => {
                 if let Some(m) = self.run.show_iteration(k, scrub_pause) {
                     self.message = Some(m);
                 }
+                // The rival shows the same iteration (`extras`); scrubbing pauses it too.
+                if k.is_some() {
+                    self.on_rival(RunState::pause);
+                }
             }
             _ => unreachable!("not a run command: {cmd:?}"),
         }
+    }
+
+    /// Apply `f` to the side-by-side rival's run, when there is one.
+    fn on_rival(&mut self, f: impl FnOnce(&mut RunState)) {
+        if let Some(r) = self.rival.run_mut() {
+            f(r);
+        }
+    }
+
+    /// Keep the run's best path as the ghost (when it has one). `once_per_iteration`:
+    /// a slider drag (many changes at one iteration) keeps the path from before its
+    /// first change.
+    fn keep_ghost(&mut self, once_per_iteration: bool) {
+        let at = (self.run.run_id, self.iterations_done());
+        if once_per_iteration && self.ghost.as_ref().is_some_and(|g| g.at == at) {
+            return;
+        }
+        if let Some(g) = ghost_of(&self.run, self.doc.generation, self.ghost.as_ref()) {
+            self.ghost = Some(g);
+        }
+    }
+
+    /// Side by side: on or off, what the rival runs, pinning the parameters.
+    fn handle_rival(&mut self, cmd: AppCommand, ctx: &egui::Context) {
+        match cmd {
+            AppCommand::SetSideBySide(on) => {
+                if !on {
+                    self.rival.run = None;
+                } else if !self.rival.on() {
+                    let repaint = ctx.clone();
+                    match RunState::spawn(
+                        self.rival_spec(),
+                        speed_of(&self.state),
+                        Box::new(move || repaint.request_repaint()),
+                    ) {
+                        Ok(r) => {
+                            self.rival.run = Some(r);
+                            self.catch_up_rival();
+                        }
+                        Err(e) => {
+                            self.message = Some(Message::new(
+                                MessageKind::Error,
+                                format!("cannot start the side-by-side colony: {e}"),
+                            ));
+                        }
+                    }
+                }
+            }
+            AppCommand::SetRival(choice) => {
+                self.rival.choice = choice;
+                if choice == RivalChoice::Pinned && self.rival.pinned.is_none() {
+                    self.rival.pinned = Some(self.pin());
+                }
+                self.catch_up_rival();
+            }
+            AppCommand::PinParameters => {
+                self.rival.pinned = Some(self.pin());
+                if self.rival.choice == RivalChoice::Pinned {
+                    self.catch_up_rival();
+                }
+            }
+            _ => unreachable!("not a side-by-side command: {cmd:?}"),
+        }
+    }
+
+    /// The current parameters and algorithm, to pin.
+    fn pin(&self) -> Pinned {
+        Pinned {
+            algorithm: self.state.algorithm,
+            params: self.doc.scenario.colony.clone(),
+        }
+    }
+
+    /// Restart the rival on its spec and bring it to the colony's iteration (playing
+    /// when the colony plays), so that both are in step.
+    fn catch_up_rival(&mut self) {
+        let spec = self.rival_spec();
+        let done = self.iterations_done();
+        let playing = self.run.playing;
+        self.on_rival(|r| {
+            r.reset(spec.clone());
+            r.step_by(done);
+            if playing {
+                let _ = r.play(|| spec);
+            }
+        });
     }
 
     /// View choices: what shows, the camera, the tool, keep-pheromone.
@@ -158,11 +293,13 @@ impl IacaApp {
                     .view
                     .view3d_rect
                     .map_or([1500.0, 1000.0], |r| [r.width(), r.height()]);
-                st.camera = Some(OrbitCamera::top_down_fitted(
-                    &self.doc.world,
-                    vp,
-                    st.exaggeration,
-                ));
+                // Clear of the legend, as Reset view and Fit.
+                let base = OrbitCamera::top_down_fitted(&self.doc.world, vp, st.exaggeration);
+                let cam = match self.view.view3d_rect {
+                    Some(rect) => super::view3d::fitted_clear_of_legend(self, rect, base),
+                    None => base,
+                };
+                self.state.camera = Some(cam);
             }
             AppCommand::CameraReset => st.camera = None,
             AppCommand::SetKeepPheromone(p) => st.keep_pheromone = p == Pheromone::Keep,
@@ -352,12 +489,20 @@ impl IacaApp {
         let carry = (self.state.keep_pheromone && same_grid)
             .then(|| self.run.latest_pheromone())
             .flatten();
+        let rival_carry = (self.state.keep_pheromone && same_grid)
+            .then(|| self.rival.run().and_then(RunState::latest_pheromone))
+            .flatten();
         self.doc.replace(scenario, world);
         self.start_optimum();
         self.view.top_texture = None;
         let mut spec = self.spec();
         spec.pheromone = carry;
         self.run.replace(spec);
+        // The rival follows the edit (its own pheromone carried the same way); the ghost
+        // belongs to the old world and is no longer drawn.
+        let mut rspec = self.rival_spec();
+        rspec.pheromone = rival_carry;
+        self.on_rival(|r| r.replace(rspec));
     }
 
     /// Run `cmd` now, or ask first when it would drop unsaved changes.
@@ -414,6 +559,8 @@ impl IacaApp {
                 self.message = None;
                 self.edit.opened();
                 self.run.reset(self.spec());
+                let rspec = self.rival_spec();
+                self.on_rival(|r| r.reset(rspec));
             }
             Err(e) => {
                 self.error = Some(format!(

@@ -20,6 +20,7 @@ mod loader;
 mod panels;
 mod present;
 mod record;
+mod rival;
 mod run;
 mod state;
 #[cfg(test)]
@@ -40,6 +41,7 @@ pub use command::{AppCommand, CommandSink, Message, MessageKind, Pheromone, Show
 pub use document::Document;
 use edit::{Edit, Selection};
 pub use edit_state::{EditState, Tool};
+pub use rival::{Ghost, Rival};
 pub use run::RunState;
 pub use state::{AlgorithmChoice, AppState, ViewMode};
 pub use view_cache::ViewCache;
@@ -113,6 +115,10 @@ pub struct IacaApp {
     pub doc: Document,
     /// The colony run on screen.
     pub run: RunState,
+    /// The side-by-side rival (a second run in lockstep) and the pinned parameters.
+    pub rival: Rival,
+    /// The previous run's best path (after a parameter, algorithm or seed change).
+    pub ghost: Option<Ghost>,
     /// What the views draw from (overlays, the top view's texture, where each was drawn).
     pub view: ViewCache,
     /// Undo history, selection, drag, tool.
@@ -223,6 +229,8 @@ impl IacaApp {
             state,
             doc,
             run,
+            rival: Rival::default(),
+            ghost: None,
             view: ViewCache::default(),
             edit: EditState::default(),
             has_wgpu: render_state.is_some(),
@@ -287,8 +295,12 @@ impl IacaApp {
     #[cfg(test)]
     pub fn sync(&mut self) {
         self.run.engine().sync();
+        if let Some(r) = self.rival.run() {
+            r.engine().sync();
+        }
         self.wait_optimum();
         self.run.pull();
+        self.rival.pull();
     }
 
     /// Wait (at most a minute) for the optimum of the current world (tests).
@@ -351,6 +363,25 @@ impl IacaApp {
         }
     }
 
+    /// What the side-by-side rival runs over this document.
+    fn rival_spec(&self) -> RunSpec {
+        self.rival.spec(&self.spec(), self.state.algorithm)
+    }
+
+    /// The rival's and the ghost's paths for the overlays and the top view.
+    fn extras(&self) -> rival::Extras {
+        // The same iteration as the colony (a faster rival waits for it), or the rival's
+        // latest once the colony's run has finished.
+        let shown =
+            (self.run.shown.is_some() || !self.run.finished).then(|| self.iteration_shown());
+        rival::extras(&self.rival, shown, self.ghost.as_ref(), self.doc.generation)
+    }
+
+    /// The iteration on screen (0 before the first).
+    pub fn iteration_shown(&self) -> u32 {
+        self.shown_snapshot().map_or(0, |s| s.iteration)
+    }
+
     /// What is being opened, while its world builds.
     pub fn loading(&self) -> Option<&str> {
         self.loader.pending()
@@ -404,8 +435,9 @@ impl IacaApp {
         let ctx = ui.ctx().clone();
         let mut sink = std::mem::take(&mut self.commands);
         if self.present.on {
+            let extras = self.extras();
             self.view
-                .refresh_overlays(&self.doc, &mut self.run, &self.state);
+                .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
             present::advance_orbit(self, &ctx);
             let rect = present::presentation_ui(self, &mut sink, ui);
             self.view.view3d_rect = Some(rect);
@@ -421,8 +453,9 @@ impl IacaApp {
         {
             self.view.lengths_plot_rect = Some(rect);
         }
+        let extras = self.extras();
         self.view
-            .refresh_overlays(&self.doc, &mut self.run, &self.state);
+            .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
         if self.state.view_mode != ViewMode::ThreeD {
             self.view
                 .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);
@@ -461,6 +494,7 @@ impl IacaApp {
 impl eframe::App for IacaApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.run.pull();
+        self.rival.pull();
         self.poll_load();
         self.poll_optimum();
         let dropped: Vec<PathBuf> = ctx.input(|i| {

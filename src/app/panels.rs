@@ -200,6 +200,8 @@ pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 ui.separator();
                 run_controls_ui(app, sink, ui);
                 ui.separator();
+                super::rival::compare_ui(app, sink, ui);
+                ui.separator();
                 params_ui(app, sink, ui);
                 ui.separator();
                 layers_ui(app, sink, ui);
@@ -550,6 +552,10 @@ fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         ui.checkbox(&mut l.animate_ants, "Animate ants");
         ui.end_row();
     });
+    ui.checkbox(&mut l.ghost, "Ghost of the previous run")
+        .on_hover_text(
+            "After a parameter, algorithm or seed change, the previous best path stays, faint",
+        );
     if layers != app.state.layers {
         sink.push(AppCommand::SetLayers(layers));
     }
@@ -657,7 +663,14 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
     if app.doc.optimum_computing() {
         ui.add(egui::Spinner::new().size(12.0));
     }
+    // Side by side: both results, kept short (no per-iteration figures).
+    let compare = super::rival::status_parts(app, snap);
+    let solo = compare.is_none();
+    if let Some(c) = compare {
+        parts = c;
+    }
     match (&snap.best, app.doc.optimum_km()) {
+        _ if !solo => {}
         (best, _) if app.doc.optimum_computing() => {
             parts.push(match best {
                 Some(b) => RichText::new(format!("Best {:.2} km", b.length_km))
@@ -694,7 +707,7 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
             RichText::new("No feasible path exists (exact search)").color(Color32::LIGHT_RED),
         ),
     }
-    if let Some(r) = &snap.report {
+    if solo && let Some(r) = &snap.report {
         let ants = r.succeeded + r.dead_ants;
         parts.push(RichText::new(format!(
             "{}/{} ants reached the goal",
@@ -719,7 +732,7 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         .filter_map(|s| s.report.as_ref())
         .map(|r| r.succeeded + r.dead_ants)
         .sum();
-    if all > 0 {
+    if solo && all > 0 {
         parts.push(RichText::new(format!(
             "success rate {:.0} %",
             f64::from(runs) / f64::from(all) * 100.0
@@ -842,10 +855,15 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
             let total = f64::from(app.engine_params().iterations.max(1));
             heading_ui(ui, "Tour length per iteration");
-            let mut entries = vec![
-                ("best so far", palette::BEST),
-                ("mean of iteration", palette::MEAN),
-            ];
+            // Side by side: both colonies' best so far (the mean, near the rival's
+            // colour, is left out).
+            let curves = super::rival::length_curves(app);
+            let solo = curves.len() == 1;
+            let mut entries: Vec<(&str, Color32)> =
+                curves.iter().map(|(n, c, _)| (n.as_str(), *c)).collect();
+            if solo {
+                entries.push(("mean of iteration", palette::MEAN));
+            }
             if app.doc.optimum_km().is_some() {
                 entries.push(("exact optimum", palette::OPTIMUM));
             }
@@ -867,22 +885,23 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                     plot = plot.include_y(o);
                 }
                 let shown_plot = plot.show(ui, |p| {
-                    let best: Vec<[f64; 2]> = reports
-                        .iter()
-                        .filter_map(|r| r.best_km.map(|b| [f64::from(r.iteration), b]))
-                        .collect();
                     let mean: Vec<[f64; 2]> = reports
                         .iter()
                         .filter_map(|r| r.mean_km.map(|m| [f64::from(r.iteration), m]))
                         .collect();
-                    p.line(
-                        Line::new("mean of iteration", PlotPoints::from(mean)).color(palette::MEAN),
-                    );
-                    p.line(
-                        Line::new("best so far", PlotPoints::from(best))
-                            .color(palette::BEST)
-                            .width(2.5),
-                    );
+                    if solo {
+                        p.line(
+                            Line::new("mean of iteration", PlotPoints::from(mean))
+                                .color(palette::MEAN),
+                        );
+                    }
+                    for (name, color, points) in curves.iter().rev() {
+                        p.line(
+                            Line::new(name.as_str(), PlotPoints::from(points.clone()))
+                                .color(*color)
+                                .width(2.5),
+                        );
+                    }
                     if let Some(o) = app.doc.optimum_km() {
                         p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
                     }

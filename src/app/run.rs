@@ -116,6 +116,14 @@ impl RunState {
         self.engine.send(EngineCommand::Step(1));
     }
 
+    /// `n` iterations now, showing the latest (a side-by-side rival catching up).
+    pub fn step_by(&mut self, n: u32) {
+        self.shown = None;
+        if n > 0 {
+            self.engine.send(EngineCommand::Step(n));
+        }
+    }
+
     /// Every remaining iteration, showing the latest.
     pub fn run_to_end(&mut self) {
         self.shown = None;

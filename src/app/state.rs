@@ -71,6 +71,8 @@ pub struct Layers {
     pub optimum: bool,
     /// Ants moving along their tours.
     pub animate_ants: bool,
+    /// The previous run's best path, faint, after a parameter, algorithm or seed change.
+    pub ghost: bool,
 }
 
 impl Default for Layers {
@@ -83,6 +85,7 @@ impl Default for Layers {
             best: true,
             optimum: false,
             animate_ants: true,
+            ghost: true,
         }
     }
 }

@@ -2576,3 +2576,352 @@ fn the_presentation_overlay_tells_computing_from_unknown() {
         "No path yet · optimum unknown"
     );
 }
+
+// ---- Side by side, the ghost (issue 8 §2) ----
+
+/// Turn side by side on from the controls and let the rival start.
+fn side_by_side_on(h: &mut Harness<'static, IacaApp>) {
+    h.get_by_label("Side by side").click();
+    h.run_steps(2);
+    settle(h);
+    assert!(h.state().rival.on(), "side by side is on");
+}
+
+/// Run to the end and wait (bounded) for the rival's 50 iterations too.
+fn run_both_to_end(h: &mut Harness<'static, IacaApp>) {
+    run_to_end(h);
+    let t0 = std::time::Instant::now();
+    while h
+        .state()
+        .rival
+        .run()
+        .is_some_and(|r| r.iterations_done() < 50)
+    {
+        assert!(t0.elapsed().as_secs() < 60, "the rival did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(h);
+    }
+}
+
+/// Guards side by side: with ACA as the rival, Run to end brings both timelines to 50
+/// iterations; the rival's best is exactly a headless ACA colony's on the same world,
+/// parameters and seed; the status line, the tour-length plot, the overlays and the
+/// legend show both.
+#[test]
+fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    assert_eq!(
+        h.state().rival.choice,
+        super::rival::RivalChoice::Algorithm(super::AlgorithmChoice::Aca),
+        "ACA is the default rival"
+    );
+    run_both_to_end(&mut h);
+    let app = h.state();
+    let rival = app.rival.run().expect("the rival runs");
+    assert_eq!((app.iterations_done(), rival.iterations_done()), (50, 50));
+    assert_eq!(
+        rival.history.len(),
+        app.run.history.len(),
+        "one timeline each"
+    );
+
+    // Determinism: the same world, variant, parameters and seed, headless.
+    let mut colony = iaca::Colony::new(
+        app.doc.world.clone(),
+        iaca::Variant::Aca,
+        app.doc.scenario.colony.clone(),
+        app.state.seed,
+    )
+    .expect("a colony");
+    let headless = colony.run_to_end().cloned().expect("ACA finds a path");
+    let theirs = rival
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("the rival's best");
+    assert_eq!(theirs.nodes, headless.nodes);
+    assert!((theirs.length_km - headless.length_km).abs() < 1e-12);
+    let mine = app
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("the colony's best");
+
+    // The status line: both lengths.
+    for text in [
+        format!("IACA best {:.2} km", mine.length_km),
+        format!("ACA best {:.2} km", theirs.length_km),
+    ] {
+        assert!(
+            h.query_by_label_contains(&text).is_some(),
+            "the status line says {text:?}"
+        );
+    }
+    // The plot: two best-so-far curves over 50 iterations, named in its legend.
+    let curves = super::rival::length_curves(app);
+    assert_eq!(curves.len(), 2, "two curves");
+    assert_eq!(curves[0].0, "IACA best so far");
+    assert_eq!(curves[1].0, "ACA best so far");
+    assert_eq!(
+        (curves[0].1, curves[1].1),
+        (crate::render::palette::BEST, crate::render::palette::RIVAL)
+    );
+    for (name, _, points) in &curves {
+        // One point per iteration from the first path found on.
+        assert_eq!(
+            points.last().map(|p| p[0]),
+            Some(50.0),
+            "{name} reaches the last iteration"
+        );
+        assert!(
+            points
+                .windows(2)
+                .all(|w| w[1][0] == w[0][0] + 1.0 && w[1][1] <= w[0][1]),
+            "{name}: one point per iteration, never rising"
+        );
+        assert!(
+            h.query_by_label(name).is_some(),
+            "the plot's legend names {name:?}"
+        );
+    }
+    assert_eq!(
+        curves[1].2.last().map(|p| p[1]),
+        Some(theirs.length_km),
+        "the rival's curve ends at its best"
+    );
+    // The overlays: the rival's best path, and legend entries for both.
+    assert_eq!(
+        app.view.overlays.rival_best,
+        Some(crate::render::path_polyline(&app.doc.world, &theirs.nodes))
+    );
+    for label in ["IACA best", "ACA best"] {
+        assert!(
+            h.query_all_by_label(label).next().is_some(),
+            "the legend has {label:?}"
+        );
+    }
+    // Scrubbing shows the same iteration in both.
+    h.state_mut()
+        .push(super::AppCommand::ShowIteration(Some(10)));
+    h.run_steps(2);
+    let app = h.state();
+    let k = app.iteration_shown();
+    let shown = app.rival.shown_snapshot(Some(k)).map(|s| s.iteration);
+    assert_eq!((k, shown), (10, Some(10)));
+    // Off: the rival and its path go.
+    h.get_by_label("Side by side").click();
+    h.run_steps(3);
+    assert!(!h.state().rival.on());
+    assert_eq!(h.state().view.overlays.rival_best, None);
+}
+
+/// Guards the pinned set: pinned, the rival keeps its parameters when a slider moves
+/// afterwards (only the colony on screen takes the change), and says what is pinned.
+#[test]
+fn pinned_parameters_stay_when_a_slider_moves() {
+    use super::rival::RivalChoice;
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    h.state_mut()
+        .push(super::AppCommand::SetRival(RivalChoice::Pinned));
+    h.run_steps(2);
+    h.get_by_label("Pin current parameters").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("IACA · α 2.5 ").is_some(),
+        "the pinned set's summary shows"
+    );
+    h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+        .set_value_accesskit(1.25);
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    let rival = app.rival.run().expect("the rival runs");
+    assert!(
+        (app.engine_params().alpha - 1.25).abs() < 1e-9,
+        "main changed"
+    );
+    assert!(
+        (rival.engine_params().alpha - 2.5).abs() < 1e-12,
+        "the pinned rival keeps α = 2.5, has {}",
+        rival.engine_params().alpha
+    );
+    assert_eq!(app.rival.pinned.as_ref().map(|p| p.params.alpha), Some(2.5));
+    // Following the current parameters instead, the rival takes the next change.
+    h.state_mut()
+        .push(super::AppCommand::SetRival(RivalChoice::Algorithm(
+            super::AlgorithmChoice::Aca,
+        )));
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+        .set_value_accesskit(1.5);
+    h.run_steps(2);
+    settle(&mut h);
+    let rival = h.state().rival.run().expect("the rival runs");
+    assert!((rival.engine_params().alpha - 1.5).abs() < 1e-9);
+}
+
+/// Guards the ghost: after a parameter change the previous best path stays as the ghost
+/// (equal to the best before the change), drawn and named in the legend; its layer hides
+/// it; an edit of the world drops it (the old path may cross the edit).
+#[test]
+fn the_ghost_is_the_previous_best_after_a_parameter_change() {
+    let mut h = harness();
+    h.run_steps(2);
+    run_to_end(&mut h);
+    assert!(h.state().ghost.is_none(), "no ghost before any change");
+    let before = h
+        .state()
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("a best path");
+    h.get_by_role_and_label(Role::Slider, "q0  exploitation")
+        .set_value_accesskit(0.5);
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    let ghost = app.ghost.clone().expect("a ghost after the change");
+    assert_eq!(ghost.nodes, before.nodes);
+    assert_eq!(ghost.length_km, before.length_km);
+    assert_eq!(
+        app.view.overlays.ghost,
+        Some(crate::render::path_polyline(&app.doc.world, &before.nodes))
+    );
+    assert!(
+        h.query_all_by_label(super::rival::GHOST_LABEL)
+            .next()
+            .is_some(),
+        "the legend names the ghost"
+    );
+    // The layer toggle hides it.
+    h.get_by_label("Ghost of the previous run").click();
+    h.run_steps(3);
+    assert_eq!(h.state().view.overlays.ghost, None);
+    assert!(
+        h.query_all_by_label(super::rival::GHOST_LABEL)
+            .next()
+            .is_none()
+    );
+    h.get_by_label("Ghost of the previous run").click();
+    h.run_steps(3);
+    assert!(h.state().view.overlays.ghost.is_some());
+    // A seed change keeps the latest best as the ghost too.
+    h.state_mut().push(super::AppCommand::SetSeed(2));
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.state().view.overlays.ghost.is_some(),
+        "kept across the seed change"
+    );
+    // A world edit drops it.
+    edit(
+        &mut h,
+        super::edit::Edit::AddPeak(iaca::scenario::Peak {
+            center_km: [30.0, 30.0],
+            height_km: 2.0,
+            spread_km: [5.0, 5.0],
+        }),
+    );
+    settle(&mut h);
+    assert_eq!(
+        h.state().view.overlays.ghost,
+        None,
+        "not on the edited world"
+    );
+}
+
+/// Whether the map's box, as the 3D view shows it, lies inside the pane and clear of the legend.
+fn assert_clear_of_legend(h: &Harness<'static, IacaApp>, what: &str) {
+    let (rect, _) = view3d(h);
+    let bb = map_bbox_3d(h);
+    let legend = super::view3d::legend_rect(h.state(), rect);
+    assert!(
+        rect.contains_rect(bb),
+        "{what}: the map {bb:?} is cut by {rect:?}"
+    );
+    assert!(
+        !bb.intersects(legend),
+        "{what}: the map {bb:?} runs under the legend {legend:?}"
+    );
+}
+
+/// Guards Top-down and Fit: like Reset view, they frame the map clear of the legend.
+#[test]
+fn top_down_and_fit_frame_the_map_clear_of_the_legend() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.get_by_label("Top-down").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Top-down");
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 8, egui::Modifiers::NONE);
+    h.get_by_label("Fit").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Fit after zooming in");
+    h.get_by_label("Reset view").click();
+    h.run_steps(3);
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 8, egui::Modifiers::NONE);
+    h.get_by_label("Fit").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Fit of the 3/4 view");
+}
+
+/// The height labels painted in the 3D view ("1.5 km" next to a handle).
+fn height_labels_3d(h: &Harness<'static, IacaApp>) -> Vec<String> {
+    let (rect, _) = view3d(h);
+    let s = &h.state().doc.scenario;
+    let heights: Vec<String> = s
+        .peaks
+        .iter()
+        .map(|p| p.height_km)
+        .chain(s.wind_shears.iter().map(|w| w.height_km))
+        .map(|z| format!("{z:.1} km"))
+        .collect();
+    painted_texts(h)
+        .into_iter()
+        .filter(|(p, t)| rect.contains(*p) && heights.contains(t))
+        .map(|(_, t)| t)
+        .collect()
+}
+
+/// Guards the 3D height labels: every peak and cylinder keeps its grab handle, but only
+/// the selected object's and the hovered handle's heights are written.
+#[test]
+fn only_the_selected_or_hovered_handle_shows_its_height_in_3d() {
+    use super::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    // The pointer away from the views.
+    h.hover_at(egui::pos2(100.0, 300.0));
+    h.run_steps(2);
+    let (rect, cam) = view3d(&h);
+    let handles = super::view3d::grab_handles(h.state(), rect, &cam);
+    assert!(handles.len() >= 2, "the paper's peaks have handles");
+    assert_eq!(
+        height_labels_3d(&h),
+        Vec::<String>::new(),
+        "no labels at rest"
+    );
+    h.state_mut()
+        .push(super::AppCommand::Select(Some(Selection::Peak(0))));
+    h.run_steps(2);
+    let p0 = format!("{:.1} km", h.state().doc.scenario.peaks[0].height_km);
+    assert_eq!(
+        height_labels_3d(&h),
+        vec![p0.clone()],
+        "the selected peak's label"
+    );
+    // Hovering another handle writes its height too.
+    let other = handles
+        .iter()
+        .find(|g| g.selection != Selection::Peak(0))
+        .expect("another handle");
+    h.hover_at(other.pos);
+    h.run_steps(2);
+    let labels = height_labels_3d(&h);
+    assert_eq!(labels.len(), 2, "selected and hovered: {labels:?}");
+    assert!(labels.contains(&format!("{:.1} km", other.height_km)));
+}

@@ -244,6 +244,25 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
                 4.0,
             ));
         }
+        // The ghost (faint) and the side-by-side rival's best path, under the colony's.
+        if let Some(g) = super::rival::shown_ghost(app) {
+            painter.add(Shape::line(
+                line(&g.nodes),
+                Stroke::new(2.0, palette::GHOST.gamma_multiply(0.6)),
+            ));
+        }
+        if let Some(b) = app
+            .rival
+            .shown_snapshot(Some(snap.iteration))
+            .and_then(|s| s.best.as_ref())
+        {
+            let pts = line(&b.nodes);
+            painter.add(Shape::line(
+                pts.clone(),
+                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
+            ));
+            painter.add(Shape::line(pts, Stroke::new(3.0, palette::RIVAL)));
+        }
         if app.state.layers.best
             && let Some(b) = &snap.best
         {
@@ -290,10 +309,54 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
         Color32::from_white_alpha(160),
     );
 
+    legend_ui(app, ui, &painter, rect);
+
     if let Some(pos) = resp.hover_pos() {
         hover_readout_ui(app, ui, &painter, &tf, pos);
     }
     tf
+}
+
+/// The top view's legend of the compared paths (side by side, the ghost), under its
+/// title; nothing when neither shows.
+fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect) {
+    let mut keys: Vec<(Color32, String, f32)> = Vec::new();
+    if let Some(rival) = super::rival::rival_label(app) {
+        keys.push((palette::BEST, super::rival::main_best_label(app), 3.0));
+        keys.push((palette::RIVAL, rival, 3.0));
+    }
+    if super::rival::shown_ghost(app).is_some() {
+        keys.push((
+            palette::GHOST.gamma_multiply(0.6),
+            super::rival::GHOST_LABEL.to_owned(),
+            2.0,
+        ));
+    }
+    if keys.is_empty() {
+        return;
+    }
+    let font = FontId::proportional(12.0);
+    let origin = rect.left_top() + vec2(10.0, 28.0);
+    let panel = Rect::from_min_size(origin, vec2(170.0, 8.0 + 16.0 * keys.len() as f32));
+    painter.rect_filled(panel, 4.0, Color32::from_black_alpha(150));
+    for (k, (color, label, width)) in keys.iter().enumerate() {
+        let y = panel.top() + 4.0 + 16.0 * k as f32;
+        let x = panel.left() + 6.0;
+        painter.line_segment(
+            [pos2(x, y + 7.0), pos2(x + 18.0, y + 7.0)],
+            Stroke::new(*width, *color),
+        );
+        painter.text(
+            pos2(x + 24.0, y),
+            Align2::LEFT_TOP,
+            label,
+            font.clone(),
+            Color32::WHITE,
+        );
+        let row = Rect::from_min_size(pos2(x, y), vec2(panel.width() - 12.0, 14.0));
+        ui.interact(row, ui.scope_id().with(("top legend", k)), Sense::hover())
+            .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label.as_str()));
+    }
 }
 
 /// A painter above the panels, so that a readout is never cut by its view.

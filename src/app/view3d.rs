@@ -176,7 +176,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         .on_hover_text("Frame the whole map, looking the same way")
         .clicked()
     {
-        cam.fit(&app.doc.world, viewport, exaggeration);
+        cam = fitted_clear_of_legend(app, rect, cam);
         sink.push(AppCommand::SetCamera(Some(cam)));
     }
     if app.iterations_done() == 0 && !app.run.playing {
@@ -206,14 +206,27 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
 /// The default 3/4 view, fitted to this view's size and clear of the legend: the scene
 /// fills the larger of the parts of the pane right of and below the legend.
 pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
+    let vp = [rect.width(), rect.height()];
+    let base = render::OrbitCamera::default_fitted(&app.doc.world, vp);
+    fitted_clear_of_legend(app, rect, base)
+}
+
+/// `cam`, looking the same way, moved so that the whole map fills the larger of the parts
+/// of the pane `rect` right of and below the legend (Reset view, Fit and Top-down alike).
+pub(crate) fn fitted_clear_of_legend(
+    app: &IacaApp,
+    rect: Rect,
+    cam: render::OrbitCamera,
+) -> render::OrbitCamera {
     let world = &app.doc.world;
     let vp = [rect.width(), rect.height()];
     let legend = legend_rect(app, rect).translate(-rect.min.to_vec2());
     let right = [legend.right() + 8.0, 0.0, vp[0], vp[1]];
     let below = [0.0, legend.bottom() + 8.0, vp[0], vp[1]];
     let exag = app.state.exaggeration;
-    let a = render::OrbitCamera::default_fitted_in(world, vp, right, exag);
-    let b = render::OrbitCamera::default_fitted_in(world, vp, below, exag);
+    let (mut a, mut b) = (cam, cam);
+    a.fit_in(world, vp, right, exag);
+    b.fit_in(world, vp, below, exag);
     if a.distance_km <= b.distance_km { a } else { b }
 }
 
@@ -221,6 +234,8 @@ pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
 pub const HANDLE_LIFT_PX: f32 = 18.0;
 /// A press this close to a grab handle (px) grabs its object.
 pub const HANDLE_PICK_PX: f32 = 9.0;
+/// The pointer this close to a grab handle (px) shows its height label.
+pub const HANDLE_LABEL_HOVER_PX: f32 = 14.0;
 
 /// A grab handle of the 3D view: a disc over a peak's top or at a cylinder's top centre.
 #[derive(Debug, Clone, Copy)]
@@ -282,7 +297,7 @@ pub(crate) fn grab_handles(
     out
 }
 
-/// The grab handles with their height labels.
+/// The grab handles, with the height label of the selected or hovered one.
 fn handles_ui(
     app: &IacaApp,
     selected: Option<Selection>,
@@ -292,8 +307,14 @@ fn handles_ui(
 ) {
     let p = ui.painter_at(rect);
     let font = FontId::proportional(11.0);
+    let pointer = ui
+        .input(|i| i.pointer.hover_pos())
+        .filter(|p| rect.contains(*p));
     for h in grab_handles(app, rect, cam) {
         let selected = selected == Some(h.selection);
+        // Only the selected object's and the hovered handle's heights are written: a label
+        // per peak and cylinder crowds the view (the inspector and the top view give them).
+        let hovered = pointer.is_some_and(|q| q.distance(h.pos) <= HANDLE_LABEL_HOVER_PX);
         let ring = if selected {
             palette::SELECTION
         } else {
@@ -306,6 +327,9 @@ fn handles_ui(
             );
         }
         p.circle(h.pos, 4.5, Color32::WHITE, Stroke::new(1.5, ring));
+        if !(selected || hovered) {
+            continue;
+        }
         p.text(
             h.pos + vec2(7.0, 0.0),
             Align2::LEFT_CENTER,
@@ -407,7 +431,7 @@ fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, s
 pub(crate) fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
     let origin = rect.left_top() + vec2(12.0, 12.0);
     let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
-    let rows = legend_keys().len() as f32;
+    let rows = legend_keys(app).len() as f32;
     Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
 }
 
@@ -516,7 +540,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label));
     };
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
-    for (k, (color, label, kind)) in legend_keys().into_iter().enumerate() {
+    for (k, (color, label, kind)) in legend_keys(app).into_iter().enumerate() {
         let color = color.unwrap_or_else(|| {
             if label == "Start" {
                 rgb(START_COLOR)
@@ -524,7 +548,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
                 rgb(GOAL_COLOR)
             }
         });
-        key(y + 18.0 * k as f32, color, label, kind);
+        key(y + 18.0 * k as f32, color, &label, kind);
     }
 }
 
@@ -541,27 +565,49 @@ enum Key {
     Ring,
 }
 
-/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label, look.
-fn legend_keys() -> [(Option<Color32>, &'static str, Key); 9] {
-    [
-        (None, "Start", Key::Swatch),
-        (None, "Goal", Key::Swatch),
-        (Some(palette::BEST), "Best path", Key::Line(4.0)),
-        (Some(palette::OPTIMUM), "Optimum", Key::Dashed),
-        (Some(palette::TOUR), "Ant tours", Key::Line(1.5)),
-        (Some(palette::DEAD_ANT), "Dead ants", Key::Line(1.5)),
-        (Some(palette::SELECTION), "Selection", Key::Ring),
+/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label,
+/// look. Side by side adds the rival's best path (and names the colony's), the ghost
+/// layer its path when one is drawn.
+fn legend_keys(app: &IacaApp) -> Vec<(Option<Color32>, String, Key)> {
+    let mut keys: Vec<(Option<Color32>, String, Key)> = vec![
+        (None, "Start".into(), Key::Swatch),
+        (None, "Goal".into(), Key::Swatch),
+    ];
+    match super::rival::rival_label(app) {
+        Some(rival) => {
+            keys.push((
+                Some(palette::BEST),
+                super::rival::main_best_label(app),
+                Key::Line(4.0),
+            ));
+            keys.push((Some(palette::RIVAL), rival, Key::Line(4.0)));
+        }
+        None => keys.push((Some(palette::BEST), "Best path".into(), Key::Line(4.0))),
+    }
+    if super::rival::shown_ghost(app).is_some() {
+        keys.push((
+            Some(palette::GHOST),
+            super::rival::GHOST_LABEL.into(),
+            Key::Line(2.0),
+        ));
+    }
+    keys.extend([
+        (Some(palette::OPTIMUM), "Optimum".into(), Key::Dashed),
+        (Some(palette::TOUR), "Ant tours".into(), Key::Line(1.5)),
+        (Some(palette::DEAD_ANT), "Dead ants".into(), Key::Line(1.5)),
+        (Some(palette::SELECTION), "Selection".into(), Key::Ring),
         (
             Some(Color32::from_rgba_unmultiplied(130, 160, 255, 170)),
-            "Wind-shear area",
+            "Wind-shear area".into(),
             Key::Swatch,
         ),
         (
             Some(Color32::from_rgb(205, 30, 25)),
-            "Blocked / above ceiling",
+            "Blocked / above ceiling".into(),
             Key::Swatch,
         ),
-    ]
+    ]);
+    keys
 }
 
 /// The inferno colour map (the same polynomial as the terrain shader), t in 0..1.

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use iaca::{NodeId, World};
 
 use super::document::Document;
+use super::rival::Extras;
 use super::run::RunState;
 use super::state::{AppState, Layers};
 use super::topview::{self, TopTransform};
@@ -20,6 +21,8 @@ pub struct OverlayKey {
     iteration: usize,
     layers: Layers,
     world_generation: u64,
+    /// The side-by-side rival's run and iteration, the ghost's id.
+    extras: (Option<(u64, u32)>, Option<u64>),
 }
 
 /// The views' cache: rebuilt when what it shows changed.
@@ -61,8 +64,15 @@ impl ViewCache {
         self.top_texture = None;
     }
 
-    /// Rebuild the renderer's overlays when what they show changed (or the ants moved).
-    pub fn refresh_overlays(&mut self, doc: &Document, run: &mut RunState, state: &AppState) {
+    /// Rebuild the renderer's overlays when what they show changed (or the ants moved),
+    /// with the side-by-side rival's best path and the ghost from `extras`.
+    pub fn refresh_overlays(
+        &mut self,
+        doc: &Document,
+        run: &mut RunState,
+        state: &AppState,
+        extras: &Extras,
+    ) {
         run.advance_animation();
         let Some(snap) = run.shown_snapshot().cloned() else {
             return;
@@ -73,6 +83,7 @@ impl ViewCache {
             iteration: snap.iteration as usize,
             layers: l,
             world_generation: doc.generation,
+            extras: extras.key(),
         };
         let animating = l.animate_ants && l.tours && snap.iteration > 0;
         if self.overlays_key == Some(key) && !animating {
@@ -92,6 +103,16 @@ impl ViewCache {
         let mut overlays = snapshot_overlays(&doc.world, &snap, l, doc.optimum());
         overlays.ants = ants;
         overlays.dead_ants = dead_ants;
+        overlays.rival_best = extras
+            .rival
+            .as_ref()
+            .and_then(|(_, s)| s.best.as_ref())
+            .map(|b| render::path_polyline(&doc.world, &b.nodes));
+        overlays.ghost = extras
+            .ghost
+            .as_ref()
+            .filter(|_| l.ghost)
+            .map(|(_, nodes)| render::path_polyline(&doc.world, nodes));
         self.overlays = Arc::new(overlays);
         self.overlays_generation += 1;
         self.overlays_key = Some(key);
@@ -218,19 +239,19 @@ mod tests {
         let mut run = RunState::spawn(spec, 10.0, Box::new(|| {})).expect("a worker");
         let mut state = AppState::default();
         let mut cache = ViewCache::default();
-        cache.refresh_overlays(&doc, &mut run, &state);
+        cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(cache.overlays_generation, 1);
-        cache.refresh_overlays(&doc, &mut run, &state);
+        cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(
             cache.overlays_generation, 1,
             "same run, iteration, layers, world"
         );
         state.layers.heatmap = false;
-        cache.refresh_overlays(&doc, &mut run, &state);
+        cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(cache.overlays_generation, 2, "a layer changed");
         assert!(cache.overlays.pheromone.is_none());
         cache.invalidate();
-        cache.refresh_overlays(&doc, &mut run, &state);
+        cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(cache.overlays_generation, 3, "invalidated");
     }
 }
