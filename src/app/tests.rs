@@ -2925,3 +2925,81 @@ fn only_the_selected_or_hovered_handle_shows_its_height_in_3d() {
     assert_eq!(labels.len(), 2, "selected and hovered: {labels:?}");
     assert!(labels.contains(&format!("{:.1} km", other.height_km)));
 }
+
+/// Guards the lockstep: Step, a seed change, an algorithm change, Reset and a world edit
+/// act on the rival too, so both timelines stay at the same iteration over the same
+/// world and seed; a new rival choice catches up to the colony's iteration.
+#[test]
+fn the_rival_follows_every_playback_and_restart() {
+    use super::AppCommand;
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    // Turned on at iteration 1: the rival catches up.
+    side_by_side_on(&mut h);
+    let done = |h: &Harness<'static, IacaApp>| {
+        let app = h.state();
+        (
+            app.iterations_done(),
+            app.rival.run().map(super::RunState::iterations_done),
+        )
+    };
+    assert_eq!(done(&h), (1, Some(1)), "caught up on start");
+    for _ in 0..2 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+    }
+    settle(&mut h);
+    assert_eq!(done(&h), (3, Some(3)), "Step steps both");
+    h.state_mut()
+        .push(AppCommand::SetRival(super::rival::RivalChoice::Algorithm(
+            super::AlgorithmChoice::FormerIaca,
+        )));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (3, Some(3)), "a new rival catches up");
+    assert_eq!(
+        h.state().rival.run().map(|r| r.engine().shared().variant),
+        Some(iaca::Variant::FormerIaca)
+    );
+    h.state_mut().push(AppCommand::SetSeed(5));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "a seed change restarts both");
+    assert_eq!(
+        h.state().rival.run().map(|r| r.engine().shared().seed),
+        Some(5)
+    );
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    h.state_mut()
+        .push(AppCommand::SetAlgorithm(super::AlgorithmChoice::Aca));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "an algorithm change restarts both");
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "Reset restarts both");
+    edit(
+        &mut h,
+        super::edit::Edit::AddPeak(iaca::scenario::Peak {
+            center_km: [30.0, 30.0],
+            height_km: 2.0,
+            spread_km: [5.0, 5.0],
+        }),
+    );
+    settle(&mut h);
+    let app = h.state();
+    let rival_world = app.rival.run().map(|r| r.engine().shared().world.clone());
+    assert!(
+        rival_world.is_some_and(|w| std::sync::Arc::ptr_eq(&w, &app.doc.world)),
+        "the rival runs on the edited world"
+    );
+}
