@@ -449,9 +449,10 @@ impl IacaApp {
         panels::bottom_bar_ui(self, &mut sink, ui);
         panels::controls_ui(self, &mut sink, ui);
         if self.state.show_plots
-            && let Some(rect) = panels::plots_ui(self, ui)
+            && let Some((rect, transform)) = panels::plots_ui(self, ui)
         {
             self.view.lengths_plot_rect = Some(rect);
+            self.view.lengths_plot_transform = Some(transform);
         }
         let extras = self.extras();
         self.view

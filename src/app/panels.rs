@@ -839,8 +839,8 @@ fn hover_label<'a>(
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.
-/// Returns where the tour-length plot was drawn, when it was.
-pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
+/// Returns where the tour-length plot was drawn and its transform, when it was.
+pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::PlotTransform)> {
     let mut lengths_rect = None;
     egui::Panel::right("plots")
         .default_size(380.0)
@@ -912,7 +912,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<egui::Rect> {
                         );
                     }
                 });
-                lengths_rect = Some(shown_plot.response.rect);
+                lengths_rect = Some((shown_plot.response.rect, shown_plot.transform));
             }
             heading_ui(ui, "Ants reaching the goal");
             if reports.is_empty() {

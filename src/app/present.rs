@@ -134,6 +134,17 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             .size(16.0)
             .color(super::panels::palette::BEST),
     );
+    // Side by side: the rival's result under the colony's.
+    if let Some(text) = app
+        .shown_snapshot()
+        .and_then(|snap| super::rival::rival_text(app, snap))
+    {
+        ui.label(
+            RichText::new(text)
+                .size(16.0)
+                .color(crate::render::palette::RIVAL),
+        );
+    }
     ui.horizontal(|ui| {
         if app.run.playing {
             if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {

@@ -328,12 +328,10 @@ pub fn length_curves(app: &IacaApp) -> Vec<(String, egui::Color32, Vec<[f64; 2]>
     out
 }
 
-/// The status line's results while side by side is on, e.g. "IACA best 110.71 km",
-/// "ACA best 118.30 km (+6.9 %)", "optimum 110.71 km" (`None`: side by side is off).
-pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::RichText>> {
-    use egui::RichText;
+/// The rival's result beside the colony's `snap`: "ACA best 118.30 km (+6.9 %)" (the
+/// difference to the colony's best), or "ACA: no path yet" (`None`: side by side is off).
+pub fn rival_text(app: &IacaApp, snap: &IterSnapshot) -> Option<String> {
     app.rival.run()?;
-    let main = short_label(app.state.algorithm);
     let other = app.rival.label(app.state.algorithm);
     let mine = snap.best.as_ref().map(|b| b.length_km);
     let theirs = app
@@ -341,23 +339,35 @@ pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::Rich
         .shown_snapshot(Some(snap.iteration))
         .and_then(|s| s.best.as_ref())
         .map(|b| b.length_km);
+    Some(match (theirs, mine) {
+        (Some(t), Some(m)) => format!("{other} best {t:.2} km ({:+.1} %)", (t - m) / m * 100.0),
+        (Some(t), None) => format!("{other} best {t:.2} km"),
+        (None, _) => format!("{other}: no path yet"),
+    })
+}
+
+/// The status line's results while side by side is on, e.g. "IACA best 110.71 km",
+/// "ACA best 118.30 km (+6.9 %)", "optimum 110.71 km" (`None`: side by side is off).
+pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::RichText>> {
+    use egui::RichText;
+    app.rival.run()?;
+    let main = short_label(app.state.algorithm);
+    let mine = snap.best.as_ref().map(|b| b.length_km);
+    let theirs = app
+        .rival
+        .shown_snapshot(Some(snap.iteration))
+        .and_then(|s| s.best.as_ref());
     let mut parts = vec![match mine {
         Some(b) => RichText::new(format!("{main} best {b:.2} km"))
             .strong()
             .color(palette::BEST),
         None => RichText::new(format!("{main}: no path yet")).color(palette::BEST),
     }];
-    parts.push(match (theirs, mine) {
-        (Some(t), Some(m)) => RichText::new(format!(
-            "{other} best {t:.2} km ({:+.1} %)",
-            (t - m) / m * 100.0
-        ))
-        .strong()
-        .color(palette::RIVAL),
-        (Some(t), None) => RichText::new(format!("{other} best {t:.2} km"))
-            .strong()
-            .color(palette::RIVAL),
-        (None, _) => RichText::new(format!("{other}: no path yet")).color(palette::RIVAL),
+    let rival = RichText::new(rival_text(app, snap)?).color(palette::RIVAL);
+    parts.push(if theirs.is_some() {
+        rival.strong()
+    } else {
+        rival
     });
     if app.doc.optimum_computing() {
         parts.push(RichText::new("optimum: computing…"));

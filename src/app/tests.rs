@@ -2689,6 +2689,26 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
         Some(theirs.length_km),
         "the rival's curve ends at its best"
     );
+    // Hovering a point of either curve names that curve and gives its value.
+    let transform = app.view.lengths_plot_transform.expect("the plot is drawn");
+    let points: Vec<(String, [f64; 2])> = curves
+        .iter()
+        .map(|(name, _, pts)| (name.clone(), pts[pts.len() / 2]))
+        .collect();
+    for (name, p) in points {
+        let at = transform.position_from_point(&egui_plot::PlotPoint::new(p[0], p[1]));
+        h.hover_at(at);
+        h.run_steps(3);
+        let texts = painted_texts(&h);
+        assert!(
+            texts
+                .iter()
+                .any(|(_, t)| t.contains(&name) && t.contains(&format!("{:.2} km", p[1]))),
+            "hovering {name} at {p:?} shows it: {:?}",
+            texts.iter().map(|(_, t)| t).collect::<Vec<_>>()
+        );
+    }
+    let app = h.state();
     // The overlays: the rival's best path, and legend entries for both.
     assert_eq!(
         app.view.overlays.rival_best,
@@ -2700,6 +2720,16 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
             "the legend has {label:?}"
         );
     }
+    // Presentation mode's overlay gives the rival's result too.
+    let rival_text = format!("ACA best {:.2} km (", theirs.length_km);
+    h.state_mut().push(super::AppCommand::Presentation(true));
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains(&rival_text).is_some(),
+        "the presentation overlay says {rival_text:?}"
+    );
+    h.state_mut().push(super::AppCommand::Presentation(false));
+    h.run_steps(3);
     // Scrubbing shows the same iteration in both.
     h.state_mut()
         .push(super::AppCommand::ShowIteration(Some(10)));

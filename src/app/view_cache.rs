@@ -41,6 +41,8 @@ pub struct ViewCache {
     pub(super) view3d_rect: Option<egui::Rect>,
     /// Where the tour-length plot was last drawn (tests).
     pub(super) lengths_plot_rect: Option<egui::Rect>,
+    /// The tour-length plot's transform from values to the screen (tests hover its points).
+    pub(super) lengths_plot_transform: Option<egui_plot::PlotTransform>,
 }
 
 impl Default for ViewCache {
@@ -53,6 +55,7 @@ impl Default for ViewCache {
             top_tf: None,
             view3d_rect: None,
             lengths_plot_rect: None,
+            lengths_plot_transform: None,
         }
     }
 }
