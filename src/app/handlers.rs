@@ -117,12 +117,15 @@ impl IacaApp {
                 }
                 let rspec = self.rival_spec();
                 if let Some(r) = self.rival.run_mut() {
-                    if restart {
+                    // A new colony run restarts the rival too (`play` restarts a finished
+                    // one); a rival that finished alone (a pinned set of fewer iterations)
+                    // stays at its end while the colony goes on.
+                    if restart && !r.finished {
                         r.reset(rspec.clone());
                     }
-                    // A rival that had finished alone (a pinned set of fewer iterations)
-                    // starts over too.
-                    let _ = r.play(|| rspec);
+                    if restart || !r.finished {
+                        let _ = r.play(|| rspec);
+                    }
                 }
             }
             AppCommand::Pause => {

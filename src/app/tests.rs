@@ -3032,4 +3032,26 @@ fn the_rival_follows_every_playback_and_restart() {
         rival_world.is_some_and(|w| std::sync::Arc::ptr_eq(&w, &app.doc.world)),
         "the rival runs on the edited world"
     );
+    // Play after the end starts both over.
+    run_both_to_end(&mut h);
+    let ids = |h: &Harness<'static, IacaApp>| {
+        let app = h.state();
+        (app.run.run_id, app.rival.run().map(|r| r.run_id))
+    };
+    let (main_id, rival_id) = ids(&h);
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    h.state_mut().push(AppCommand::Pause);
+    h.run_steps(1);
+    settle(&mut h);
+    let (main_now, rival_now) = ids(&h);
+    assert!(
+        main_now != main_id && rival_now != rival_id,
+        "both restarted"
+    );
+    let (a, b) = done(&h);
+    assert!(
+        a < 50 && b.is_some_and(|b| b < 50),
+        "both start over: {a}, {b:?}"
+    );
 }
