@@ -3078,3 +3078,25 @@ fn the_rival_follows_every_playback_and_restart() {
         "both start over: {a}, {b:?}"
     );
 }
+
+/// Guards the default camera's memo: it is the fitted camera of the pane asked for,
+/// never a stale one from another pane size or exaggeration.
+#[test]
+fn the_default_camera_memo_follows_the_pane() {
+    let mut h = harness();
+    h.run_steps(2);
+    let fresh = |app: &IacaApp, rect: egui::Rect| {
+        let vp = [rect.width(), rect.height()];
+        let base = crate::render::OrbitCamera::default_fitted(&app.doc.world, vp);
+        super::view3d::fitted_clear_of_legend(app, rect, base)
+    };
+    let a = egui::Rect::from_min_size(egui::pos2(300.0, 30.0), egui::vec2(700.0, 600.0));
+    let b = egui::Rect::from_min_size(egui::pos2(300.0, 30.0), egui::vec2(400.0, 600.0));
+    let app = h.state();
+    let cam_a = super::view3d::default_camera(app, a);
+    assert_eq!(cam_a, fresh(app, a));
+    let cam_b = super::view3d::default_camera(app, b);
+    assert_eq!(cam_b, fresh(app, b));
+    assert_ne!(cam_a, cam_b, "a narrower pane frames from further away");
+    assert_eq!(super::view3d::default_camera(app, a), cam_a);
+}

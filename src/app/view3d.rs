@@ -206,9 +206,22 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
 /// The default 3/4 view, fitted to this view's size and clear of the legend: the scene
 /// fills the larger of the parts of the pane right of and below the legend.
 pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
+    let key = super::view_cache::CameraKey {
+        generation: app.doc.generation,
+        pane: rect,
+        legend: legend_rect(app, rect),
+        exaggeration: app.state.exaggeration,
+    };
+    if let Some((k, cam)) = app.view.default_camera.get()
+        && k == key
+    {
+        return cam;
+    }
     let vp = [rect.width(), rect.height()];
     let base = render::OrbitCamera::default_fitted(&app.doc.world, vp);
-    fitted_clear_of_legend(app, rect, base)
+    let cam = fitted_clear_of_legend(app, rect, base);
+    app.view.default_camera.set(Some((key, cam)));
+    cam
 }
 
 /// `cam`, looking the same way, moved so that the whole map fills the larger of the parts

@@ -43,6 +43,20 @@ pub struct ViewCache {
     pub(super) lengths_plot_rect: Option<egui::Rect>,
     /// The tour-length plot's transform from values to the screen (tests hover its points).
     pub(super) lengths_plot_transform: Option<egui_plot::PlotTransform>,
+    /// The 3D view's default camera for the pane it was fitted to (a memo: fitting
+    /// projects the map's corners for several distances, and the pane keeps its size
+    /// for most frames). Interior mutability, since views read the app by `&`.
+    pub(super) default_camera: std::cell::Cell<Option<(CameraKey, crate::render::OrbitCamera)>>,
+}
+
+/// What the 3D view's default camera depends on: the world, the pane, the exaggeration
+/// and where the legend sits (its rows change with side by side and the ghost).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct CameraKey {
+    pub generation: u64,
+    pub pane: egui::Rect,
+    pub legend: egui::Rect,
+    pub exaggeration: f32,
 }
 
 impl Default for ViewCache {
@@ -56,6 +70,7 @@ impl Default for ViewCache {
             view3d_rect: None,
             lengths_plot_rect: None,
             lengths_plot_transform: None,
+            default_camera: std::cell::Cell::new(None),
         }
     }
 }
