@@ -254,6 +254,26 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
     let world = app.doc.world.clone();
     let layers = app.state.layers;
     let optimum = app.doc.optimum().map(<[iaca::NodeId]>::to_vec);
+    // Side by side: the rival's best at each frame's iteration; the ghost as on screen.
+    let rival_bests: Vec<Option<Vec<[f32; 3]>>> = snaps
+        .iter()
+        .map(|snap| {
+            let extras = super::rival::extras(
+                &app.rival,
+                Some(snap.iteration),
+                app.ghost.as_ref(),
+                app.doc.generation,
+            );
+            extras
+                .rival
+                .and_then(|(_, s)| s.best.as_ref().map(|b| b.nodes.clone()))
+                .map(|nodes| render::path_polyline(&world, &nodes))
+        })
+        .collect();
+    let ghost = super::rival::extras(&app.rival, None, app.ghost.as_ref(), app.doc.generation)
+        .ghost
+        .filter(|_| layers.ghost)
+        .map(|(_, nodes)| render::path_polyline(&world, &nodes));
     let camera = camera_for(app, GIF_SIZE);
     let settings = settings_of(app);
     let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
@@ -266,12 +286,14 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
             let mut gif = render::gif::GifWriter::create(&p, GIF_SIZE, GIF_FRAME_MS)?;
             let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
-            for snap in &snaps {
+            for (snap, rival_best) in snaps.iter().zip(rival_bests) {
                 if c.load(Ordering::Relaxed) {
                     break;
                 }
-                let overlays =
+                let mut overlays =
                     crate::app::snapshot_overlays(&world, snap, layers, optimum.as_deref());
+                overlays.rival_best = rival_best;
+                overlays.ghost.clone_from(&ghost);
                 let image = render::render_scene_on(
                     &device, &queue, &mut scene, &overlays, &camera, &settings, GIF_SIZE,
                 )?;

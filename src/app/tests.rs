@@ -3100,3 +3100,62 @@ fn the_default_camera_memo_follows_the_pane() {
     assert_ne!(cam_a, cam_b, "a narrower pane frames from further away");
     assert_eq!(super::view3d::default_camera(app, a), cam_a);
 }
+
+/// Guards the GIF of a side-by-side run: its frames draw the rival's best path in
+/// `palette::RIVAL` (the 3D view's overlays, frame by frame), and a GIF of the same run
+/// without the rival has no such pixels.
+#[test]
+fn record_gif_of_a_side_by_side_run_draws_the_rival() {
+    use super::record::RecordCommand;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    run_both_to_end(&mut h);
+    assert!(
+        h.state()
+            .rival
+            .shown_snapshot(None)
+            .is_some_and(|s| s.best.is_some()),
+        "the rival found a path"
+    );
+    let rival_pixels = |h: &mut Harness<'static, IacaApp>, name: &str| -> Option<usize> {
+        let path = dir.path().join(name);
+        h.state_mut()
+            .push(super::AppCommand::Record(RecordCommand::RecordTo(
+                path.clone(),
+            )));
+        h.run_steps(1);
+        finish_recording(h);
+        recorded_message(h)?;
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let mut decoder = options
+            .read_info(std::fs::File::open(&path).expect("the GIF"))
+            .expect("a GIF");
+        let mut last = Vec::new();
+        while let Some(frame) = decoder.read_next_frame().expect("a frame") {
+            last = frame.buffer.to_vec();
+        }
+        let [r, g, b, _] = crate::render::palette::RIVAL.to_array();
+        Some(
+            last.chunks_exact(4)
+                .filter(|p| {
+                    p[0].abs_diff(r) <= 24 && p[1].abs_diff(g) <= 24 && p[2].abs_diff(b) <= 24
+                })
+                .count(),
+        )
+    };
+    let Some(with) = rival_pixels(&mut h, "both.gif") else {
+        return;
+    };
+    h.get_by_label("Side by side").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(!h.state().rival.on());
+    let without = rival_pixels(&mut h, "alone.gif").expect("recorded");
+    assert!(
+        with >= 200 && without * 10 < with,
+        "rival-coloured pixels in the last frame: {with} with the rival, {without} without"
+    );
+}
