@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use iaca::ColonyParams;
 
 use super::edit::{Edit, Selection};
+use super::experiments::ExperimentCommand;
 use super::interact::Drag;
 use super::record::RecordCommand;
 use super::state::{AlgorithmChoice, Layers, ViewMode};
@@ -122,6 +123,8 @@ pub enum AppCommand {
     AutoOrbit(bool),
     /// Record GIF… / Export image… (see [`super::record`]).
     Record(RecordCommand),
+    /// The Experiments workspace (see [`super::experiments`]).
+    Experiment(ExperimentCommand),
 }
 
 /// Playback speed.
@@ -190,7 +193,7 @@ impl AppCommand {
                 | Self::Tell(_)
                 | Self::Presentation(_)
                 | Self::AutoOrbit(_)
-        )
+        ) && !matches!(self, Self::Experiment(c) if c.keeps_message())
     }
 }
 

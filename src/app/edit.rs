@@ -54,6 +54,8 @@ pub enum Edit {
     AddWindShear(WindShear),
     /// Remove a peak or a wind-shear area.
     Delete(Selection),
+    /// Set keys of the typed table (a sweep point loaded from the Experiments workspace).
+    SetKeys(Vec<(iaca::Key, f64)>),
 }
 
 /// Apply `edit` to a copy of `scenario` and validate the result exactly as a file would be
@@ -127,6 +129,11 @@ pub fn apply_with_world(scenario: &Scenario, edit: &Edit) -> Result<(Scenario, W
             }
             _ => return Err(missing(*sel)),
         },
+        Edit::SetKeys(set) => {
+            for &(k, v) in set {
+                k.set(&mut s, v)?;
+            }
+        }
     }
     let world = s.world()?;
     Ok((s, world))

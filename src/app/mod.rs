@@ -13,6 +13,7 @@ mod command;
 mod document;
 mod edit;
 mod edit_state;
+pub mod experiments;
 mod files;
 mod handlers;
 mod interact;
@@ -117,6 +118,8 @@ pub struct IacaApp {
     pub view: ViewCache,
     /// Undo history, selection, drag, tool.
     pub edit: EditState,
+    /// The Experiments workspace (Table 1, sweeps) and its background jobs.
+    pub experiments: experiments::Experiments,
     has_wgpu: bool,
     message: Option<Message>,
     commands: CommandSink,
@@ -225,6 +228,7 @@ impl IacaApp {
             run,
             view: ViewCache::default(),
             edit: EditState::default(),
+            experiments: experiments::Experiments::default(),
             has_wgpu: render_state.is_some(),
             message,
             commands: CommandSink::default(),
@@ -416,6 +420,12 @@ impl IacaApp {
         panels::menu_bar_ui(self, &mut sink, ui);
         panels::bottom_bar_ui(self, &mut sink, ui);
         panels::controls_ui(self, &mut sink, ui);
+        if self.experiments.workspace == experiments::Workspace::Experiments {
+            self.experiments.drawn_points = experiments::central_ui(self, &mut sink, ui);
+            files::windows_ui(self, &mut sink, &ctx);
+            self.commands = sink;
+            return;
+        }
         if self.state.show_plots
             && let Some(rect) = panels::plots_ui(self, ui)
         {
@@ -463,6 +473,7 @@ impl eframe::App for IacaApp {
         self.run.pull();
         self.poll_load();
         self.poll_optimum();
+        experiments::poll(self);
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files

@@ -167,6 +167,8 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 }
             });
             ui.separator();
+            super::experiments::workspace_switch_ui(app, sink, ui);
+            ui.separator();
             let dirty = if app.doc.dirty() { " •" } else { "" };
             ui.label(RichText::new(format!("{}{dirty}", app.doc.scenario.name)).strong());
             if let Some(p) = &app.doc.path {

@@ -1,0 +1,892 @@
+//! The Experiments workspace: the paper's Table 1 and parameter sweeps of the open
+//! scenario, run on background threads with the library's own code, so that the
+//! results equal the command line's (`iaca compare`, `iaca sweep`) for the same seeds.
+//!
+//! - Table 1: the chosen algorithms, `runs` runs each with seeds `seed..seed + runs`
+//!   (one search for `optimal`, as `compare` does), one rayon job per run on an
+//!   `experiment` thread; each run's summary comes back over a channel as it finishes,
+//!   into its slot, and the table is `stats::summarize_runs` over the finished runs in
+//!   run order (so the finished table is `compare`'s to the last digit).
+//! - Sweep: one or two keys of the typed table (`Key::ALL`) over `START:STOP:COUNT`
+//!   ranges, run by `iaca::sweep::Experiment::prepare` / `Prepared::run` (the code of
+//!   `iaca sweep`), with its progress counter and stop flag.
+//!
+//! Nothing here blocks a frame: the frame step [`poll`] drains the channels. A running
+//! experiment is cancelled when the scenario (or its colony parameters) changes.
+//! Panels read [`Experiments`] through `&IacaApp` and push [`ExperimentCommand`]s;
+//! [`apply`] is their handler.
+
+#[cfg(test)]
+mod tests;
+mod view;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, mpsc};
+use std::time::Instant;
+
+use iaca::colony::{Colony, Heuristic};
+use iaca::keys::{Key, Section};
+use iaca::stats::{AlgorithmStats, RunSummary, Statistic, summarize_runs};
+use iaca::sweep::{Experiment, PointRecord, SweepResult, Vary};
+use iaca::{Algorithm, PlanOutcome, Scenario, World, plan};
+use rayon::prelude::*;
+
+pub use view::{central_ui, windows_ui, workspace_switch_ui};
+
+use super::edit::Edit;
+use super::{AppCommand, IacaApp, Message, MessageKind, files};
+
+/// The message when a scenario change cancelled an experiment.
+pub const CANCELLED_BY_CHANGE: &str = "Experiment cancelled: the scenario changed";
+
+/// What fills the central area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Workspace {
+    /// The live colony: the 3D and top views and the plots.
+    #[default]
+    Colony,
+    /// Table 1 and sweeps.
+    Experiments,
+}
+
+/// The Experiments workspace's tabs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tab {
+    /// The paper's Table 1 on the current scenario.
+    #[default]
+    Table,
+    /// A sweep over one or two keys.
+    Sweep,
+}
+
+/// What Table 1 runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableSetup {
+    /// The planners, in table order.
+    pub algorithms: Vec<Algorithm>,
+    /// Runs per algorithm.
+    pub runs: u32,
+    /// Seed of run 0.
+    pub seed: u64,
+    /// Which length of each run counts.
+    pub statistic: Statistic,
+}
+
+impl Default for TableSetup {
+    fn default() -> Self {
+        Self {
+            algorithms: Algorithm::ALL.to_vec(),
+            runs: 100,
+            seed: 1,
+            statistic: Statistic::Best,
+        }
+    }
+}
+
+/// What a sweep runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSetup {
+    /// The first and (optionally) the second varied key.
+    pub keys: [Option<Key>; 2],
+    /// Their values as `--vary` takes them: `START:STOP:COUNT` or `v1,v2,…`.
+    pub ranges: [String; 2],
+    /// The planners.
+    pub algorithms: Vec<Algorithm>,
+    /// Runs per point and algorithm.
+    pub runs: u32,
+    /// Seed of run 0.
+    pub seed: u64,
+    /// Which length of each run counts.
+    pub statistic: Statistic,
+}
+
+impl Default for SweepSetup {
+    fn default() -> Self {
+        Self {
+            keys: [Some(Key::Alpha), None],
+            ranges: [default_range(Key::Alpha), default_range(Key::Beta)],
+            algorithms: vec![
+                Algorithm::Colony(iaca::Variant::Iaca),
+                Algorithm::Colony(iaca::Variant::Aca),
+                Algorithm::Optimal,
+            ],
+            runs: 20,
+            seed: 1,
+            statistic: Statistic::Best,
+        }
+    }
+}
+
+/// Five values over a key's slider range (whole numbers for whole keys).
+pub fn default_range(key: Key) -> String {
+    let r = key.slider_range();
+    let (a, b) = (*r.start(), *r.end());
+    if key.is_integer() {
+        let mut v: Vec<f64> = (0..5)
+            .map(|i| (a + (b - a) * f64::from(i) / 4.0).round())
+            .collect();
+        v.dedup();
+        v.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
+    } else {
+        format!("{a}:{b}:5")
+    }
+}
+
+impl SweepSetup {
+    /// The varied keys, parsed and checked as `iaca sweep --vary KEY=LIST` does.
+    pub fn vary(&self) -> Result<Vec<Vary>, String> {
+        let mut out = Vec::new();
+        for (key, range) in self.keys.iter().zip(&self.ranges) {
+            if let Some(k) = key {
+                out.push(Vary::parse(&format!("{k}={range}")).map_err(|e| e.to_string())?);
+            }
+        }
+        if out.is_empty() {
+            return Err("pick a parameter to vary".into());
+        }
+        Ok(out)
+    }
+
+    /// The experiment on `scenario`, as `iaca sweep` builds it.
+    pub fn experiment(&self, scenario: &Scenario) -> Result<Experiment, String> {
+        let mut e = Experiment::new(
+            scenario.clone(),
+            self.algorithms.clone(),
+            self.runs,
+            self.seed,
+        );
+        e.statistic = self.statistic;
+        e.vary = self.vary()?;
+        Ok(e)
+    }
+}
+
+/// What the heatmap colours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Metric {
+    /// Mean length, km.
+    #[default]
+    Mean,
+    /// Shortest length, km.
+    Min,
+    /// Runs that found a path, percent.
+    Success,
+    /// Mean over the optimum, percent.
+    Gap,
+}
+
+impl Metric {
+    /// Every metric in menu order.
+    pub const ALL: [Self; 4] = [Self::Mean, Self::Min, Self::Success, Self::Gap];
+
+    /// Its label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Mean => "mean km",
+            Self::Min => "min km",
+            Self::Success => "success %",
+            Self::Gap => "mean vs optimum %",
+        }
+    }
+}
+
+/// How the heatmap shows a two-key sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct HeatView {
+    /// Index of the algorithm in the sweep's result rows.
+    pub algorithm: usize,
+    /// What colours the cells.
+    pub metric: Metric,
+}
+
+/// An export format (the CLI's schemas).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// `iaca sweep --json`.
+    Json,
+    /// `iaca sweep --csv`.
+    Csv,
+}
+
+impl Format {
+    fn ext(self) -> &'static str {
+        match self {
+            Self::Json => "json",
+            Self::Csv => "csv",
+        }
+    }
+}
+
+/// Everything the Experiments workspace asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExperimentCommand {
+    /// Show the colony or the experiments.
+    SetWorkspace(Workspace),
+    /// Show Table 1 or the sweep.
+    SetTab(Tab),
+    /// Table 1's setup edited.
+    SetTable(TableSetup),
+    /// The sweep's setup edited.
+    SetSweep(SweepSetup),
+    /// The heatmap's algorithm or metric.
+    SetHeat(HeatView),
+    /// Start Table 1 on the current scenario.
+    RunTable,
+    /// Start the sweep on the current scenario.
+    RunSweep,
+    /// Stop what runs (the finished runs stay).
+    Cancel,
+    /// Load point `i` of the sweep's result into the live colony and show it.
+    LoadPoint(usize),
+    /// Export the sweep (file dialog, or a path field without one).
+    Export(Format),
+    /// Export the sweep to this path.
+    ExportTo(Format, PathBuf),
+    /// The text typed in the export path field.
+    ExportPromptText(String),
+    /// Close the export path field.
+    CloseExportPrompt,
+}
+
+impl ExperimentCommand {
+    /// View choices and setup edits keep the status line's message.
+    pub fn keeps_message(&self) -> bool {
+        matches!(
+            self,
+            Self::SetWorkspace(_)
+                | Self::SetTab(_)
+                | Self::SetTable(_)
+                | Self::SetSweep(_)
+                | Self::SetHeat(_)
+                | Self::ExportPromptText(_)
+                | Self::CloseExportPrompt
+        )
+    }
+}
+
+/// Where a job stands.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum JobState {
+    /// Runs are under way.
+    Running,
+    /// Every run finished.
+    Finished,
+    /// Stopped (why); what finished stays.
+    Cancelled(String),
+    /// A run failed (why).
+    Failed(String),
+}
+
+/// What the Table 1 keeps of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// What the statistics need.
+    pub summary: RunSummary,
+    /// Whether a best path existed after each iteration (empty for `optimal`).
+    pub found_by: Vec<bool>,
+}
+
+impl RunResult {
+    fn of(o: &PlanOutcome) -> Self {
+        Self {
+            summary: RunSummary::of(o),
+            found_by: o
+                .best_per_iteration_km
+                .iter()
+                .map(Option::is_some)
+                .collect(),
+        }
+    }
+}
+
+/// A message from the Table 1 thread.
+enum TableMsg {
+    /// Run `run` of algorithm `alg` finished (`optimal`: run 0 stands for all).
+    Run {
+        alg: usize,
+        run: u32,
+        result: Result<RunResult, String>,
+    },
+    /// The thread ended.
+    Done,
+}
+
+/// A Table 1 experiment and its results so far.
+pub struct TableRun {
+    /// What it runs.
+    pub setup: TableSetup,
+    /// The scenario it runs on (a change cancels it).
+    pub scenario: Scenario,
+    /// The exact optimum of that scenario, once known.
+    pub optimum_km: Option<f64>,
+    /// `slots[alg][run]`, filled as runs finish.
+    pub slots: Vec<Vec<Option<RunResult>>>,
+    /// Runs finished (`optimal` counts as `runs`).
+    pub done: u64,
+    /// Runs in all.
+    pub total: u64,
+    /// Where it stands.
+    pub state: JobState,
+    /// The thread ended (no run is in flight).
+    pub ended: bool,
+    /// Wall time so far, s.
+    pub elapsed_s: f64,
+    started: Instant,
+    stop: Arc<AtomicBool>,
+    rx: mpsc::Receiver<TableMsg>,
+}
+
+impl TableRun {
+    /// Finished runs of algorithm `i`, in run order.
+    pub fn finished(&self, i: usize) -> impl Iterator<Item = &RunResult> {
+        self.slots.get(i).into_iter().flatten().flatten()
+    }
+
+    /// The statistics of algorithm `i` over its finished runs in run order (`None`
+    /// before any finished): once all have finished, `compare`'s row.
+    pub fn stats(&self, i: usize) -> Option<AlgorithmStats> {
+        let runs: Vec<RunSummary> = self.finished(i).map(|r| r.summary).collect();
+        (!runs.is_empty())
+            .then(|| summarize_runs(self.setup.algorithms[i], &runs, self.setup.statistic))
+    }
+
+    /// The lengths of algorithm `i`'s finished runs that found a path, in run order.
+    pub fn lengths(&self, i: usize) -> Vec<f64> {
+        self.finished(i)
+            .filter_map(|r| r.summary.length_km(self.setup.statistic))
+            .collect()
+    }
+
+    /// `[iteration, fraction]`: the fraction of algorithm `i`'s finished runs with a
+    /// best path after each iteration (empty for `optimal`).
+    pub fn success_per_iteration(&self, i: usize) -> Vec<[f64; 2]> {
+        let runs: Vec<&RunResult> = self.finished(i).collect();
+        let iterations = runs.iter().map(|r| r.found_by.len()).max().unwrap_or(0);
+        if runs.is_empty() || iterations == 0 {
+            return Vec::new();
+        }
+        (0..iterations)
+            .map(|k| {
+                let found = runs
+                    .iter()
+                    .filter(|r| r.found_by.get(k).copied().unwrap_or(false))
+                    .count();
+                [(k + 1) as f64, found as f64 / runs.len() as f64]
+            })
+            .collect()
+    }
+
+    fn cancel(&mut self, why: &str) {
+        self.stop.store(true, Ordering::SeqCst);
+        if self.state == JobState::Running {
+            self.state = JobState::Cancelled(why.into());
+        }
+    }
+
+    fn drain(&mut self) {
+        while let Ok(msg) = self.rx.try_recv() {
+            match msg {
+                TableMsg::Run { alg, run, result } => match result {
+                    Ok(r) => {
+                        let slots = &mut self.slots[alg];
+                        if self.setup.algorithms[alg] == Algorithm::Optimal {
+                            // Deterministic: one search stands for every run, as in `compare`.
+                            self.done += slots.len() as u64;
+                            for s in slots.iter_mut() {
+                                *s = Some(r.clone());
+                            }
+                        } else {
+                            self.done += 1;
+                            slots[run as usize] = Some(r);
+                        }
+                    }
+                    Err(e) => {
+                        self.stop.store(true, Ordering::SeqCst);
+                        self.state = JobState::Failed(e);
+                    }
+                },
+                TableMsg::Done => {
+                    self.ended = true;
+                    if self.state == JobState::Running {
+                        self.state = JobState::Finished;
+                    }
+                }
+            }
+        }
+        if !self.ended {
+            self.elapsed_s = self.started.elapsed().as_secs_f64();
+        }
+    }
+}
+
+/// A message from the sweep thread.
+enum SweepMsg {
+    /// The grid is validated and its worlds built: this many runs.
+    Prepared(u64),
+    /// The thread ended with this result (partial when stopped).
+    Done(Result<SweepResult, String>),
+}
+
+/// A sweep and its result.
+pub struct SweepRun {
+    /// The experiment, as `iaca sweep` would build it.
+    pub experiment: Experiment,
+    /// Runs in all, once prepared.
+    pub total: Option<u64>,
+    /// The result, when the thread has ended.
+    pub result: Option<SweepResult>,
+    /// Where it stands.
+    pub state: JobState,
+    /// Wall time so far, s.
+    pub elapsed_s: f64,
+    started: Instant,
+    progress: Arc<AtomicU64>,
+    stop: Arc<AtomicBool>,
+    rx: mpsc::Receiver<SweepMsg>,
+}
+
+impl SweepRun {
+    /// Runs finished so far.
+    pub fn done(&self) -> u64 {
+        self.progress.load(Ordering::Relaxed)
+    }
+
+    /// The thread ended (its result, if any, is in).
+    pub fn ended(&self) -> bool {
+        self.result.is_some() || matches!(self.state, JobState::Failed(_))
+    }
+
+    fn cancel(&mut self, why: &str) {
+        self.stop.store(true, Ordering::SeqCst);
+        if self.state == JobState::Running {
+            self.state = JobState::Cancelled(why.into());
+        }
+    }
+
+    fn drain(&mut self) {
+        while let Ok(msg) = self.rx.try_recv() {
+            match msg {
+                SweepMsg::Prepared(n) => self.total = Some(n),
+                SweepMsg::Done(Ok(r)) => {
+                    if self.state == JobState::Running {
+                        self.state = if r.complete {
+                            JobState::Finished
+                        } else {
+                            JobState::Cancelled("Cancelled".into())
+                        };
+                    }
+                    self.result = Some(r);
+                }
+                SweepMsg::Done(Err(e)) => self.state = JobState::Failed(e),
+            }
+        }
+        if !self.ended() {
+            self.elapsed_s = self.started.elapsed().as_secs_f64();
+        }
+    }
+}
+
+/// The export path field (where no file dialog can be shown).
+pub struct ExportPrompt {
+    /// What is exported.
+    pub format: Format,
+    /// Why no dialog.
+    pub why: String,
+    /// The path typed so far.
+    pub text: String,
+}
+
+/// The Experiments workspace's state.
+#[derive(Default)]
+pub struct Experiments {
+    /// What fills the central area.
+    pub workspace: Workspace,
+    /// The tab shown.
+    pub tab: Tab,
+    /// Table 1's setup.
+    pub table_setup: TableSetup,
+    /// The sweep's setup.
+    pub sweep_setup: SweepSetup,
+    /// The heatmap's choices.
+    pub heat: HeatView,
+    /// The last Table 1 run.
+    pub table: Option<TableRun>,
+    /// The last sweep.
+    pub sweep: Option<SweepRun>,
+    /// The export path field.
+    pub export_prompt: Option<ExportPrompt>,
+    /// Where the sweep's points were last drawn: (index in the result's points, screen position).
+    pub drawn_points: Vec<(usize, egui::Pos2)>,
+}
+
+impl Experiments {
+    /// Whether an experiment is running.
+    pub fn running(&self) -> bool {
+        self.table
+            .as_ref()
+            .is_some_and(|t| t.state == JobState::Running)
+            || self
+                .sweep
+                .as_ref()
+                .is_some_and(|s| s.state == JobState::Running)
+    }
+}
+
+/// Threads for an experiment: all cores but one (for the UI and the colony), at least one.
+/// The results do not depend on it.
+fn pool() -> Result<rayon::ThreadPool, String> {
+    let n = std::thread::available_parallelism()
+        .map_or(2, std::num::NonZeroUsize::get)
+        .saturating_sub(1)
+        .max(1);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .thread_name(|i| format!("experiment-{i}"))
+        .build()
+        .map_err(|e| e.to_string())
+}
+
+/// Start Table 1 of `scenario` (whose world is `world`).
+fn start_table(
+    setup: TableSetup,
+    scenario: Scenario,
+    world: Arc<World>,
+    repaint: Arc<dyn Fn() + Send + Sync>,
+) -> Result<TableRun, String> {
+    let (tx, rx) = mpsc::channel();
+    let stop = Arc::new(AtomicBool::new(false));
+    let pool = pool()?;
+    let (algs, runs, seed) = (setup.algorithms.clone(), setup.runs, setup.seed);
+    let params = scenario.colony.clone();
+    params.validate().map_err(|e| e.to_string())?;
+    let flag = stop.clone();
+    std::thread::Builder::new()
+        .name("experiment".into())
+        .spawn(move || {
+            pool.install(|| {
+                // As `stats::monte_carlo`: one η table per colony algorithm, shared by its runs.
+                let heuristics: Vec<Option<Arc<Heuristic>>> = algs
+                    .par_iter()
+                    .map(|a| match *a {
+                        Algorithm::Colony(v) => {
+                            Some(Arc::new(Colony::build_heuristic(&world, v, &params)))
+                        }
+                        Algorithm::Optimal => None,
+                    })
+                    .collect();
+                // The one search of `optimal` first, then run by run across the
+                // algorithms, so that every row of the table fills at once.
+                let mut jobs: Vec<(usize, u32)> = (0..algs.len())
+                    .filter(|&i| algs[i] == Algorithm::Optimal)
+                    .map(|i| (i, 0))
+                    .collect();
+                for r in 0..runs {
+                    jobs.extend(
+                        (0..algs.len())
+                            .filter(|&i| algs[i] != Algorithm::Optimal)
+                            .map(|i| (i, r)),
+                    );
+                }
+                jobs.par_iter()
+                    .for_each_with(tx.clone(), |tx, &(alg, run)| {
+                        if flag.load(Ordering::Relaxed) {
+                            return;
+                        }
+                        let result = plan(
+                            &world,
+                            algs[alg],
+                            &params,
+                            seed + u64::from(run),
+                            heuristics[alg].as_ref(),
+                        )
+                        .map(|o| RunResult::of(&o))
+                        .map_err(|e| e.to_string());
+                        let _ = tx.send(TableMsg::Run { alg, run, result });
+                        repaint();
+                    });
+            });
+            let _ = tx.send(TableMsg::Done);
+            repaint();
+        })
+        .map_err(|e| e.to_string())?;
+    Ok(TableRun {
+        slots: setup
+            .algorithms
+            .iter()
+            .map(|_| vec![None; runs as usize])
+            .collect(),
+        total: u64::from(runs) * setup.algorithms.len() as u64,
+        setup,
+        scenario,
+        optimum_km: None,
+        done: 0,
+        state: JobState::Running,
+        ended: false,
+        elapsed_s: 0.0,
+        started: Instant::now(),
+        stop,
+        rx,
+    })
+}
+
+/// Start `experiment` as `iaca sweep` runs it.
+fn start_sweep(
+    experiment: Experiment,
+    repaint: Arc<dyn Fn() + Send + Sync>,
+) -> Result<SweepRun, String> {
+    let (tx, rx) = mpsc::channel();
+    let stop = Arc::new(AtomicBool::new(false));
+    let progress = Arc::new(AtomicU64::new(0));
+    let pool = pool()?;
+    let (flag, count, exp) = (stop.clone(), progress.clone(), experiment.clone());
+    std::thread::Builder::new()
+        .name("experiment".into())
+        .spawn(move || {
+            let result = pool.install(|| {
+                let prepared = exp.prepare().map_err(|e| e.to_string())?;
+                let _ = tx.send(SweepMsg::Prepared(prepared.total_runs()));
+                repaint();
+                prepared
+                    .run(
+                        &|n| {
+                            count.fetch_add(n, Ordering::Relaxed);
+                            repaint();
+                        },
+                        &flag,
+                    )
+                    .map_err(|e| e.to_string())
+            });
+            let _ = tx.send(SweepMsg::Done(result));
+            repaint();
+        })
+        .map_err(|e| e.to_string())?;
+    Ok(SweepRun {
+        experiment,
+        total: None,
+        result: None,
+        state: JobState::Running,
+        elapsed_s: 0.0,
+        started: Instant::now(),
+        progress,
+        stop,
+        rx,
+    })
+}
+
+/// The frame step: take what the experiment threads sent, keep Table 1's optimum up
+/// to date, and cancel a running experiment whose scenario is no longer the document's.
+pub fn poll(app: &mut IacaApp) {
+    let ex = &mut app.experiments;
+    let mut changed = false;
+    if let Some(t) = &mut ex.table {
+        t.drain();
+        if t.scenario == app.doc.scenario {
+            t.optimum_km = app.doc.optimum_km();
+        } else if t.state == JobState::Running {
+            t.cancel(CANCELLED_BY_CHANGE);
+            changed = true;
+        }
+    }
+    if let Some(s) = &mut ex.sweep {
+        s.drain();
+        if s.experiment.scenario != app.doc.scenario && s.state == JobState::Running {
+            s.cancel(CANCELLED_BY_CHANGE);
+            changed = true;
+        }
+    }
+    if changed {
+        app.message = Some(Message::new(MessageKind::Warning, CANCELLED_BY_CHANGE));
+    }
+}
+
+/// The repaint callback the experiment threads call.
+fn repaint_of(ctx: &egui::Context) -> Arc<dyn Fn() + Send + Sync> {
+    let ctx = ctx.clone();
+    Arc::new(move || ctx.request_repaint())
+}
+
+/// The handler of [`ExperimentCommand`]s.
+pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
+    let error = |text: String| Some(Message::new(MessageKind::Error, text));
+    match cmd {
+        ExperimentCommand::SetWorkspace(w) => app.experiments.workspace = w,
+        ExperimentCommand::SetTab(t) => app.experiments.tab = t,
+        ExperimentCommand::SetTable(s) => app.experiments.table_setup = s,
+        ExperimentCommand::SetSweep(s) => app.experiments.sweep_setup = s,
+        ExperimentCommand::SetHeat(h) => app.experiments.heat = h,
+        ExperimentCommand::RunTable => {
+            if app.experiments.running() {
+                return;
+            }
+            let setup = app.experiments.table_setup.clone();
+            if setup.algorithms.is_empty() || setup.runs == 0 {
+                app.message = error("Pick at least one algorithm and one run".into());
+                return;
+            }
+            let repaint = repaint_of(ctx);
+            match start_table(
+                setup,
+                app.doc.scenario.clone(),
+                app.doc.world.clone(),
+                repaint,
+            ) {
+                Ok(mut t) => {
+                    t.optimum_km = app.doc.optimum_km();
+                    app.experiments.table = Some(t);
+                }
+                Err(e) => app.message = error(format!("Table 1 not started: {e}")),
+            }
+        }
+        ExperimentCommand::RunSweep => {
+            if app.experiments.running() {
+                return;
+            }
+            let setup = &app.experiments.sweep_setup;
+            if setup.algorithms.is_empty() || setup.runs == 0 {
+                app.message = error("Pick at least one algorithm and one run".into());
+                return;
+            }
+            let started = setup
+                .experiment(&app.doc.scenario)
+                .and_then(|e| start_sweep(e, repaint_of(ctx)));
+            match started {
+                Ok(s) => app.experiments.sweep = Some(s),
+                Err(e) => app.message = error(format!("Sweep not started: {e}")),
+            }
+        }
+        ExperimentCommand::Cancel => {
+            if let Some(t) = &mut app.experiments.table {
+                t.cancel("Cancelled");
+            }
+            if let Some(s) = &mut app.experiments.sweep {
+                s.cancel("Cancelled");
+            }
+        }
+        ExperimentCommand::LoadPoint(i) => load_point(app, i),
+        ExperimentCommand::Export(format) => {
+            let Some(result) = app
+                .experiments
+                .sweep
+                .as_ref()
+                .and_then(|s| s.result.as_ref())
+            else {
+                app.message = error("No sweep result to export yet".into());
+                return;
+            };
+            let name = format!("{}-sweep.{}", result.scenario, format.ext());
+            match files::pick_save_file(
+                app.no_dialog.as_deref(),
+                "Export sweep",
+                format.ext(),
+                format.ext(),
+                &name,
+            ) {
+                files::Picked::Path(p) => {
+                    app.commands
+                        .push(AppCommand::Experiment(ExperimentCommand::ExportTo(
+                            format, p,
+                        )))
+                }
+                files::Picked::Cancelled => {}
+                files::Picked::Unavailable(why) => {
+                    app.experiments.export_prompt = Some(ExportPrompt {
+                        format,
+                        why,
+                        text: name,
+                    });
+                }
+            }
+        }
+        ExperimentCommand::ExportTo(format, path) => {
+            let Some(result) = app
+                .experiments
+                .sweep
+                .as_ref()
+                .and_then(|s| s.result.as_ref())
+            else {
+                app.message = error("No sweep result to export yet".into());
+                return;
+            };
+            app.message = Some(match export(result, format, &path) {
+                Ok(()) => Message::new(MessageKind::Info, format!("exported {}", path.display())),
+                Err(e) => Message::new(
+                    MessageKind::Error,
+                    format!("not exported to {}: {e}", path.display()),
+                ),
+            });
+        }
+        ExperimentCommand::ExportPromptText(text) => {
+            if let Some(p) = &mut app.experiments.export_prompt {
+                p.text = text;
+            }
+        }
+        ExperimentCommand::CloseExportPrompt => app.experiments.export_prompt = None,
+    }
+}
+
+/// The text `iaca sweep --json` / `--csv` writes for `result`.
+pub fn export_text(result: &SweepResult, format: Format) -> Result<String, String> {
+    Ok(match format {
+        Format::Json => serde_json::to_string_pretty(result).map_err(|e| e.to_string())?,
+        Format::Csv => result.to_csv().trim_end().to_owned(),
+    } + "\n")
+}
+
+fn export(result: &SweepResult, format: Format, path: &Path) -> Result<(), String> {
+    std::fs::write(path, export_text(result, format)?).map_err(|e| e.to_string())
+}
+
+/// The keys and values of a point of a sweep's result.
+pub fn point_set(p: &PointRecord) -> Vec<(Key, f64)> {
+    p.set
+        .iter()
+        .filter_map(|(k, v)| k.parse::<Key>().ok().map(|k| (k, *v)))
+        .collect()
+}
+
+/// Load point `i`: colony keys as new parameters and a new run (`SetParams`, `Reset`);
+/// aircraft or space keys as one undoable edit of the scenario (which restarts the run).
+/// Then show the colony.
+fn load_point(app: &mut IacaApp, i: usize) {
+    let Some(p) = app
+        .experiments
+        .sweep
+        .as_ref()
+        .and_then(|s| s.result.as_ref())
+        .and_then(|r| r.points.get(i))
+    else {
+        return;
+    };
+    let set = point_set(p);
+    let text = set
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let push = |app: &mut IacaApp, c| app.commands.push(c);
+    if set.iter().all(|(k, _)| k.section() == Section::Colony) {
+        let mut params = app.doc.scenario.colony.clone();
+        for &(k, v) in &set {
+            if let Err(e) = k.set_colony(&mut params, v) {
+                app.message = Some(Message::new(MessageKind::Error, e.to_string()));
+                return;
+            }
+        }
+        push(app, AppCommand::SetParams(Box::new(params)));
+        push(app, AppCommand::Reset);
+    } else {
+        push(app, AppCommand::Edit(Edit::SetKeys(set)));
+    }
+    push(
+        app,
+        AppCommand::Experiment(ExperimentCommand::SetWorkspace(Workspace::Colony)),
+    );
+    push(
+        app,
+        AppCommand::Tell(Message::new(
+            MessageKind::Info,
+            format!("Loaded from the sweep: {text}"),
+        )),
+    );
+}
