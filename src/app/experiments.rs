@@ -312,6 +312,19 @@ enum TableMsg {
     Done,
 }
 
+/// What Table 1 shows of one algorithm, recomputed when runs arrive (not per frame).
+#[derive(Debug, Clone, Default)]
+pub struct Row {
+    /// [`TableRun::stats`].
+    pub stats: Option<AlgorithmStats>,
+    /// Finished runs.
+    pub finished: usize,
+    /// [`TableRun::lengths`], sorted.
+    pub sorted_lengths: Vec<f64>,
+    /// [`TableRun::success_per_iteration`].
+    pub success: Vec<[f64; 2]>,
+}
+
 /// A Table 1 experiment and its results so far.
 pub struct TableRun {
     /// What it runs.
@@ -332,6 +345,8 @@ pub struct TableRun {
     pub ended: bool,
     /// Wall time so far, s.
     pub elapsed_s: f64,
+    /// One row per algorithm, as drawn.
+    pub rows: Vec<Row>,
     started: Instant,
     stop: Arc<AtomicBool>,
     rx: mpsc::Receiver<TableMsg>,
@@ -385,7 +400,9 @@ impl TableRun {
     }
 
     fn drain(&mut self) {
+        let mut arrived = false;
         while let Ok(msg) = self.rx.try_recv() {
+            arrived = true;
             match msg {
                 TableMsg::Run { alg, run, result } => match result {
                     Ok(r) => {
@@ -416,6 +433,20 @@ impl TableRun {
         }
         if !self.ended {
             self.elapsed_s = self.started.elapsed().as_secs_f64();
+        }
+        if arrived {
+            self.rows = (0..self.setup.algorithms.len())
+                .map(|i| {
+                    let mut sorted_lengths = self.lengths(i);
+                    sorted_lengths.sort_by(f64::total_cmp);
+                    Row {
+                        stats: self.stats(i),
+                        finished: self.finished(i).count(),
+                        sorted_lengths,
+                        success: self.success_per_iteration(i),
+                    }
+                })
+                .collect();
         }
     }
 }
@@ -617,6 +648,7 @@ fn start_table(
             .map(|_| vec![None; runs as usize])
             .collect(),
         total: u64::from(runs) * setup.algorithms.len() as u64,
+        rows: vec![Row::default(); setup.algorithms.len()],
         setup,
         scenario,
         optimum_km: None,

@@ -91,6 +91,11 @@ fn table1_equals_the_monte_carlo_of_compare() {
         let expected = stats::summarize_with(alg, &runs, Statistic::Best);
         assert!(expected.found >= 15, "{alg}: most runs find a path");
         assert_eq!(
+            t.rows[i].stats.clone().map(untimed),
+            Some(untimed(expected.clone())),
+            "{alg}: the row on screen"
+        );
+        assert_eq!(
             untimed(t.stats(i).expect("stats")),
             untimed(expected),
             "{alg}"
@@ -144,6 +149,19 @@ fn cancel_stops_before_all_runs_and_frames_go_on() {
         assert!(f.elapsed() < Duration::from_secs(2), "a frame waited");
         frames += 1;
     }
+    // The table fills in as runs finish (frames go on meanwhile).
+    while h
+        .state()
+        .experiments
+        .table
+        .as_ref()
+        .is_some_and(|t| t.done < 2)
+    {
+        assert!(t0.elapsed() < Duration::from_secs(30), "no run finished");
+        std::thread::sleep(Duration::from_millis(10));
+        h.run_steps(1);
+        frames += 1;
+    }
     let t = h.state().experiments.table.as_ref().expect("started");
     assert_eq!(
         t.state,
@@ -151,6 +169,15 @@ fn cancel_stops_before_all_runs_and_frames_go_on() {
         "still running after {frames} frames"
     );
     assert!(t.done < t.total);
+    let row = t.rows[0]
+        .stats
+        .clone()
+        .expect("a row from the finished runs");
+    assert_eq!(u64::from(row.runs), t.done);
+    assert!(
+        h.query_by_label_contains(" of 2000").is_some(),
+        "the table shows the finished runs of 2000 while it runs"
+    );
     assert!(t0.elapsed() < Duration::from_secs(30));
     h.get_by_label("Cancel").click();
     h.run_steps(1);

@@ -233,7 +233,7 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         .algorithms
         .iter()
         .position(|a| *a == Algorithm::Optimal)
-        .and_then(|i| t.stats(i))
+        .and_then(|i| t.rows[i].stats.as_ref())
         .and_then(|s| s.min_km)
         .or(t.optimum_km);
     egui::Grid::new("table1")
@@ -255,9 +255,9 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             ui.end_row();
             for (i, a) in t.setup.algorithms.iter().enumerate() {
                 ui.label(RichText::new(a.name()).color(color_of(*a)));
-                match t.stats(i) {
+                match &t.rows[i].stats {
                     Some(s) => {
-                        let finished = t.finished(i).count();
+                        let finished = t.rows[i].finished;
                         ui.label(if s.unknown > 0 {
                             "unknown".to_owned()
                         } else if finished < t.setup.runs as usize {
@@ -289,7 +289,7 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
 
 /// Quartile `q` of sorted `v` (linear interpolation).
 fn quantile(v: &[f64], q: f64) -> f64 {
-    let pos = q * (v.len() - 1) as f64;
+    let pos = q * v.len().saturating_sub(1) as f64;
     let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
     v[lo] + (v[hi] - v[lo]) * (pos - lo as f64)
 }
@@ -321,16 +321,15 @@ fn lengths_plot_ui(t: &super::TableRun, opt: Option<f64>, ui: &mut Ui) {
     }
     plot.show(ui, |p| {
         for (i, a) in t.setup.algorithms.iter().enumerate() {
-            let mut v = t.lengths(i);
+            let v = &t.rows[i].sorted_lengths;
             if v.is_empty() {
                 continue;
             }
-            v.sort_by(f64::total_cmp);
             let spread = BoxSpread::new(
                 v[0],
-                quantile(&v, 0.25),
-                quantile(&v, 0.5),
-                quantile(&v, 0.75),
+                quantile(v, 0.25),
+                quantile(v, 0.5),
+                quantile(v, 0.75),
                 v[v.len() - 1],
             );
             let c = color_of(*a);
@@ -383,7 +382,7 @@ fn success_plot_ui(t: &super::TableRun, ui: &mut Ui) {
         })
         .show(ui, |p| {
             for (i, a) in t.setup.algorithms.iter().enumerate() {
-                let pts = t.success_per_iteration(i);
+                let pts = t.rows[i].success.clone();
                 if !pts.is_empty() {
                     p.line(
                         Line::new(a.name(), PlotPoints::from(pts))
