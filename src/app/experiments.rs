@@ -20,14 +20,14 @@
 mod tests;
 mod view;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::Instant;
 
 use iaca::colony::{Colony, Heuristic};
 use iaca::keys::{Key, Section};
-use iaca::stats::{AlgorithmStats, RunSummary, Statistic, summarize_runs};
+use iaca::stats::{AlgorithmStats, ResultRecord, RunSummary, Statistic, summarize_runs};
 use iaca::sweep::{Experiment, PointRecord, SweepResult, Vary};
 use iaca::{Algorithm, PlanOutcome, Scenario, World, plan};
 use rayon::prelude::*;
@@ -209,6 +209,30 @@ pub enum Format {
     Csv,
 }
 
+/// What is exported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum What {
+    /// The finished Table 1 (`iaca compare --json`).
+    Table,
+    /// The sweep's result (`iaca sweep --json` / `--csv`).
+    Sweep,
+}
+
+impl What {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Table => "table1",
+            Self::Sweep => "sweep",
+        }
+    }
+    fn title(self) -> &'static str {
+        match self {
+            Self::Table => "Table 1",
+            Self::Sweep => "sweep",
+        }
+    }
+}
+
 impl Format {
     fn ext(self) -> &'static str {
         match self {
@@ -239,10 +263,10 @@ pub enum ExperimentCommand {
     Cancel,
     /// Load point `i` of the sweep's result into the live colony and show it.
     LoadPoint(usize),
-    /// Export the sweep (file dialog, or a path field without one).
-    Export(Format),
-    /// Export the sweep to this path.
-    ExportTo(Format, PathBuf),
+    /// Export Table 1 or the sweep (file dialog, or a path field without one).
+    Export(What, Format),
+    /// Export Table 1 or the sweep to this path.
+    ExportTo(What, Format, PathBuf),
     /// The text typed in the export path field.
     ExportPromptText(String),
     /// Close the export path field.
@@ -520,6 +544,8 @@ impl SweepRun {
 
 /// The export path field (where no file dialog can be shown).
 pub struct ExportPrompt {
+    /// Table 1 or the sweep.
+    pub what: What,
     /// What is exported.
     pub format: Format,
     /// Why no dialog.
@@ -796,20 +822,16 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
             }
         }
         ExperimentCommand::LoadPoint(i) => load_point(app, i),
-        ExperimentCommand::Export(format) => {
-            let Some(result) = app
-                .experiments
-                .sweep
-                .as_ref()
-                .and_then(|s| s.result.as_ref())
-            else {
-                app.message = error("No sweep result to export yet".into());
+        ExperimentCommand::Export(what, format) => {
+            // Nothing to export: say so before asking where.
+            if let Err(e) = export_text(&app.experiments, what, format) {
+                app.message = error(e);
                 return;
-            };
-            let name = format!("{}-sweep.{}", result.scenario, format.ext());
+            }
+            let name = format!("{}-{}.{}", app.doc.scenario.name, what.name(), format.ext());
             match files::pick_save_file(
                 app.no_dialog.as_deref(),
-                "Export sweep",
+                &format!("Export {}", what.title()),
                 format.ext(),
                 format.ext(),
                 &name,
@@ -817,12 +839,13 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
                 files::Picked::Path(p) => {
                     app.commands
                         .push(AppCommand::Experiment(ExperimentCommand::ExportTo(
-                            format, p,
+                            what, format, p,
                         )))
                 }
                 files::Picked::Cancelled => {}
                 files::Picked::Unavailable(why) => {
                     app.experiments.export_prompt = Some(ExportPrompt {
+                        what,
                         format,
                         why,
                         text: name,
@@ -830,17 +853,10 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
                 }
             }
         }
-        ExperimentCommand::ExportTo(format, path) => {
-            let Some(result) = app
-                .experiments
-                .sweep
-                .as_ref()
-                .and_then(|s| s.result.as_ref())
-            else {
-                app.message = error("No sweep result to export yet".into());
-                return;
-            };
-            app.message = Some(match export(result, format, &path) {
+        ExperimentCommand::ExportTo(what, format, path) => {
+            let written = export_text(&app.experiments, what, format)
+                .and_then(|t| std::fs::write(&path, t).map_err(|e| e.to_string()));
+            app.message = Some(match written {
                 Ok(()) => Message::new(MessageKind::Info, format!("exported {}", path.display())),
                 Err(e) => Message::new(
                     MessageKind::Error,
@@ -857,16 +873,68 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
     }
 }
 
-/// The text `iaca sweep --json` / `--csv` writes for `result`.
-pub fn export_text(result: &SweepResult, format: Format) -> Result<String, String> {
-    Ok(match format {
-        Format::Json => serde_json::to_string_pretty(result).map_err(|e| e.to_string())?,
-        Format::Csv => result.to_csv().trim_end().to_owned(),
-    } + "\n")
+/// `iaca compare --json`'s schema.
+#[derive(serde::Serialize)]
+struct CompareRecord<'a> {
+    scenario: &'a str,
+    runs: u32,
+    seed: u64,
+    statistic: Statistic,
+    results: Vec<ResultRecord>,
 }
 
-fn export(result: &SweepResult, format: Format, path: &Path) -> Result<(), String> {
-    std::fs::write(path, export_text(result, format)?).map_err(|e| e.to_string())
+/// What an export writes: a finished Table 1 as `iaca compare --json` does (CSV: the
+/// rows of `sweep --csv` without key columns), a sweep as `iaca sweep --json` / `--csv`.
+pub fn export_text(ex: &Experiments, what: What, format: Format) -> Result<String, String> {
+    let sweep_text = |r: &SweepResult| -> Result<String, String> {
+        Ok(match format {
+            Format::Json => serde_json::to_string_pretty(r).map_err(|e| e.to_string())?,
+            Format::Csv => r.to_csv().trim_end().to_owned(),
+        })
+    };
+    let text = match what {
+        What::Sweep => {
+            let r = ex
+                .sweep
+                .as_ref()
+                .and_then(|s| s.result.as_ref())
+                .ok_or("No sweep result to export yet")?;
+            sweep_text(r)?
+        }
+        What::Table => {
+            let t = ex
+                .table
+                .as_ref()
+                .filter(|t| t.state == JobState::Finished)
+                .ok_or("Table 1 has not finished: nothing to export")?;
+            let results: Vec<ResultRecord> = (0..t.setup.algorithms.len())
+                .filter_map(|i| t.stats(i).map(|s| ResultRecord::new(&s)))
+                .collect();
+            match format {
+                Format::Json => serde_json::to_string_pretty(&CompareRecord {
+                    scenario: &t.scenario.name,
+                    runs: t.setup.runs,
+                    seed: t.setup.seed,
+                    statistic: t.setup.statistic,
+                    results,
+                })
+                .map_err(|e| e.to_string())?,
+                Format::Csv => sweep_text(&SweepResult {
+                    scenario: t.scenario.name.clone(),
+                    runs: t.setup.runs,
+                    seed: t.setup.seed,
+                    statistic: t.setup.statistic,
+                    complete: true,
+                    vary: Vec::new(),
+                    points: vec![PointRecord {
+                        set: Default::default(),
+                        results,
+                    }],
+                })?,
+            }
+        }
+    };
+    Ok(text + "\n")
 }
 
 /// The keys and values of a point of a sweep's result.
@@ -896,16 +964,20 @@ fn load_point(app: &mut IacaApp, i: usize) {
         .map(|(k, v)| format!("{k} = {v}"))
         .collect::<Vec<_>>()
         .join(", ");
+    // Checked against the document as it is now (it may have changed since the sweep).
+    let point = match iaca::sweep::point_scenario(&app.doc.scenario, &set) {
+        Ok(s) => s,
+        Err(e) => {
+            app.message = Some(Message::new(
+                MessageKind::Error,
+                format!("The point {text} does not fit the scenario now: {e}"),
+            ));
+            return;
+        }
+    };
     let push = |app: &mut IacaApp, c| app.commands.push(c);
     if set.iter().all(|(k, _)| k.section() == Section::Colony) {
-        let mut params = app.doc.scenario.colony.clone();
-        for &(k, v) in &set {
-            if let Err(e) = k.set_colony(&mut params, v) {
-                app.message = Some(Message::new(MessageKind::Error, e.to_string()));
-                return;
-            }
-        }
-        push(app, AppCommand::SetParams(Box::new(params)));
+        push(app, AppCommand::SetParams(Box::new(point.colony)));
         push(app, AppCommand::Reset);
     } else {
         push(app, AppCommand::Edit(Edit::SetKeys(set)));

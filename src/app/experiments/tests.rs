@@ -11,8 +11,8 @@ use iaca::sweep::{Experiment, SweepResult, Vary};
 use iaca::{Algorithm, Key, Scenario, Variant};
 
 use super::{
-    CANCELLED_BY_CHANGE, ExperimentCommand as E, JobState, SweepSetup, Tab, TableSetup, Workspace,
-    export_text, poll,
+    CANCELLED_BY_CHANGE, ExperimentCommand as E, Format, JobState, SweepSetup, Tab, TableSetup,
+    What, Workspace, export_text, poll,
 };
 use crate::app::{AppCommand, IacaApp, MessageKind};
 
@@ -119,6 +119,30 @@ fn table1_equals_the_monte_carlo_of_compare() {
     assert_eq!(opt_stats.found, 20);
     assert_eq!(opt_stats.min_km, opt.length_km);
     assert_eq!(opt_stats.min_km, app.doc.optimum_km(), "the gap's optimum");
+    // Export: `iaca compare --json`'s schema, each row the library's record.
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let path = dir.path().join("t.json");
+    apply(
+        &mut app,
+        &ctx,
+        [E::ExportTo(What::Table, Format::Json, path.clone())],
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("written")).expect("JSON");
+    assert_eq!(json["scenario"], "paper");
+    assert_eq!(
+        (json["runs"].as_u64(), json["seed"].as_u64()),
+        (Some(20), Some(1))
+    );
+    assert_eq!(json["statistic"], "best");
+    let rows: Vec<stats::ResultRecord> =
+        serde_json::from_value(json["results"].clone()).expect("compare's rows");
+    let t = app.experiments.table.as_ref().expect("a table");
+    let want: Vec<stats::ResultRecord> = (0..3)
+        .map(|i| stats::ResultRecord::new(&t.stats(i).expect("stats")))
+        .collect();
+    assert_eq!(rows, want);
+    assert_eq!(rows[1].algorithm, "aca");
 }
 
 #[test]
@@ -251,8 +275,8 @@ fn a_sweep_equals_the_library_sweep_and_exports_its_schemas() {
         &mut app,
         &ctx,
         [
-            E::ExportTo(super::Format::Json, json.clone()),
-            E::ExportTo(super::Format::Csv, csv.clone()),
+            E::ExportTo(What::Sweep, Format::Json, json.clone()),
+            E::ExportTo(What::Sweep, Format::Csv, csv.clone()),
         ],
     );
     let read: SweepResult =
@@ -262,10 +286,20 @@ fn a_sweep_equals_the_library_sweep_and_exports_its_schemas() {
     let text = std::fs::read_to_string(&csv).expect("csv written");
     assert_eq!(text, got.to_csv());
     assert_eq!(
-        export_text(&got, super::Format::Csv).expect("csv"),
+        export_text(&app.experiments, What::Sweep, Format::Csv).expect("csv"),
         got.to_csv()
     );
     assert_eq!(app.message().map(|m| m.0), Some(MessageKind::Info));
+    // Without a file dialog, Export offers the path field with a proposed name.
+    app.no_dialog = Some("no dialog in this test".into());
+    apply(&mut app, &ctx, [E::Export(What::Sweep, Format::Csv)]);
+    let prompt = app
+        .experiments
+        .export_prompt
+        .as_ref()
+        .expect("a path field");
+    assert_eq!(prompt.text, "paper-sweep.csv");
+    assert_eq!((prompt.what, prompt.format), (What::Sweep, Format::Csv));
 }
 
 #[test]

@@ -14,7 +14,7 @@ use iaca::sweep::{PointRecord, SweepResult};
 use iaca::{Algorithm, Variant};
 
 use super::{
-    ExperimentCommand as E, Format, HeatView, JobState, Metric, SweepSetup, Tab, TableSetup,
+    ExperimentCommand as E, Format, HeatView, JobState, Metric, SweepSetup, Tab, TableSetup, What,
     Workspace,
 };
 use crate::app::{AppCommand, CommandSink, IacaApp, files};
@@ -280,6 +280,20 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 ui.end_row();
             }
         });
+    if t.state == JobState::Finished {
+        ui.horizontal(|ui| {
+            if ui.button("Export JSON…").clicked() {
+                push(sink, E::Export(What::Table, Format::Json));
+            }
+            if ui.button("Export CSV…").clicked() {
+                push(sink, E::Export(What::Table, Format::Csv));
+            }
+            ui.label(
+                RichText::new("`iaca compare --json`'s schema; CSV as `iaca sweep --csv`'s rows")
+                    .weak(),
+            );
+        });
+    }
     ui.add_space(8.0);
     ui.columns(2, |cols| {
         lengths_plot_ui(t, opt, &mut cols[0]);
@@ -488,10 +502,10 @@ fn sweep_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> Vec<(usize, e
     };
     ui.horizontal(|ui| {
         if ui.button("Export CSV…").clicked() {
-            push(sink, E::Export(Format::Csv));
+            push(sink, E::Export(What::Sweep, Format::Csv));
         }
         if ui.button("Export JSON…").clicked() {
-            push(sink, E::Export(Format::Json));
+            push(sink, E::Export(What::Sweep, Format::Json));
         }
         ui.label(RichText::new("Click a point to load its parameters into the colony.").weak());
     });
@@ -938,7 +952,8 @@ fn heatmap_ui(
 pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     if let Some(prompt) = &app.experiments.export_prompt {
         let mut text = prompt.text.clone();
-        match files::path_field_window(ctx, "Export sweep", "Export", &prompt.why, &mut text) {
+        let title = format!("Export {}", prompt.what.title());
+        match files::path_field_window(ctx, &title, "Export", &prompt.why, &mut text) {
             files::PathField::Open => {
                 if text != prompt.text {
                     push(sink, E::ExportPromptText(text));
@@ -946,7 +961,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
             }
             files::PathField::Confirmed(path) => {
                 push(sink, E::CloseExportPrompt);
-                push(sink, E::ExportTo(prompt.format, path));
+                push(sink, E::ExportTo(prompt.what, prompt.format, path));
             }
             files::PathField::Cancelled => push(sink, E::CloseExportPrompt),
         }
