@@ -413,6 +413,20 @@ fn a_click_on_a_sweep_point_loads_it_into_the_live_colony() {
     let (k, pos) = drawn[1];
     assert_eq!(result.points[k].set.get("colony.alpha"), Some(&3.0));
     assert_eq!(h.state().engine_params().alpha, 2.5);
+    // Hovering shows the point's numbers.
+    assert!(h.query_by_label_contains("colony.alpha = 3\n").is_none());
+    h.event(egui::Event::PointerMoved(pos));
+    h.run_steps(2);
+    let iaca = &result.points[k].results[0];
+    let numbers = format!(
+        "colony.alpha = 3\niaca: {}/3 found, mean {:.2}",
+        iaca.found,
+        iaca.mean_km.expect("a mean")
+    );
+    assert!(
+        h.query_by_label_contains(&numbers).is_some(),
+        "hover shows {numbers}"
+    );
     click_at(&mut h, pos);
     assert_eq!(
         h.state().engine_params().alpha,
@@ -468,6 +482,13 @@ fn a_click_on_a_heatmap_cell_loads_world_keys_as_one_undoable_edit() {
         Some(&90.0)
     );
     let before = h.state().doc.scenario.clone();
+    h.event(egui::Event::PointerMoved(pos));
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("aircraft.max_turn_deg = 90, colony.alpha = 1\niaca:")
+            .is_some(),
+        "hovering a cell shows its numbers"
+    );
     click_at(&mut h, pos);
     let app = h.state();
     assert_eq!(app.doc.scenario.aircraft.max_turn_deg, 90.0);
