@@ -573,7 +573,12 @@ fn line_plot_ui(
         .iter()
         .map(|r| r.algorithm.clone())
         .collect();
-    ui.label(RichText::new(format!("Path length over {key}")).strong());
+    ui.label(
+        RichText::new(format!(
+            "Path length over {key}: mean per algorithm, min–max band, exact optimum dashed"
+        ))
+        .strong(),
+    );
     let x_of = |p: &PointRecord| p.set.get(&key).copied().unwrap_or(f64::NAN);
     let label_key = key.clone();
     let response = Plot::new("sweep-line")
@@ -627,9 +632,11 @@ fn line_plot_ui(
                     let xs: Vec<f64> = band.iter().map(|b| b.0).collect();
                     let lo: Vec<f64> = band.iter().map(|b| b.1).collect();
                     let hi: Vec<f64> = band.iter().map(|b| b.2).collect();
+                    // Unnamed: the band stays out of the legend (its line names it).
                     p.add(
-                        FilledArea::new(format!("{name} min–max"), &xs, &lo, &hi)
-                            .fill_color(c.linear_multiply(0.18)),
+                        FilledArea::new("", &xs, &lo, &hi)
+                            .fill_color(c.linear_multiply(0.18))
+                            .allow_hover(false),
                     );
                 }
                 let mean: Vec<[f64; 2]> = rows
