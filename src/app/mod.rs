@@ -13,6 +13,7 @@ mod command;
 mod document;
 mod edit;
 mod edit_state;
+pub mod experiments;
 mod files;
 pub mod frame_bench;
 mod handlers;
@@ -124,6 +125,8 @@ pub struct IacaApp {
     pub view: ViewCache,
     /// Undo history, selection, drag, tool.
     pub edit: EditState,
+    /// The Experiments workspace (Table 1, sweeps) and its background jobs.
+    pub experiments: experiments::Experiments,
     has_wgpu: bool,
     message: Option<Message>,
     commands: CommandSink,
@@ -234,6 +237,7 @@ impl IacaApp {
             ghost: None,
             view: ViewCache::default(),
             edit: EditState::default(),
+            experiments: experiments::Experiments::default(),
             has_wgpu: render_state.is_some(),
             message,
             commands: CommandSink::default(),
@@ -449,6 +453,12 @@ impl IacaApp {
         panels::menu_bar_ui(self, &mut sink, ui);
         panels::bottom_bar_ui(self, &mut sink, ui);
         panels::controls_ui(self, &mut sink, ui);
+        if self.experiments.workspace == experiments::Workspace::Experiments {
+            self.experiments.drawn_points = experiments::central_ui(self, &mut sink, ui);
+            files::windows_ui(self, &mut sink, &ctx);
+            self.commands = sink;
+            return;
+        }
         if self.state.show_plots
             && let Some((rect, transform)) = panels::plots_ui(self, ui)
         {
@@ -499,6 +509,7 @@ impl eframe::App for IacaApp {
         self.rival.pull();
         self.poll_load();
         self.poll_optimum();
+        experiments::poll(self);
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
