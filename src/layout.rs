@@ -59,6 +59,13 @@ fn bare(v: &Value) -> String {
 /// Make `target` (the user's table) hold `new`'s values where they differ from `old`'s.
 fn merge(target: &mut Table, old: &Table, new: &Table) {
     let empty = Table::new();
+    // A key the edit removed (an optional table such as `[geo]`): both sides are
+    // serialisations of the schema, so one missing from `new` only was removed.
+    for (key, _) in old.iter() {
+        if !new.contains_key(key) {
+            target.remove(key);
+        }
+    }
     for (key, new_item) in new.iter() {
         let old_item = old.get(key);
         match new_item {

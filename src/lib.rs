@@ -24,6 +24,8 @@
 
 pub mod colony;
 pub mod error;
+pub mod export;
+pub mod geo;
 pub mod keys;
 pub mod layout;
 pub mod optimal;

@@ -13,6 +13,7 @@ use serde::de::{self, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Invalid, KeyPath, KeySeg, Location, SaveError, ScenarioError};
+use crate::geo::GeoRef;
 use crate::keys::{Key, Section};
 use crate::params::{ColonyParams, Interval, fmt_num};
 use crate::world::World;
@@ -23,6 +24,9 @@ use crate::world::World;
 pub struct Scenario {
     /// Human-readable name.
     pub name: String,
+    /// Where the scenario lies on the Earth (`[geo]`, optional): used by the exports only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geo: Option<GeoRef>,
     /// The task space and its grid.
     pub space: Space,
     /// Start and goal.
@@ -250,6 +254,9 @@ impl Scenario {
         for (i, w) in self.wind_shears.iter().enumerate() {
             w.validate(i)?;
         }
+        if let Some(geo) = &self.geo {
+            geo.validate()?;
+        }
         self.colony.validate().map_err(|e| e.0)
     }
 
@@ -263,7 +270,10 @@ impl Scenario {
     /// keep the previous version as `<name>.bak` (also replaced atomically), then rename
     /// over the target. On any failure, or a kill at any moment, the previous file is intact.
     pub fn save(&self, path: &Path) -> Result<(), SaveError> {
-        write_atomically(path, &self.to_toml_string())
+        write_atomically(path, &self.to_toml_string(), true).map_err(|error| SaveError {
+            path: path.to_owned(),
+            error,
+        })
     }
 
     /// Save like [`Scenario::save`], written over `original`, the text the file held
@@ -271,27 +281,27 @@ impl Scenario {
     /// only the values that changed are rewritten ([`Scenario::to_toml_over`]).
     pub fn save_over(&self, path: &Path, original: &str) -> Result<String, SaveError> {
         let text = self.to_toml_over(original);
-        write_atomically(path, &text)?;
+        write_atomically(path, &text, true).map_err(|error| SaveError {
+            path: path.to_owned(),
+            error,
+        })?;
         Ok(text)
     }
 }
 
-/// Write `text` to `path` atomically, keeping the previous file as `NAME.bak`.
-fn write_atomically(path: &Path, text: &str) -> Result<(), SaveError> {
-    let err = |error| SaveError {
-        path: path.to_owned(),
-        error,
-    };
+/// Write `text` to `path` atomically: a temporary file in the same folder, flushed
+/// and synced, then renamed over `path`; with `keep_backup` the previous file is kept
+/// as `NAME.bak` (atomically too). On failure nothing new is left behind.
+///
+/// The scenario saves and the path exports ([`crate::export`]) both write through it.
+pub(crate) fn write_atomically(path: &Path, text: &str, keep_backup: bool) -> std::io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let file_name = path.file_name().ok_or_else(|| {
-        err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"))?;
     let tmp = dir.join(format!(
         ".{}.tmp-{}",
         file_name.to_string_lossy(),
@@ -304,9 +314,9 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), SaveError> {
     };
     if let Err(e) = write() {
         let _ = std::fs::remove_file(&tmp);
-        return Err(err(e));
+        return Err(e);
     }
-    if path.exists() {
+    if keep_backup && path.exists() {
         // The previous version becomes NAME.bak, atomically too: a hard link (or a
         // synced copy where links are not supported) under a temporary name, renamed.
         let bak = dir.join(format!("{}.bak", file_name.to_string_lossy()));
@@ -326,12 +336,11 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), SaveError> {
         if let Err(e) = keep() {
             let _ = std::fs::remove_file(&bak_tmp);
             let _ = std::fs::remove_file(&tmp);
-            return Err(err(e));
+            return Err(e);
         }
     }
-    std::fs::rename(&tmp, path).map_err(|e| {
+    std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
-        err(e)
     })
 }
 

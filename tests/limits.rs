@@ -35,6 +35,7 @@ fn corridor(max_range_km: f64) -> Scenario {
         peaks: Vec::new(),
         wind_shears: Vec::new(),
         colony: ColonyParams::paper_defaults(),
+        geo: None,
     }
 }
 

@@ -42,6 +42,7 @@ fn flat(
         peaks: Vec::new(),
         wind_shears: shears,
         colony: ColonyParams::paper_defaults(),
+        geo: None,
     }
 }
 

@@ -43,6 +43,7 @@ prop_compose! {
             peaks: peaks.into_iter().map(|(c, h, sx, sy)| Peak { center_km: c, height_km: h, spread_km: [sx, sy] }).collect(),
             wind_shears: shears.into_iter().map(|(c, r, h)| WindShear { center_km: c, radius_km: r, height_km: h }).collect(),
             colony: ColonyParams { iterations: 12, ants: 10, ..ColonyParams::paper_defaults() },
+            geo: None,
         }
     }
 }

@@ -48,6 +48,7 @@ fn scenario() -> Scenario {
             },
         ],
         colony: ColonyParams::paper_defaults(),
+        geo: None,
     }
 }
 

@@ -4,9 +4,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use clap::Args;
-use iaca::plan::PlanRecord;
+use iaca::export::{Format, PathExport};
+use iaca::geo::GeoRef;
+use iaca::plan::{PlanOutcome, PlanRecord};
 use iaca::{Algorithm, World, optimal, plan_with};
 
 use super::{ExactBudget, ParamOverrides, load_scenario, write_output};
@@ -25,6 +27,16 @@ pub struct PlanArgs {
     /// Write the result as JSON to this file (`-` for stdout).
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Export the path to this file (repeatable); the format comes from the extension:
+    /// .plan (QGroundControl), .waypoints (QGC WPL 110), .geojson, .kml, .csv.
+    /// Needs a geo reference: the scenario's [geo] section or --origin.
+    #[arg(long, value_name = "PATH")]
+    export: Vec<PathBuf>,
+    /// The geo reference LAT,LON[,AMSL_M] (WGS84 degrees of x = 0, y = 0; metres
+    /// above mean sea level of z = 0, else the scenario's or 0): supplies or
+    /// overrides the scenario's [geo].
+    #[arg(long, value_name = "LAT,LON[,AMSL_M]", allow_hyphen_values = true)]
+    origin: Option<String>,
     #[command(flatten)]
     params: ParamOverrides,
     #[command(flatten)]
@@ -34,9 +46,41 @@ pub struct PlanArgs {
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
+    let origin = match &args.origin {
+        Some(s) => Some(GeoRef::parse_origin(
+            s,
+            scenario.geo.map_or(0.0, |g| g.origin_amsl_m),
+        )?),
+        None => None,
+    };
+    // Every export is checked before planning: a bad one writes nothing.
+    let mut exports = Vec::new();
+    for path in &args.export {
+        exports.push((path, Format::from_path(path)?));
+    }
+    let geo = match PathExport::geo_of(&scenario, origin) {
+        Ok(g) => Some(g),
+        Err(_) if exports.is_empty() => None,
+        Err(_) => bail!(
+            "--export needs a geo reference and {} has none: add a [geo] section \
+             (origin_lat_deg, origin_lon_deg, origin_amsl_m) to the scenario, or give \
+             --origin LAT,LON[,AMSL_M]",
+            args.scenario.display()
+        ),
+    };
     let world = Arc::new(World::new(&scenario)?);
     let budget = args.budget.budget();
     let out = plan_with(&world, args.algorithm, &params, args.seed, None, &budget)?;
+
+    let mut exported = Vec::new();
+    if let (Some(geo), false) = (geo, exports.is_empty()) {
+        let reason = no_path_reason(&out, params.iterations);
+        let export = PathExport::new(&world, geo, &out.nodes, args.algorithm.name(), &reason)?;
+        for (path, format) in exports {
+            export.write(path)?;
+            exported.push(format!("{} ({format})", path.display()));
+        }
+    }
 
     if let Some(path) = &args.json {
         let json = PlanRecord::new(&world, &out);
@@ -97,5 +141,22 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         _ => println!("path       none found"),
     }
     println!("time       {:.3} ms", out.elapsed_s * 1e3);
+    for e in exported {
+        println!("exported   {e}");
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Why a run found no path, for the export's error.
+fn no_path_reason(out: &PlanOutcome, iterations: u32) -> String {
+    match out.algorithm {
+        Algorithm::Optimal if out.optimum_unknown => {
+            "the exact search's budget ran out before it proved an answer".into()
+        }
+        Algorithm::Optimal => "no feasible path exists (proved by the exact search)".into(),
+        Algorithm::Colony(_) => format!(
+            "no ant of {} (seed {}) reached the goal in {iterations} iterations",
+            out.algorithm, out.seed
+        ),
+    }
 }
