@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use iaca::ColonyParams;
 
 use super::edit::{Edit, Selection};
+use super::export::ExportCommand;
 use super::interact::Drag;
 use super::record::RecordCommand;
 use super::state::{AlgorithmChoice, Layers, ViewMode};
@@ -122,6 +123,8 @@ pub enum AppCommand {
     AutoOrbit(bool),
     /// Record GIF… / Export image… (see [`super::record`]).
     Record(RecordCommand),
+    /// Export path… / Scenario properties… (see [`super::export`]).
+    Export(ExportCommand),
 }
 
 /// Playback speed.

@@ -188,6 +188,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
             });
     }
     super::record::windows_ui(app, sink, ctx);
+    super::export::windows_ui(app, sink, ctx);
 }
 
 /// Ask where to save a file that is not a scenario (a GIF, a PNG): `title`, one filter

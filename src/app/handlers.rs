@@ -96,6 +96,7 @@ impl IacaApp {
             AppCommand::Presentation(on) => present::set(self, ctx, on),
             AppCommand::AutoOrbit(on) => self.present.auto_orbit = on && self.present.on,
             AppCommand::Record(c) => record::apply(self, c),
+            AppCommand::Export(c) => super::export::apply(self, c),
         }
     }
 

@@ -13,6 +13,7 @@ mod command;
 mod document;
 mod edit;
 mod edit_state;
+mod export;
 mod files;
 mod handlers;
 mod interact;
@@ -134,6 +135,8 @@ pub struct IacaApp {
     present: present::Presentation,
     /// GIF recording / image export under way.
     record: record::Recorder,
+    /// File → Export path… and Scenario properties….
+    export: export::Exporter,
     /// The exact optimum's background jobs.
     optimum_jobs: OptimumJobs,
     /// The scenario being opened (its world builds off the UI thread).
@@ -236,6 +239,7 @@ impl IacaApp {
             allow_close: false,
             present: present::Presentation::default(),
             record: record::Recorder::default(),
+            export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
             loader: LoadJobs::new(Some(ctx.clone())),
             #[cfg(test)]

@@ -93,6 +93,18 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                     "",
                     AppCommand::Record(super::record::RecordCommand::ExportWindow),
                 );
+                item(
+                    ui,
+                    "Export path…",
+                    "",
+                    AppCommand::Export(super::export::ExportCommand::Dialog),
+                );
+                item(
+                    ui,
+                    "Scenario properties…",
+                    "",
+                    AppCommand::Export(super::export::ExportCommand::Properties),
+                );
                 ui.separator();
                 ui.menu_button("Bundled scenarios", |ui| {
                     for (name, _) in BUNDLED {
