@@ -248,7 +248,9 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
         return;
     };
     let mut f = fields.clone();
+    // Closing comes first: it clears the status line, the new geo reference then says what it set.
     let mut close = false;
+    let mut set = None;
     egui::Window::new("Scenario properties")
         .collapsible(false)
         .resizable(false)
@@ -278,23 +280,24 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
                     .clicked()
                     && let Ok(g) = parsed
                 {
-                    sink.push(AppCommand::Export(ExportCommand::SetGeo(Some(g))));
-                    close = true;
+                    set = Some(Some(g));
                 }
                 if ui
                     .add_enabled(app.doc.scenario.geo.is_some(), egui::Button::new("Remove"))
                     .clicked()
                 {
-                    sink.push(AppCommand::Export(ExportCommand::SetGeo(None)));
-                    close = true;
+                    set = Some(None);
                 }
                 if ui.button("Cancel").clicked() {
                     close = true;
                 }
             });
         });
-    if close {
+    if close || set.is_some() {
         sink.push(AppCommand::Export(ExportCommand::CloseProperties));
+        if let Some(geo) = set {
+            sink.push(AppCommand::Export(ExportCommand::SetGeo(geo)));
+        }
     } else if f != *fields {
         sink.push(AppCommand::Export(ExportCommand::PropertiesFields(f)));
     }

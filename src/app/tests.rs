@@ -2731,6 +2731,11 @@ fn scenario_properties_edit_the_geo_reference_without_restarting_the_run() {
     h.get_by_label("Apply").click();
     h.run_steps(2);
     assert!(!h.state().export.properties_open());
+    let message = h.state().message.as_ref().map(|m| m.text.clone());
+    assert_eq!(
+        message.as_deref(),
+        Some("geo reference: -16.5°, 7.98°, 650 m AMSL")
+    );
     let geo = h.state().doc.scenario.geo.expect("geo");
     assert_eq!(geo.origin_lat_deg, -16.5);
     assert_eq!(geo.origin_lon_deg, 7.98);
