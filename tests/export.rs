@@ -1013,3 +1013,30 @@ fn the_shipped_exports_are_up_to_date() {
         );
     }
 }
+
+#[test]
+fn a_path_over_a_pole_exports_the_stated_positions() {
+    let mut s = Scenario::paper();
+    // 89.7° N: the pole is ~33 km north of the origin, inside the 100 km map.
+    s.geo = Some(geo(89.7, -40.0, 0.0));
+    let world = World::new(&s).unwrap();
+    let w = Arc::new(world.clone());
+    let out = plan(&w, Algorithm::Optimal, &s.colony, 0, None).unwrap();
+    let e = PathExport::new(&world, s.geo.unwrap(), &out.nodes, "optimal", "none").unwrap();
+    let doc_text = e.render(Format::Kml);
+    let doc = roxmltree::Document::parse(&doc_text).unwrap();
+    let coords = doc
+        .descendants()
+        .find(|n| n.has_tag_name("LineString"))
+        .and_then(|l| l.descendants().find(|n| n.has_tag_name("coordinates")))
+        .and_then(|c| c.text())
+        .unwrap();
+    let got = kml_coords(coords);
+    check_waypoints(&got, &e, "pole kml");
+    // It passes the pole: the longitudes swing through 180°, the latitudes rise and fall.
+    let lon_span = got.iter().map(|p| p.1).fold(f64::MIN, f64::max)
+        - got.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+    assert!(lon_span > 90.0, "{lon_span}");
+    let top = got.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+    assert!(top > 89.9 && got.last().unwrap().0 < top, "{got:?}");
+}
