@@ -1040,3 +1040,19 @@ fn a_path_over_a_pole_exports_the_stated_positions() {
     let top = got.iter().map(|p| p.0).fold(f64::MIN, f64::max);
     assert!(top > 89.9 && got.last().unwrap().0 < top, "{got:?}");
 }
+
+#[test]
+fn check_shows_the_geo_reference() {
+    let out = iaca()
+        .args(["check", "scenarios/paper.toml"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains(
+            "geo        x = 0, y = 0 at 46.55°, 7.98° (WGS84), z = 0 at 650 m above mean sea level"
+        ),
+        "{stdout}"
+    );
+}

@@ -76,6 +76,13 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         s.peaks.len(),
         s.wind_shears.len()
     );
+    match s.geo {
+        Some(g) => println!(
+            "geo        x = 0, y = 0 at {}°, {}° (WGS84), z = 0 at {} m above mean sea level",
+            g.origin_lat_deg, g.origin_lon_deg, g.origin_amsl_m
+        ),
+        None => println!("geo        none (path exports need a [geo] section or --origin)"),
+    }
     println!(
         "blocked    {} of {} nodes ({ceiling} above the ceiling, {shear} in wind shear)",
         ceiling + shear,
