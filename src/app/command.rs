@@ -11,6 +11,7 @@ use iaca::ColonyParams;
 
 use super::edit::{Edit, Selection};
 use super::experiments::ExperimentCommand;
+use super::export::ExportCommand;
 use super::interact::Drag;
 use super::record::RecordCommand;
 use super::rival::RivalChoice;
@@ -132,6 +133,8 @@ pub enum AppCommand {
     Record(RecordCommand),
     /// The Experiments workspace (see [`super::experiments`]).
     Experiment(ExperimentCommand),
+    /// Export path… / Scenario properties… (see [`super::export`]).
+    Export(ExportCommand),
 }
 
 /// Playback speed.

@@ -101,6 +101,7 @@ impl IacaApp {
             AppCommand::AutoOrbit(on) => self.present.auto_orbit = on && self.present.on,
             AppCommand::Record(c) => record::apply(self, c),
             AppCommand::Experiment(c) => super::experiments::apply(self, c, ctx),
+            AppCommand::Export(c) => super::export::apply(self, c),
         }
     }
 

@@ -14,6 +14,7 @@ mod document;
 mod edit;
 mod edit_state;
 pub mod experiments;
+mod export;
 mod files;
 pub mod frame_bench;
 mod handlers;
@@ -144,6 +145,8 @@ pub struct IacaApp {
     present: present::Presentation,
     /// GIF recording / image export under way.
     record: record::Recorder,
+    /// File → Export path… and Scenario properties….
+    export: export::Exporter,
     /// The exact optimum's background jobs.
     optimum_jobs: OptimumJobs,
     /// The scenario being opened (its world builds off the UI thread).
@@ -249,6 +252,7 @@ impl IacaApp {
             allow_close: false,
             present: present::Presentation::default(),
             record: record::Recorder::default(),
+            export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
             loader: LoadJobs::new(Some(ctx.clone())),
             #[cfg(test)]
