@@ -186,7 +186,12 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             if let Some(p) = &app.doc.path {
                 ui.label(RichText::new(p.display().to_string()).weak());
             }
+            // The view switch belongs to the Colony workspace (Experiments has no views).
+            let colony = app.experiments.workspace == super::experiments::Workspace::Colony;
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if !colony {
+                    return;
+                }
                 let mut shown = app.state.view_mode;
                 for (mode, label) in [
                     (ViewMode::Top, "Top"),
@@ -732,7 +737,7 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
 
 /// Grid steps in a 1-2-5 progression where each step divides the next
 /// (1 → 2 → 10, 2 → 10 → 20, 5 → 10 → 20), so the labels of a level never crowd.
-fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
+pub(crate) fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     let base = input.base_step_size.abs().max(1e-9);
     let p = 10f64.powf(base.log10().floor());
     let first = [1.0, 2.0, 5.0, 10.0]
@@ -761,7 +766,7 @@ fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
 }
 
 /// A plot's legend, drawn above it so that it never covers the data.
-fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
+pub(crate) fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         for (name, color) in entries {

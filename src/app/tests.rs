@@ -3334,3 +3334,21 @@ fn scenario_properties_edit_the_geo_reference_without_restarting_the_run() {
         Some(46.55)
     );
 }
+
+/// Guards the top bar: the 3D / Split / Top switch shows in the Colony workspace only
+/// (the Experiments workspace has no views to switch).
+#[test]
+fn the_view_switch_shows_only_in_the_colony_workspace() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(h.query_by_label("Split").is_some(), "Colony: the switch");
+    h.get_by_label("Experiments").click();
+    h.run_steps(3);
+    assert!(
+        h.query_by_label("Split").is_none(),
+        "Experiments: no switch"
+    );
+    h.get_by_label("Colony").click();
+    h.run_steps(3);
+    assert!(h.query_by_label("Split").is_some(), "back in Colony");
+}

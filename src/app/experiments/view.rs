@@ -17,6 +17,7 @@ use super::{
     ExperimentCommand as E, Format, HeatView, JobState, Metric, SweepSetup, Tab, TableSetup, What,
     Workspace,
 };
+use crate::app::panels::{legend_row_ui, nice_steps};
 use crate::app::{AppCommand, CommandSink, IacaApp, files};
 use crate::render::palette;
 
@@ -317,6 +318,7 @@ fn lengths_plot_ui(t: &super::TableRun, opt: Option<f64>, ui: &mut Ui) {
         .include_x(-0.5)
         .include_x(n as f64 - 0.5)
         .y_axis_label("km")
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
@@ -373,8 +375,18 @@ fn lengths_plot_ui(t: &super::TableRun, opt: Option<f64>, ui: &mut Ui) {
 
 fn success_plot_ui(t: &super::TableRun, ui: &mut Ui) {
     ui.label(RichText::new("Success rate per iteration (best path found so far)").strong());
+    let entries: Vec<(&str, Color32)> = t
+        .setup
+        .algorithms
+        .iter()
+        .filter(|a| **a != Algorithm::Optimal)
+        .map(|a| (a.name(), color_of(*a)))
+        .collect();
+    legend_row_ui(ui, &entries);
     Plot::new("table1-success")
-        .height(260.0)
+        .height(260.0 - 18.0)
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .x_axis_label("iteration")
         .y_axis_label("runs with a path")
         .include_y(0.0)
@@ -382,7 +394,6 @@ fn success_plot_ui(t: &super::TableRun, ui: &mut Ui) {
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
-        .legend(egui_plot::Legend::default())
         .label_formatter(|pos| {
             let (name, p) = match pos {
                 egui_plot::HoverPosition::NearDataPoint {
@@ -581,11 +592,31 @@ fn line_plot_ui(
     );
     let x_of = |p: &PointRecord| p.set.get(&key).copied().unwrap_or(f64::NAN);
     let label_key = key.clone();
+    // The legend above the plot, clear of the data.
+    let names: Vec<(String, Color32)> = algs
+        .iter()
+        .map(|name| {
+            let alg: Option<Algorithm> = name.parse().ok();
+            let c = alg.map_or(Color32::GRAY, color_of);
+            if alg == Some(Algorithm::Optimal) {
+                ("exact optimum".to_owned(), c)
+            } else {
+                (format!("{name} mean (band: min–max)"), c)
+            }
+        })
+        .chain(
+            (doc_opt.is_some() && !algs.iter().any(|a| a == "optimal"))
+                .then(|| ("exact optimum".to_owned(), palette::OPTIMUM)),
+        )
+        .collect();
+    let entries: Vec<(&str, Color32)> = names.iter().map(|(n, c)| (n.as_str(), *c)).collect();
+    legend_row_ui(ui, &entries);
     let response = Plot::new("sweep-line")
         .height(360.0)
         .x_axis_label(key.clone())
         .y_axis_label("km")
-        .legend(egui_plot::Legend::default())
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
