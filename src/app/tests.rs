@@ -3348,7 +3348,7 @@ fn the_view_switch_shows_only_in_the_colony_workspace() {
         h.query_by_label("Split").is_none(),
         "Experiments: no switch"
     );
-    h.get_by_label("Colony").click();
+    h.get_by_role_and_label(Role::Button, "Colony").click();
     h.run_steps(3);
     assert!(h.query_by_label("Split").is_some(), "back in Colony");
 }
