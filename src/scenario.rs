@@ -289,6 +289,12 @@ impl Scenario {
     }
 }
 
+/// Write an output file (a JSON or CSV of results, an export) atomically, without a
+/// backup: a reader never sees half a file, and a failure leaves nothing new behind.
+pub fn write_output_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    write_atomically(path, text, false)
+}
+
 /// Write `text` to `path` atomically: a temporary file in the same folder, flushed
 /// and synced, then renamed over `path`; with `keep_backup` the previous file is kept
 /// as `NAME.bak` (atomically too). On failure nothing new is left behind.

@@ -854,8 +854,9 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
             }
         }
         ExperimentCommand::ExportTo(what, format, path) => {
-            let written = export_text(&app.experiments, what, format)
-                .and_then(|t| std::fs::write(&path, t).map_err(|e| e.to_string()));
+            let written = export_text(&app.experiments, what, format).and_then(|t| {
+                iaca::scenario::write_output_atomically(&path, &t).map_err(|e| e.to_string())
+            });
             app.message = Some(match written {
                 Ok(()) => Message::new(MessageKind::Info, format!("exported {}", path.display())),
                 Err(e) => Message::new(

@@ -248,7 +248,7 @@ pub fn read_text(path: &Path, what: &str) -> Result<String> {
     String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{name}: the {what} is not UTF-8 text"))
 }
 
-/// Write `text` to `path`, or to stdout when `path` is `-`.
+/// Write `text` to `path` (atomically), or to stdout when `path` is `-`.
 pub fn write_output(path: &PathBuf, text: &str) -> Result<()> {
     if path.as_os_str() == "-" {
         use std::io::Write as _;
@@ -257,7 +257,8 @@ pub fn write_output(path: &PathBuf, text: &str) -> Result<()> {
         out.write_all(b"\n")?;
         Ok(())
     } else {
-        std::fs::write(path, format!("{text}\n"))
+        // Atomically: a sweep stopped by Ctrl+C, or a full disk, never leaves half a file.
+        iaca::scenario::write_output_atomically(path, &format!("{text}\n"))
             .with_context(|| format!("writing {}", path.display()))
     }
 }
