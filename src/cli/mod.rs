@@ -249,7 +249,7 @@ pub fn read_text(path: &Path, what: &str) -> Result<String> {
 }
 
 /// Write `text` to `path` (atomically), or to stdout when `path` is `-`.
-pub fn write_output(path: &PathBuf, text: &str) -> Result<()> {
+pub fn write_output(path: &std::path::Path, text: &str) -> Result<()> {
     if path.as_os_str() == "-" {
         use std::io::Write as _;
         let mut out = std::io::stdout().lock();
