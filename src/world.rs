@@ -350,26 +350,12 @@ impl World {
 
     /// The reason behind a block code (see `block_code_at`) at flight altitude `altitude_km`.
     fn reason_of(&self, code: u16, altitude_km: f64) -> Option<BlockReason> {
-        match code {
-            0 => None,
-            1 => Some(BlockReason::AboveCeiling {
-                altitude_km,
-                ceiling_km: self.scenario.space.ceiling_km,
-            }),
-            c => {
-                let index = usize::from(c - 2);
-                let top_km = self
-                    .terrain
-                    .wind_shears
-                    .get(index)
-                    .map_or(f64::NAN, |w| w.height_km);
-                Some(BlockReason::WindShear {
-                    index,
-                    altitude_km,
-                    top_km,
-                })
-            }
-        }
+        reason_for(
+            &self.terrain,
+            self.scenario.space.ceiling_km,
+            code,
+            altitude_km,
+        )
     }
     /// Number of blocked nodes.
     pub fn blocked_count(&self) -> usize {
@@ -477,6 +463,82 @@ impl World {
                 [x, y, self.altitude_km(n)]
             })
             .collect()
+    }
+}
+
+/// The reason behind a block code (see `block_code_at`) at flight altitude `altitude_km`.
+fn reason_for(
+    terrain: &Terrain,
+    ceiling_km: f64,
+    code: u16,
+    altitude_km: f64,
+) -> Option<BlockReason> {
+    match code {
+        0 => None,
+        1 => Some(BlockReason::AboveCeiling {
+            altitude_km,
+            ceiling_km,
+        }),
+        c => {
+            let index = usize::from(c - 2);
+            let top_km = terrain
+                .wind_shears
+                .get(index)
+                .map_or(f64::NAN, |w| w.height_km);
+            Some(BlockReason::WindShear {
+                index,
+                altitude_km,
+                top_km,
+            })
+        }
+    }
+}
+
+impl World {
+    /// The checks of [`World::new`] that concern the mission alone, at the cost of two
+    /// nodes instead of the whole grid: the start and goal nodes are not blocked, and they
+    /// are not the same node. `World::new` of a valid scenario fails exactly when this
+    /// does, with the same error (tests/properties.rs holds them to it), so the app can
+    /// refuse an edit at once and build the edited world of a large grid off the UI thread.
+    pub fn check_endpoints(scenario: &Scenario) -> Result<(), Invalid> {
+        let s = scenario;
+        let terrain = Terrain::new(s);
+        let [nx, ny] = s.space.grid;
+        let pitch_km = [
+            s.space.extent_km[0] / f64::from(nx),
+            s.space.extent_km[1] / f64::from(ny),
+        ];
+        let snap = |p: [f64; 2]| {
+            (
+                tolerance::snap_index(p[0], pitch_km[0], nx),
+                tolerance::snap_index(p[1], pitch_km[1], ny),
+            )
+        };
+        let m = &s.mission;
+        let (start, goal) = (snap(m.start_km), snap(m.goal_km));
+        for (key, what, (i, j), p) in [
+            ("start_km", "start", start, m.start_km),
+            ("goal_km", "goal", goal, m.goal_km),
+        ] {
+            let (x, y) = (f64::from(i) * pitch_km[0], f64::from(j) * pitch_km[1]);
+            let z = terrain.altitude_km(x, y) + s.aircraft.clearance_km;
+            let code = block_code_at(&terrain, s.space.ceiling_km, x, y, z);
+            if let Some(reason) = reason_for(&terrain, s.space.ceiling_km, code, z) {
+                return Err(Invalid {
+                    key: KeyPath::keys(&["mission", key]),
+                    value: fmt_pair(p),
+                    reason: format!("the {what} node ({i}, {j}) is blocked: {reason}"),
+                });
+            }
+        }
+        if start == goal {
+            return Err(Invalid {
+                key: KeyPath::keys(&["mission", "goal_km"]),
+                value: fmt_pair(m.goal_km),
+                reason: "snaps to the same node as the start".into(),
+            });
+        }
+        Ok(())
     }
 }
 

@@ -79,3 +79,40 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    /// `World::check_endpoints` (two nodes) refuses exactly what `World::new` (the whole
+    /// grid) refuses about the mission, with the same error: the app relies on it to
+    /// refuse an edit at once while a large world builds off the UI thread.
+    #[test]
+    fn endpoint_check_agrees_with_the_world(s in scenario()) {
+        let quick = iaca::World::check_endpoints(&s).map_err(|e| e.to_string());
+        let full = iaca::World::new(&s).map(|_| ()).map_err(|e| e.to_string());
+        prop_assert_eq!(quick, full);
+    }
+}
+
+/// The sample above exercises both answers (a property that only ever saw valid
+/// scenarios would prove nothing about the refusals).
+#[test]
+fn the_endpoint_sample_has_refusals_and_acceptances() {
+    use proptest::strategy::ValueTree as _;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let (mut ok, mut refused) = (0, 0);
+    for _ in 0..400 {
+        let s = scenario()
+            .new_tree(&mut runner)
+            .expect("a scenario")
+            .current();
+        match iaca::World::check_endpoints(&s) {
+            Ok(()) => ok += 1,
+            Err(_) => refused += 1,
+        }
+    }
+    assert!(
+        ok >= 40 && refused >= 40,
+        "{ok} accepted, {refused} refused"
+    );
+}
