@@ -67,6 +67,22 @@ pub fn apply(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
 
 /// Like [`apply`], also returning the edited scenario's world (built once, as the last check).
 pub fn apply_with_world(scenario: &Scenario, edit: &Edit) -> Result<(Scenario, World), Invalid> {
+    let s = edited(scenario, edit)?;
+    let world = s.world()?;
+    Ok((s, world))
+}
+
+/// Like [`apply`] without building the world: the same refusals at the cost of two nodes
+/// ([`World::check_endpoints`]), for a large grid whose world then builds off the UI thread.
+pub fn apply_checked(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
+    let s = edited(scenario, edit)?;
+    s.validate()?;
+    World::check_endpoints(&s)?;
+    Ok(s)
+}
+
+/// `scenario` with `edit` applied (each key set checked against its own range).
+fn edited(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
     let mut s = scenario.clone();
     let missing = |what: Selection| Invalid {
         key: iaca::KeyPath::keys(&["selection"]),
@@ -135,8 +151,7 @@ pub fn apply_with_world(scenario: &Scenario, edit: &Edit) -> Result<(Scenario, W
             }
         }
     }
-    let world = s.world()?;
-    Ok((s, world))
+    Ok(s)
 }
 
 /// Undo/redo over whole scenarios (a scenario is a few hundred bytes).

@@ -449,6 +449,19 @@ impl IacaApp {
     fn handle_edit(&mut self, cmd: AppCommand) {
         let current = &self.doc.scenario;
         match cmd {
+            // A large grid: the edit is checked at once and its world builds on the
+            // "world" thread; a small one builds it here (less than a frame).
+            AppCommand::Edit(e) if builds_off_thread(current) => {
+                match edit::apply_checked(current, &e) {
+                    Ok(next) => {
+                        self.edit.edited(&e, current.clone(), &next);
+                        self.set_scenario(next, None);
+                    }
+                    Err(err) => {
+                        self.message = Some(Message::edit_error(format!("edit refused: {err}")));
+                    }
+                }
+            }
             AppCommand::Edit(e) => match edit::apply_with_world(current, &e) {
                 Ok((next, world)) => {
                     self.edit.edited(&e, current.clone(), &next);
@@ -483,6 +496,40 @@ impl IacaApp {
     /// Replace the scenario after an edit, undo or redo: rebuild the world and restart the
     /// colony, carrying the pheromone over when "keep pheromone" is on and the grid is the same.
     fn set_scenario(&mut self, scenario: Scenario, world: Option<World>) {
+        if world.is_none() && builds_off_thread(&scenario) {
+            // The edited scenario shows at once (threats, fields); the world on screen and
+            // the colony stay until the "world" thread has built the new one.
+            self.world_jobs.start(scenario.clone());
+            self.doc.scenario = scenario;
+            return;
+        }
+        self.install_world(scenario, world);
+    }
+
+    /// Take the world the "world" thread built for the latest edit (a frame step).
+    pub(super) fn poll_world(&mut self) {
+        #[cfg(test)]
+        let wait = self
+            .wait_loads
+            .then_some(std::time::Duration::from_secs(60));
+        #[cfg(not(test))]
+        let wait = None;
+        match self.world_jobs.poll(wait) {
+            None => {}
+            Some(Ok(world)) => {
+                let scenario = world.scenario().clone();
+                self.install_world(scenario, Some(world));
+            }
+            Some(Err(e)) => {
+                // Not expected (the edit passed the same checks); the edit is undone.
+                self.message = Some(Message::edit_error(format!("edit refused: {e}")));
+                self.doc.scenario = self.doc.world.scenario().clone();
+            }
+        }
+    }
+
+    /// Replace the document's scenario and world and restart the colony (see [`Self::set_scenario`]).
+    fn install_world(&mut self, scenario: Scenario, world: Option<World>) {
         let world = match world.map_or_else(|| World::new(&scenario), Ok) {
             Ok(w) => Arc::new(w),
             Err(e) => {
@@ -558,6 +605,7 @@ impl IacaApp {
                     self.state.remember(p);
                 }
                 self.doc = doc;
+                self.world_jobs.cancel();
                 self.start_optimum();
                 self.state.camera = None;
                 self.view.top_texture = None;
@@ -574,6 +622,12 @@ impl IacaApp {
             }
         }
     }
+}
+
+/// Whether an edit of `scenario` builds its world on the "world" thread (a large grid).
+fn builds_off_thread(scenario: &Scenario) -> bool {
+    let [nx, ny] = scenario.space.grid;
+    u64::from(nx) * u64::from(ny) >= super::loader::ASYNC_WORLD_NODES
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! Background jobs that keep slow work off the UI thread: the exact optimum of the latest
 //! world generation runs on a named thread ("optimum") and comes back on a channel;
 //! the app drops answers for a world that has since changed. Opening a scenario builds
-//! its world on another ("loader") while the current document stays on screen.
+//! its world on another ("loader") while the current document stays on screen, and an
+//! edit of a large grid builds its world on a third ("world").
 
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
@@ -252,6 +253,141 @@ impl LoadJobs {
                 None => return None,
             }
         }
+    }
+}
+
+/// Grids of at least this many nodes build an edited world on the "world" thread
+/// (about 20 ms and more in a release build); smaller ones build it inside the frame,
+/// where it costs less than a frame.
+pub const ASYNC_WORLD_NODES: u64 = 90_000;
+
+/// The request slot of the "world" thread: only the latest edited scenario waits there.
+#[derive(Default)]
+struct WorldSlot {
+    next: Option<(u64, Scenario)>,
+    closed: bool,
+}
+
+/// Builds the world of an edited scenario on one "world" thread, for the latest edit
+/// asked for (a drag over a large grid builds one world at a time, not one per frame);
+/// answers for an edit that has since been replaced are dropped.
+pub struct WorldJobs {
+    tx: Sender<(u64, Result<World, iaca::Invalid>)>,
+    rx: Receiver<(u64, Result<World, iaca::Invalid>)>,
+    ctx: Option<egui::Context>,
+    slot: Arc<(Mutex<WorldSlot>, Condvar)>,
+    started: bool,
+    /// The edit whose world is being built (its ticket).
+    pending: Option<u64>,
+    next: u64,
+}
+
+impl WorldJobs {
+    /// Jobs that wake `ctx` when a world is built.
+    pub fn new(ctx: Option<egui::Context>) -> Self {
+        let (tx, rx) = channel();
+        Self {
+            tx,
+            rx,
+            ctx,
+            slot: Arc::default(),
+            started: false,
+            pending: None,
+            next: 0,
+        }
+    }
+
+    /// Whether a world is being built.
+    pub fn building(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    /// Build the world of `scenario` (replacing any request not yet started).
+    pub fn start(&mut self, scenario: Scenario) {
+        self.next += 1;
+        let ticket = self.next;
+        self.pending = Some(ticket);
+        if !self.started && !self.spawn() {
+            let world = World::new(&scenario);
+            let _ = self.tx.send((ticket, world));
+            return;
+        }
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).next = Some((ticket, scenario));
+        cv.notify_one();
+    }
+
+    /// Forget the world under way (the document was replaced).
+    pub fn cancel(&mut self) {
+        self.pending = None;
+    }
+
+    fn spawn(&mut self) -> bool {
+        let tx = self.tx.clone();
+        let ctx = self.ctx.clone();
+        let slot = self.slot.clone();
+        let spawned = std::thread::Builder::new()
+            .name("world".into())
+            .spawn(move || {
+                loop {
+                    let (ticket, scenario) = {
+                        let (lock, cv) = &*slot;
+                        let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
+                        loop {
+                            if s.closed {
+                                return;
+                            }
+                            if let Some(next) = s.next.take() {
+                                break next;
+                            }
+                            s = cv.wait(s).unwrap_or_else(|e| e.into_inner());
+                        }
+                    };
+                    if tx.send((ticket, World::new(&scenario))).is_err() {
+                        return;
+                    }
+                    if let Some(ctx) = &ctx {
+                        ctx.request_repaint();
+                    }
+                }
+            });
+        match spawned {
+            Ok(_) => self.started = true,
+            Err(e) => eprintln!("cannot start the world thread: {e}"),
+        }
+        self.started
+    }
+
+    /// The latest edit's world once built (waiting at most `wait`, tests); worlds of
+    /// replaced edits are dropped.
+    pub fn poll(&mut self, wait: Option<Duration>) -> Option<Result<World, iaca::Invalid>> {
+        let ticket = self.pending?;
+        let end = wait.map(|w| Instant::now() + w);
+        loop {
+            let got = match end {
+                Some(end) => {
+                    let left = end.saturating_duration_since(Instant::now());
+                    self.rx.recv_timeout(left).ok()
+                }
+                None => self.rx.try_recv().ok(),
+            };
+            match got {
+                Some((t, world)) if t == ticket => {
+                    self.pending = None;
+                    return Some(world);
+                }
+                Some(_) => {}
+                None => return None,
+            }
+        }
+    }
+}
+
+impl Drop for WorldJobs {
+    fn drop(&mut self) {
+        let (lock, cv) = &*self.slot;
+        lock.lock().unwrap_or_else(|e| e.into_inner()).closed = true;
+        cv.notify_one();
     }
 }
 

@@ -38,7 +38,7 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use iaca::{ColonyParams, Scenario};
 pub use loader::OptimumState;
-use loader::{LoadJobs, OptimumJobs};
+use loader::{LoadJobs, OptimumJobs, WorldJobs};
 
 pub use command::{AppCommand, CommandSink, Message, MessageKind, Pheromone, Shown, Speed, Topic};
 pub use document::Document;
@@ -151,6 +151,8 @@ pub struct IacaApp {
     optimum_jobs: OptimumJobs,
     /// The scenario being opened (its world builds off the UI thread).
     loader: LoadJobs,
+    /// The world of an edit of a large grid, building on the "world" thread.
+    world_jobs: WorldJobs,
     /// Tests wait for the loader in the next frame (a test about the wait itself turns it off).
     #[cfg(test)]
     pub wait_loads: bool,
@@ -255,6 +257,7 @@ impl IacaApp {
             export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
             loader: LoadJobs::new(Some(ctx.clone())),
+            world_jobs: WorldJobs::new(Some(ctx.clone())),
             #[cfg(test)]
             wait_loads: true,
         };
@@ -396,6 +399,12 @@ impl IacaApp {
         self.loader.pending()
     }
 
+    /// Whether the world of an edit of a large grid is being built (the colony and the
+    /// views show the world before the edit until it is ready).
+    pub fn building_world(&self) -> bool {
+        self.world_jobs.building()
+    }
+
     /// Window title as shown (with the unsaved mark).
     #[cfg(test)]
     pub fn title(&self) -> &str {
@@ -512,6 +521,7 @@ impl eframe::App for IacaApp {
         self.run.pull();
         self.rival.pull();
         self.poll_load();
+        self.poll_world();
         self.poll_optimum();
         experiments::poll(self);
         let dropped: Vec<PathBuf> = ctx.input(|i| {

@@ -630,6 +630,10 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         ui.add(egui::Spinner::new().size(12.0));
         ui.label(format!("Loading scenario… ({what})"));
     }
+    if app.building_world() {
+        ui.add(egui::Spinner::new().size(12.0));
+        ui.label("Building the edited world…");
+    }
     let Some(snap) = app.shown_snapshot() else {
         message(ui);
         return;

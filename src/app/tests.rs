@@ -3352,3 +3352,101 @@ fn the_view_switch_shows_only_in_the_colony_workspace() {
     h.run_steps(3);
     assert!(h.query_by_label("Split").is_some(), "back in Colony");
 }
+
+// ---- Edits of a large grid build their world off the UI thread ----
+
+/// The paper scenario on a `n` × `n` grid.
+fn paper_scenario_on_grid(n: u32) -> Scenario {
+    let mut s = Scenario::paper();
+    s.space.grid = [n, n];
+    s
+}
+
+/// Guards: an edit of a large grid (400 × 400 nodes) shows at once in the scenario, while
+/// the world on screen and the colony stay those before the edit until the "world" thread
+/// has built the new world (the status line says so); then the world and the run are
+/// replaced. A refused edit is refused at once, with the message of a small grid.
+#[test]
+fn an_edit_of_a_large_grid_builds_its_world_off_the_ui_thread() {
+    use super::edit::{Edit, Selection};
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1500.0, 920.0))
+        .build_eframe(|cc| IacaApp::new(cc, paper_scenario_on_grid(400), None));
+    h.run_steps(2);
+    h.state_mut().wait_loads = false;
+    let (generation, run_id) = (h.state().doc.generation, h.state().run.run_id);
+    let before = h.state().doc.scenario.peaks[3].center_km;
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Peak(3),
+        [40.0, 60.0],
+    )));
+    h.run_steps(1);
+    let app = h.state();
+    assert_eq!(
+        app.doc.scenario.peaks[3].center_km,
+        [40.0, 60.0],
+        "the edit shows"
+    );
+    // The world of 160 000 nodes takes far longer than a frame to build (~0.3 s in a
+    // debug build), so the frame after the edit still shows the old one.
+    assert!(app.building_world(), "the world builds off the frame");
+    assert_eq!(
+        app.doc.generation, generation,
+        "the old world stays meanwhile"
+    );
+    assert_eq!(app.doc.world.scenario().peaks[3].center_km, before);
+    assert_eq!(app.run.run_id, run_id, "the colony goes on meanwhile");
+    h.run_steps(1);
+    if h.state().building_world() {
+        assert!(
+            h.query_by_label("Building the edited world…").is_some(),
+            "the status line says so"
+        );
+    }
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while h.state().building_world() {
+        assert!(std::time::Instant::now() < end, "the world was not built");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    settle(&mut h);
+    let app = h.state();
+    assert!(
+        app.doc.generation > generation,
+        "the new world is installed"
+    );
+    assert_eq!(app.doc.world.scenario(), &app.doc.scenario);
+    assert_ne!(app.run.run_id, run_id, "the colony restarted on it");
+    assert_eq!(app.edit.undo.undo_len(), 1, "one undo step");
+
+    // Refused at once: the start moved into a wind-shear cylinder.
+    let inside = app.doc.scenario.wind_shears[0].center_km;
+    let small = super::edit::apply(&Scenario::paper(), &Edit::Move(Selection::Start, inside))
+        .expect_err("refused on the small grid");
+    let large = super::edit::apply_checked(
+        &paper_scenario_on_grid(400),
+        &Edit::Move(Selection::Start, inside),
+    )
+    .expect_err("refused on the large grid");
+    assert!(large.to_string().contains("is blocked"), "{large}");
+    assert_eq!(
+        small.reason.split(" (").next(),
+        large.reason.split(" (").next(),
+        "the same refusal"
+    );
+    let generation = h.state().doc.generation;
+    h.state_mut().push(super::AppCommand::Edit(Edit::Move(
+        Selection::Start,
+        inside,
+    )));
+    h.run_steps(1);
+    assert!(!h.state().building_world(), "nothing to build");
+    assert_eq!(h.state().doc.generation, generation);
+    assert!(
+        h.state()
+            .message()
+            .is_some_and(|(_, t)| t.starts_with("edit refused") && t.contains("is blocked")),
+        "refused at once: {:?}",
+        h.state().message()
+    );
+}
