@@ -30,6 +30,7 @@ pub mod params;
 pub mod plan;
 pub mod scenario;
 pub mod stats;
+pub mod study;
 pub mod terrain;
 pub mod tolerance;
 pub mod verify;

@@ -5,6 +5,7 @@ mod compare;
 mod plan;
 #[cfg(feature = "gui")]
 mod render;
+mod study;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -29,6 +30,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// The reproduction study: random layouts, and the report from `iaca sweep` output.
+    Study(study::StudyArgs),
     /// Open the desktop app on a scenario file.
     #[cfg(feature = "gui")]
     Open(OpenArgs),
@@ -157,6 +160,7 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Plan(a)) => plan::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Study(a)) => study::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Render(a)) => render::run(&a),
         #[cfg(feature = "gui")]

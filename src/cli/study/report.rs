@@ -1,0 +1,1431 @@
+//! The study's document: Table 1 at several turn limits, the conventional ACA,
+//! the pheromone analysis, the sensitivity to w, Q and α, the random layouts and
+//! the verdict, as markdown with PNG figures.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context as _, Result, bail};
+use iaca::study::trace::{self, IterationTrace};
+use iaca::{ColonyParams, Scenario, Variant, World, optimal};
+use rayon::prelude::*;
+
+use super::data::{StudyData, SweepFile, TURN_KEY, gain_pct};
+use super::figures::{
+    self, BLUE, Figure, GREEN, GREY, INK, ORANGE, PURPLE, Panel, Rule, Series, Stroke, VERMILION,
+};
+
+/// The paper's Table 1: (mean, max, min) km.
+pub const PAPER_FORMER: [f64; 3] = [139.78, 150.19, 129.07];
+/// The paper's Table 1 for its IACA.
+pub const PAPER_IACA: [f64; 3] = [132.25, 142.69, 120.42];
+
+/// Settings of [`render`].
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Runs per variant and turn limit of the pheromone trace.
+    pub trace_runs: u32,
+    /// Wall time of the sweeps, to state.
+    pub sweep_seconds: Option<f64>,
+    /// How the base scenario's file is named in the text.
+    pub base_path: String,
+}
+
+const FORMER: &str = "former-iaca";
+const IACA: &str = "iaca";
+const ACA: &str = "aca";
+
+/// Write `out/reproduction.md` and `out/figures/*.png` from the sweeps in `data_dir`.
+/// Returns the paths written.
+pub fn render(
+    data_dir: &Path,
+    out: &Path,
+    base: &Scenario,
+    opts: &Options,
+) -> Result<Vec<PathBuf>> {
+    let data = StudyData::load(data_dir, &base.name)?;
+    if data.table1.is_empty() {
+        bail!(
+            "{}: no Table 1 sweep (scenario \"{}\", `--vary {TURN_KEY}=…` alone)",
+            data_dir.display(),
+            base.name
+        );
+    }
+    let fig_dir = out.join("figures");
+    std::fs::create_dir_all(&fig_dir).with_context(|| format!("creating {}", fig_dir.display()))?;
+    let stats = data.statistics();
+    let turns = data.table1[&stats[0]].values(TURN_KEY);
+    let optima: Vec<Option<f64>> = turns.iter().map(|&t| optimum(base, t)).collect();
+    let traces: Vec<TraceSummary> = turns
+        .iter()
+        .flat_map(|&t| [(t, Variant::FormerIaca), (t, Variant::Iaca)])
+        .map(|(t, v)| TraceSummary::run(base, t, v, opts.trace_runs))
+        .collect::<Result<_>>()?;
+    let layout_optima = layout_optima(data_dir, &data, &turns)?;
+
+    let mut written = Vec::new();
+    let mut md = String::new();
+    intro(&mut md, &data, base, opts);
+    table1_section(&mut md, &data, &stats, &turns, &optima);
+    written.push(figure(
+        &fig_dir,
+        "table1.png",
+        table1_figure(&data, &stats, &turns, &optima),
+    )?);
+    aca_section(&mut md, &data, &stats, &turns);
+    pheromone_section(&mut md, &data, &stats, &turns, &traces, &base.colony, opts);
+    written.push(figure(
+        &fig_dir,
+        "deposit.png",
+        deposit_figure(&base.colony, &traces),
+    )?);
+    for &t in &turns {
+        let name = format!("pheromone_{}.png", fmt_turn(t));
+        written.push(figure(&fig_dir, &name, trace_figure(&traces, t))?);
+    }
+    if !data.sensitivity.is_empty() {
+        sensitivity_section(&mut md, &data, &stats, &turns);
+        written.push(figure(
+            &fig_dir,
+            "sensitivity.png",
+            sensitivity_figure(&data, &stats, &turns),
+        )?);
+    }
+    if !data.layouts.is_empty() {
+        layouts_section(&mut md, &data, &stats, &turns, &optima, &layout_optima);
+        written.push(figure(
+            &fig_dir,
+            "layouts.png",
+            layouts_figure(&data, &stats, &turns),
+        )?);
+    }
+    verdict_section(&mut md, &data, &stats, &turns, &traces);
+    open_section(&mut md);
+    if !data.unused.is_empty() {
+        let _ = writeln!(md, "\nFiles in the data folder that no section uses:");
+        for p in &data.unused {
+            let _ = writeln!(md, "- `{}`", p.display());
+        }
+    }
+    let md_path = out.join("reproduction.md");
+    std::fs::write(&md_path, md).with_context(|| format!("writing {}", md_path.display()))?;
+    written.insert(0, md_path);
+    Ok(written)
+}
+
+fn figure(dir: &Path, name: &str, fig: Figure) -> Result<PathBuf> {
+    let path = dir.join(name);
+    figures::draw(&fig, &path)?;
+    Ok(path)
+}
+
+/// The exact optimum of `s` at turn limit `turn` (None: no path, or unknown).
+fn optimum(s: &Scenario, turn: f64) -> Option<f64> {
+    let mut s = s.clone();
+    s.aircraft.max_turn_deg = turn;
+    let world = World::new(&s).ok()?;
+    optimal::shortest_path(&world).length_km()
+}
+
+/// The optimum of every layout that has its scenario in `data_dir/layouts/`.
+fn layout_optima(
+    data_dir: &Path,
+    data: &StudyData,
+    turns: &[f64],
+) -> Result<BTreeMap<String, Vec<Option<f64>>>> {
+    let mut out = BTreeMap::new();
+    for (name, _) in data.layouts.keys() {
+        if out.contains_key(name) {
+            continue;
+        }
+        let path = data_dir.join("layouts").join(format!("{name}.toml"));
+        if path.is_file() {
+            let s = crate::cli::load_scenario(&path)?;
+            out.insert(
+                name.clone(),
+                turns.iter().map(|&t| optimum(&s, t)).collect(),
+            );
+        }
+    }
+    Ok(out)
+}
+
+// ---------------------------------------------------------------- formatting
+
+fn km(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_owned(), |v| format!("{v:.2}"))
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_owned(), |v| format!("{v:+.2} %"))
+}
+
+fn fmt_turn(t: f64) -> String {
+    format!("{t}")
+}
+
+fn fmt_value(v: f64) -> String {
+    let s = format!("{v}");
+    if s.len() > 8 { format!("{v:.3}") } else { s }
+}
+
+fn triple(f: &SweepFile, at: &[(&str, f64)], alg: &str) -> String {
+    match f.result(at, alg) {
+        Some(r) => format!("{} / {} / {}", km(r.mean_km), km(r.max_km), km(r.min_km)),
+        None => "not run".to_owned(),
+    }
+}
+
+fn gains(f: &SweepFile, at: &[(&str, f64)]) -> [Option<f64>; 3] {
+    let (Some(a), Some(b)) = (f.result(at, FORMER), f.result(at, IACA)) else {
+        return [None; 3];
+    };
+    [
+        gain_pct(a.mean_km, b.mean_km),
+        gain_pct(a.max_km, b.max_km),
+        gain_pct(a.min_km, b.min_km),
+    ]
+}
+
+fn mean_gain(f: &SweepFile, at: &[(&str, f64)]) -> Option<f64> {
+    gains(f, at)[0]
+}
+
+fn statistic_meaning(stat: &str) -> &'static str {
+    match stat {
+        "best" => "the best path each run found over all its iterations",
+        "last" => "the shortest tour of each run's last iteration",
+        _ => "a statistic this document does not know",
+    }
+}
+
+fn param_name(key: &str) -> &str {
+    match key {
+        "colony.w" => "w",
+        "colony.q" => "Q",
+        "colony.alpha" => "α",
+        other => other.trim_start_matches("colony."),
+    }
+}
+
+// ---------------------------------------------------------------- intro
+
+fn intro(md: &mut String, data: &StudyData, base: &Scenario, opts: &Options) {
+    let t1 = data.table1.values().next();
+    let _ = writeln!(
+        md,
+        "# Reproduction study: Table 1 of the IACA paper\n\n\
+         This file is generated: `docs/reproduce.sh` runs every `iaca sweep` of the study \
+         into `docs/data/` (release build) and then `iaca study report docs/data --out docs`, \
+         which writes this text and the figures in `docs/figures/` from those JSON files, \
+         its own pheromone trace ({} runs per algorithm and turn limit, seeds 1..={}) and the \
+         exact optimum (`optimal`) of every scenario and turn limit. Every number below is \
+         measured by that one command; nothing is typed in by hand except the paper's own \
+         values, which are labelled as such.\n",
+        opts.trace_runs, opts.trace_runs
+    );
+    let p = &base.colony;
+    let _ = writeln!(
+        md,
+        "Set-up: `{}` (the paper's Section 4: 100 × 100 km, 50 × 50 grid, start (0, 20), goal \
+         (80, 80), 8 peaks and 8 wind-shear areas at positions of ours, since the paper gives \
+         none), the paper's parameters: I_max = {}, N = {}, ξ = {}, ρ = {}, Q = {}, \
+         τ_min = {}, τ_max = {}, w = {}, α = {}, β = {}, q0 = {}; our τ0 = {} and goal \
+         τ = {} (the paper gives no values). Run k of a point uses seed `seed + k`; the \
+         sweeps' seeds and run counts are stated with each result. `gain` is the paper's \
+         figure of merit: how much shorter the IACA is than the former IACA, in percent of \
+         the former's value ((139.78 − 132.25) / 139.78 = 5.39 % in the paper).\n",
+        opts.base_path,
+        p.iterations,
+        p.ants,
+        p.xi,
+        p.rho,
+        p.q,
+        p.tau_min,
+        p.tau_max,
+        p.w,
+        p.alpha,
+        p.beta,
+        p.q0,
+        p.tau0,
+        p.tau_goal
+    );
+    let _ = writeln!(
+        md,
+        "Two statistics of a run are reported, because the paper does not say which it tabulates:\n"
+    );
+    for s in data.statistics() {
+        let _ = writeln!(md, "- `{s}`: {}.", statistic_meaning(&s));
+    }
+    if let Some(f) = t1 {
+        let _ = writeln!(
+            md,
+            "\nTable 1 uses {} runs per algorithm and point (seeds {}..={}).",
+            f.runs,
+            f.seed,
+            f.seed + u64::from(f.runs) - 1
+        );
+    }
+    if let Some(s) = opts.sweep_seconds {
+        let _ = writeln!(
+            md,
+            "The sweeps took {s:.0} s of wall time on the machine that last ran the script."
+        );
+    }
+    let incomplete: Vec<&str> = data
+        .table1
+        .values()
+        .chain(data.sensitivity.values())
+        .chain(data.layouts.values())
+        .filter(|f| !f.complete)
+        .map(|f| f.scenario.as_str())
+        .collect();
+    if !incomplete.is_empty() {
+        let _ = writeln!(
+            md,
+            "\n**Warning:** some sweeps are incomplete (interrupted): {}.",
+            incomplete.join(", ")
+        );
+    }
+    md.push('\n');
+}
+
+// ---------------------------------------------------------------- Table 1
+
+fn table1_section(
+    md: &mut String,
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    optima: &[Option<f64>],
+) {
+    let _ = writeln!(
+        md,
+        "## 1. Table 1 at turn limits {}\n\n\
+         The paper does not give its turn limit (its flight-performance constraints are those \
+         of its reference [16]); the shipped scenario uses 45°. Lengths are mean / max / min \
+         in km over the runs that found a path.\n",
+        turns
+            .iter()
+            .map(|t| format!("{t}°"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for stat in stats {
+        let f = &data.table1[stat];
+        let _ = writeln!(
+            md,
+            "**Statistic `{stat}`** ({} runs per algorithm and turn limit, seeds {}..={}):\n",
+            f.runs,
+            f.seed,
+            f.seed + u64::from(f.runs) - 1
+        );
+        let _ = writeln!(
+            md,
+            "| turn limit | former IACA (found) | IACA (found) | gain mean / max / min | ACA found | exact optimum |\n|---|---|---|---|---|---|"
+        );
+        for (k, &t) in turns.iter().enumerate() {
+            let at = [(TURN_KEY, t)];
+            let found = |alg| {
+                f.result(&at, alg)
+                    .map_or_else(|| "—".to_owned(), |r| format!("{}/{}", r.found, f.runs))
+            };
+            let g = gains(f, &at);
+            let _ = writeln!(
+                md,
+                "| {t}° | {} ({}) | {} ({}) | {} / {} / {} | {} | {} |",
+                triple(f, &at, FORMER),
+                found(FORMER),
+                triple(f, &at, IACA),
+                found(IACA),
+                pct(g[0]),
+                pct(g[1]),
+                pct(g[2]),
+                found(ACA),
+                km(optima.get(k).copied().flatten()),
+            );
+        }
+        let _ = writeln!(
+            md,
+            "| paper (limit not given) | {:.2} / {:.2} / {:.2} | {:.2} / {:.2} / {:.2} | {} / {} / {} | none | — |\n",
+            PAPER_FORMER[0],
+            PAPER_FORMER[1],
+            PAPER_FORMER[2],
+            PAPER_IACA[0],
+            PAPER_IACA[1],
+            PAPER_IACA[2],
+            pct(gain_pct(Some(PAPER_FORMER[0]), Some(PAPER_IACA[0]))),
+            pct(gain_pct(Some(PAPER_FORMER[1]), Some(PAPER_IACA[1]))),
+            pct(gain_pct(Some(PAPER_FORMER[2]), Some(PAPER_IACA[2]))),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "![Table 1 at three turn limits](figures/table1.png)\n\n\
+         *Mean length (dots and lines) with the longest and shortest run (whiskers), per \
+         turn limit; the dashed line is the exact optimum.*\n"
+    );
+}
+
+fn table1_figure(
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    optima: &[Option<f64>],
+) -> Figure {
+    let panels = stats
+        .iter()
+        .map(|stat| {
+            let f = &data.table1[stat];
+            let series_of = |alg: &str, label: &str, color, dx: f64| {
+                let mut s = Series::new(label, color, Stroke::Solid, Vec::new());
+                for &t in turns {
+                    if let Some(r) = f.result(&[(TURN_KEY, t)], alg)
+                        && let (Some(m), Some(lo), Some(hi)) = (r.mean_km, r.min_km, r.max_km)
+                    {
+                        s.points.push((t + dx, m));
+                        s.whiskers.push((t + dx, lo, hi));
+                    }
+                }
+                s
+            };
+            let opt: Vec<(f64, f64)> = turns
+                .iter()
+                .zip(optima)
+                .filter_map(|(&t, o)| o.map(|o| (t, o)))
+                .collect();
+            Panel {
+                title: format!("statistic `{stat}`, {} runs", f.runs),
+                x_label: "turn limit (°)".into(),
+                y_label: "path length (km)".into(),
+                series: vec![
+                    series_of(FORMER, "former IACA", VERMILION, -3.0),
+                    series_of(IACA, "IACA", BLUE, 3.0),
+                    Series::new("exact optimum", INK, Stroke::Dashed, opt),
+                ],
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Figure {
+        width: 1200,
+        height: 480,
+        panels,
+    }
+}
+
+// ---------------------------------------------------------------- ACA
+
+fn aca_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64]) {
+    let _ = writeln!(
+        md,
+        "## 2. The conventional ACA\n\n\
+         The paper reports that the conventional ACA (uniform pheromone, η = 1/d_ij, no goal \
+         pheromone) finds no feasible path. On an 8-neighbour grid the turn limit decides how \
+         many neighbours an ant may take: below 90° only the three forward ones (a heading \
+         change of 0° or ±45°), from 90° five, from 135° seven. Runs that found a path:\n"
+    );
+    let _ = write!(md, "| turn limit |");
+    for s in stats {
+        let _ = write!(md, " ACA found (`{s}`) | ACA mean km (`{s}`) |");
+    }
+    let _ = writeln!(md, "\n|---|{}", "---|---|".repeat(stats.len()));
+    for &t in turns {
+        let _ = write!(md, "| {t}° |");
+        for s in stats {
+            let f = &data.table1[s];
+            match f.result(&[(TURN_KEY, t)], ACA) {
+                Some(r) => {
+                    let _ = write!(md, " {}/{} | {} |", r.found, f.runs, km(r.mean_km));
+                }
+                None => {
+                    let _ = write!(md, " not run | — |");
+                }
+            }
+        }
+        md.push('\n');
+    }
+    let never: Vec<String> = turns
+        .iter()
+        .filter(|&&t| {
+            stats.iter().all(|s| {
+                data.table1[s]
+                    .result(&[(TURN_KEY, t)], ACA)
+                    .is_some_and(|r| r.found == 0)
+            })
+        })
+        .map(|t| format!("{t}°"))
+        .collect();
+    let _ = writeln!(
+        md,
+        "\nThe paper's statement holds here {}.\n",
+        if never.is_empty() {
+            "at none of these turn limits".to_owned()
+        } else {
+            format!("only at {}", never.join(" and "))
+        }
+    );
+}
+
+// ---------------------------------------------------------------- pheromone
+
+/// The pheromone trace of one variant at one turn limit, over many seeds.
+struct TraceSummary {
+    turn: f64,
+    variant: Variant,
+    runs: u32,
+    /// Per iteration: mean, 10th and 90th percentile over the runs.
+    max_tau: Vec<[f64; 3]>,
+    best_mean_tau: Vec<[f64; 3]>,
+    /// Last iteration, means over the runs.
+    last_max_tau: f64,
+    last_best_mean_tau: f64,
+    last_best_max_tau: f64,
+    /// Over every iteration of every run: nodes of the iteration-best tour at exactly
+    /// one deposit on τ_min, out of all its nodes.
+    single_share: f64,
+    /// Mean length of the iteration-best tours, km.
+    iteration_best_km: f64,
+    /// Share of iteration-best tours at or above the break-even length.
+    at_or_above_break_even: f64,
+}
+
+impl TraceSummary {
+    fn run(base: &Scenario, turn: f64, variant: Variant, runs: u32) -> Result<Self> {
+        let mut s = base.clone();
+        s.aircraft.max_turn_deg = turn;
+        let world = Arc::new(World::new(&s)?);
+        let params = s.colony.clone();
+        let all: Vec<Vec<IterationTrace>> = (1..=u64::from(runs))
+            .into_par_iter()
+            .map(|seed| trace::run(&world, variant, &params, seed))
+            .collect::<Result<_, _>>()?;
+        let iters = params.iterations as usize;
+        let summary = |f: &dyn Fn(&IterationTrace) -> Option<f64>| -> Vec<[f64; 3]> {
+            (0..iters)
+                .map(|i| spread(all.iter().filter_map(|r| r.get(i).and_then(f)).collect()))
+                .collect()
+        };
+        let last = |f: &dyn Fn(&IterationTrace) -> Option<f64>| {
+            spread(all.iter().filter_map(|r| r.last().and_then(f)).collect())[0]
+        };
+        let break_even = iaca::study::break_even_length_km(&params);
+        let (mut single, mut nodes, mut tours, mut sum_km, mut above) =
+            (0u64, 0u64, 0u64, 0.0, 0u64);
+        for t in all.iter().flatten() {
+            single += u64::from(t.single_deposit_nodes);
+            nodes += u64::from(t.iteration_best_nodes);
+            if let Some(l) = t.iteration_best_km {
+                tours += 1;
+                sum_km += l;
+                if l >= break_even {
+                    above += 1;
+                }
+            }
+        }
+        Ok(Self {
+            turn,
+            variant,
+            runs,
+            max_tau: summary(&|t| Some(t.max_tau)),
+            best_mean_tau: summary(&|t| t.best_path_mean_tau),
+            last_max_tau: last(&|t| Some(t.max_tau)),
+            last_best_mean_tau: last(&|t| t.best_path_mean_tau),
+            last_best_max_tau: last(&|t| t.best_path_max_tau),
+            single_share: ratio(single, nodes),
+            iteration_best_km: if tours > 0 {
+                sum_km / tours as f64
+            } else {
+                f64::NAN
+            },
+            at_or_above_break_even: ratio(above, tours),
+        })
+    }
+}
+
+fn ratio(a: u64, b: u64) -> f64 {
+    if b == 0 {
+        f64::NAN
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+/// Mean, 10th and 90th percentile (NaN when empty).
+fn spread(mut v: Vec<f64>) -> [f64; 3] {
+    if v.is_empty() {
+        return [f64::NAN; 3];
+    }
+    v.sort_by(f64::total_cmp);
+    let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+    [v.iter().sum::<f64>() / v.len() as f64, q(0.1), q(0.9)]
+}
+
+fn find(traces: &[TraceSummary], turn: f64, variant: Variant) -> Option<&TraceSummary> {
+    traces
+        .iter()
+        .find(|t| (t.turn - turn).abs() < 1e-9 && t.variant == variant)
+}
+
+fn pheromone_section(
+    md: &mut String,
+    _data: &StudyData,
+    _stats: &[String],
+    turns: &[f64],
+    traces: &[TraceSummary],
+    p: &ColonyParams,
+    opts: &Options,
+) {
+    let be = iaca::study::break_even_length_km(p);
+    let reset = iaca::study::local_reset_threshold(p);
+    let _ = writeln!(
+        md,
+        "## 3. Why the former IACA is almost pheromone-blind\n\n\
+         Pheromone lives on nodes here (τ_j), and a run's best paths are 110–170 km long. \
+         The former IACA deposits only on the iteration-best tour, once: by eq. (3) a node of \
+         that tour goes to (1−ρ)·τ + ρ·Q/L. Its nodes were all just walked, and eq. (2) has \
+         already taken any node below τ_min/(1−ξ) = {reset:.3} down to τ_min, so in the usual \
+         case τ = τ_min and the deposit gives\n\n\
+         > (1−ρ)·τ_min + ρ·Q/L = {:.2} + {:.0}/L,\n\n\
+         which is at or below τ_min = {} for every L ≥ Q/τ_min = {be:.0} km (whatever ρ is), \
+         and only {:.3} for a 130 km tour. That is below {reset:.3}, so the first ant of the \
+         next iteration to step on the node drives it back to τ_min. With α = {}, such a node \
+         weighs (τ/τ_min)^α = {:.2} times an untouched one: the heuristic η^β decides. The \
+         IACA instead adds Q/L_n for every successful ant through the node plus Q/L_best \
+         again, so a node shared by k tours gains about ρ·(k+1)·Q/L and climbs towards τ_max.\n",
+        (1.0 - p.rho) * p.tau_min,
+        p.rho * p.q,
+        p.tau_min,
+        iaca::study::deposit(p.tau_min, &[130.0], p),
+        p.alpha,
+        (iaca::study::deposit(p.tau_min, &[130.0], p) / p.tau_min).powf(p.alpha),
+    );
+    let _ = writeln!(
+        md,
+        "![tau after the global update](figures/deposit.png)\n\n\
+         *τ of a node at τ_min after the global update, against the tour length L, for one \
+         deposit (the former IACA) and for k tours of that length plus the best again (the \
+         IACA); the engine's pheromone store gives the same values (unit test \
+         `study::tests::the_colony_agrees_with_the_algebra`).*\n"
+    );
+    let _ = writeln!(
+        md,
+        "Measured ({} runs per algorithm and turn limit, seeds 1..={}, the state after each \
+         iteration's global update; the goal node, which every successful tour enters, is \
+         left out): the largest τ on the field and the mean and largest τ on the run's best \
+         path so far, at the last iteration (means over the runs); the share of the \
+         iteration-best tours' nodes whose τ is exactly (1−ρ)·τ_min + ρ·Q/L after the update; \
+         and the iteration-best tours' mean length.\n",
+        opts.trace_runs, opts.trace_runs
+    );
+    let _ = writeln!(
+        md,
+        "| turn limit | algorithm | max τ on the field | mean τ on the best path | max τ on the best path | (mean τ/τ_min)^α | nodes at exactly one deposit on τ_min | iteration-best mean km | tours ≥ {be:.0} km |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for &t in turns {
+        for v in [Variant::FormerIaca, Variant::Iaca] {
+            if let Some(s) = find(traces, t, v) {
+                let _ = writeln!(
+                    md,
+                    "| {t}° | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.1} % | {:.2} | {:.1} % |",
+                    if v == Variant::Iaca {
+                        "IACA"
+                    } else {
+                        "former IACA"
+                    },
+                    s.last_max_tau,
+                    s.last_best_mean_tau,
+                    s.last_best_max_tau,
+                    (s.last_best_mean_tau / p.tau_min).powf(p.alpha),
+                    s.single_share * 100.0,
+                    s.iteration_best_km,
+                    s.at_or_above_break_even * 100.0,
+                );
+            }
+        }
+    }
+    md.push('\n');
+    for &t in turns {
+        let _ = writeln!(
+            md,
+            "![pheromone trace at {t}°](figures/pheromone_{}.png)\n",
+            fmt_turn(t)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "*Per iteration, at each turn limit: the largest τ on the field (left) and the mean τ \
+         on the best path so far (right); lines are means over the {} runs, bands the 10th to \
+         90th percentile. The field's largest τ starts at τ0 = {} on nodes no ant has \
+         visited and decays by (1−ρ) per iteration.*\n",
+        traces.first().map_or(0, |t| t.runs),
+        p.tau0
+    );
+}
+
+fn deposit_figure(p: &ColonyParams, traces: &[TraceSummary]) -> Figure {
+    let ls: Vec<f64> = (0..=60).map(|i| 100.0 + f64::from(i) * 2.0).collect();
+    let line = |k: usize| -> Vec<(f64, f64)> {
+        ls.iter()
+            .map(|&l| (l, iaca::study::deposit(p.tau_min, &vec![l; k], p)))
+            .collect()
+    };
+    let mut series = vec![Series::new(
+        "former IACA: one deposit",
+        VERMILION,
+        Stroke::Solid,
+        line(1),
+    )];
+    for (k, c) in [(2usize, ORANGE), (5, GREEN), (10, PURPLE), (21, BLUE)] {
+        series.push(Series::new(
+            format!("IACA: {} tours + the best again", k - 1),
+            c,
+            Stroke::Dashed,
+            line(k),
+        ));
+    }
+    let mut rules = vec![
+        Rule {
+            label: format!("τ_min = {}", p.tau_min),
+            at: p.tau_min,
+            vertical: false,
+            color: INK,
+        },
+        Rule {
+            label: format!(
+                "τ_min/(1−ξ) = {:.3}: one ant resets it",
+                iaca::study::local_reset_threshold(p)
+            ),
+            at: iaca::study::local_reset_threshold(p),
+            vertical: false,
+            color: GREY,
+        },
+        Rule {
+            label: format!("Q/τ_min = {:.0} km", iaca::study::break_even_length_km(p)),
+            at: iaca::study::break_even_length_km(p),
+            vertical: true,
+            color: GREY,
+        },
+    ];
+    if let Some(t) = traces.iter().find(|t| t.variant == Variant::FormerIaca) {
+        rules.push(Rule {
+            label: format!("former IACA's mean iteration-best tour at {}°", t.turn),
+            at: t.iteration_best_km,
+            vertical: true,
+            color: VERMILION,
+        });
+    }
+    Figure {
+        width: 1000,
+        height: 560,
+        panels: vec![Panel {
+            title: "τ of a node at τ_min after the global update, eq. (3)".into(),
+            x_label: "tour length L (km)".into(),
+            y_label: "τ".into(),
+            series,
+            rules,
+            y_range: Some((0.0, p.tau_max * 1.05)),
+            ..Panel::default()
+        }],
+    }
+}
+
+fn trace_figure(traces: &[TraceSummary], turn: f64) -> Figure {
+    let panel = |title: &str, pick: &dyn Fn(&TraceSummary) -> &Vec<[f64; 3]>| {
+        let mut series = Vec::new();
+        for (v, label, c) in [
+            (Variant::FormerIaca, "former IACA", VERMILION),
+            (Variant::Iaca, "IACA", BLUE),
+        ] {
+            if let Some(t) = find(traces, turn, v) {
+                let rows = pick(t);
+                let mut s = Series::new(
+                    label,
+                    c,
+                    Stroke::Solid,
+                    rows.iter()
+                        .enumerate()
+                        .filter(|(_, r)| r[0].is_finite())
+                        .map(|(i, r)| (i as f64 + 1.0, r[0]))
+                        .collect(),
+                );
+                s.band = rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| r[1].is_finite())
+                    .map(|(i, r)| (i as f64 + 1.0, r[1], r[2]))
+                    .collect();
+                series.push(s);
+            }
+        }
+        Panel {
+            title: format!("{title}, turn limit {turn}°"),
+            x_label: "iteration".into(),
+            y_label: "τ".into(),
+            series,
+            y_range: Some((0.0, 6.3)),
+            ..Panel::default()
+        }
+    };
+    Figure {
+        width: 1200,
+        height: 440,
+        panels: vec![
+            panel("largest τ on the field", &|t| &t.max_tau),
+            panel("mean τ on the best path", &|t| &t.best_mean_tau),
+        ],
+    }
+}
+
+// ---------------------------------------------------------------- sensitivity
+
+fn turn_color(k: usize) -> figures::Rgb {
+    [BLUE, ORANGE, GREEN, PURPLE, VERMILION][k % 5]
+}
+
+fn sensitivity_params(data: &StudyData) -> Vec<String> {
+    let mut keys: Vec<String> = data.sensitivity.keys().map(|(k, _)| k.clone()).collect();
+    keys.dedup();
+    let order = |k: &String| match k.as_str() {
+        "colony.w" => 0,
+        "colony.q" => 1,
+        "colony.alpha" => 2,
+        _ => 3,
+    };
+    keys.sort_by_key(|k| (order(k), k.clone()));
+    keys.dedup();
+    keys
+}
+
+fn sensitivity_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64]) {
+    let _ = writeln!(
+        md,
+        "## 4. Sensitivity of the gain to w, Q and α\n\n\
+         The gain on the mean (former IACA − IACA, in % of the former) with one parameter \
+         changed from the paper's value and everything else kept, at each turn limit. Q also \
+         stands for the unit of L, which the paper does not give: with L in grid pitches \
+         (2 km here) eq. (5) deposits what Q = 120 does with L in km, and with L in metres \
+         what Q = 0.06 does.\n"
+    );
+    for key in sensitivity_params(data) {
+        let files: Vec<(&String, &SweepFile)> = stats
+            .iter()
+            .filter_map(|s| {
+                data.sensitivity
+                    .get(&(key.clone(), s.clone()))
+                    .map(|f| (s, f))
+            })
+            .collect();
+        let Some((_, first)) = files.first() else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "**{}** (`{key}`; {} runs per algorithm and point, seeds {}..={}):\n",
+            param_name(&key),
+            first.runs,
+            first.seed,
+            first.seed + u64::from(first.runs) - 1
+        );
+        let _ = write!(md, "| {} |", param_name(&key));
+        for &t in turns {
+            for (s, _) in &files {
+                let _ = write!(md, " {t}° `{s}`: former / IACA mean km, gain |");
+            }
+        }
+        let _ = writeln!(md, "\n|---|{}", "---|".repeat(turns.len() * files.len()));
+        for v in first.values(&key) {
+            let _ = write!(md, "| {} |", fmt_value(v));
+            for &t in turns {
+                for (_, f) in &files {
+                    let at = [(key.as_str(), v), (TURN_KEY, t)];
+                    let m = |alg| f.result(&at, alg).and_then(|r| r.mean_km);
+                    let _ = write!(
+                        md,
+                        " {} / {}, {} |",
+                        km(m(FORMER)),
+                        km(m(IACA)),
+                        pct(mean_gain(f, &at))
+                    );
+                }
+            }
+            md.push('\n');
+        }
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "![gain against w, Q and alpha](figures/sensitivity.png)\n\n\
+         *Gain on the mean against each parameter (categorical axis), one colour per turn \
+         limit; solid `best`, dashed `last`.*\n"
+    );
+}
+
+fn sensitivity_figure(data: &StudyData, stats: &[String], turns: &[f64]) -> Figure {
+    let panels = sensitivity_params(data)
+        .into_iter()
+        .filter_map(|key| {
+            let mut series = Vec::new();
+            let mut cats = None;
+            for (si, stat) in stats.iter().enumerate() {
+                let f = data.sensitivity.get(&(key.clone(), stat.clone()))?;
+                let values = f.values(&key);
+                cats.get_or_insert_with(|| {
+                    values.iter().map(|&v| fmt_value(v)).collect::<Vec<_>>()
+                });
+                for (k, &t) in turns.iter().enumerate() {
+                    let pts = values
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, &v)| {
+                            mean_gain(f, &[(key.as_str(), v), (TURN_KEY, t)]).map(|g| (i as f64, g))
+                        })
+                        .collect();
+                    let stroke = if si == 0 {
+                        Stroke::Solid
+                    } else {
+                        Stroke::Dashed
+                    };
+                    series.push(Series::new(
+                        format!("{t}° `{stat}`"),
+                        turn_color(k),
+                        stroke,
+                        pts,
+                    ));
+                }
+            }
+            Some(Panel {
+                title: format!("gain against {}", param_name(&key)),
+                x_label: param_name(&key).to_owned(),
+                y_label: "gain on the mean (%)".into(),
+                series,
+                rules: vec![Rule {
+                    label: "paper: 5.39 %".into(),
+                    at: 5.39,
+                    vertical: false,
+                    color: GREY,
+                }],
+                x_categories: cats,
+                ..Panel::default()
+            })
+        })
+        .collect::<Vec<_>>();
+    Figure {
+        width: 520 * panels.len().max(1) as u32,
+        height: 520,
+        panels,
+    }
+}
+
+// ---------------------------------------------------------------- layouts
+
+fn layout_names(data: &StudyData) -> Vec<String> {
+    let mut names: Vec<String> = data.layouts.keys().map(|(n, _)| n.clone()).collect();
+    names.sort_by_key(|n| {
+        (
+            n.trim_start_matches("random-")
+                .parse::<u64>()
+                .unwrap_or(u64::MAX),
+            n.clone(),
+        )
+    });
+    names.dedup();
+    names
+}
+
+fn layouts_section(
+    md: &mut String,
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    optima: &[Option<f64>],
+    layout_optima: &BTreeMap<String, Vec<Option<f64>>>,
+) {
+    let names = layout_names(data);
+    let first = data.layouts.values().next();
+    let _ = writeln!(
+        md,
+        "## 5. The threat layout\n\n\
+         The paper does not publish its threat coordinates. {} random layouts \
+         (`docs/data/layouts/`, written by `iaca study layouts`: 8 peaks and 8 wind-shear \
+         cylinders drawn uniformly over the area, peak heights 2–5.5 km and spreads 6–9 km, \
+         cylinder radii 3–7 km and tops 3–4 km, bracketing the shipped layout's values; a \
+         draw is kept if the file is valid, the start, the goal and their neighbours are \
+         free and a path exists at 45°, and nothing else) on the paper's set-up{}. Gain on \
+         the mean and, in brackets, the former IACA / IACA mean km:\n",
+        names.len(),
+        first.map_or(String::new(), |f| format!(
+            ", {} runs per algorithm and point (seeds {}..={})",
+            f.runs,
+            f.seed,
+            f.seed + u64::from(f.runs) - 1
+        ))
+    );
+    let _ = write!(md, "| layout |");
+    for &t in turns {
+        for s in stats {
+            let _ = write!(md, " {t}° `{s}` |");
+        }
+        let _ = write!(md, " {t}° optimum km |");
+    }
+    let _ = writeln!(
+        md,
+        "\n|---|{}",
+        "---|".repeat(turns.len() * (stats.len() + 1))
+    );
+    layout_row(
+        md,
+        stats,
+        turns,
+        "paper.toml (shipped)",
+        |s| data.table1.get(s),
+        optima,
+    );
+    for name in &names {
+        let opt = layout_optima.get(name).cloned().unwrap_or_default();
+        layout_row(
+            md,
+            stats,
+            turns,
+            name,
+            |s| data.layouts.get(&(name.clone(), s.to_owned())),
+            &opt,
+        );
+    }
+    let _ = writeln!(md);
+    for s in stats {
+        for &t in turns {
+            let g: Vec<f64> = names
+                .iter()
+                .filter_map(|n| {
+                    data.layouts
+                        .get(&(n.clone(), s.clone()))
+                        .and_then(|f| mean_gain(f, &[(TURN_KEY, t)]))
+                })
+                .collect();
+            if let (Some(lo), Some(hi)) = (
+                g.iter().copied().reduce(f64::min),
+                g.iter().copied().reduce(f64::max),
+            ) {
+                let mean = g.iter().sum::<f64>() / g.len() as f64;
+                let _ = writeln!(
+                    md,
+                    "- `{s}`, {t}°: gain {lo:+.2} % to {hi:+.2} % over the {} random layouts, mean {mean:+.2} %.",
+                    g.len()
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n![gain per layout](figures/layouts.png)\n\n\
+         *Gain on the mean per layout (the shipped layout first), one colour per turn limit.*\n"
+    );
+}
+
+fn layout_row<'a>(
+    md: &mut String,
+    stats: &[String],
+    turns: &[f64],
+    name: &str,
+    file: impl Fn(&str) -> Option<&'a SweepFile>,
+    opt: &[Option<f64>],
+) {
+    let _ = write!(md, "| {name} |");
+    for (k, &t) in turns.iter().enumerate() {
+        for s in stats {
+            let cell = file(s).map_or_else(
+                || "not run".to_owned(),
+                |f| {
+                    let at = [(TURN_KEY, t)];
+                    let m = |alg| f.result(&at, alg).and_then(|r| r.mean_km);
+                    format!(
+                        "{} ({} / {})",
+                        pct(mean_gain(f, &at)),
+                        km(m(FORMER)),
+                        km(m(IACA))
+                    )
+                },
+            );
+            let _ = write!(md, " {cell} |");
+        }
+        let _ = write!(md, " {} |", km(opt.get(k).copied().flatten()));
+    }
+    md.push('\n');
+}
+
+fn layouts_figure(data: &StudyData, stats: &[String], turns: &[f64]) -> Figure {
+    let names = layout_names(data);
+    let mut cats = vec!["paper".to_owned()];
+    cats.extend(
+        names
+            .iter()
+            .map(|n| n.trim_start_matches("random-").to_owned()),
+    );
+    let panels = stats
+        .iter()
+        .map(|stat| {
+            let series = turns
+                .iter()
+                .enumerate()
+                .map(|(k, &t)| {
+                    let at = [(TURN_KEY, t)];
+                    let mut pts = Vec::new();
+                    if let Some(g) = data.table1.get(stat).and_then(|f| mean_gain(f, &at)) {
+                        pts.push((0.0, g));
+                    }
+                    for (i, n) in names.iter().enumerate() {
+                        if let Some(g) = data
+                            .layouts
+                            .get(&(n.clone(), stat.clone()))
+                            .and_then(|f| mean_gain(f, &at))
+                        {
+                            pts.push((i as f64 + 1.0, g));
+                        }
+                    }
+                    Series::new(format!("{t}°"), turn_color(k), Stroke::Points, pts)
+                })
+                .collect();
+            Panel {
+                title: format!("gain per layout, statistic `{stat}`"),
+                x_label: "layout (random-N)".into(),
+                y_label: "gain on the mean (%)".into(),
+                series,
+                rules: vec![
+                    Rule {
+                        label: "paper: 5.39 %".into(),
+                        at: 5.39,
+                        vertical: false,
+                        color: GREY,
+                    },
+                    Rule {
+                        label: "no gain".into(),
+                        at: 0.0,
+                        vertical: false,
+                        color: INK,
+                    },
+                ],
+                x_categories: Some(cats.clone()),
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Figure {
+        width: 1200,
+        height: 480,
+        panels,
+    }
+}
+
+// ---------------------------------------------------------------- verdict
+
+fn verdict_section(
+    md: &mut String,
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    traces: &[TraceSummary],
+) {
+    let _ = writeln!(md, "## 6. Verdict\n");
+    let paper_gain = gain_pct(Some(PAPER_FORMER[0]), Some(PAPER_IACA[0])).unwrap_or(0.0);
+    // Table 1 gains on the mean.
+    let mut cells = Vec::new();
+    for s in stats {
+        for &t in turns {
+            if let Some(g) = mean_gain(&data.table1[s], &[(TURN_KEY, t)]) {
+                cells.push((s.clone(), t, g));
+            }
+        }
+    }
+    let list = |c: &[(String, f64, f64)]| {
+        c.iter()
+            .map(|(s, t, g)| format!("{g:+.2} % at {t}° (`{s}`)"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        md,
+        "- **Direction.** The IACA is shorter than the former IACA on the mean in {} of the {} \
+         Table 1 cells: {}.",
+        cells.iter().filter(|c| c.2 > 0.0).count(),
+        cells.len(),
+        list(&cells)
+    );
+    let near: Vec<(String, f64, f64)> = cells
+        .iter()
+        .filter(|c| c.2 >= paper_gain / 2.0)
+        .cloned()
+        .collect();
+    let _ = writeln!(
+        md,
+        "- **Size.** The paper's {paper_gain:.2} % {}.",
+        if near.is_empty() {
+            "is not reached at any tested turn limit: at most half of it".to_owned()
+        } else {
+            format!(
+                "is reached or exceeded, or at least half reached, only at {}; at the shipped 45° the gain is {}",
+                list(&near),
+                cells
+                    .iter()
+                    .filter(|c| (c.1 - 45.0).abs() < 1e-9)
+                    .map(|(s, _, g)| format!("{g:+.2} % (`{s}`)"))
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            )
+        }
+    );
+    // Absolute values: the cell closest to the paper's rows.
+    let mut closest: Option<(f64, String, f64, f64, f64)> = None;
+    for s in stats {
+        for &t in turns {
+            let f = &data.table1[s];
+            let m = |alg| f.result(&[(TURN_KEY, t)], alg).and_then(|r| r.mean_km);
+            if let (Some(a), Some(b)) = (m(FORMER), m(IACA)) {
+                let d = (a - PAPER_FORMER[0]).abs() + (b - PAPER_IACA[0]).abs();
+                if closest.as_ref().is_none_or(|c| d < c.0) {
+                    closest = Some((d, s.clone(), t, a, b));
+                }
+            }
+        }
+    }
+    if let Some((_, s, t, a, b)) = closest {
+        let _ = writeln!(
+            md,
+            "- **Absolute lengths.** Closest to the paper's means (former IACA {:.2}, IACA \
+             {:.2} km) is {t}° with `{s}`: {a:.2} and {b:.2} km. The lengths depend on our \
+             threat layout, so they are not expected to match.",
+            PAPER_FORMER[0], PAPER_IACA[0]
+        );
+    }
+    let aca: Vec<String> = turns
+        .iter()
+        .map(|&t| {
+            let f = &data.table1[&stats[0]];
+            f.result(&[(TURN_KEY, t)], ACA).map_or_else(
+                || format!("not run at {t}°"),
+                |r| format!("{}/{} at {t}°", r.found, f.runs),
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "- **Conventional ACA.** \"No feasible path\" holds only where it finds none: {} (`{}`).",
+        aca.join(", "),
+        stats[0]
+    );
+    let pher: Vec<String> = turns
+        .iter()
+        .filter_map(|&t| {
+            let a = find(traces, t, Variant::FormerIaca)?;
+            let b = find(traces, t, Variant::Iaca)?;
+            Some(format!(
+                "{t}°: {:.3} against {:.3}",
+                a.last_best_mean_tau, b.last_best_mean_tau
+            ))
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "- **Mechanism.** Under the paper's parameters the former IACA's pheromone stays at \
+         τ_min almost everywhere (mean τ on its best path at the last iteration, former IACA \
+         against IACA, {}), because one deposit of ρ·Q/L on τ_min does not survive the next \
+         local update. Whatever separates the two variants therefore comes from the IACA's \
+         pheromone, and it can only matter where the feasible set leaves the ants a choice: \
+         with three forward neighbours (45°) there is little to choose.",
+        pher.join("; ")
+    );
+    for key in sensitivity_params(data) {
+        let mut parts = Vec::new();
+        for s in stats {
+            let Some(f) = data.sensitivity.get(&(key.clone(), s.clone())) else {
+                continue;
+            };
+            for &t in turns {
+                let g: Vec<f64> = f
+                    .values(&key)
+                    .iter()
+                    .filter_map(|&v| mean_gain(f, &[(key.as_str(), v), (TURN_KEY, t)]))
+                    .collect();
+                if let (Some(lo), Some(hi)) = (
+                    g.iter().copied().reduce(f64::min),
+                    g.iter().copied().reduce(f64::max),
+                ) {
+                    parts.push(format!("{lo:+.1} to {hi:+.1} % at {t}° (`{s}`)"));
+                }
+            }
+        }
+        if !parts.is_empty() {
+            let _ = writeln!(
+                md,
+                "- **{}** over the tested values moves the gain: {}.",
+                param_name(&key),
+                parts.join(", ")
+            );
+        }
+    }
+    if !data.layouts.is_empty() {
+        let names = layout_names(data);
+        let mut parts = Vec::new();
+        for s in stats {
+            for &t in turns {
+                let g: Vec<f64> = names
+                    .iter()
+                    .filter_map(|n| {
+                        data.layouts
+                            .get(&(n.clone(), s.clone()))
+                            .and_then(|f| mean_gain(f, &[(TURN_KEY, t)]))
+                    })
+                    .collect();
+                if let (Some(lo), Some(hi)) = (
+                    g.iter().copied().reduce(f64::min),
+                    g.iter().copied().reduce(f64::max),
+                ) {
+                    parts.push(format!("{lo:+.1} to {hi:+.1} % at {t}° (`{s}`)"));
+                }
+            }
+        }
+        let _ = writeln!(
+            md,
+            "- **Layouts.** Over {} random layouts the gain ranges {}.",
+            names.len(),
+            parts.join(", ")
+        );
+    }
+    md.push('\n');
+}
+
+fn open_section(md: &mut String) {
+    let _ = writeln!(
+        md,
+        "## 7. What the paper leaves open\n\n\
+         - **The constraint values of its reference [16]**: the turn, climb and dive limits \
+         and the range. The turn limit alone moves the gain from almost nothing to more than \
+         the paper's value (section 1); we know of no value for it in the paper.\n\
+         - **The threat coordinates**: 8 peaks and 8 wind-shear areas are named but not \
+         placed; lengths and gains change with the layout (section 5).\n\
+         - **The unit of L** in Q/L (km, grid steps or metres): it scales every deposit, and \
+         so decides whether the former IACA's pheromone does anything at all (Q in \
+         section 4).\n\
+         - **The statistic of Table 1**: the best path of each run or its final iteration's \
+         (`best` and `last` above), and the initial pheromone τ0 and the goal's \"big \
+         value\", which it does not give either (ours: τ0 = 1, goal τ = τ_max)."
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIXTURE: &str = r#"{"scenario": "paper", "runs": 10, "seed": 1, "statistic": "best",
+      "complete": true,
+      "vary": [{"key": "aircraft.max_turn_deg", "values": [45.0, 135.0]}],
+      "points": [
+        {"set": {"aircraft.max_turn_deg": 45.0}, "results": [
+          {"algorithm": "former-iaca", "found": 10, "mean_km": 140.0, "max_km": 150.0, "min_km": 130.0, "mean_ms": 1.2, "ants_reached_pct": 50.0},
+          {"algorithm": "iaca", "found": 10, "mean_km": 133.0, "max_km": 147.0, "min_km": 117.0, "mean_ms": 1.3, "ants_reached_pct": 60.0},
+          {"algorithm": "aca", "found": 7, "mean_km": 170.5, "max_km": 240.0, "min_km": 126.0, "mean_ms": 1.3, "ants_reached_pct": 5.0}]},
+        {"set": {"aircraft.max_turn_deg": 135.0}, "results": [
+          {"algorithm": "former-iaca", "found": 10, "mean_km": 160.0, "max_km": 170.0, "min_km": 150.0, "mean_ms": 1.2, "ants_reached_pct": 50.0},
+          {"algorithm": "iaca", "found": 10, "mean_km": 140.0, "max_km": 150.0, "min_km": 120.0, "mean_ms": 1.3, "ants_reached_pct": 60.0},
+          {"algorithm": "aca", "found": 0, "mean_km": null, "max_km": null, "min_km": null, "mean_ms": 1.3, "ants_reached_pct": 0.0}]}
+      ]}"#;
+
+    fn sensitivity_fixture() -> String {
+        let mut points = Vec::new();
+        for w in [0.1, 0.5] {
+            for t in [45.0, 135.0] {
+                points.push(format!(
+                    r#"{{"set": {{"colony.w": {w}, "aircraft.max_turn_deg": {t}}}, "results": [
+                      {{"algorithm": "former-iaca", "found": 5, "mean_km": 150.0, "max_km": 160.0, "min_km": 140.0, "mean_ms": 1.0, "ants_reached_pct": 1.0}},
+                      {{"algorithm": "iaca", "found": 5, "mean_km": {}, "max_km": 150.0, "min_km": 130.0, "mean_ms": 1.0, "ants_reached_pct": 1.0}}]}}"#,
+                    150.0 - 15.0 * w
+                ));
+            }
+        }
+        format!(
+            r#"{{"scenario": "paper", "runs": 5, "seed": 7, "statistic": "best", "complete": true,
+              "vary": [{{"key": "colony.w", "values": [0.1, 0.5]}}, {{"key": "aircraft.max_turn_deg", "values": [45.0, 135.0]}}],
+              "points": [{}]}}"#,
+            points.join(",")
+        )
+    }
+
+    fn png_size(path: &Path) -> (u32, u32) {
+        let bytes = std::fs::read(path).unwrap();
+        assert!(bytes.len() > 1000, "{} is nearly empty", path.display());
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        let img = image::load_from_memory(&bytes).unwrap();
+        (img.width(), img.height())
+    }
+
+    #[test]
+    fn renders_the_fixture() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = dir.path().join("data");
+        std::fs::create_dir_all(&data).unwrap();
+        std::fs::write(data.join("table1-best.json"), FIXTURE).unwrap();
+        std::fs::write(data.join("sens-w-best.json"), sensitivity_fixture()).unwrap();
+        std::fs::write(
+            data.join("other.json"),
+            FIXTURE.replace("\"paper\"", "\"maze\""),
+        )
+        .unwrap();
+        let out = dir.path().join("docs");
+        let opts = Options {
+            trace_runs: 2,
+            sweep_seconds: Some(12.0),
+            base_path: "scenarios/paper.toml".into(),
+        };
+        let written = render(&data, &out, &Scenario::paper(), &opts).unwrap();
+        let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
+        // The table's values and the gains computed from them: (140 − 133)/140 = 5.00 %,
+        // (150 − 147)/150 = 2.00 %, (130 − 117)/130 = 10.00 %; at 135°: 12.50 %.
+        assert!(md.contains("| 45° | 140.00 / 150.00 / 130.00 (10/10) | 133.00 / 147.00 / 117.00 (10/10) | +5.00 % / +2.00 % / +10.00 % | 7/10 |"), "{md}");
+        assert!(md.contains("+12.50 % / +11.76 % / +20.00 %"), "{md}");
+        // A null row prints as a dash, and the ACA statement follows the data.
+        assert!(md.contains("| 135° | 0/10 | — |"), "{md}");
+        assert!(
+            md.contains("The paper's statement holds here only at 135°."),
+            "{md}"
+        );
+        // The sensitivity table: w = 0.5 gives (150 − 142.5)/150 = 5.00 %.
+        assert!(md.contains("| 0.5 | 150.00 / 142.50, +5.00 % |"), "{md}");
+        assert!(md.contains("The sweeps took 12 s"), "{md}");
+        assert!(md.contains("other.json"), "the unused file is named: {md}");
+        // Figures: the stated size, non-empty PNGs.
+        for (name, size) in [
+            ("table1.png", (1200, 480)),
+            ("deposit.png", (1000, 560)),
+            ("pheromone_45.png", (1200, 440)),
+            ("pheromone_135.png", (1200, 440)),
+            ("sensitivity.png", (520, 520)),
+        ] {
+            let path = out.join("figures").join(name);
+            assert!(written.contains(&path), "{name} not reported");
+            assert_eq!(png_size(&path), size, "{name}");
+            assert!(md.contains(&format!("figures/{name}")), "{name} not linked");
+        }
+        assert!(!out.join("figures/layouts.png").exists());
+    }
+
+    #[test]
+    fn without_table1_it_refuses() {
+        let dir = tempfile::tempdir().unwrap();
+        let opts = Options {
+            trace_runs: 1,
+            sweep_seconds: None,
+            base_path: "p".into(),
+        };
+        let err = render(dir.path(), dir.path(), &Scenario::paper(), &opts).unwrap_err();
+        assert!(err.to_string().contains("no Table 1 sweep"), "{err}");
+    }
+
+    #[test]
+    fn spread_takes_mean_and_percentiles() {
+        let s = spread((1..=11).map(f64::from).collect());
+        assert_eq!(s, [6.0, 2.0, 10.0]);
+        assert!(spread(Vec::new())[0].is_nan());
+    }
+}
