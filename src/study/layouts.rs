@@ -109,7 +109,8 @@ pub fn to_file_text(s: &Scenario, seed: u64, draws: u32) -> String {
          # `iaca study layouts`: seed {seed}, accepted at draw {draws}. {PEAKS} peaks and\n\
          # {CYLINDERS} wind-shear cylinders drawn uniformly over the area on the paper's\n\
          # set-up; see src/study/layouts.rs for the ranges and the acceptance rule.\n{}",
-        s.to_toml_string()
+        // Compact (arrays on one line); reads back to the same scenario (tested).
+        toml::to_string(s).unwrap_or_else(|_| s.to_toml_string())
     )
 }
 

@@ -260,15 +260,18 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> Result<(), Box<dyn std::error::Erro
             poly.extend(s.band.iter().rev().map(|b| (b.0, b.1)));
             chart.draw_series(std::iter::once(Polygon::new(poly, c.mix(0.15).filled())))?;
         }
-        for wk in &s.whiskers {
-            chart.draw_series(std::iter::once(ErrorBar::new_vertical(
-                wk.0,
-                wk.1,
-                (wk.1 + wk.2) / 2.0,
-                wk.2,
-                c.mix(0.8).stroke_width(1),
-                8,
+        for &(x, lo, hi) in &s.whiskers {
+            // A vertical bar with caps, 8 px wide.
+            let ws = c.mix(0.8).stroke_width(1);
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(x, lo), (x, hi)],
+                ws,
             )))?;
+            for y in [lo, hi] {
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((x, y)) + PathElement::new(vec![(-4, 0), (4, 0)], ws),
+                ))?;
+            }
         }
         let style = c.stroke_width(2);
         let legend_style = style;

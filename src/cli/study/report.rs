@@ -479,6 +479,7 @@ struct TraceSummary {
     /// Per iteration: mean, 10th and 90th percentile over the runs.
     max_tau: Vec<[f64; 3]>,
     best_mean_tau: Vec<[f64; 3]>,
+    iteration_best: Vec<[f64; 3]>,
     /// Last iteration, means over the runs.
     last_max_tau: f64,
     last_best_mean_tau: f64,
@@ -531,6 +532,7 @@ impl TraceSummary {
             runs,
             max_tau: summary(&|t| Some(t.max_tau)),
             best_mean_tau: summary(&|t| t.best_path_mean_tau),
+            iteration_best: summary(&|t| t.iteration_best_km),
             last_max_tau: last(&|t| Some(t.max_tau)),
             last_best_mean_tau: last(&|t| t.best_path_mean_tau),
             last_best_max_tau: last(&|t| t.best_path_max_tau),
@@ -571,7 +573,7 @@ fn find(traces: &[TraceSummary], turn: f64, variant: Variant) -> Option<&TraceSu
 
 fn pheromone_section(
     md: &mut String,
-    _data: &StudyData,
+    data: &StudyData,
     _stats: &[String],
     turns: &[f64],
     traces: &[TraceSummary],
@@ -580,11 +582,28 @@ fn pheromone_section(
 ) {
     let be = iaca::study::break_even_length_km(p);
     let reset = iaca::study::local_reset_threshold(p);
+    let last = p.iterations;
+    let lengths: Vec<f64> = data
+        .table1
+        .values()
+        .flat_map(|f| f.points.iter().flat_map(|pt| pt.results.iter()))
+        .filter(|r| r.algorithm == FORMER || r.algorithm == IACA)
+        .flat_map(|r| [r.min_km, r.max_km])
+        .flatten()
+        .collect();
+    let range = match (
+        lengths.iter().copied().reduce(f64::min),
+        lengths.iter().copied().reduce(f64::max),
+    ) {
+        (Some(lo), Some(hi)) => {
+            format!(", and the two colonies' tours in Table 1 are {lo:.0} to {hi:.0} km long")
+        }
+        _ => String::new(),
+    };
     let _ = writeln!(
         md,
         "## 3. Why the former IACA is almost pheromone-blind\n\n\
-         Pheromone lives on nodes here (τ_j), and a run's best paths are 110–170 km long. \
-         The former IACA deposits only on the iteration-best tour, once: by eq. (3) a node of \
+         Pheromone lives on nodes here (τ_j){range}. The former IACA deposits only on the iteration-best tour, once: by eq. (3) a node of \
          that tour goes to (1−ρ)·τ + ρ·Q/L. Its nodes were all just walked, and eq. (2) has \
          already taken any node below τ_min/(1−ξ) = {reset:.3} down to τ_min, so in the usual \
          case τ = τ_min and the deposit gives\n\n\
@@ -592,9 +611,10 @@ fn pheromone_section(
          which is at or below τ_min = {} for every L ≥ Q/τ_min = {be:.0} km (whatever ρ is), \
          and only {:.3} for a 130 km tour. That is below {reset:.3}, so the first ant of the \
          next iteration to step on the node drives it back to τ_min. With α = {}, such a node \
-         weighs (τ/τ_min)^α = {:.2} times an untouched one: the heuristic η^β decides. The \
-         IACA instead adds Q/L_n for every successful ant through the node plus Q/L_best \
-         again, so a node shared by k tours gains about ρ·(k+1)·Q/L and climbs towards τ_max.\n",
+         weighs (τ/τ_min)^α = {:.2} times a node at τ_min in eq. (12)–(13), against the \
+         heuristic's η^β. The IACA instead adds Q/L_n for every successful ant through the \
+         node plus Q/L_best again, so a node shared by k tours gains about ρ·(k+1)·Q/L, \
+         k + 1 times as much.\n",
         (1.0 - p.rho) * p.tau_min,
         p.rho * p.q,
         p.tau_min,
@@ -617,19 +637,21 @@ fn pheromone_section(
          left out): the largest τ on the field and the mean and largest τ on the run's best \
          path so far, at the last iteration (means over the runs); the share of the \
          iteration-best tours' nodes whose τ is exactly (1−ρ)·τ_min + ρ·Q/L after the update; \
-         and the iteration-best tours' mean length.\n",
+         the iteration-best tours' mean length over all iterations, at the first and at the \
+         last; and the share of iteration-best tours at or above Q/τ_min, whose deposit leaves \
+         τ_min unchanged.\n",
         opts.trace_runs, opts.trace_runs
     );
     let _ = writeln!(
         md,
-        "| turn limit | algorithm | max τ on the field | mean τ on the best path | max τ on the best path | (mean τ/τ_min)^α | nodes at exactly one deposit on τ_min | iteration-best mean km | tours ≥ {be:.0} km |\n|---|---|---|---|---|---|---|---|---|"
+        "| turn limit | algorithm | max τ on the field | mean τ on the best path | max τ on the best path | (mean τ/τ_min)^α | nodes at exactly one deposit on τ_min | iteration-best km: all / iteration 1 / iteration {last} | tours ≥ {be:.0} km |\n|---|---|---|---|---|---|---|---|---|"
     );
     for &t in turns {
         for v in [Variant::FormerIaca, Variant::Iaca] {
             if let Some(s) = find(traces, t, v) {
                 let _ = writeln!(
                     md,
-                    "| {t}° | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.1} % | {:.2} | {:.1} % |",
+                    "| {t}° | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.1} % | {:.2} / {:.2} / {:.2} | {:.1} % |",
                     if v == Variant::Iaca {
                         "IACA"
                     } else {
@@ -641,6 +663,8 @@ fn pheromone_section(
                     (s.last_best_mean_tau / p.tau_min).powf(p.alpha),
                     s.single_share * 100.0,
                     s.iteration_best_km,
+                    s.iteration_best.first().map_or(f64::NAN, |r| r[0]),
+                    s.iteration_best.last().map_or(f64::NAN, |r| r[0]),
                     s.at_or_above_break_even * 100.0,
                 );
             }
@@ -657,8 +681,8 @@ fn pheromone_section(
     let _ = writeln!(
         md,
         "*Per iteration, at each turn limit: the largest τ on the field (left) and the mean τ \
-         on the best path so far (right); lines are means over the {} runs, bands the 10th to \
-         90th percentile. The field's largest τ starts at τ0 = {} on nodes no ant has \
+         on the best path so far (middle) and the length of the iteration's shortest tour \
+         (right); lines are means over the {} runs, bands the 10th to 90th percentile. The field's largest τ starts at τ0 = {} on nodes no ant has \
          visited and decays by (1−ρ) per iteration.*\n",
         traces.first().map_or(0, |t| t.runs),
         p.tau0
@@ -673,14 +697,14 @@ fn deposit_figure(p: &ColonyParams, traces: &[TraceSummary]) -> Figure {
             .collect()
     };
     let mut series = vec![Series::new(
-        "former IACA: one deposit",
+        "former IACA: 1 deposit (the iteration-best tour)",
         VERMILION,
         Stroke::Solid,
         line(1),
     )];
     for (k, c) in [(2usize, ORANGE), (5, GREEN), (10, PURPLE), (21, BLUE)] {
         series.push(Series::new(
-            format!("IACA: {} tours + the best again", k - 1),
+            format!("IACA: {k} deposits ({} tours + the best again)", k - 1),
             c,
             Stroke::Dashed,
             line(k),
@@ -733,8 +757,9 @@ fn deposit_figure(p: &ColonyParams, traces: &[TraceSummary]) -> Figure {
 }
 
 fn trace_figure(traces: &[TraceSummary], turn: f64) -> Figure {
-    let panel = |title: &str, pick: &dyn Fn(&TraceSummary) -> &Vec<[f64; 3]>| {
+    let panel = |title: &str, y_label: &str, pick: &dyn Fn(&TraceSummary) -> &Vec<[f64; 3]>| {
         let mut series = Vec::new();
+        let mut top = 0.0_f64;
         for (v, label, c) in [
             (Variant::FormerIaca, "former IACA", VERMILION),
             (Variant::Iaca, "IACA", BLUE),
@@ -754,27 +779,29 @@ fn trace_figure(traces: &[TraceSummary], turn: f64) -> Figure {
                 s.band = rows
                     .iter()
                     .enumerate()
-                    .filter(|(_, r)| r[1].is_finite())
+                    .filter(|(_, r)| r[1].is_finite() && r[2].is_finite())
                     .map(|(i, r)| (i as f64 + 1.0, r[1], r[2]))
                     .collect();
+                top = s.band.iter().map(|b| b.2).fold(top, f64::max);
                 series.push(s);
             }
         }
         Panel {
-            title: format!("{title}, turn limit {turn}°"),
+            title: format!("{title}, {turn}°"),
             x_label: "iteration".into(),
-            y_label: "τ".into(),
+            y_label: y_label.into(),
             series,
-            y_range: Some((0.0, 6.3)),
+            y_range: (top > 0.0 && y_label == "τ").then_some((0.0, top * 1.15)),
             ..Panel::default()
         }
     };
     Figure {
-        width: 1200,
+        width: 1500,
         height: 440,
         panels: vec![
-            panel("largest τ on the field", &|t| &t.max_tau),
-            panel("mean τ on the best path", &|t| &t.best_mean_tau),
+            panel("largest τ on the field", "τ", &|t| &t.max_tau),
+            panel("mean τ on the best path", "τ", &|t| &t.best_mean_tau),
+            panel("iteration-best tour", "km", &|t| &t.iteration_best),
         ],
     }
 }
@@ -1398,8 +1425,8 @@ mod tests {
         for (name, size) in [
             ("table1.png", (1200, 480)),
             ("deposit.png", (1000, 560)),
-            ("pheromone_45.png", (1200, 440)),
-            ("pheromone_135.png", (1200, 440)),
+            ("pheromone_45.png", (1500, 440)),
+            ("pheromone_135.png", (1500, 440)),
             ("sensitivity.png", (520, 520)),
         ] {
             let path = out.join("figures").join(name);
