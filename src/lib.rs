@@ -24,12 +24,14 @@
 
 pub mod colony;
 pub mod error;
+pub mod keys;
 pub mod layout;
 pub mod optimal;
 pub mod params;
 pub mod plan;
 pub mod scenario;
 pub mod stats;
+pub mod sweep;
 pub mod study;
 pub mod terrain;
 pub mod tolerance;
@@ -38,6 +40,7 @@ pub mod world;
 
 pub use colony::{BestPath, Colony, IterationReport, ParamChange, TourView, Variant};
 pub use error::{Invalid, KeyPath, Location, ParamError, PlanError, SaveError, ScenarioError};
+pub use keys::Key;
 pub use params::ColonyParams;
 pub use plan::{Algorithm, PlanOutcome, plan, plan_with};
 pub use scenario::Scenario;
