@@ -6,8 +6,8 @@ mod merge;
 mod plan;
 #[cfg(feature = "gui")]
 mod render;
-mod sweep;
 mod study;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -108,6 +108,8 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// X range; by default the data's, padded.
     pub x_range: Option<(f64, f64)>,
+    /// The legend in the upper right corner instead of the upper left.
+    pub legend_right: bool,
 }
 
 /// A figure: panels side by side.
@@ -197,7 +199,7 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> Result<(), Box<dyn std::error::Erro
         ),
     };
     let y_range = p.y_range.unwrap_or_else(|| {
-        padded(
+        let (lo, hi) = padded(
             p.series
                 .iter()
                 .flat_map(|s| {
@@ -209,7 +211,10 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> Result<(), Box<dyn std::error::Erro
                 })
                 .chain(p.rules.iter().filter(|r| !r.vertical).map(|r| r.at)),
             0.08,
-        )
+        );
+        // Headroom for the legend, which sits at the top.
+        let entries = (p.series.len() + p.rules.len()) as f64;
+        (lo, hi + (hi - lo) * 0.07 * entries)
     });
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, (FONT, 20))
@@ -302,7 +307,11 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> Result<(), Box<dyn std::error::Erro
             .label_font((FONT, 14))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(if p.legend_right {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::UpperLeft
+            })
             .draw()?;
     }
     Ok(())

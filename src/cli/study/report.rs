@@ -86,7 +86,7 @@ pub fn render(
         written.push(figure(&fig_dir, &name, trace_figure(&traces, t))?);
     }
     if !data.sensitivity.is_empty() {
-        sensitivity_section(&mut md, &data, &stats, &turns);
+        sensitivity_section(&mut md, &data, &stats, &turns, &base.colony);
         written.push(figure(
             &fig_dir,
             "sensitivity.png",
@@ -101,8 +101,8 @@ pub fn render(
             layouts_figure(&data, &stats, &turns),
         )?);
     }
-    verdict_section(&mut md, &data, &stats, &turns, &traces);
-    open_section(&mut md);
+    verdict_section(&mut md, &data, &stats, &turns, &traces, &base.colony);
+    open_section(&mut md, &data, &stats, &turns);
     if !data.unused.is_empty() {
         let _ = writeln!(md, "\nFiles in the data folder that no section uses:");
         for p in &data.unused {
@@ -160,6 +160,16 @@ fn km(v: Option<f64>) -> String {
 
 fn pct(v: Option<f64>) -> String {
     v.map_or_else(|| "—".to_owned(), |v| format!("{v:+.2} %"))
+}
+
+/// `+1.2`, `-0.5`, and `+0.0` for anything that rounds to zero.
+fn signed1(v: f64) -> String {
+    let r = (v * 10.0).round() / 10.0;
+    if r == 0.0 {
+        "+0.0".to_owned()
+    } else {
+        format!("{r:+.1}")
+    }
 }
 
 fn fmt_turn(t: f64) -> String {
@@ -458,13 +468,31 @@ fn aca_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64
         })
         .map(|t| format!("{t}°"))
         .collect();
+    let f = &data.table1[&stats[0]];
+    let rare: Vec<String> = turns
+        .iter()
+        .filter_map(|&t| {
+            let r = f.result(&[(TURN_KEY, t)], ACA)?;
+            let share = f64::from(r.found) / f64::from(f.runs.max(1)) * 100.0;
+            (r.found > 0 && share < 10.0).then(|| format!("{t}° ({share:.1} % of runs)"))
+        })
+        .collect();
     let _ = writeln!(
         md,
-        "\nThe paper's statement holds here {}.\n",
+        "\nThe paper's statement holds here {}.{}\n",
         if never.is_empty() {
             "at none of these turn limits".to_owned()
         } else {
             format!("only at {}", never.join(" and "))
+        },
+        if rare.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " It is nearly true, the ACA finding a path in under 10 % of runs (`{}`), at {}.",
+                stats[0],
+                rare.join(" and ")
+            )
         }
     );
 }
@@ -680,8 +708,8 @@ fn pheromone_section(
     }
     let _ = writeln!(
         md,
-        "*Per iteration, at each turn limit: the largest τ on the field (left) and the mean τ \
-         on the best path so far (middle) and the length of the iteration's shortest tour \
+        "*Per iteration, at each turn limit: the largest τ on the field (left), the mean τ \
+         on the best path so far (middle), and the length of the iteration's shortest tour \
          (right); lines are means over the {} runs, bands the 10th to 90th percentile. The field's largest τ starts at τ0 = {} on nodes no ant has \
          visited and decays by (1−ρ) per iteration.*\n",
         traces.first().map_or(0, |t| t.runs),
@@ -704,7 +732,11 @@ fn deposit_figure(p: &ColonyParams, traces: &[TraceSummary]) -> Figure {
     )];
     for (k, c) in [(2usize, ORANGE), (5, GREEN), (10, PURPLE), (21, BLUE)] {
         series.push(Series::new(
-            format!("IACA: {k} deposits ({} tours + the best again)", k - 1),
+            format!(
+                "IACA: {k} deposits ({} tour{} + the best again)",
+                k - 1,
+                if k == 2 { "" } else { "s" }
+            ),
             c,
             Stroke::Dashed,
             line(k),
@@ -751,6 +783,7 @@ fn deposit_figure(p: &ColonyParams, traces: &[TraceSummary]) -> Figure {
             series,
             rules,
             y_range: Some((0.0, p.tau_max * 1.05)),
+            legend_right: true,
             ..Panel::default()
         }],
     }
@@ -826,7 +859,13 @@ fn sensitivity_params(data: &StudyData) -> Vec<String> {
     keys
 }
 
-fn sensitivity_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64]) {
+fn sensitivity_section(
+    md: &mut String,
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    base: &ColonyParams,
+) {
     let _ = writeln!(
         md,
         "## 4. Sensitivity of the gain to w, Q and α\n\n\
@@ -834,7 +873,8 @@ fn sensitivity_section(md: &mut String, data: &StudyData, stats: &[String], turn
          changed from the paper's value and everything else kept, at each turn limit. Q also \
          stands for the unit of L, which the paper does not give: with L in grid pitches \
          (2 km here) eq. (5) deposits what Q = 120 does with L in km, and with L in metres \
-         what Q = 0.06 does.\n"
+         what Q = 0.06 does. The former IACA's and the IACA's mean lengths behind every gain \
+         are in the JSON files in `docs/data/`.\n"
     );
     for key in sensitivity_params(data) {
         let files: Vec<(&String, &SweepFile)> = stats
@@ -859,35 +899,88 @@ fn sensitivity_section(md: &mut String, data: &StudyData, stats: &[String], turn
         let _ = write!(md, "| {} |", param_name(&key));
         for &t in turns {
             for (s, _) in &files {
-                let _ = write!(md, " {t}° `{s}`: former / IACA mean km, gain |");
+                let _ = write!(md, " {t}° `{s}` |");
             }
         }
         let _ = writeln!(md, "\n|---|{}", "---|".repeat(turns.len() * files.len()));
+        let paper = base.float(key.trim_start_matches("colony."));
         for v in first.values(&key) {
-            let _ = write!(md, "| {} |", fmt_value(v));
+            let mark = if paper.is_some_and(|p| (p - v).abs() < 1e-12) {
+                " (paper)"
+            } else {
+                ""
+            };
+            let _ = write!(md, "| {}{mark} |", fmt_value(v));
             for &t in turns {
                 for (_, f) in &files {
                     let at = [(key.as_str(), v), (TURN_KEY, t)];
-                    let m = |alg| f.result(&at, alg).and_then(|r| r.mean_km);
-                    let _ = write!(
-                        md,
-                        " {} / {}, {} |",
-                        km(m(FORMER)),
-                        km(m(IACA)),
-                        pct(mean_gain(f, &at))
-                    );
+                    let _ = write!(md, " {} |", pct(mean_gain(f, &at)));
                 }
             }
             md.push('\n');
         }
         md.push('\n');
     }
+    noise_paragraph(md, data, stats, turns, base);
     let _ = writeln!(
         md,
         "![gain against w, Q and alpha](figures/sensitivity.png)\n\n\
          *Gain on the mean against each parameter (categorical axis), one colour per turn \
          limit; solid `best`, dashed `last`.*\n"
     );
+}
+
+/// The paper's values appear in every sensitivity sweep and in Table 1, with
+/// different run counts: how far apart their gains are shows the sampling noise.
+fn noise_paragraph(
+    md: &mut String,
+    data: &StudyData,
+    stats: &[String],
+    turns: &[f64],
+    base: &ColonyParams,
+) {
+    let mut parts = Vec::new();
+    let mut runs = None;
+    for s in stats {
+        let Some(t1) = data.table1.get(s) else {
+            continue;
+        };
+        for &t in turns {
+            let Some(reference) = mean_gain(t1, &[(TURN_KEY, t)]) else {
+                continue;
+            };
+            let mut other = Vec::new();
+            for ((key, stat), f) in &data.sensitivity {
+                let Some(v) = base.float(key.trim_start_matches("colony.")) else {
+                    continue;
+                };
+                if stat != s || !f.values(key).iter().any(|x| (x - v).abs() < 1e-12) {
+                    continue;
+                }
+                if let Some(g) = mean_gain(f, &[(key.as_str(), v), (TURN_KEY, t)]) {
+                    other.push(g);
+                    runs = Some((f.runs, t1.runs));
+                }
+            }
+            if let Some(g) = other.first() {
+                parts.push(format!(
+                    "{t}° `{s}`: {reference:+.2} % against {g:+.2} % ({:+.2} points)",
+                    g - reference
+                ));
+            }
+        }
+    }
+    if let (false, Some((few, many))) = (parts.is_empty(), runs) {
+        let _ = writeln!(
+            md,
+            "**Sampling noise.** The paper's values are a point of every sweep above, run with \
+             {few} runs (seeds 1..={few}), and of Table 1, run with {many} (seeds 1..={many}). \
+             The gains of the same settings differ by: {}. Differences of this size in the \
+             tables above are within the noise; the `last` statistic, whose lengths spread \
+             much wider (Table 1's max and min), is the noisier.\n",
+            parts.join("; ")
+        );
+    }
 }
 
 fn sensitivity_figure(data: &StudyData, stats: &[String], turns: &[f64]) -> Figure {
@@ -1045,6 +1138,45 @@ fn layouts_section(
             }
         }
     }
+    let mut empty = Vec::new();
+    for n in &names {
+        for s in stats {
+            let Some(f) = data.layouts.get(&(n.clone(), s.clone())) else {
+                continue;
+            };
+            for &t in turns {
+                let at = [(TURN_KEY, t)];
+                let none = [FORMER, IACA]
+                    .iter()
+                    .all(|a| f.result(&at, a).is_none_or(|r| r.mean_km.is_none()));
+                if none {
+                    let reached = [FORMER, IACA]
+                        .iter()
+                        .filter_map(|a| f.result(&at, a).and_then(|r| r.ants_reached_pct))
+                        .map(|x| format!("{x:.2} %"))
+                        .collect::<Vec<_>>()
+                        .join(" and ");
+                    empty.push(format!(
+                        "{n} at {t}° `{s}`{}",
+                        if reached.is_empty() {
+                            String::new()
+                        } else {
+                            format!(
+                                " (ants that reached the goal, former IACA and IACA: {reached})"
+                            )
+                        }
+                    ));
+                }
+            }
+        }
+    }
+    if !empty.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nA dash: no run of either colony found a path under that statistic: {}.",
+            empty.join("; ")
+        );
+    }
     let _ = writeln!(
         md,
         "\n![gain per layout](figures/layouts.png)\n\n\
@@ -1154,115 +1286,179 @@ fn verdict_section(
     stats: &[String],
     turns: &[f64],
     traces: &[TraceSummary],
+    p: &ColonyParams,
 ) {
     let _ = writeln!(md, "## 6. Verdict\n");
-    let paper_gain = gain_pct(Some(PAPER_FORMER[0]), Some(PAPER_IACA[0])).unwrap_or(0.0);
-    // Table 1 gains on the mean.
-    let mut cells = Vec::new();
+    let paper =
+        [0, 1, 2].map(|i| gain_pct(Some(PAPER_FORMER[i]), Some(PAPER_IACA[i])).unwrap_or(0.0));
+    let mut cells: Vec<(String, f64, [Option<f64>; 3])> = Vec::new();
     for s in stats {
         for &t in turns {
-            if let Some(g) = mean_gain(&data.table1[s], &[(TURN_KEY, t)]) {
-                cells.push((s.clone(), t, g));
-            }
+            cells.push((s.clone(), t, gains(&data.table1[s], &[(TURN_KEY, t)])));
         }
     }
-    let list = |c: &[(String, f64, f64)]| {
-        c.iter()
-            .map(|(s, t, g)| format!("{g:+.2} % at {t}° (`{s}`)"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let _ = writeln!(
-        md,
-        "- **Direction.** The IACA is shorter than the former IACA on the mean in {} of the {} \
-         Table 1 cells: {}.",
-        cells.iter().filter(|c| c.2 > 0.0).count(),
-        cells.len(),
-        list(&cells)
-    );
-    let near: Vec<(String, f64, f64)> = cells
+    let with_mean: Vec<(String, f64, f64)> = cells
         .iter()
-        .filter(|c| c.2 >= paper_gain / 2.0)
-        .cloned()
+        .filter_map(|(s, t, g)| g[0].map(|g| (s.clone(), *t, g)))
         .collect();
+    let list = |c: &[&(String, f64, f64)]| {
+        if c.is_empty() {
+            "no cell".to_owned()
+        } else {
+            c.iter()
+                .map(|(s, t, g)| format!("{t}° `{s}` ({g:+.2} %)"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    };
+    let shorter: Vec<&(String, f64, f64)> = with_mean.iter().filter(|c| c.2 > 0.0).collect();
     let _ = writeln!(
         md,
-        "- **Size.** The paper's {paper_gain:.2} % {}.",
-        if near.is_empty() {
-            "is not reached at any tested turn limit: at most half of it".to_owned()
-        } else {
-            format!(
-                "is reached or exceeded, or at least half reached, only at {}; at the shipped 45° the gain is {}",
-                list(&near),
-                cells
-                    .iter()
-                    .filter(|c| (c.1 - 45.0).abs() < 1e-9)
-                    .map(|(s, _, g)| format!("{g:+.2} % (`{s}`)"))
-                    .collect::<Vec<_>>()
-                    .join(" and ")
-            )
-        }
+        "- **What reproduces: the direction.** On the shipped layout the IACA's mean path is \
+         shorter than the former IACA's in {} of the {} Table 1 cells (turn limit × \
+         statistic): {}.",
+        shorter.len(),
+        with_mean.len(),
+        list(&with_mean.iter().collect::<Vec<_>>())
     );
-    // Absolute values: the cell closest to the paper's rows.
-    let mut closest: Option<(f64, String, f64, f64, f64)> = None;
-    for s in stats {
-        for &t in turns {
-            let f = &data.table1[s];
-            let m = |alg| f.result(&[(TURN_KEY, t)], alg).and_then(|r| r.mean_km);
-            if let (Some(a), Some(b)) = (m(FORMER), m(IACA)) {
-                let d = (a - PAPER_FORMER[0]).abs() + (b - PAPER_IACA[0]).abs();
-                if closest.as_ref().is_none_or(|c| d < c.0) {
-                    closest = Some((d, s.clone(), t, a, b));
-                }
-            }
-        }
-    }
-    if let Some((_, s, t, a, b)) = closest {
+    let above: Vec<_> = with_mean.iter().filter(|c| c.2 >= paper[0]).collect();
+    let half: Vec<_> = with_mean
+        .iter()
+        .filter(|c| c.2 < paper[0] && c.2 >= paper[0] / 2.0)
+        .collect();
+    let below: Vec<_> = with_mean.iter().filter(|c| c.2 < paper[0] / 2.0).collect();
+    let _ = writeln!(
+        md,
+        "- **The size depends on readings the paper leaves open.** The paper's {:.2} % on the \
+         mean is reached at {}; half of it or more at {}; less than half at {}.",
+        paper[0],
+        list(&above),
+        list(&half),
+        list(&below)
+    );
+    let closest = cells
+        .iter()
+        .filter_map(|(s, t, g)| {
+            let g = [g[0]?, g[1]?, g[2]?];
+            let d = (0..3).map(|i| (g[i] - paper[i]).abs()).fold(0.0, f64::max);
+            Some((d, s, t, g))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((d, s, t, g)) = closest {
         let _ = writeln!(
             md,
-            "- **Absolute lengths.** Closest to the paper's means (former IACA {:.2}, IACA \
-             {:.2} km) is {t}° with `{s}`: {a:.2} and {b:.2} km. The lengths depend on our \
-             threat layout, so they are not expected to match.",
-            PAPER_FORMER[0], PAPER_IACA[0]
+            "  {} the paper's three gains together (mean, max, min: {:.2}, {:.2}, {:.2} %): the \
+             closest cell, {t}° `{s}`, gives {:+.2}, {:+.2}, {:+.2} %, up to {d:.1} points off.",
+            if d <= 1.0 {
+                "One cell reproduces, within a point,"
+            } else {
+                "No cell reproduces"
+            },
+            paper[0],
+            paper[1],
+            paper[2],
+            g[0],
+            g[1],
+            g[2]
         );
     }
-    let aca: Vec<String> = turns
+    if let Some((_, _, g)) = with_mean
         .iter()
-        .map(|&t| {
-            let f = &data.table1[&stats[0]];
-            f.result(&[(TURN_KEY, t)], ACA).map_or_else(
-                || format!("not run at {t}°"),
-                |r| format!("{}/{} at {t}°", r.found, f.runs),
-            )
-        })
-        .collect();
-    let _ = writeln!(
-        md,
-        "- **Conventional ACA.** \"No feasible path\" holds only where it finds none: {} (`{}`).",
-        aca.join(", "),
-        stats[0]
-    );
-    let pher: Vec<String> = turns
-        .iter()
-        .filter_map(|&t| {
-            let a = find(traces, t, Variant::FormerIaca)?;
-            let b = find(traces, t, Variant::Iaca)?;
-            Some(format!(
-                "{t}°: {:.3} against {:.3}",
-                a.last_best_mean_tau, b.last_best_mean_tau
-            ))
-        })
-        .collect();
-    let _ = writeln!(
-        md,
-        "- **Mechanism.** Under the paper's parameters the former IACA's pheromone stays at \
-         τ_min almost everywhere (mean τ on its best path at the last iteration, former IACA \
-         against IACA, {}), because one deposit of ρ·Q/L on τ_min does not survive the next \
-         local update. Whatever separates the two variants therefore comes from the IACA's \
-         pheromone, and it can only matter where the feasible set leaves the ants a choice: \
-         with three forward neighbours (45°) there is little to choose.",
-        pher.join("; ")
-    );
+        .find(|c| c.0 == "best" && (c.1 - 45.0).abs() < 1e-9)
+    {
+        let _ = writeln!(
+            md,
+            "- **As shipped** (45°, `best`: the reading of the README's own Table 1) the gain \
+             is {g:+.2} %: the paper's claim {} there.",
+            if *g >= paper[0] / 2.0 {
+                "reproduces at least in part"
+            } else {
+                "does not reproduce"
+            }
+        );
+    }
+    // Why: the former IACA's pheromone, and its distance from a colony without pheromone.
+    let mut why = Vec::new();
+    for &t in turns {
+        let (Some(a), Some(b)) = (
+            find(traces, t, Variant::FormerIaca),
+            find(traces, t, Variant::Iaca),
+        ) else {
+            continue;
+        };
+        let late = |s: &TraceSummary| {
+            let v: Vec<f64> = s
+                .iteration_best
+                .iter()
+                .skip(9)
+                .map(|r| r[0])
+                .filter(|x| x.is_finite())
+                .collect();
+            v.iter().sum::<f64>() / v.len().max(1) as f64
+        };
+        why.push(format!(
+            "{t}°: mean τ on the best path {:.3} against {:.3}, {:.1} % of the iteration-best \
+             nodes at exactly one deposit on τ_min, iteration-best tour {:.1} against {:.1} km",
+            a.last_best_mean_tau,
+            b.last_best_mean_tau,
+            a.single_share * 100.0,
+            late(a),
+            late(b)
+        ));
+    }
+    if !why.is_empty() {
+        let _ = writeln!(
+            md,
+            "- **Why.** With the paper's Q, τ_min, ρ and ξ the former IACA's pheromone stays at \
+             τ_min: one deposit of ρ·Q/L on τ_min does not survive the next local update \
+             (section 3). Former IACA against IACA (the pheromone trace; last iteration, \
+             iteration-best tours averaged over iterations 10 to {}): {}.",
+            p.iterations,
+            why.join("; ")
+        );
+    }
+    if let Some(f) = data
+        .sensitivity
+        .get(&("colony.alpha".to_owned(), stats[0].clone()))
+    {
+        let mut parts = Vec::new();
+        for &t in turns {
+            let m = |a: f64| {
+                f.result(&[("colony.alpha", a), (TURN_KEY, t)], FORMER)
+                    .and_then(|r| r.mean_km)
+            };
+            if let (Some(off), Some(on)) = (m(0.0), m(2.5)) {
+                parts.push(format!(
+                    "{t}°: {on:.2} km with α = 2.5, {off:.2} km with α = 0"
+                ));
+            }
+        }
+        let zero = turns.iter().all(|&t| {
+            stats.iter().all(|s| {
+                data.sensitivity
+                    .get(&("colony.alpha".to_owned(), s.clone()))
+                    .and_then(|f| mean_gain(f, &[("colony.alpha", 0.0), (TURN_KEY, t)]))
+                    .is_some_and(|g| g.abs() < 1e-9)
+            })
+        });
+        if !parts.is_empty() {
+            let _ = writeln!(
+                md,
+                "  The former IACA is close to a colony without any pheromone (`{}`, mean \
+                 length; {}).{} Its best path is the best of {} heuristic walks, which at 45° is \
+                 about as short as the IACA's; the IACA's pheromone shows in its last iteration \
+                 (`last`) and where wider turns give the ants more to choose from.",
+                stats[0],
+                parts.join("; "),
+                if zero {
+                    " With α = 0 the two variants make the same choices, and the gain is exactly 0 at every turn limit, as it must be."
+                } else {
+                    ""
+                },
+                p.iterations * p.ants
+            );
+        }
+    }
     for key in sensitivity_params(data) {
         let mut parts = Vec::new();
         for s in stats {
@@ -1279,7 +1475,11 @@ fn verdict_section(
                     g.iter().copied().reduce(f64::min),
                     g.iter().copied().reduce(f64::max),
                 ) {
-                    parts.push(format!("{lo:+.1} to {hi:+.1} % at {t}° (`{s}`)"));
+                    parts.push(format!(
+                        "{} to {} % at {t}° (`{s}`)",
+                        signed1(lo),
+                        signed1(hi)
+                    ));
                 }
             }
         }
@@ -1309,27 +1509,64 @@ fn verdict_section(
                     g.iter().copied().reduce(f64::min),
                     g.iter().copied().reduce(f64::max),
                 ) {
-                    parts.push(format!("{lo:+.1} to {hi:+.1} % at {t}° (`{s}`)"));
+                    let mean = g.iter().sum::<f64>() / g.len() as f64;
+                    parts.push(format!(
+                        "{} to {} % (mean {} %) at {t}° (`{s}`)",
+                        signed1(lo),
+                        signed1(hi),
+                        signed1(mean)
+                    ));
                 }
             }
         }
         let _ = writeln!(
             md,
-            "- **Layouts.** Over {} random layouts the gain ranges {}.",
+            "- **Layouts.** Over {} random layouts the gain on the mean ranges {}. The shipped \
+             layout is one draw among many, and the paper's is unknown.",
             names.len(),
             parts.join(", ")
         );
     }
+    let f = &data.table1[&stats[0]];
+    let aca: Vec<String> = turns
+        .iter()
+        .map(|&t| {
+            f.result(&[(TURN_KEY, t)], ACA).map_or_else(
+                || format!("not run at {t}°"),
+                |r| format!("{} of {} runs at {t}°", r.found, f.runs),
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "- **The conventional ACA** finds a path in {} (`{}`): the paper's \"no feasible \
+         path\" fits only where that count is 0 or near it.",
+        aca.join(", "),
+        stats[0]
+    );
     md.push('\n');
 }
 
-fn open_section(md: &mut String) {
+fn open_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64]) {
+    let g: Vec<(f64, f64)> = turns
+        .iter()
+        .filter_map(|&t| Some((t, mean_gain(&data.table1[&stats[0]], &[(TURN_KEY, t)])?)))
+        .collect();
+    let lo = g.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+    let hi = g.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let turn_effect = match (lo, hi) {
+        (Some(lo), Some(hi)) => format!(
+            "The turn limit alone moves the gain (`{}`) from {:+.2} % at {}° to {:+.2} % at {}° \
+             (section 1).",
+            stats[0], lo.1, lo.0, hi.1, hi.0
+        ),
+        _ => String::new(),
+    };
     let _ = writeln!(
         md,
         "## 7. What the paper leaves open\n\n\
          - **The constraint values of its reference [16]**: the turn, climb and dive limits \
-         and the range. The turn limit alone moves the gain from almost nothing to more than \
-         the paper's value (section 1); we know of no value for it in the paper.\n\
+         and the range, none of which the paper states. {turn_effect}\n\
          - **The threat coordinates**: 8 peaks and 8 wind-shear areas are named but not \
          placed; lengths and gains change with the layout (section 5).\n\
          - **The unit of L** in Q/L (km, grid steps or metres): it scales every deposit, and \
@@ -1418,7 +1655,8 @@ mod tests {
             "{md}"
         );
         // The sensitivity table: w = 0.5 gives (150 − 142.5)/150 = 5.00 %.
-        assert!(md.contains("| 0.5 | 150.00 / 142.50, +5.00 % |"), "{md}");
+        assert!(md.contains("| 0.5 | +5.00 % | +5.00 % |"), "{md}");
+        assert!(md.contains("| 0.1 | +1.00 % | +1.00 % |"), "{md}");
         assert!(md.contains("The sweeps took 12 s"), "{md}");
         assert!(md.contains("other.json"), "the unused file is named: {md}");
         // Figures: the stated size, non-empty PNGs.
