@@ -434,8 +434,9 @@ fn aca_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f64
         "## 2. The conventional ACA\n\n\
          The paper reports that the conventional ACA (uniform pheromone, η = 1/d_ij, no goal \
          pheromone) finds no feasible path. On an 8-neighbour grid the turn limit decides how \
-         many neighbours an ant may take: below 90° only the three forward ones (a heading \
-         change of 0° or ±45°), from 90° five, from 135° seven. Runs that found a path:\n"
+         many neighbours an ant may take: from 45° up to 90° only the three forward ones (a \
+         heading change of 0° or ±45°), from 90° five, from 135° seven (the conventional ACA \
+         has the same feasibility test as the others). Runs that found a path:\n"
     );
     let _ = write!(md, "| turn limit |");
     for s in stats {
