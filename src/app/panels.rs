@@ -1,15 +1,18 @@
 //! Panels: menu bar, run controls and parameter sliders (left), plots (right),
-//! timeline and status line (bottom). They read the app and push commands.
+//! timeline and status line (bottom). They read the app (`&IacaApp`) and push
+//! commands into a `&mut CommandSink`; a widget that needs a `&mut` value gets a local
+//! copy, and a change becomes a command.
 
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
-use iaca::params::FLOAT_RANGES;
+use iaca::keys::{Key, Scale, Section};
 use iaca::{ColonyParams, ParamChange};
 
 use super::edit::{Edit, Selection};
 use super::interact;
 use super::{
-    AlgorithmChoice, AppCommand, BUNDLED, IacaApp, Message, MessageKind, Tool, Topic, ViewMode,
+    AlgorithmChoice, AppCommand, BUNDLED, CommandSink, IacaApp, Message, MessageKind, Pheromone,
+    Shown, Speed, Tool, Topic, ViewMode,
 };
 
 /// Colours shared by the panels and the top view.
@@ -54,13 +57,13 @@ fn value_width(ui: &Ui, text: &str) -> f32 {
     button_width(ui, text, &ui.style().drag_value_text_style).max(ui.spacing().interact_size.x)
 }
 
-fn heading(ui: &mut Ui, text: &str) {
+fn heading_ui(ui: &mut Ui, text: &str) {
     ui.add_space(4.0);
     ui.label(RichText::new(text).strong().color(palette::ACCENT));
 }
 
 /// The menu bar: File (open, bundled scenarios, recent), View.
-pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
+pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::top("menu").show(ui, |ui| {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
@@ -69,7 +72,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                         .add(egui::Button::new(label).shortcut_text(shortcut))
                         .clicked()
                     {
-                        app.commands.push(cmd);
+                        sink.push(cmd);
                         ui.close();
                     }
                 };
@@ -90,11 +93,23 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                     "",
                     AppCommand::Record(super::record::RecordCommand::ExportWindow),
                 );
+                item(
+                    ui,
+                    "Export path…",
+                    "",
+                    AppCommand::Export(super::export::ExportCommand::Dialog),
+                );
+                item(
+                    ui,
+                    "Scenario properties…",
+                    "",
+                    AppCommand::Export(super::export::ExportCommand::Properties),
+                );
                 ui.separator();
                 ui.menu_button("Bundled scenarios", |ui| {
                     for (name, _) in BUNDLED {
                         if ui.button(name).clicked() {
-                            app.commands.push(AppCommand::OpenBundled(name));
+                            sink.push(AppCommand::OpenBundled(name));
                             ui.close();
                         }
                     }
@@ -103,7 +118,7 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                     ui.menu_button("Recent", |ui| {
                         for p in app.state.recent_files.clone() {
                             if ui.button(p.display().to_string()).clicked() {
-                                app.commands.push(AppCommand::Open(p));
+                                sink.push(AppCommand::Open(p));
                                 ui.close();
                             }
                         }
@@ -111,25 +126,25 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 });
                 ui.separator();
                 if ui.button("Quit").clicked() {
-                    app.commands.push(AppCommand::Quit);
+                    sink.push(AppCommand::Quit);
                     ui.close();
                 }
             });
             ui.menu_button("Edit", |ui| {
-                let undo = egui::Button::new(format!("Undo ({})", app.undo.undo_len()))
+                let undo = egui::Button::new(format!("Undo ({})", app.edit.undo.undo_len()))
                     .shortcut_text("Ctrl+Z");
-                if ui.add_enabled(app.undo.undo_len() > 0, undo).clicked() {
-                    app.commands.push(AppCommand::Undo);
+                if ui.add_enabled(app.edit.undo.undo_len() > 0, undo).clicked() {
+                    sink.push(AppCommand::Undo);
                     ui.close();
                 }
-                let redo = egui::Button::new(format!("Redo ({})", app.undo.redo_len()))
+                let redo = egui::Button::new(format!("Redo ({})", app.edit.undo.redo_len()))
                     .shortcut_text("Ctrl+Shift+Z");
-                if ui.add_enabled(app.undo.redo_len() > 0, redo).clicked() {
-                    app.commands.push(AppCommand::Redo);
+                if ui.add_enabled(app.edit.undo.redo_len() > 0, redo).clicked() {
+                    sink.push(AppCommand::Redo);
                     ui.close();
                 }
                 let deletable = matches!(
-                    app.selection,
+                    app.edit.selection,
                     Some(Selection::Peak(_) | Selection::WindShear(_))
                 );
                 if ui
@@ -138,24 +153,33 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                         egui::Button::new("Delete selection").shortcut_text("Del"),
                     )
                     .clicked()
-                    && let Some(sel) = app.selection
+                    && let Some(sel) = app.edit.selection
                 {
-                    app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+                    sink.push(AppCommand::Edit(Edit::Delete(sel)));
                     ui.close();
                 }
             });
             ui.menu_button("View", |ui| {
-                ui.radio_value(&mut app.state.view_mode, ViewMode::ThreeD, "3D view");
-                ui.radio_value(&mut app.state.view_mode, ViewMode::Top, "Top view");
-                ui.radio_value(&mut app.state.view_mode, ViewMode::Split, "3D + top view");
+                let mut mode = app.state.view_mode;
+                ui.radio_value(&mut mode, ViewMode::ThreeD, "3D view");
+                ui.radio_value(&mut mode, ViewMode::Top, "Top view");
+                ui.radio_value(&mut mode, ViewMode::Split, "3D + top view");
+                if mode != app.state.view_mode {
+                    sink.push(AppCommand::SetViewMode(mode));
+                }
                 ui.separator();
-                ui.checkbox(&mut app.state.show_plots, "Plots panel");
+                let mut plots = app.state.show_plots;
+                if ui.checkbox(&mut plots, "Plots panel").changed() {
+                    sink.push(AppCommand::SetPlotsPanel(Shown::from_open(plots)));
+                }
                 ui.separator();
                 if ui.button("Presentation mode (F11)").clicked() {
-                    app.commands.push(AppCommand::Presentation(true));
+                    sink.push(AppCommand::Presentation(true));
                     ui.close();
                 }
             });
+            ui.separator();
+            super::experiments::workspace_switch_ui(app, sink, ui);
             ui.separator();
             let dirty = if app.doc.dirty() { " •" } else { "" };
             ui.label(RichText::new(format!("{}{dirty}", app.doc.scenario.name)).strong());
@@ -163,12 +187,16 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
                 ui.label(RichText::new(p.display().to_string()).weak());
             }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let mut shown = app.state.view_mode;
                 for (mode, label) in [
                     (ViewMode::Top, "Top"),
                     (ViewMode::Split, "Split"),
                     (ViewMode::ThreeD, "3D"),
                 ] {
-                    ui.selectable_value(&mut app.state.view_mode, mode, label);
+                    ui.selectable_value(&mut shown, mode, label);
+                }
+                if shown != app.state.view_mode {
+                    sink.push(AppCommand::SetViewMode(shown));
                 }
             });
         });
@@ -176,28 +204,30 @@ pub fn menu_bar(app: &mut IacaApp, ui: &mut Ui) {
 }
 
 /// Left panel: run controls, parameters, layers.
-pub fn controls(app: &mut IacaApp, ui: &mut Ui) {
+pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::left("controls")
         .exact_size(372.0)
         .resizable(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                scenario_ui(app, ui);
+                scenario_ui(app, sink, ui);
                 ui.separator();
-                run_controls(app, ui);
+                run_controls_ui(app, sink, ui);
                 ui.separator();
-                params_ui(app, ui);
+                super::rival::compare_ui(app, sink, ui);
                 ui.separator();
-                layers_ui(app, ui);
+                params_ui(app, sink, ui);
                 ui.separator();
-                help_ui(app, ui);
+                layers_ui(app, sink, ui);
+                ui.separator();
+                help_ui(app, sink, ui);
             });
         });
 }
 
-fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
-    heading(ui, "Colony");
-    let total = app.engine_params.iterations;
+fn run_controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    heading_ui(ui, "Colony");
+    let total = app.engine_params().iterations;
     let done = app.iterations_done();
     ui.label(
         RichText::new(format!("Iteration {done} / {total}"))
@@ -206,44 +236,44 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
     );
     ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
     ui.horizontal(|ui| {
-        if app.playing {
+        if app.run.playing {
             if ui.button("Pause").on_hover_text("Pause (Space)").clicked() {
-                app.commands.push(AppCommand::Pause);
+                sink.push(AppCommand::Pause);
             }
         } else if ui
             .button("Play")
-            .on_hover_text(if app.finished {
+            .on_hover_text(if app.run.finished {
                 "The run has finished: start a new run and play it (Space)"
             } else {
                 "Run the colony iteration by iteration (Space)"
             })
             .clicked()
         {
-            app.commands.push(AppCommand::Play);
+            sink.push(AppCommand::Play);
         }
         if ui
-            .add_enabled(!app.finished, egui::Button::new("Step"))
+            .add_enabled(!app.run.finished, egui::Button::new("Step"))
             .on_hover_text("One iteration")
             .clicked()
         {
-            app.commands.push(AppCommand::Step);
+            sink.push(AppCommand::Step);
         }
         if ui
-            .add_enabled(!app.finished, egui::Button::new("Run to end"))
+            .add_enabled(!app.run.finished, egui::Button::new("Run to end"))
             .clicked()
         {
-            app.commands.push(AppCommand::RunToEnd);
+            sink.push(AppCommand::RunToEnd);
         }
         if ui
             .button("Reset")
             .on_hover_text("Start a new run (same seed)")
             .clicked()
         {
-            app.commands.push(AppCommand::Reset);
+            sink.push(AppCommand::Reset);
         }
     });
     if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
-        app.commands.push(if app.playing {
+        sink.push(if app.run.playing {
             AppCommand::Pause
         } else {
             AppCommand::Play
@@ -255,17 +285,22 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
         .show(ui, |ui| {
             let label = ui.label("Speed");
             ui.horizontal(|ui| {
+                let (mut ips, mut max) = (app.state.speed_ips, app.state.max_speed);
                 let r = ui
                     .add_enabled(
-                        !app.state.max_speed,
-                        egui::Slider::new(&mut app.state.speed_ips, 0.5..=30.0)
+                        !max,
+                        egui::Slider::new(&mut ips, 0.5..=30.0)
                             .logarithmic(true)
                             .suffix(" it/s"),
                     )
                     .labelled_by(label.id);
-                let m = ui.checkbox(&mut app.state.max_speed, "max");
+                let m = ui.checkbox(&mut max, "max");
                 if r.changed() || m.changed() {
-                    app.commands.push(AppCommand::SetSpeed);
+                    sink.push(AppCommand::SetSpeed(if max {
+                        Speed::Max { kept_ips: ips }
+                    } else {
+                        Speed::IterationsPerSecond(ips)
+                    }));
                 }
             });
             ui.end_row();
@@ -280,7 +315,7 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
                 });
             let _ = combo.response.labelled_by(label.id);
             if alg != app.state.algorithm {
-                app.commands.push(AppCommand::SetAlgorithm(alg));
+                sink.push(AppCommand::SetAlgorithm(alg));
             }
             ui.end_row();
             let label = ui.label("Seed");
@@ -291,168 +326,137 @@ fn run_controls(app: &mut IacaApp, ui: &mut Ui) {
             if r.on_hover_text("Changing the seed restarts the run")
                 .changed()
             {
-                app.commands.push(AppCommand::SetSeed(seed));
+                sink.push(AppCommand::SetSeed(seed));
             }
             ui.end_row();
         });
 }
 
-/// Slider ranges in the UI (wide enough to explore; inside the validated ranges).
-fn slider_range(key: &str) -> std::ops::RangeInclusive<f64> {
-    match key {
-        "alpha" => 0.0..=5.0,
-        "beta" => 0.0..=10.0,
-        "rho" | "xi" | "w" => 0.01..=0.99,
-        "q0" => 0.0..=1.0,
-        "q" => 1.0..=500.0,
-        "tau_min" => 0.01..=5.0,
-        "tau_max" => 0.5..=50.0,
-        "tau0" | "tau_goal" => 0.01..=50.0,
-        _ => 0.0..=1.0,
-    }
-}
-
-fn label_of(key: &str) -> &'static str {
-    match key {
-        "alpha" => "α  pheromone weight",
-        "beta" => "β  heuristic weight",
-        "rho" => "ρ  evaporation",
-        "xi" => "ξ  local decay",
-        "q0" => "q0  exploitation",
-        "q" => "Q  strength",
-        "w" => "w  leg weight",
-        "tau_min" => "τmin",
-        "tau_max" => "τmax",
-        "tau0" => "τ0  initial",
-        "tau_goal" => "τ goal",
-        _ => "?",
-    }
-}
-
-fn set_float(p: &mut ColonyParams, key: &str, v: f64) {
-    match key {
-        "alpha" => p.alpha = v,
-        "beta" => p.beta = v,
-        "rho" => p.rho = v,
-        "xi" => p.xi = v,
-        "q0" => p.q0 = v,
-        "q" => p.q = v,
-        "w" => p.w = v,
-        "tau_min" => p.tau_min = v,
-        "tau_max" => p.tau_max = v,
-        "tau0" => p.tau0 = v,
-        "tau_goal" => p.tau_goal = v,
-        _ => {}
-    }
-}
-
 /// Why the chosen algorithm ignores parameter `key`, if it does.
-fn ignored_by(alg: AlgorithmChoice, key: &str) -> Option<&'static str> {
+fn ignored_by(alg: AlgorithmChoice, key: Key) -> Option<&'static str> {
     match (alg, key) {
-        (AlgorithmChoice::Aca, "q0") => Some(
+        (AlgorithmChoice::Aca, Key::Q0) => Some(
             "Conventional ACA ignores q0: every ant draws its next node in proportion to τ^α·η^β",
         ),
-        (AlgorithmChoice::Aca, "xi") => {
+        (AlgorithmChoice::Aca, Key::Xi) => {
             Some("Conventional ACA ignores ξ: it has no local pheromone update")
         }
         _ => None,
     }
 }
 
-/// One parameter row: label, slider, the paper's value (our default where the paper
-/// gives none) and a reset button; disabled when `ignored` says why the algorithm ignores it.
-/// Text typed in the value box that is not a number goes to `invalid`, naming the parameter.
-fn param_row(
-    ui: &mut Ui,
-    p: &mut ColonyParams,
-    key: &str,
-    ignored: Option<&str>,
-    invalid: &mut Option<String>,
-) -> bool {
-    let paper = ColonyParams::paper_defaults()
-        .float(key)
-        .unwrap_or_default();
-    let mut v = p.float(key).unwrap_or_default();
-    let mut changed = false;
-    let label = ui.label(label_of(key));
+/// What a parameter row shows after a change: nothing new, a new value, or a refusal.
+enum RowChange {
+    Unchanged,
+    Changed,
+    Refused(String),
+}
+
+/// One parameter row of the typed table [`Key`]: label, slider (the key's slider range
+/// and scale, whole numbers for integer keys), the paper's value (our default where the
+/// paper gives none) and a reset button; disabled when `ignored` says why the algorithm
+/// ignores it. Text typed in the value box that is not a number, or a number outside the
+/// key's allowed range, is refused with a message naming the parameter.
+fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&str>) -> RowChange {
+    let reference = key.paper_value().unwrap_or(key.default_value());
+    let shown = |v: f64| format!("{v}");
+    let Some(mut v) = key.get_colony(p) else {
+        return RowChange::Unchanged;
+    };
+    let mut change = RowChange::Unchanged;
+    let label = ui.label(key.label());
     // The paper gives no τ0 and no τ goal: those are our defaults.
-    let ours = matches!(key, "tau0" | "tau_goal");
-    let reset_text = if ours {
-        format!("default {paper}")
-    } else {
-        format!("paper {paper}")
+    let reset_text = match key.paper_value() {
+        Some(_) => format!("paper {}", shown(reference)),
+        None => format!("default {}", shown(reference)),
     };
     ui.horizontal(|ui| {
-        let log = matches!(key, "q" | "tau_max" | "tau0" | "tau_goal");
         // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
         let gap = ui.spacing().item_spacing.x;
-        let widest = format!("{:.3}", slider_range(key).end().max(v.abs()));
+        let widest = format!("{:.3}", key.slider_range().end().max(v.abs()));
         let room = value_width(ui, &widest)
             + button_width(ui, &reset_text, &egui::TextStyle::Small)
             + 2.0 * gap
             + 2.0;
         ui.spacing_mut().slider_width = (ui.available_width() - room).clamp(40.0, 108.0);
         let bad = std::cell::RefCell::new(None::<String>);
+        let mut slider = egui::Slider::new(&mut v, key.slider_range())
+            .logarithmic(key.scale() == Scale::Log)
+            .max_decimals(3)
+            .custom_parser(|t| {
+                let n = parse_number(t);
+                if n.is_none() {
+                    *bad.borrow_mut() = Some(t.trim().to_owned());
+                }
+                n
+            });
+        if key.is_integer() {
+            slider = slider.integer();
+        }
         let r = ui
-            .add_enabled(
-                ignored.is_none(),
-                egui::Slider::new(&mut v, slider_range(key))
-                    .logarithmic(log)
-                    .max_decimals(3)
-                    .custom_parser(|t| {
-                        let n = parse_number(t);
-                        if n.is_none() {
-                            *bad.borrow_mut() = Some(t.trim().to_owned());
-                        }
-                        n
-                    }),
-            )
+            .add_enabled(ignored.is_none(), slider)
             .labelled_by(label.id);
         // As in the inspector: a half-typed number is fine until the box is left.
         if let Some(t) = bad.into_inner()
             && !r.has_focus()
         {
-            *invalid = Some(format!("{}: \"{t}\" is not a number", label_of(key)));
+            change = RowChange::Refused(format!("{}: \"{t}\" is not a number", key.label()));
         }
-        changed |= r.changed();
+        if r.changed() {
+            change = RowChange::Changed;
+        }
         if let Some(why) = ignored {
             r.on_disabled_hover_text(why);
         }
-        let differs = (v - paper).abs() > 1e-12;
+        let differs = (v - reference).abs() > 1e-12;
         let reset = ui
             .add_enabled(
                 differs && ignored.is_none(),
                 egui::Button::new(RichText::new(&reset_text).small()),
             )
-            .on_hover_text(if ours {
-                format!("Reset to our default {paper} (the paper gives no value)")
-            } else {
-                format!("Reset to the paper's value {paper}")
+            .on_hover_text(match key.paper_value() {
+                Some(_) => format!("Reset to the paper's value {}", shown(reference)),
+                None => format!(
+                    "Reset to our default {} (the paper gives no value)",
+                    shown(reference)
+                ),
             });
         if reset.clicked() {
-            v = paper;
-            changed = true;
+            v = reference;
+            change = RowChange::Changed;
         }
     });
     ui.end_row();
-    if changed {
-        set_float(p, key, v);
+    if matches!(change, RowChange::Changed)
+        && let Err(e) = key.set_colony(p, v)
+    {
+        change = RowChange::Refused(e.to_string());
     }
-    changed
+    change
 }
 
-fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
-    heading(ui, "Parameters");
+fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    heading_ui(ui, "Parameters");
     let alg = app.state.algorithm;
-    let mut invalid = None;
+    let mut refused = None;
     let mut p = app.doc.scenario.colony.clone();
     let mut changed = false;
+    let mut row = |ui: &mut Ui, p: &mut ColonyParams, key: Key| match param_row_ui(
+        ui,
+        p,
+        key,
+        ignored_by(alg, key),
+    ) {
+        RowChange::Unchanged => {}
+        RowChange::Changed => changed = true,
+        RowChange::Refused(why) => refused = Some(why),
+    };
     egui::Grid::new("params")
         .num_columns(2)
         .spacing([8.0, 4.0])
         .show(ui, |ui| {
-            for key in ["alpha", "beta", "rho", "xi", "q0"] {
-                changed |= param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+            for key in Key::COLONY_SLIDERS {
+                row(ui, &mut p, key);
             }
         });
     egui::CollapsingHeader::new("More parameters")
@@ -462,45 +466,31 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
                 .num_columns(2)
                 .spacing([8.0, 4.0])
                 .show(ui, |ui| {
-                    let label = ui.label("Ants N");
-                    changed |= ui
-                        .add(egui::Slider::new(&mut p.ants, 1..=200))
-                        .labelled_by(label.id)
-                        .changed();
-                    ui.end_row();
-                    let label = ui.label("Iterations");
-                    changed |= ui
-                        .add(egui::Slider::new(&mut p.iterations, 1..=1000).logarithmic(true))
-                        .labelled_by(label.id)
-                        .changed();
-                    ui.end_row();
-                    for (key, _) in FLOAT_RANGES {
-                        if !["alpha", "beta", "rho", "xi", "q0"].contains(&key) {
-                            changed |=
-                                param_row(ui, &mut p, key, ignored_by(alg, key), &mut invalid);
+                    for key in Key::in_section(Section::Colony) {
+                        if !Key::COLONY_SLIDERS.contains(&key) {
+                            row(ui, &mut p, key);
                         }
                     }
                 });
         });
-    if let Some(m) = invalid {
-        app.commands
-            .push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
+    if let Some(m) = refused {
+        sink.push(AppCommand::Tell(Message::new(MessageKind::Error, m)));
     }
     if changed {
         match p.validate() {
-            Ok(()) => app.commands.push(AppCommand::SetParams(Box::new(p))),
-            Err(e) => app.commands.push(AppCommand::Tell(Message::new(
+            Ok(()) => sink.push(AppCommand::SetParams(Box::new(p))),
+            Err(e) => sink.push(AppCommand::Tell(Message::new(
                 MessageKind::Error,
                 e.0.to_string(),
             ))),
         }
     }
-    match app.last_change {
+    match app.run.last_change {
         ParamChange::NeedsRestart => {
             ui.horizontal(|ui| {
                 ui.colored_label(palette::MEAN, "τ0 / τ goal apply from the next reset.");
                 if ui.small_button("Reset now").clicked() {
-                    app.commands.push(AppCommand::Reset);
+                    sink.push(AppCommand::Reset);
                 }
             });
         }
@@ -515,9 +505,10 @@ fn params_ui(app: &mut IacaApp, ui: &mut Ui) {
     }
 }
 
-fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
-    heading(ui, "View");
-    let l = &mut app.state.layers;
+fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    heading_ui(ui, "View");
+    let mut layers = app.state.layers;
+    let l = &mut layers;
     egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
         ui.checkbox(&mut l.heatmap, "Pheromone heatmap");
         ui.checkbox(&mut l.tours, "Ant tours");
@@ -531,17 +522,30 @@ fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
         ui.checkbox(&mut l.animate_ants, "Animate ants");
         ui.end_row();
     });
+    ui.checkbox(&mut l.ghost, "Ghost of the previous run")
+        .on_hover_text(
+            "After a parameter, algorithm or seed change, the previous best path stays, faint",
+        );
+    if layers != app.state.layers {
+        sink.push(AppCommand::SetLayers(layers));
+    }
     ui.horizontal(|ui| {
         let label = ui.label("Vertical exaggeration");
-        ui.add(egui::Slider::new(&mut app.state.exaggeration, 1.0..=20.0).suffix("×"))
-            .labelled_by(label.id);
+        let mut x = app.state.exaggeration;
+        if ui
+            .add(egui::Slider::new(&mut x, 1.0..=20.0).suffix("×"))
+            .labelled_by(label.id)
+            .changed()
+        {
+            sink.push(AppCommand::SetExaggeration(x));
+        }
     });
     ui.horizontal(|ui| {
         if ui.button("Top-down").clicked() {
-            app.commands.push(AppCommand::CameraTopDown);
+            sink.push(AppCommand::CameraTopDown);
         }
         if ui.button("Reset view").clicked() {
-            app.commands.push(AppCommand::CameraReset);
+            sink.push(AppCommand::CameraReset);
         }
     });
     ui.label(
@@ -552,17 +556,17 @@ fn layers_ui(app: &mut IacaApp, ui: &mut Ui) {
 }
 
 /// Bottom bar: timeline slider and status line.
-pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
+pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::bottom("status").show(ui, |ui| {
         ui.add_space(4.0);
         ui.horizontal(|ui| {
             let label = ui.label("Timeline");
-            let last = app.history.len().saturating_sub(1);
-            let mut k = app.shown.unwrap_or(last);
+            let last = app.run.history.len().saturating_sub(1);
+            let mut k = app.run.shown.unwrap_or(last);
             // The slider takes what is left once its value and "Latest" have their room.
             let gap = ui.spacing().item_spacing.x;
             let value = value_width(ui, &format!("iteration {}", last.max(1)));
-            let latest = if app.shown.is_some() {
+            let latest = if app.run.shown.is_some() {
                 button_width(ui, "Latest", &egui::TextStyle::Button) + gap
             } else {
                 0.0
@@ -576,21 +580,20 @@ pub fn bottom_bar(app: &mut IacaApp, ui: &mut Ui) {
                 )
                 .labelled_by(label.id);
             if r.changed() {
-                app.commands
-                    .push(AppCommand::ShowIteration((k < last).then_some(k)));
+                sink.push(AppCommand::ShowIteration((k < last).then_some(k)));
             }
-            if app.shown.is_some() && ui.button("Latest").clicked() {
-                app.commands.push(AppCommand::ShowIteration(None));
+            if app.run.shown.is_some() && ui.button("Latest").clicked() {
+                sink.push(AppCommand::ShowIteration(None));
             }
         });
-        ui.horizontal(|ui| status_line(app, ui));
+        ui.horizontal(|ui| status_line_ui(app, ui));
         ui.add_space(2.0);
     });
 }
 
 /// The status line: one line; the message is cut with an ellipsis when it does not fit.
-fn status_line(app: &IacaApp, ui: &mut Ui) {
-    if app.playing {
+fn status_line_ui(app: &IacaApp, ui: &mut Ui) {
+    if app.run.playing {
         // Time between frames while animating: the frame rate the user sees.
         let dt = ui.input(|i| i.stable_dt);
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -603,15 +606,15 @@ fn status_line(app: &IacaApp, ui: &mut Ui) {
                 .weak(),
             );
             ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
-                status_parts(app, ui)
+                status_parts_ui(app, ui)
             });
         });
     } else {
-        status_parts(app, ui);
+        status_parts_ui(app, ui);
     }
 }
 
-fn status_parts(app: &IacaApp, ui: &mut Ui) {
+fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
     let message = |ui: &mut Ui| {
         if let Some(m) = &app.message {
             ui.add(egui::Label::new(RichText::new(&m.text).color(m.kind.color())).truncate())
@@ -630,7 +633,14 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
     if app.doc.optimum_computing() {
         ui.add(egui::Spinner::new().size(12.0));
     }
+    // Side by side: both results, kept short (no per-iteration figures).
+    let compare = super::rival::status_parts(app, snap);
+    let solo = compare.is_none();
+    if let Some(c) = compare {
+        parts = c;
+    }
     match (&snap.best, app.doc.optimum_km()) {
+        _ if !solo => {}
         (best, _) if app.doc.optimum_computing() => {
             parts.push(match best {
                 Some(b) => RichText::new(format!("Best {:.2} km", b.length_km))
@@ -667,7 +677,7 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
             RichText::new("No feasible path exists (exact search)").color(Color32::LIGHT_RED),
         ),
     }
-    if let Some(r) = &snap.report {
+    if solo && let Some(r) = &snap.report {
         let ants = r.succeeded + r.dead_ants;
         parts.push(RichText::new(format!(
             "{}/{} ants reached the goal",
@@ -679,29 +689,31 @@ fn status_parts(app: &IacaApp, ui: &mut Ui) {
         )));
     }
     let runs: u32 = app
+        .run
         .history
         .iter()
         .filter_map(|s| s.report.as_ref())
         .map(|r| r.succeeded)
         .sum();
     let all: u32 = app
+        .run
         .history
         .iter()
         .filter_map(|s| s.report.as_ref())
         .map(|r| r.succeeded + r.dead_ants)
         .sum();
-    if all > 0 {
+    if solo && all > 0 {
         parts.push(RichText::new(format!(
             "success rate {:.0} %",
             f64::from(runs) / f64::from(all) * 100.0
         )));
     }
-    if app.shown.is_some() {
+    if app.run.shown.is_some() {
         parts.push(
             RichText::new(format!("viewing iteration {}", snap.iteration)).color(palette::MEAN),
         );
     }
-    if app.finished && !app.playing && app.shown.is_none() {
+    if app.run.finished && !app.run.playing && app.run.shown.is_none() {
         parts.push(
             RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
         );
@@ -749,7 +761,7 @@ fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
 }
 
 /// A plot's legend, drawn above it so that it never covers the data.
-fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
+fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         for (name, color) in entries {
@@ -763,7 +775,7 @@ fn legend_row(ui: &mut Ui, entries: &[(&str, Color32)]) {
 }
 
 /// What an empty plot shows instead of meaningless axes.
-fn placeholder(ui: &mut Ui, height: f32, text: &str) {
+fn placeholder_ui(ui: &mut Ui, height: f32, text: &str) {
     let (rect, _) = ui.allocate_exact_size(
         egui::vec2(ui.available_width(), height),
         egui::Sense::hover(),
@@ -797,29 +809,37 @@ fn hover_label<'a>(
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.
-pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
+/// Returns where the tour-length plot was drawn and its transform, when it was.
+pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::PlotTransform)> {
+    let mut lengths_rect = None;
     egui::Panel::right("plots")
         .default_size(380.0)
         .show(ui, |ui| {
             let h = ((ui.available_height() - 150.0) / 3.0).max(110.0);
             let reports: Vec<_> = app
+                .run
                 .history
                 .iter()
                 .filter_map(|s| s.report.clone())
                 .collect();
             let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
-            let total = f64::from(app.engine_params.iterations.max(1));
-            heading(ui, "Tour length per iteration");
-            let mut entries = vec![
-                ("best so far", palette::BEST),
-                ("mean of iteration", palette::MEAN),
-            ];
+            let total = f64::from(app.engine_params().iterations.max(1));
+            heading_ui(ui, "Tour length per iteration");
+            // Side by side: both colonies' best so far (the mean, near the rival's
+            // colour, is left out).
+            let curves = super::rival::length_curves(app);
+            let solo = curves.len() == 1;
+            let mut entries: Vec<(&str, Color32)> =
+                curves.iter().map(|(n, c, _)| (n.as_str(), *c)).collect();
+            if solo {
+                entries.push(("mean of iteration", palette::MEAN));
+            }
             if app.doc.optimum_km().is_some() {
                 entries.push(("exact optimum", palette::OPTIMUM));
             }
-            legend_row(ui, &entries);
+            legend_row_ui(ui, &entries);
             if reports.is_empty() {
-                placeholder(ui, h, "No iterations yet");
+                placeholder_ui(ui, h, "No iterations yet");
             } else {
                 let mut plot = Plot::new("lengths")
                     .height(h)
@@ -835,37 +855,38 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     plot = plot.include_y(o);
                 }
                 let shown_plot = plot.show(ui, |p| {
-                    let best: Vec<[f64; 2]> = reports
-                        .iter()
-                        .filter_map(|r| r.best_km.map(|b| [f64::from(r.iteration), b]))
-                        .collect();
                     let mean: Vec<[f64; 2]> = reports
                         .iter()
                         .filter_map(|r| r.mean_km.map(|m| [f64::from(r.iteration), m]))
                         .collect();
-                    p.line(
-                        Line::new("mean of iteration", PlotPoints::from(mean)).color(palette::MEAN),
-                    );
-                    p.line(
-                        Line::new("best so far", PlotPoints::from(best))
-                            .color(palette::BEST)
-                            .width(2.5),
-                    );
+                    if solo {
+                        p.line(
+                            Line::new("mean of iteration", PlotPoints::from(mean))
+                                .color(palette::MEAN),
+                        );
+                    }
+                    for (name, color, points) in curves.iter().rev() {
+                        p.line(
+                            Line::new(name.as_str(), PlotPoints::from(points.clone()))
+                                .color(*color)
+                                .width(2.5),
+                        );
+                    }
                     if let Some(o) = app.doc.optimum_km() {
                         p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
                     }
-                    if app.shown.is_some() {
+                    if app.run.shown.is_some() {
                         p.vline(
                             egui_plot::VLine::new("shown iteration", f64::from(shown))
                                 .color(Color32::from_white_alpha(60)),
                         );
                     }
                 });
-                app.lengths_plot_rect = Some(shown_plot.response.rect);
+                lengths_rect = Some((shown_plot.response.rect, shown_plot.transform));
             }
-            heading(ui, "Ants reaching the goal");
+            heading_ui(ui, "Ants reaching the goal");
             if reports.is_empty() {
-                placeholder(ui, h * 0.8, "No iterations yet");
+                placeholder_ui(ui, h * 0.8, "No iterations yet");
             } else {
                 Plot::new("successes")
                     .height(h * 0.8)
@@ -876,7 +897,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     .include_x(0.0)
                     .include_x(total)
                     .include_y(0.0)
-                    .include_y(f64::from(app.engine_params.ants))
+                    .include_y(f64::from(app.engine_params().ants))
                     .allow_scroll(false)
                     .show(ui, |p| {
                         let bars = reports
@@ -890,10 +911,10 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                         );
                     });
             }
-            heading(ui, "Altitude profile of the best path");
+            heading_ui(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
             let best = app.shown_snapshot().and_then(|s| s.best.clone());
-            legend_row(
+            legend_row_ui(
                 ui,
                 &[
                     ("flight altitude", palette::BEST),
@@ -902,7 +923,7 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                 ],
             );
             let Some(b) = best else {
-                placeholder(ui, h, "No path yet");
+                placeholder_ui(ui, h, "No path yet");
                 return;
             };
             Plot::new("profile")
@@ -941,38 +962,53 @@ pub fn plots(app: &mut IacaApp, ui: &mut Ui) {
                     );
                 });
         });
+    lengths_rect
 }
 
 /// Scenario section: editing tools, undo/redo, keep pheromone, and the inspector.
-fn scenario_ui(app: &mut IacaApp, ui: &mut Ui) {
-    heading(ui, "Scenario");
+fn scenario_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    heading_ui(ui, "Scenario");
     ui.horizontal(|ui| {
-        ui.selectable_value(&mut app.tool, Tool::Select, "Select")
+        let mut tool = app.edit.tool;
+        ui.selectable_value(&mut tool, Tool::Select, "Select")
             .on_hover_text("Click to select, drag to move (Esc)");
-        ui.selectable_value(&mut app.tool, Tool::AddPeak, "+ Peak")
+        ui.selectable_value(&mut tool, Tool::AddPeak, "+ Peak")
             .on_hover_text("Click a view to add a peak (or Ctrl+click)");
-        ui.selectable_value(&mut app.tool, Tool::AddWindShear, "+ Wind shear")
+        ui.selectable_value(&mut tool, Tool::AddWindShear, "+ Wind shear")
             .on_hover_text("Click a view to add a wind-shear area (or Alt+click)");
+        if tool != app.edit.tool {
+            sink.push(AppCommand::SetTool(tool));
+        }
     });
     ui.horizontal(|ui| {
         if ui
-            .add_enabled(app.undo.undo_len() > 0, egui::Button::new("Undo"))
+            .add_enabled(app.edit.undo.undo_len() > 0, egui::Button::new("Undo"))
             .clicked()
         {
-            app.commands.push(AppCommand::Undo);
+            sink.push(AppCommand::Undo);
         }
         if ui
-            .add_enabled(app.undo.redo_len() > 0, egui::Button::new("Redo"))
+            .add_enabled(app.edit.undo.redo_len() > 0, egui::Button::new("Redo"))
             .clicked()
         {
-            app.commands.push(AppCommand::Redo);
+            sink.push(AppCommand::Redo);
         }
-        ui.checkbox(&mut app.state.keep_pheromone, "Keep pheromone")
+        let mut keep = app.state.keep_pheromone;
+        if ui
+            .checkbox(&mut keep, "Keep pheromone")
             .on_hover_text(
                 "After an edit, go on from the current pheromone instead of restarting from τ0",
-            );
+            )
+            .changed()
+        {
+            sink.push(AppCommand::SetKeepPheromone(if keep {
+                Pheromone::Keep
+            } else {
+                Pheromone::Restart
+            }));
+        }
     });
-    inspector(app, ui);
+    inspector_ui(app, sink, ui);
 }
 
 /// What the inspector's number fields did this frame.
@@ -1031,8 +1067,8 @@ fn parse_number(text: &str) -> Option<f64> {
 }
 
 /// The selected object's exact numbers, editable and validated like the file.
-fn inspector(app: &mut IacaApp, ui: &mut Ui) {
-    let Some(sel) = app.selection else {
+fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    let Some(sel) = app.edit.selection else {
         ui.label(
             RichText::new("Click a peak, a wind-shear area, the start or the goal to edit it.")
                 .weak()
@@ -1076,15 +1112,15 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
             }
         });
     if ev.began {
-        app.commands.push(AppCommand::BeginDrag);
+        sink.push(AppCommand::BeginDrag);
     }
     if ev.changed
         && let Some(e) = edit.inner
     {
-        app.commands.push(AppCommand::Edit(e));
+        sink.push(AppCommand::Edit(e));
     }
     if ev.ended {
-        app.commands.push(AppCommand::EndDrag);
+        sink.push(AppCommand::EndDrag);
     }
     if let Some(node) = interact::center_km(app, sel).and_then(|c| {
         let [px, py] = app.doc.world.pitch_km();
@@ -1105,7 +1141,7 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
     }
     if matches!(sel, Selection::Peak(_) | Selection::WindShear(_)) && ui.button("Delete").clicked()
     {
-        app.commands.push(AppCommand::Edit(Edit::Delete(sel)));
+        sink.push(AppCommand::Edit(Edit::Delete(sel)));
     }
     if let Some(m) = &app.message
         && m.topic == Topic::Edit
@@ -1113,12 +1149,12 @@ fn inspector(app: &mut IacaApp, ui: &mut Ui) {
         ui.colored_label(m.kind.color(), &m.text);
     }
     if let Some(m) = ev.invalid {
-        app.commands.push(AppCommand::Tell(Message::edit_error(m)));
+        sink.push(AppCommand::Tell(Message::edit_error(m)));
     }
 }
 
 /// What the colony does, in a paragraph a newcomer can read while it runs.
-fn help_ui(app: &mut IacaApp, ui: &mut Ui) {
+fn help_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     let r = egui::CollapsingHeader::new(RichText::new("How it works").strong().color(palette::ACCENT))
         .id_salt("help")
         .open(Some(app.state.show_help))
@@ -1145,6 +1181,6 @@ fn help_ui(app: &mut IacaApp, ui: &mut Ui) {
             );
         });
     if r.header_response.clicked() {
-        app.state.show_help = !app.state.show_help;
+        sink.push(AppCommand::SetHelp(Shown::from_open(!app.state.show_help)));
     }
 }

@@ -149,26 +149,30 @@ fn changing_the_algorithm_restarts() {
     h.run_steps(1);
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 1);
-    h.state_mut().commands.push(super::AppCommand::SetAlgorithm(
+    h.state_mut().push(super::AppCommand::SetAlgorithm(
         super::AlgorithmChoice::FormerIaca,
     ));
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().iterations_done(), 0);
-    assert_eq!(h.state().engine.shared().variant, iaca::Variant::FormerIaca);
+    assert_eq!(
+        h.state().run.engine().shared().variant,
+        iaca::Variant::FormerIaca
+    );
 }
 
 #[test]
 fn bundled_scenarios_open_from_the_menu() {
     let mut h = harness();
     h.run_steps(1);
-    h.state_mut()
-        .commands
-        .push(super::AppCommand::OpenBundled("maze"));
+    h.state_mut().push(super::AppCommand::OpenBundled("maze"));
     h.run_steps(2);
     settle(&mut h);
     assert_eq!(h.state().doc.scenario.name, "maze");
-    assert_eq!(h.state().engine.shared().world.scenario().name, "maze");
+    assert_eq!(
+        h.state().run.engine().shared().world.scenario().name,
+        "maze"
+    );
 }
 
 /// Press at `from`, move in steps to `to`, release: a real pointer drag.
@@ -246,7 +250,7 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
     let before = h.state().doc.scenario.clone();
     let blocked_before = blocked_nodes(h.state());
     // peak[2] is the 5.3 km peak at (60.9, 63.2): drag it 10 km west.
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     let p = before.peaks[2].center_km;
     let from = tf.screen_from_km(p);
     let to = tf.screen_from_km([p[0] - 10.0, p[1]]);
@@ -270,12 +274,12 @@ fn dragging_a_peak_in_the_top_view_moves_it_and_undo_redo_restore() {
         h.state().title()
     );
     assert_eq!(
-        h.state().undo.undo_len(),
+        h.state().edit.undo.undo_len(),
         1,
         "a whole drag is one undo step"
     );
     assert_eq!(
-        h.state().engine.shared().world.scenario(),
+        h.state().run.engine().shared().world.scenario(),
         &after,
         "the colony runs on the edited world"
     );
@@ -611,7 +615,7 @@ fn the_app_draws_its_3d_view_through_wgpu() {
         .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None));
     h.run_steps(4);
     assert!(h.state().has_wgpu, "the app found the wgpu render state");
-    let rect = h.state().view3d_rect.expect("3D view laid out");
+    let rect = h.state().view.view3d_rect.expect("3D view laid out");
     let img = h.render().expect("render the whole app");
     let ppp = img.width() as f32 / 1500.0;
     let [gr, gg, gb] = crate::render::GOAL_COLOR;
@@ -671,7 +675,7 @@ fn dropping_a_toml_file_on_the_window_opens_it() {
     assert_eq!(h.state().doc.scenario, maze);
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(
-        h.state().engine.shared().world.scenario().name,
+        h.state().run.engine().shared().world.scenario().name,
         "dropped maze"
     );
     assert!(
@@ -709,7 +713,7 @@ fn run_to_end_finishes_the_run_and_reset_starts_over() {
     assert!(h.query_by_label("Iteration 50 / 50").is_some());
     assert!(h.query_by_label("Play").is_some(), "stopped at the end");
     assert_eq!(
-        h.state().history.len(),
+        h.state().run.history.len(),
         51,
         "every iteration is on the timeline"
     );
@@ -754,7 +758,7 @@ fn the_status_line_says_when_the_optimum_is_unknown() {
 /// The 3D view's rect and camera (the default one until the user moved it).
 fn view3d(h: &Harness<'static, IacaApp>) -> (egui::Rect, crate::render::OrbitCamera) {
     let app = h.state();
-    let rect = app.view3d_rect.expect("3D view laid out");
+    let rect = app.view.view3d_rect.expect("3D view laid out");
     let cam = app
         .state
         .camera
@@ -919,7 +923,7 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
         before,
         "the wheel over an unselected peak edits nothing"
     );
-    assert_eq!(h.state().undo.undo_len(), 0);
+    assert_eq!(h.state().edit.undo.undo_len(), 0);
     let (_, cam1) = view3d(&h);
     let ratio = cam1.distance_km / cam0.distance_km;
     assert!(
@@ -929,7 +933,10 @@ fn the_wheel_resizes_only_the_selected_object_and_zooms_elsewhere() {
     // Select the peak: now the wheel over it resizes it, and the camera stays.
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     wheel(&mut h, pos, 2, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
     // Each notch scales by 1.1 and rounds to 0.01 km.
@@ -951,7 +958,10 @@ fn shift_wheel_changes_the_selected_peaks_height() {
     h.run_steps(3);
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     let before = h.state().doc.scenario.clone();
     let (_, cam0) = view3d(&h);
     wheel(&mut h, pos, 3, egui::Modifiers::SHIFT);
@@ -984,16 +994,27 @@ fn a_wheel_gesture_is_one_undo_step() {
     h.run_steps(3);
     let pos = peak2_pos(&h);
     click_at(&mut h, pos);
-    assert_eq!(h.state().selection, Some(super::edit::Selection::Peak(2)));
+    assert_eq!(
+        h.state().edit.selection,
+        Some(super::edit::Selection::Peak(2))
+    );
     let before = h.state().doc.scenario.clone();
     wheel(&mut h, pos, 3, egui::Modifiers::NONE);
     let after = h.state().doc.scenario.clone();
     assert_ne!(after, before, "the notches resized the peak");
-    assert_eq!(h.state().undo.undo_len(), 1, "three notches, one undo step");
+    assert_eq!(
+        h.state().edit.undo.undo_len(),
+        1,
+        "three notches, one undo step"
+    );
     // A later gesture is a step of its own.
     h.run_steps(4);
     wheel(&mut h, pos, 1, egui::Modifiers::SHIFT);
-    assert_eq!(h.state().undo.undo_len(), 2, "a new gesture, a new step");
+    assert_eq!(
+        h.state().edit.undo.undo_len(),
+        2,
+        "a new gesture, a new step"
+    );
     press_command(&mut h, egui::Key::Z);
     h.run_steps(2);
     settle(&mut h);
@@ -1010,7 +1031,7 @@ fn a_wheel_gesture_is_one_undo_step() {
         before,
         "undo restores the exact original scenario"
     );
-    assert_eq!(h.state().undo.undo_len(), 0);
+    assert_eq!(h.state().edit.undo.undo_len(), 0);
 }
 
 /// The map's four corners (on the terrain) and the start, as the 3D view shows them,
@@ -1094,7 +1115,7 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     let pos = open_ground_pos(&h);
     wheel(&mut h, pos, 4, egui::Modifiers::NONE);
     assert!(h.state().state.camera.is_some(), "zoomed in");
-    assert_eq!(h.state().selection, None);
+    assert_eq!(h.state().edit.selection, None);
     let pos = peak2_pos(&h);
     h.event(egui::Event::PointerMoved(pos));
     h.step();
@@ -1114,7 +1135,7 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
     let (rect, cam) = view3d(&h);
     let home = super::view3d::default_camera(h.state(), rect);
     assert_eq!(cam, home, "the double-click reset the view");
-    assert_eq!(h.state().selection, None, "and selected nothing");
+    assert_eq!(h.state().edit.selection, None, "and selected nothing");
 }
 
 // ---- Panel fixes: messages, clipped buttons, play/scrub feedback, ACA sliders, plots ----
@@ -1278,7 +1299,7 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
     h.state_mut().state.show_help = false;
     h.run_steps(3);
     let before = left_content_right(&h);
-    let central = h.state().view3d_rect.expect("3D view laid out").left();
+    let central = h.state().view.view3d_rect.expect("3D view laid out").left();
     for sel in [
         super::edit::Selection::Peak(0),
         super::edit::Selection::WindShear(0),
@@ -1292,7 +1313,7 @@ fn the_left_panel_keeps_its_width_when_the_inspector_appears() {
             "the left panel's content changed width with {sel:?} selected"
         );
         assert_eq!(
-            h.state().view3d_rect.expect("3D view laid out").left(),
+            h.state().view.view3d_rect.expect("3D view laid out").left(),
             central
         );
     }
@@ -1336,12 +1357,12 @@ fn scrubbing_while_playing_says_it_paused() {
         std::thread::sleep(std::time::Duration::from_millis(20));
         settle(&mut h);
     }
-    assert!(h.state().playing);
+    assert!(h.state().run.playing);
     h.get_by_role_and_label(Role::Slider, "Timeline")
         .set_value_accesskit(1.0);
     h.run_steps(2);
     settle(&mut h);
-    assert!(!h.state().playing, "scrubbing pauses");
+    assert!(!h.state().run.playing, "scrubbing pauses");
     assert!(
         h.query_by_label_contains("Paused at iteration 1").is_some(),
         "the pause is not announced"
@@ -1486,7 +1507,7 @@ fn the_legend_does_not_cover_the_tour_length_plot() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    let plot = h.state().view.lengths_plot_rect.expect("the plot is drawn");
     for name in ["best so far", "mean of iteration", "exact optimum"] {
         let r = h.get_by_label(name).rect();
         assert!(
@@ -1506,7 +1527,7 @@ fn hovering_the_tour_length_plot_shows_values() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let plot = h.state().lengths_plot_rect.expect("the plot is drawn");
+    let plot = h.state().view.lengths_plot_rect.expect("the plot is drawn");
     h.hover_at(plot.center());
     h.run_steps(3);
     let texts = painted_texts(&h);
@@ -1607,11 +1628,11 @@ fn mouse_edits_hold_round_values_in_the_saved_file() {
     use super::edit::Selection;
     let mut h = harness();
     h.run_steps(3);
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     let p = h.state().doc.scenario.peaks[2].center_km;
     let from = tf.screen_from_km(p);
     drag(&mut h, from, from + egui::vec2(-37.3, 21.7));
-    assert_eq!(h.state().selection, Some(Selection::Peak(2)));
+    assert_eq!(h.state().edit.selection, Some(Selection::Peak(2)));
     let peak = h.state().doc.scenario.peaks[2].clone();
     assert_ne!(peak.center_km, p, "the drag moved peak 2");
     // Resize by the handle on the rim, then one wheel notch over the peak.
@@ -1690,7 +1711,7 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     use super::Tool;
     let mut h = harness();
     h.run_steps(3);
-    let tf = h.state().top_tf.expect("top view drawn");
+    let tf = h.state().view.top_tf.expect("top view drawn");
     // Open ground in the top view, away from the objects of the paper scenario.
     let mut spots: Vec<[f64; 2]> = Vec::new();
     for j in 1..19 {
@@ -1716,16 +1737,20 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     ] {
         h.get_by_label(label).click();
         h.run_steps(2);
-        assert_eq!(h.state().tool, tool);
+        assert_eq!(h.state().edit.tool, tool);
     }
     // + Wind shear is on: a Shift+click keeps it, a plain click ends it.
     click_with(&mut h, tf.screen_from_km(spots[0]), egui::Modifiers::SHIFT);
     assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 1);
-    assert_eq!(h.state().tool, Tool::AddWindShear, "Shift keeps the tool");
+    assert_eq!(
+        h.state().edit.tool,
+        Tool::AddWindShear,
+        "Shift keeps the tool"
+    );
     click_with(&mut h, tf.screen_from_km(spots[1]), egui::Modifiers::NONE);
     assert_eq!(h.state().doc.scenario.wind_shears.len(), shears0 + 2);
     assert_eq!(
-        h.state().tool,
+        h.state().edit.tool,
         Tool::Select,
         "a plain click returns to Select"
     );
@@ -1734,11 +1759,11 @@ fn an_add_tool_places_one_object_and_returns_to_select_unless_shift() {
     h.run_steps(2);
     click_with(&mut h, tf.screen_from_km(spots[2]), egui::Modifiers::SHIFT);
     assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 1);
-    assert_eq!(h.state().tool, Tool::AddPeak, "Shift keeps the tool");
+    assert_eq!(h.state().edit.tool, Tool::AddPeak, "Shift keeps the tool");
     click_with(&mut h, tf.screen_from_km(spots[3]), egui::Modifiers::NONE);
     assert_eq!(h.state().doc.scenario.peaks.len(), peaks0 + 2);
     assert_eq!(
-        h.state().tool,
+        h.state().edit.tool,
         Tool::Select,
         "a plain click returns to Select"
     );
@@ -1857,7 +1882,7 @@ fn the_presentation_overlay_plays_and_steps() {
         std::thread::sleep(std::time::Duration::from_millis(20));
         settle(&mut h);
     }
-    assert!(h.state().playing);
+    assert!(h.state().run.playing);
     assert!(h.query_by_label("Pause").is_some(), "Play became Pause");
     assert!(
         h.query_all_by_label_contains("Best ").next().is_some()
@@ -1875,7 +1900,7 @@ fn the_presentation_overlay_plays_and_steps() {
         h.query_by_label(&format!("Iteration {k} / 50")).is_some(),
         "overlay counter at {k}"
     );
-    assert!(!h.state().playing);
+    assert!(!h.state().run.playing);
 }
 
 /// Esc (and F11 again) leaves presentation mode: windowed again and the panels back.
@@ -2000,7 +2025,7 @@ fn record_gif_writes_one_frame_per_iteration_off_the_ui_thread() {
         h.run_steps(1);
         settle(&mut h);
     }
-    let iterations = h.state().history.len();
+    let iterations = h.state().run.history.len();
     assert_eq!(iterations, 4, "iterations 0..=3 in the timeline");
     h.state_mut()
         .push(super::AppCommand::Record(RecordCommand::RecordTo(
@@ -2195,7 +2220,7 @@ fn the_top_view_map_fills_its_pane() {
         let mut h = harness();
         h.state_mut().state.view_mode = mode;
         h.run_steps(3);
-        let tf = h.state().top_tf.expect("top view laid out");
+        let tf = h.state().view.top_tf.expect("top view laid out");
         let (area, pane) = (tf.area, tf.pane);
         let fill = (area.width() / pane.width()).max(area.height() / pane.height());
         assert!(
@@ -2271,7 +2296,7 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
         "peak 0 moved {c0:?} → {c1:?}, {px_per_km} px/km, for a drag of 51 px"
     );
     assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
-    assert_eq!(h.state().selection, Some(Selection::Peak(0)));
+    assert_eq!(h.state().edit.selection, Some(Selection::Peak(0)));
     // The selected peak's slope: 0.8 spreads from its centre, where the old rule saw no peak.
     let pk = h.state().doc.scenario.peaks[0].clone();
     let pos = [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)]
@@ -2300,7 +2325,7 @@ fn grab_handles_in_3d_move_peaks_and_open_ground_still_orbits() {
     );
     assert_eq!(view3d(&h).1, cam0, "and the camera did not move");
     // Open ground, away from every object and handle: orbits.
-    h.state_mut().selection = None;
+    h.state_mut().edit.selection = None;
     h.run_steps(2);
     let open = open_ground_pos(&h);
     let scenario = h.state().doc.scenario.clone();
@@ -2337,7 +2362,7 @@ fn frames_keep_coming_while_the_optimum_computes() {
     assert_eq!(h.state().doc.path.as_deref(), Some(path.as_path()));
     assert_eq!(h.state().doc.world.nx(), 600);
     assert!(h.state().doc.optimum_computing(), "the optimum was awaited");
-    h.state_mut().engine.sync();
+    h.state_mut().run.engine().sync();
     let t = std::time::Instant::now();
     let mut frames = Vec::new();
     for _ in 0..4 {
@@ -2549,5 +2574,763 @@ fn the_presentation_overlay_tells_computing_from_unknown() {
     assert_eq!(
         super::present::best_text(h.state()),
         "No path yet · optimum unknown"
+    );
+}
+
+/// Guards the one parameter table: every colony key of `iaca::keys::Key` has a slider
+/// labelled as the table says, and the reset button shows the table's paper value.
+#[test]
+fn every_colony_key_of_the_table_has_its_slider() {
+    use iaca::keys::{Key, Section};
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("More parameters").click();
+    h.run_steps(3);
+    for key in Key::in_section(Section::Colony) {
+        assert!(
+            h.query_by_role_and_label(Role::Slider, key.label())
+                .is_some(),
+            "no slider for {key}"
+        );
+        if let Some(paper) = key.paper_value() {
+            assert!(
+                h.query_all_by_label(&format!("paper {paper}")).count() >= 1,
+                "{key}: no \"paper {paper}\" reset"
+            );
+        }
+    }
+}
+// ---- Side by side, the ghost (issue 8 §2) ----
+
+/// Turn side by side on from the controls and let the rival start.
+fn side_by_side_on(h: &mut Harness<'static, IacaApp>) {
+    h.get_by_label("Side by side").click();
+    h.run_steps(2);
+    settle(h);
+    assert!(h.state().rival.on(), "side by side is on");
+}
+
+/// Run to the end and wait (bounded) for the rival's 50 iterations too.
+fn run_both_to_end(h: &mut Harness<'static, IacaApp>) {
+    run_to_end(h);
+    let t0 = std::time::Instant::now();
+    while h
+        .state()
+        .rival
+        .run()
+        .is_some_and(|r| r.iterations_done() < 50)
+    {
+        assert!(t0.elapsed().as_secs() < 60, "the rival did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        settle(h);
+    }
+}
+
+/// Guards side by side: with ACA as the rival, Run to end brings both timelines to 50
+/// iterations; the rival's best is exactly a headless ACA colony's on the same world,
+/// parameters and seed; the status line, the tour-length plot, the overlays and the
+/// legend show both.
+#[test]
+fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    assert_eq!(
+        h.state().rival.choice,
+        super::rival::RivalChoice::Algorithm(super::AlgorithmChoice::Aca),
+        "ACA is the default rival"
+    );
+    run_both_to_end(&mut h);
+    let app = h.state();
+    let rival = app.rival.run().expect("the rival runs");
+    assert_eq!((app.iterations_done(), rival.iterations_done()), (50, 50));
+    assert_eq!(
+        rival.history.len(),
+        app.run.history.len(),
+        "one timeline each"
+    );
+
+    // Determinism: the same world, variant, parameters and seed, headless.
+    let mut colony = iaca::Colony::new(
+        app.doc.world.clone(),
+        iaca::Variant::Aca,
+        app.doc.scenario.colony.clone(),
+        app.state.seed,
+    )
+    .expect("a colony");
+    let headless = colony.run_to_end().cloned().expect("ACA finds a path");
+    let theirs = rival
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("the rival's best");
+    assert_eq!(theirs.nodes, headless.nodes);
+    assert!((theirs.length_km - headless.length_km).abs() < 1e-12);
+    let mine = app
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("the colony's best");
+
+    // The status line: both lengths.
+    for text in [
+        format!("IACA best {:.2} km", mine.length_km),
+        format!("ACA best {:.2} km", theirs.length_km),
+    ] {
+        assert!(
+            h.query_by_label_contains(&text).is_some(),
+            "the status line says {text:?}"
+        );
+    }
+    // The plot: two best-so-far curves over 50 iterations, named in its legend.
+    let curves = super::rival::length_curves(app);
+    assert_eq!(curves.len(), 2, "two curves");
+    assert_eq!(curves[0].0, "IACA best so far");
+    assert_eq!(curves[1].0, "ACA best so far");
+    assert_eq!(
+        (curves[0].1, curves[1].1),
+        (crate::render::palette::BEST, crate::render::palette::RIVAL)
+    );
+    for (name, _, points) in &curves {
+        // One point per iteration from the first path found on.
+        assert_eq!(
+            points.last().map(|p| p[0]),
+            Some(50.0),
+            "{name} reaches the last iteration"
+        );
+        assert!(
+            points
+                .windows(2)
+                .all(|w| w[1][0] == w[0][0] + 1.0 && w[1][1] <= w[0][1]),
+            "{name}: one point per iteration, never rising"
+        );
+        assert!(
+            h.query_by_label(name).is_some(),
+            "the plot's legend names {name:?}"
+        );
+    }
+    assert_eq!(
+        curves[1].2.last().map(|p| p[1]),
+        Some(theirs.length_km),
+        "the rival's curve ends at its best"
+    );
+    // Hovering a point of either curve names that curve and gives its value.
+    let transform = app.view.lengths_plot_transform.expect("the plot is drawn");
+    let points: Vec<(String, [f64; 2])> = curves
+        .iter()
+        .map(|(name, _, pts)| (name.clone(), pts[pts.len() / 2]))
+        .collect();
+    for (name, p) in points {
+        let at = transform.position_from_point(&egui_plot::PlotPoint::new(p[0], p[1]));
+        h.hover_at(at);
+        h.run_steps(3);
+        let texts = painted_texts(&h);
+        assert!(
+            texts
+                .iter()
+                .any(|(_, t)| t.contains(&name) && t.contains(&format!("{:.2} km", p[1]))),
+            "hovering {name} at {p:?} shows it: {:?}",
+            texts.iter().map(|(_, t)| t).collect::<Vec<_>>()
+        );
+    }
+    let app = h.state();
+    // The overlays: the rival's best path, and legend entries for both.
+    assert_eq!(
+        app.view.overlays.rival_best,
+        Some(crate::render::path_polyline(&app.doc.world, &theirs.nodes))
+    );
+    for label in ["IACA best", "ACA best"] {
+        assert!(
+            h.query_all_by_label(label).next().is_some(),
+            "the legend has {label:?}"
+        );
+    }
+    // Presentation mode's overlay gives the rival's result too.
+    let rival_text = format!("ACA best {:.2} km (", theirs.length_km);
+    h.state_mut().push(super::AppCommand::Presentation(true));
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains(&rival_text).is_some(),
+        "the presentation overlay says {rival_text:?}"
+    );
+    h.state_mut().push(super::AppCommand::Presentation(false));
+    h.run_steps(3);
+    // Scrubbing shows the same iteration in both.
+    h.state_mut()
+        .push(super::AppCommand::ShowIteration(Some(10)));
+    h.run_steps(2);
+    let app = h.state();
+    let k = app.iteration_shown();
+    let shown = app.rival.shown_snapshot(Some(k)).map(|s| s.iteration);
+    assert_eq!((k, shown), (10, Some(10)));
+    // Off: the rival and its path go.
+    h.get_by_label("Side by side").click();
+    h.run_steps(3);
+    assert!(!h.state().rival.on());
+    assert_eq!(h.state().view.overlays.rival_best, None);
+}
+
+/// Guards the pinned set: pinned, the rival keeps its parameters when a slider moves
+/// afterwards (only the colony on screen takes the change), and says what is pinned.
+#[test]
+fn pinned_parameters_stay_when_a_slider_moves() {
+    use super::rival::RivalChoice;
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    h.state_mut()
+        .push(super::AppCommand::SetRival(RivalChoice::Pinned));
+    h.run_steps(2);
+    h.get_by_label("Pin current parameters").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("IACA · α 2.5 ").is_some(),
+        "the pinned set's summary shows"
+    );
+    h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+        .set_value_accesskit(1.25);
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    let rival = app.rival.run().expect("the rival runs");
+    assert!(
+        (app.engine_params().alpha - 1.25).abs() < 1e-9,
+        "main changed"
+    );
+    assert!(
+        (rival.engine_params().alpha - 2.5).abs() < 1e-12,
+        "the pinned rival keeps α = 2.5, has {}",
+        rival.engine_params().alpha
+    );
+    assert_eq!(app.rival.pinned.as_ref().map(|p| p.params.alpha), Some(2.5));
+    // Following the current parameters instead, the rival takes the next change.
+    h.state_mut()
+        .push(super::AppCommand::SetRival(RivalChoice::Algorithm(
+            super::AlgorithmChoice::Aca,
+        )));
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+        .set_value_accesskit(1.5);
+    h.run_steps(2);
+    settle(&mut h);
+    let rival = h.state().rival.run().expect("the rival runs");
+    assert!((rival.engine_params().alpha - 1.5).abs() < 1e-9);
+}
+
+/// Guards the ghost: after a parameter change the previous best path stays as the ghost
+/// (equal to the best before the change), drawn and named in the legend; its layer hides
+/// it; an edit of the world drops it (the old path may cross the edit).
+#[test]
+fn the_ghost_is_the_previous_best_after_a_parameter_change() {
+    let mut h = harness();
+    h.run_steps(2);
+    run_to_end(&mut h);
+    assert!(h.state().ghost.is_none(), "no ghost before any change");
+    let before = h
+        .state()
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("a best path");
+    h.get_by_role_and_label(Role::Slider, "q0  exploitation")
+        .set_value_accesskit(0.5);
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    let ghost = app.ghost.clone().expect("a ghost after the change");
+    assert_eq!(ghost.nodes, before.nodes);
+    assert_eq!(ghost.length_km, before.length_km);
+    assert_eq!(
+        app.view.overlays.ghost,
+        Some(crate::render::path_polyline(&app.doc.world, &before.nodes))
+    );
+    assert!(
+        h.query_all_by_label(super::rival::GHOST_LABEL)
+            .next()
+            .is_some(),
+        "the legend names the ghost"
+    );
+    // The layer toggle hides it.
+    h.get_by_label("Ghost of the previous run").click();
+    h.run_steps(3);
+    assert_eq!(h.state().view.overlays.ghost, None);
+    assert!(
+        h.query_all_by_label(super::rival::GHOST_LABEL)
+            .next()
+            .is_none()
+    );
+    h.get_by_label("Ghost of the previous run").click();
+    h.run_steps(3);
+    assert!(h.state().view.overlays.ghost.is_some());
+    // A seed change keeps the latest best as the ghost too.
+    h.state_mut().push(super::AppCommand::SetSeed(2));
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.state().view.overlays.ghost.is_some(),
+        "kept across the seed change"
+    );
+    // A world edit drops it.
+    edit(
+        &mut h,
+        super::edit::Edit::AddPeak(iaca::scenario::Peak {
+            center_km: [30.0, 30.0],
+            height_km: 2.0,
+            spread_km: [5.0, 5.0],
+        }),
+    );
+    settle(&mut h);
+    assert_eq!(
+        h.state().view.overlays.ghost,
+        None,
+        "not on the edited world"
+    );
+}
+
+/// Whether the map's box, as the 3D view shows it, lies inside the pane and clear of the legend.
+fn assert_clear_of_legend(h: &Harness<'static, IacaApp>, what: &str) {
+    let (rect, _) = view3d(h);
+    let bb = map_bbox_3d(h);
+    let legend = super::view3d::legend_rect(h.state(), rect);
+    assert!(
+        rect.contains_rect(bb),
+        "{what}: the map {bb:?} is cut by {rect:?}"
+    );
+    assert!(
+        !bb.intersects(legend),
+        "{what}: the map {bb:?} runs under the legend {legend:?}"
+    );
+}
+
+/// Guards Top-down and Fit: like Reset view, they frame the map clear of the legend.
+#[test]
+fn top_down_and_fit_frame_the_map_clear_of_the_legend() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.get_by_label("Top-down").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Top-down");
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 8, egui::Modifiers::NONE);
+    h.get_by_label("Fit").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Fit after zooming in");
+    h.get_by_label("Reset view").click();
+    h.run_steps(3);
+    let pos = open_ground_pos(&h);
+    wheel(&mut h, pos, 8, egui::Modifiers::NONE);
+    h.get_by_label("Fit").click();
+    h.run_steps(3);
+    assert_clear_of_legend(&h, "Fit of the 3/4 view");
+}
+
+/// The height labels painted in the 3D view ("1.5 km" next to a handle).
+fn height_labels_3d(h: &Harness<'static, IacaApp>) -> Vec<String> {
+    let (rect, _) = view3d(h);
+    let s = &h.state().doc.scenario;
+    let heights: Vec<String> = s
+        .peaks
+        .iter()
+        .map(|p| p.height_km)
+        .chain(s.wind_shears.iter().map(|w| w.height_km))
+        .map(|z| format!("{z:.1} km"))
+        .collect();
+    painted_texts(h)
+        .into_iter()
+        .filter(|(p, t)| rect.contains(*p) && heights.contains(t))
+        .map(|(_, t)| t)
+        .collect()
+}
+
+/// Guards the 3D height labels: every peak and cylinder keeps its grab handle, but only
+/// the selected object's and the hovered handle's heights are written.
+#[test]
+fn only_the_selected_or_hovered_handle_shows_its_height_in_3d() {
+    use super::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    // The pointer away from the views.
+    h.hover_at(egui::pos2(100.0, 300.0));
+    h.run_steps(2);
+    let (rect, cam) = view3d(&h);
+    let handles = super::view3d::grab_handles(h.state(), rect, &cam);
+    assert!(handles.len() >= 2, "the paper's peaks have handles");
+    assert_eq!(
+        height_labels_3d(&h),
+        Vec::<String>::new(),
+        "no labels at rest"
+    );
+    h.state_mut()
+        .push(super::AppCommand::Select(Some(Selection::Peak(0))));
+    h.run_steps(2);
+    let p0 = format!("{:.1} km", h.state().doc.scenario.peaks[0].height_km);
+    assert_eq!(
+        height_labels_3d(&h),
+        vec![p0.clone()],
+        "the selected peak's label"
+    );
+    // Hovering another handle writes its height too.
+    let other = handles
+        .iter()
+        .find(|g| g.selection != Selection::Peak(0))
+        .expect("another handle");
+    h.hover_at(other.pos);
+    h.run_steps(2);
+    let labels = height_labels_3d(&h);
+    assert_eq!(labels.len(), 2, "selected and hovered: {labels:?}");
+    assert!(labels.contains(&format!("{:.1} km", other.height_km)));
+}
+
+/// Guards the lockstep: Step, a seed change, an algorithm change, Reset and a world edit
+/// act on the rival too, so both timelines stay at the same iteration over the same
+/// world and seed; a new rival choice catches up to the colony's iteration.
+#[test]
+fn the_rival_follows_every_playback_and_restart() {
+    use super::AppCommand;
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    // Turned on at iteration 1: the rival catches up.
+    side_by_side_on(&mut h);
+    let done = |h: &Harness<'static, IacaApp>| {
+        let app = h.state();
+        (
+            app.iterations_done(),
+            app.rival.run().map(super::RunState::iterations_done),
+        )
+    };
+    assert_eq!(done(&h), (1, Some(1)), "caught up on start");
+    for _ in 0..2 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+    }
+    settle(&mut h);
+    assert_eq!(done(&h), (3, Some(3)), "Step steps both");
+    h.state_mut()
+        .push(AppCommand::SetRival(super::rival::RivalChoice::Algorithm(
+            super::AlgorithmChoice::FormerIaca,
+        )));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (3, Some(3)), "a new rival catches up");
+    assert_eq!(
+        h.state().rival.run().map(|r| r.engine().shared().variant),
+        Some(iaca::Variant::FormerIaca)
+    );
+    h.state_mut().push(AppCommand::SetSeed(5));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "a seed change restarts both");
+    assert_eq!(
+        h.state().rival.run().map(|r| r.engine().shared().seed),
+        Some(5)
+    );
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    h.state_mut()
+        .push(AppCommand::SetAlgorithm(super::AlgorithmChoice::Aca));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "an algorithm change restarts both");
+    h.get_by_label("Step").click();
+    h.run_steps(1);
+    settle(&mut h);
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(done(&h), (0, Some(0)), "Reset restarts both");
+    edit(
+        &mut h,
+        super::edit::Edit::AddPeak(iaca::scenario::Peak {
+            center_km: [30.0, 30.0],
+            height_km: 2.0,
+            spread_km: [5.0, 5.0],
+        }),
+    );
+    settle(&mut h);
+    let app = h.state();
+    let rival_world = app.rival.run().map(|r| r.engine().shared().world.clone());
+    assert!(
+        rival_world.is_some_and(|w| std::sync::Arc::ptr_eq(&w, &app.doc.world)),
+        "the rival runs on the edited world"
+    );
+    // Play after the end starts both over.
+    run_both_to_end(&mut h);
+    let ids = |h: &Harness<'static, IacaApp>| {
+        let app = h.state();
+        (app.run.run_id, app.rival.run().map(|r| r.run_id))
+    };
+    let (main_id, rival_id) = ids(&h);
+    h.get_by_label("Play").click();
+    h.run_steps(1);
+    h.state_mut().push(AppCommand::Pause);
+    h.run_steps(1);
+    settle(&mut h);
+    let (main_now, rival_now) = ids(&h);
+    assert!(
+        main_now != main_id && rival_now != rival_id,
+        "both restarted"
+    );
+    let (a, b) = done(&h);
+    assert!(
+        a < 50 && b.is_some_and(|b| b < 50),
+        "both start over: {a}, {b:?}"
+    );
+}
+
+/// Guards the default camera's memo: it is the fitted camera of the pane asked for,
+/// never a stale one from another pane size or exaggeration.
+#[test]
+fn the_default_camera_memo_follows_the_pane() {
+    let mut h = harness();
+    h.run_steps(2);
+    let fresh = |app: &IacaApp, rect: egui::Rect| {
+        let vp = [rect.width(), rect.height()];
+        let base = crate::render::OrbitCamera::default_fitted(&app.doc.world, vp);
+        super::view3d::fitted_clear_of_legend(app, rect, base)
+    };
+    let a = egui::Rect::from_min_size(egui::pos2(300.0, 30.0), egui::vec2(700.0, 600.0));
+    let b = egui::Rect::from_min_size(egui::pos2(300.0, 30.0), egui::vec2(400.0, 600.0));
+    let app = h.state();
+    let cam_a = super::view3d::default_camera(app, a);
+    assert_eq!(cam_a, fresh(app, a));
+    let cam_b = super::view3d::default_camera(app, b);
+    assert_eq!(cam_b, fresh(app, b));
+    assert_ne!(cam_a, cam_b, "a narrower pane frames from further away");
+    assert_eq!(super::view3d::default_camera(app, a), cam_a);
+}
+
+/// Guards the GIF of a side-by-side run: its frames draw the rival's best path in
+/// `palette::RIVAL` (the 3D view's overlays, frame by frame), and a GIF of the same run
+/// without the rival has no such pixels.
+#[test]
+fn record_gif_of_a_side_by_side_run_draws_the_rival() {
+    use super::record::RecordCommand;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    run_both_to_end(&mut h);
+    assert!(
+        h.state()
+            .rival
+            .shown_snapshot(None)
+            .is_some_and(|s| s.best.is_some()),
+        "the rival found a path"
+    );
+    let rival_pixels = |h: &mut Harness<'static, IacaApp>, name: &str| -> Option<usize> {
+        let path = dir.path().join(name);
+        h.state_mut()
+            .push(super::AppCommand::Record(RecordCommand::RecordTo(
+                path.clone(),
+            )));
+        h.run_steps(1);
+        finish_recording(h);
+        recorded_message(h)?;
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let mut decoder = options
+            .read_info(std::fs::File::open(&path).expect("the GIF"))
+            .expect("a GIF");
+        let mut last = Vec::new();
+        while let Some(frame) = decoder.read_next_frame().expect("a frame") {
+            last = frame.buffer.to_vec();
+        }
+        let [r, g, b, _] = crate::render::palette::RIVAL.to_array();
+        Some(
+            last.chunks_exact(4)
+                .filter(|p| {
+                    p[0].abs_diff(r) <= 24 && p[1].abs_diff(g) <= 24 && p[2].abs_diff(b) <= 24
+                })
+                .count(),
+        )
+    };
+    let Some(with) = rival_pixels(&mut h, "both.gif") else {
+        return;
+    };
+    h.get_by_label("Side by side").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(!h.state().rival.on());
+    let without = rival_pixels(&mut h, "alone.gif").expect("recorded");
+    assert!(
+        with >= 200 && without * 10 < with,
+        "rival-coloured pixels in the last frame: {with} with the rival, {without} without"
+    );
+}
+
+// ---- File → Export path… and Scenario properties… (src/app/export.rs) ----
+
+#[test]
+fn export_path_through_the_path_field_writes_the_best_path_shown() {
+    let mut h = harness();
+    h.state_mut().no_dialog = super::files::dialog_blocker_in(fake_env(&[
+        ("IACA_NO_FILE_DIALOG", "1"),
+        ("DISPLAY", ":0"),
+    ]));
+    h.run_steps(2);
+    for _ in 0..3 {
+        h.state_mut().push(super::AppCommand::Step);
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    let best = h
+        .state()
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("a best path after 3 iterations");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("typed.geojson");
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Export path…").click();
+    h.run_steps(4);
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(
+        field.value().as_deref(),
+        Some("paper.plan"),
+        "offers a name"
+    );
+    field.focus();
+    h.run_steps(1);
+    press_command(&mut h, egui::Key::A);
+    h.event(egui::Event::Text(path.display().to_string()));
+    h.run_steps(2);
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    let message = h.state().message.as_ref().map(|m| m.text.clone());
+    assert!(
+        message
+            .as_deref()
+            .is_some_and(|m| m.starts_with("exported the path to") && m.contains("typed.geojson")),
+        "{message:?}"
+    );
+    let text = std::fs::read_to_string(&path).expect("the export");
+    let gj: geojson::GeoJson = text.parse().expect("GeoJSON");
+    let geojson::GeoJson::FeatureCollection(fc) = gj else {
+        panic!("not a FeatureCollection")
+    };
+    let line = fc
+        .features
+        .iter()
+        .find_map(|f| match f.geometry.as_ref().map(|g| &g.value) {
+            Some(geojson::GeometryValue::LineString { coordinates }) => Some(coordinates.clone()),
+            _ => None,
+        })
+        .expect("the path");
+    let world = h.state().doc.world.clone();
+    let geo = h.state().doc.scenario.geo.expect("the paper's [geo]");
+    let want = world.waypoints_km(&best.nodes);
+    assert_eq!(line.len(), want.len());
+    for (p, w) in line.iter().zip(&want) {
+        let g = geo.to_geo(*w);
+        assert!((p[0] - g.lon_deg).abs() < 1e-9 && (p[1] - g.lat_deg).abs() < 1e-9);
+        assert!((p[2] - g.alt_amsl_m).abs() < 1e-6);
+    }
+    // An unknown extension: said in the error window, nothing written.
+    let bad = dir.path().join("p.gpx");
+    h.state_mut()
+        .push(super::AppCommand::Export(super::export::ExportCommand::To(
+            bad.clone(),
+        )));
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains(".plan, .waypoints, .geojson, .kml, .csv")),
+        "{:?}",
+        h.state().error
+    );
+    assert!(!bad.exists());
+}
+
+#[test]
+fn export_before_any_path_says_so_and_writes_nothing() {
+    let mut h = harness();
+    h.run_steps(2);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("p.csv");
+    h.state_mut()
+        .push(super::AppCommand::Export(super::export::ExportCommand::To(
+            path.clone(),
+        )));
+    h.run_steps(2);
+    let message = h.state().message.as_ref().map(|m| m.text.clone());
+    assert!(
+        message
+            .as_deref()
+            .is_some_and(|m| m.starts_with("No path yet")),
+        "{message:?}"
+    );
+    assert!(!path.exists());
+}
+
+#[test]
+fn scenario_properties_edit_the_geo_reference_without_restarting_the_run() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut().push(super::AppCommand::Step);
+    h.run_steps(1);
+    settle(&mut h);
+    let generation = h.state().doc.generation;
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Scenario properties…").click();
+    h.run_steps(3);
+    assert!(h.state().export.properties_open());
+    let field = h.get_by_role_and_label(Role::TextInput, "Latitude (°)");
+    assert_eq!(field.value().as_deref(), Some("46.55"));
+    field.focus();
+    h.run_steps(1);
+    press_command(&mut h, egui::Key::A);
+    h.event(egui::Event::Text("-16.5".into()));
+    h.run_steps(2);
+    h.get_by_label("Apply").click();
+    h.run_steps(2);
+    assert!(!h.state().export.properties_open());
+    let message = h.state().message.as_ref().map(|m| m.text.clone());
+    assert_eq!(
+        message.as_deref(),
+        Some("geo reference: -16.5°, 7.98°, 650 m AMSL")
+    );
+    let geo = h.state().doc.scenario.geo.expect("geo");
+    assert_eq!(geo.origin_lat_deg, -16.5);
+    assert_eq!(geo.origin_lon_deg, 7.98);
+    assert_eq!(h.state().doc.generation, generation, "no new world");
+    assert_eq!(h.state().iterations_done(), 1, "the run goes on");
+    // Saved with the scenario, over the opened text.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("g.toml");
+    h.state_mut().push(super::AppCommand::SaveTo(path.clone()));
+    h.run_steps(2);
+    let saved = Scenario::load(&path).expect("saved");
+    assert_eq!(saved.geo, Some(geo));
+    // One undo step; an out-of-range value is refused with the file's message.
+    h.state_mut().push(super::AppCommand::Undo);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().doc.scenario.geo.map(|g| g.origin_lat_deg),
+        Some(46.55)
+    );
+    h.state_mut().push(super::AppCommand::Export(
+        super::export::ExportCommand::SetGeo(Some(iaca::geo::GeoRef {
+            origin_lat_deg: 95.0,
+            origin_lon_deg: 0.0,
+            origin_amsl_m: 0.0,
+        })),
+    ));
+    h.run_steps(2);
+    let message = h.state().message.as_ref().map(|m| m.text.clone());
+    assert!(
+        message
+            .as_deref()
+            .is_some_and(|m| m.contains("`geo.origin_lat_deg` = 95.0: must be in [-90.0, 90.0]")),
+        "{message:?}"
+    );
+    assert_eq!(
+        h.state().doc.scenario.geo.map(|g| g.origin_lat_deg),
+        Some(46.55)
     );
 }

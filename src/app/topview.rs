@@ -2,15 +2,15 @@
 //! threats, paths and ants drawn with egui's painter, and a hover readout of
 //! what is under the cursor (position, altitude, blocked and why, τ).
 
-use egui::{
-    Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, TextureOptions, Ui,
-    pos2, vec2,
-};
+use egui::{Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, Ui, pos2, vec2};
 use iaca::{NodeId, World};
 
 use super::edit::Selection;
+use super::state::Layers;
 use super::view3d::inferno;
-use super::{IacaApp, interact, normalized_pheromone};
+use super::worker::IterSnapshot;
+use super::{CommandSink, IacaApp, interact};
+use crate::render::normalized_pheromone;
 use crate::render::palette;
 use crate::render::{GOAL_COLOR, START_COLOR};
 
@@ -95,12 +95,16 @@ fn terrain_color(world: &World, node: NodeId) -> [f32; 3] {
     c.map(|v| (v * shade).clamp(0.0, 1.0))
 }
 
-fn node_image(app: &IacaApp) -> ColorImage {
-    let world = &app.doc.world;
+/// The top view's texture at grid resolution: terrain, the pheromone of `snap` and the
+/// blocked nodes, as `layers` asks (the app's [`super::ViewCache`] makes it).
+pub fn node_image(
+    world: &World,
+    snap: Option<&std::sync::Arc<IterSnapshot>>,
+    layers: Layers,
+) -> ColorImage {
     let (nx, ny) = (world.nx() as usize, world.ny() as usize);
-    let tau = app
-        .shown_snapshot()
-        .filter(|_| app.state.layers.heatmap)
+    let tau = snap
+        .filter(|_| layers.heatmap)
         .map(|s| normalized_pheromone(&s.pheromone, world.goal()).0);
     let mut pixels = Vec::with_capacity(nx * ny);
     for r in 0..ny {
@@ -121,7 +125,7 @@ fn node_image(app: &IacaApp) -> ColorImage {
                     .try_into()
                     .unwrap_or(c);
             }
-            if app.state.layers.blocked && world.is_blocked(node) {
+            if layers.blocked && world.is_blocked(node) {
                 c = [
                     c[0] * 0.35 + 0.8 * 0.65,
                     c[1] * 0.35 + 0.05,
@@ -135,15 +139,18 @@ fn node_image(app: &IacaApp) -> ColorImage {
     ColorImage::new([nx, ny], pixels)
 }
 
-/// Draw the top view into `rect`.
-pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+/// Draw the top view into `rect` and turn its pointer input into commands; returns
+/// where the area was drawn.
+pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) -> TopTransform {
     let world = app.doc.world.clone();
     let tf = TopTransform::fit(&world, rect);
     let resp = ui.interact(rect, ui.scope_id().with("topview"), Sense::click_and_drag());
-    app.top_tf = Some(tf);
     let km_per_px = f64::from(tf.extent_km[0] / tf.area.width().max(1.0));
+    let mut edit = interact::PointerEdit::of(&app.edit);
     interact::edit_input(
         app,
+        &mut edit,
+        sink,
         ui,
         &resp,
         &|p| Some(tf.km_from_screen(p)),
@@ -152,21 +159,14 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     let painter = ui.painter_at(tf.pane);
     painter.rect_filled(tf.pane, 0.0, Color32::from_rgb(18, 20, 26));
 
-    // The texture follows what the overlays show (run, iteration, layers, world).
-    let key = app.overlays_key;
-    if app.top_texture.as_ref().is_none_or(|(k, _)| *k != key) {
-        let image = node_image(app);
-        let tex = ui
-            .ctx()
-            .load_texture("top-view", image, TextureOptions::NEAREST);
-        app.top_texture = Some((key, tex));
-    }
+    // The texture follows what the overlays show (run, iteration, layers, world); the
+    // app remade it before the views ran.
     let [px, py] = world.pitch_km();
     let img_rect = Rect::from_min_max(
         tf.screen_from_km([-px / 2.0, world.ny() as f64 * py - py / 2.0]),
         tf.screen_from_km([world.nx() as f64 * px - px / 2.0, -py / 2.0]),
     );
-    if let Some((_, tex)) = &app.top_texture {
+    if let Some((_, tex)) = &app.view.top_texture {
         painter.image(
             tex.id(),
             img_rect,
@@ -211,8 +211,8 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         );
     }
 
-    if let Some(sel) = app.selection {
-        highlight(app, &painter, &tf, sel);
+    if let Some(sel) = edit.selection {
+        highlight_ui(app, &painter, &tf, sel);
     }
 
     // Paths.
@@ -244,6 +244,25 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
                 4.0,
             ));
         }
+        // The ghost (faint) and the side-by-side rival's best path, under the colony's.
+        if let Some(g) = super::rival::shown_ghost(app) {
+            painter.add(Shape::line(
+                line(&g.nodes),
+                Stroke::new(2.0, palette::GHOST.gamma_multiply(0.6)),
+            ));
+        }
+        if let Some(b) = app
+            .rival
+            .shown_snapshot(Some(snap.iteration))
+            .and_then(|s| s.best.as_ref())
+        {
+            let pts = line(&b.nodes);
+            painter.add(Shape::line(
+                pts.clone(),
+                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
+            ));
+            painter.add(Shape::line(pts, Stroke::new(3.0, palette::RIVAL)));
+        }
         if app.state.layers.best
             && let Some(b) = &snap.best
         {
@@ -256,8 +275,8 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         }
     }
     for (ants, color) in [
-        (&app.overlays.ants, palette::ANT),
-        (&app.overlays.dead_ants, palette::DEAD_ANT),
+        (&app.view.overlays.ants, palette::ANT),
+        (&app.view.overlays.dead_ants, palette::DEAD_ANT),
     ] {
         for ant in ants {
             painter.circle_filled(
@@ -290,8 +309,53 @@ pub fn top_view_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         Color32::from_white_alpha(160),
     );
 
+    legend_ui(app, ui, &painter, rect);
+
     if let Some(pos) = resp.hover_pos() {
-        hover_readout(app, ui, &painter, &tf, pos);
+        hover_readout_ui(app, ui, &painter, &tf, pos);
+    }
+    tf
+}
+
+/// The top view's legend of the compared paths (side by side, the ghost), under its
+/// title; nothing when neither shows.
+fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect) {
+    let mut keys: Vec<(Color32, String, f32)> = Vec::new();
+    if let Some(rival) = super::rival::rival_label(app) {
+        keys.push((palette::BEST, super::rival::main_best_label(app), 3.0));
+        keys.push((palette::RIVAL, rival, 3.0));
+    }
+    if super::rival::shown_ghost(app).is_some() {
+        keys.push((
+            palette::GHOST.gamma_multiply(0.6),
+            super::rival::GHOST_LABEL.to_owned(),
+            2.0,
+        ));
+    }
+    if keys.is_empty() {
+        return;
+    }
+    let font = FontId::proportional(12.0);
+    let origin = rect.left_top() + vec2(10.0, 28.0);
+    let panel = Rect::from_min_size(origin, vec2(170.0, 8.0 + 16.0 * keys.len() as f32));
+    painter.rect_filled(panel, 4.0, Color32::from_black_alpha(150));
+    for (k, (color, label, width)) in keys.iter().enumerate() {
+        let y = panel.top() + 4.0 + 16.0 * k as f32;
+        let x = panel.left() + 6.0;
+        painter.line_segment(
+            [pos2(x, y + 7.0), pos2(x + 18.0, y + 7.0)],
+            Stroke::new(*width, *color),
+        );
+        painter.text(
+            pos2(x + 24.0, y),
+            Align2::LEFT_TOP,
+            label,
+            font.clone(),
+            Color32::WHITE,
+        );
+        let row = Rect::from_min_size(pos2(x, y), vec2(panel.width() - 12.0, 14.0));
+        ui.interact(row, ui.scope_id().with(("top legend", k)), Sense::hover())
+            .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label.as_str()));
     }
 }
 
@@ -303,9 +367,9 @@ pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
     ))
 }
 
-fn hover_readout(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
+fn hover_readout_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransform, pos: Pos2) {
     let ground = tf.km_from_screen(pos);
-    if let Some(node) = hover_box(app, &tooltip_painter(ui), pos, ground) {
+    if let Some(node) = hover_box_ui(app, &tooltip_painter(ui), pos, ground) {
         let c = tf.screen_from_km(app.doc.world.node_pos_km(node));
         painter.circle_stroke(c, 5.0, Stroke::new(1.5, Color32::WHITE));
     }
@@ -313,7 +377,7 @@ fn hover_readout(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTransf
 
 /// What is under the cursor at ground point `ground_km`: position, node, terrain and
 /// flight altitude, blocked and why, τ. Drawn next to `pos`; returns the node.
-pub fn hover_box(
+pub fn hover_box_ui(
     app: &IacaApp,
     painter: &egui::Painter,
     pos: Pos2,
@@ -354,7 +418,7 @@ pub fn hover_box(
 }
 
 /// Outline of the selected object and its resize handle.
-fn highlight(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
+fn highlight_ui(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };

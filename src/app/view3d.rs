@@ -1,17 +1,21 @@
 //! The 3D view inside egui: mouse input for the orbit camera, the paint callback
 //! of [`crate::render`], and a legend drawn on top.
+//!
+//! The view reads the app and pushes commands; its orbit camera is a local copy for the
+//! frame (orbit, pan, zoom and Fit change it, and it is painted at once), pushed as
+//! [`AppCommand::SetCamera`] when it moved.
 
 use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
 
 use super::edit::Selection;
-use super::{AppCommand, IacaApp, interact};
+use super::{AppCommand, CommandSink, IacaApp, interact};
 use crate::render::palette;
 use crate::render::{self, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
 
 /// Draw the 3D view into `rect` and handle orbit, pan and zoom.
-pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
+pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) {
     let resp = ui.interact(rect, ui.scope_id().with("view3d"), Sense::click_and_drag());
-    app.view3d_rect = Some(rect);
+    let mut edit = interact::PointerEdit::of(&app.edit);
     let mut cam = app
         .state
         .camera
@@ -25,7 +29,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     // While a grab from the 3D view moves an object, the pointer moves it in the level plane
     // of the point grabbed, so that it follows the mouse (not the terrain far behind).
     let plane_id = resp.id.with("grab plane");
-    let plane_z: Option<f64> = if app.drag.is_some() {
+    let plane_z: Option<f64> = if edit.drag.is_some() {
         ui.data(|d| d.get_temp(plane_id))
     } else {
         ui.data_mut(|d| d.remove::<f64>(plane_id));
@@ -56,12 +60,12 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
     // click has selected already: remember the selection before each single click.
     let before_click = resp.id.with("selection before click");
     if resp.clicked() && !resp.double_clicked() {
-        ui.data_mut(|d| d.insert_temp(before_click, app.selection));
+        ui.data_mut(|d| d.insert_temp(before_click, edit.selection));
     }
     // A press on a grab handle, or on the selected peak's body (its slopes included),
     // moves that object instead of orbiting.
     if resp.drag_started_by(PointerButton::Primary)
-        && app.drag.is_none()
+        && edit.drag.is_none()
         && let Some(press) = ui.input(|i| i.pointer.press_origin())
     {
         let g = terrain_at(press);
@@ -71,7 +75,7 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             .filter(|&(_, d)| d <= HANDLE_PICK_PX)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(h, _)| (h.selection, h.altitude_km));
-        let body = match (app.selection, g) {
+        let body = match (edit.selection, g) {
             (Some(sel @ Selection::Peak(i)), Some(g)) => {
                 app.doc.scenario.peaks.get(i).and_then(|pk| {
                     let dx = (g[0] - pk.center_km[0]) / pk.spread_km[0].max(1e-6);
@@ -83,20 +87,28 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         };
         if let Some((sel, z)) = handle.or(body) {
             ui.data_mut(|d| d.insert_temp(plane_id, z));
-            interact::begin_move(app, sel, on_plane(press, z).or(g));
+            interact::begin_move(app, &mut edit, sink, sel, on_plane(press, z).or(g));
         }
     }
     let plane_z = plane_z.or_else(|| {
         ui.data(|d| d.get_temp(plane_id))
-            .filter(|_| app.drag.is_some())
+            .filter(|_| edit.drag.is_some())
     });
     let ground_at = |p: egui::Pos2| match plane_z {
         Some(z) => on_plane(p, z),
         None => terrain_at(p),
     };
-    let edited = interact::edit_input(app, ui, &resp, &ground_at, 10.0 * km_per_px);
+    let edited = interact::edit_input(
+        app,
+        &mut edit,
+        sink,
+        ui,
+        &resp,
+        &ground_at,
+        10.0 * km_per_px,
+    );
     let delta = resp.drag_delta();
-    if resp.dragged_by(PointerButton::Primary) && !edited && app.drag.is_none() {
+    if resp.dragged_by(PointerButton::Primary) && !edited && edit.drag.is_none() {
         cam.orbit(delta.x, delta.y);
     }
     if resp.dragged_by(PointerButton::Secondary) || resp.dragged_by(PointerButton::Middle) {
@@ -117,11 +129,11 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         cam = default_camera(app, rect);
         let restored = ui
             .data(|d| d.get_temp::<Option<Selection>>(before_click))
-            .unwrap_or(app.selection);
-        app.commands.push(AppCommand::Select(restored));
+            .unwrap_or(edit.selection);
+        sink.push(AppCommand::Select(restored));
     }
     if cam != before {
-        app.state.camera = Some(cam);
+        sink.push(AppCommand::SetCamera(Some(cam)));
     }
     if app.has_wgpu {
         render::paint_view(
@@ -130,8 +142,8 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             FrameInput {
                 world: app.doc.world.clone(),
                 world_generation: app.doc.generation,
-                overlays: app.overlays.clone(),
-                overlays_generation: app.overlays_generation,
+                overlays: app.view.overlays.clone(),
+                overlays_generation: app.view.overlays_generation,
                 camera: cam,
                 settings: ViewSettings {
                     vertical_exaggeration: app.state.exaggeration,
@@ -151,11 +163,11 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
             Color32::GRAY,
         );
     }
-    draw_handles(app, ui, rect, &cam);
-    if let Some(sel) = app.selection {
-        highlight(app, ui, rect, &cam, sel);
+    handles_ui(app, edit.selection, ui, rect, &cam);
+    if let Some(sel) = edit.selection {
+        highlight_ui(app, ui, rect, &cam, sel);
     }
-    legend(app, ui, rect);
+    legend_ui(app, ui, rect);
     // Fit, over the view's top-right corner, beside Top-down and Reset view in the panel.
     let fit_rect = Rect::from_min_size(rect.right_top() + vec2(-62.0, 10.0), vec2(50.0, 24.0));
     let mut bar = ui.new_child(egui::UiBuilder::new().max_rect(fit_rect));
@@ -164,10 +176,10 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         .on_hover_text("Frame the whole map, looking the same way")
         .clicked()
     {
-        cam.fit(&app.doc.world, viewport, exaggeration);
-        app.state.camera = Some(cam);
+        cam = fitted_clear_of_legend(app, rect, cam);
+        sink.push(AppCommand::SetCamera(Some(cam)));
     }
-    if app.iterations_done() == 0 && !app.playing {
+    if app.iterations_done() == 0 && !app.run.playing {
         let p = ui.painter_at(rect);
         let at = rect.center_bottom() - vec2(0.0, 40.0);
         let text = "Press Play (Space) to start the colony";
@@ -187,21 +199,47 @@ pub fn view3d_ui(app: &mut IacaApp, ui: &mut Ui, rect: Rect) {
         && let Some(pos) = resp.hover_pos()
         && let Some(g) = ground_at(pos)
     {
-        super::topview::hover_box(app, &super::topview::tooltip_painter(ui), pos, g);
+        super::topview::hover_box_ui(app, &super::topview::tooltip_painter(ui), pos, g);
     }
 }
 
 /// The default 3/4 view, fitted to this view's size and clear of the legend: the scene
 /// fills the larger of the parts of the pane right of and below the legend.
 pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
+    let key = super::view_cache::CameraKey {
+        generation: app.doc.generation,
+        pane: rect,
+        legend: legend_rect(app, rect),
+        exaggeration: app.state.exaggeration,
+    };
+    if let Some((k, cam)) = app.view.default_camera.get()
+        && k == key
+    {
+        return cam;
+    }
+    let vp = [rect.width(), rect.height()];
+    let base = render::OrbitCamera::default_fitted(&app.doc.world, vp);
+    let cam = fitted_clear_of_legend(app, rect, base);
+    app.view.default_camera.set(Some((key, cam)));
+    cam
+}
+
+/// `cam`, looking the same way, moved so that the whole map fills the larger of the parts
+/// of the pane `rect` right of and below the legend (Reset view, Fit and Top-down alike).
+pub(crate) fn fitted_clear_of_legend(
+    app: &IacaApp,
+    rect: Rect,
+    cam: render::OrbitCamera,
+) -> render::OrbitCamera {
     let world = &app.doc.world;
     let vp = [rect.width(), rect.height()];
     let legend = legend_rect(app, rect).translate(-rect.min.to_vec2());
     let right = [legend.right() + 8.0, 0.0, vp[0], vp[1]];
     let below = [0.0, legend.bottom() + 8.0, vp[0], vp[1]];
     let exag = app.state.exaggeration;
-    let a = render::OrbitCamera::default_fitted_in(world, vp, right, exag);
-    let b = render::OrbitCamera::default_fitted_in(world, vp, below, exag);
+    let (mut a, mut b) = (cam, cam);
+    a.fit_in(world, vp, right, exag);
+    b.fit_in(world, vp, below, exag);
     if a.distance_km <= b.distance_km { a } else { b }
 }
 
@@ -209,6 +247,8 @@ pub(crate) fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
 pub const HANDLE_LIFT_PX: f32 = 18.0;
 /// A press this close to a grab handle (px) grabs its object.
 pub const HANDLE_PICK_PX: f32 = 9.0;
+/// The pointer this close to a grab handle (px) shows its height label.
+pub const HANDLE_LABEL_HOVER_PX: f32 = 14.0;
 
 /// A grab handle of the 3D view: a disc over a peak's top or at a cylinder's top centre.
 #[derive(Debug, Clone, Copy)]
@@ -270,12 +310,24 @@ pub(crate) fn grab_handles(
     out
 }
 
-/// The grab handles with their height labels.
-fn draw_handles(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera) {
+/// The grab handles, with the height label of the selected or hovered one.
+fn handles_ui(
+    app: &IacaApp,
+    selected: Option<Selection>,
+    ui: &Ui,
+    rect: Rect,
+    cam: &render::OrbitCamera,
+) {
     let p = ui.painter_at(rect);
     let font = FontId::proportional(11.0);
+    let pointer = ui
+        .input(|i| i.pointer.hover_pos())
+        .filter(|p| rect.contains(*p));
     for h in grab_handles(app, rect, cam) {
-        let selected = app.selection == Some(h.selection);
+        let selected = selected == Some(h.selection);
+        // Only the selected object's and the hovered handle's heights are written: a label
+        // per peak and cylinder crowds the view (the inspector and the top view give them).
+        let hovered = pointer.is_some_and(|q| q.distance(h.pos) <= HANDLE_LABEL_HOVER_PX);
         let ring = if selected {
             palette::SELECTION
         } else {
@@ -288,6 +340,9 @@ fn draw_handles(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera) {
             );
         }
         p.circle(h.pos, 4.5, Color32::WHITE, Stroke::new(1.5, ring));
+        if !(selected || hovered) {
+            continue;
+        }
         p.text(
             h.pos + vec2(7.0, 0.0),
             Align2::LEFT_CENTER,
@@ -355,7 +410,7 @@ pub fn pick_ground(
 }
 
 /// Outline of the selected object on the terrain, drawn over the 3D view.
-fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
+fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };
@@ -389,12 +444,12 @@ fn highlight(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel:
 pub(crate) fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
     let origin = rect.left_top() + vec2(12.0, 12.0);
     let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
-    let rows = legend_keys().len() as f32;
+    let rows = legend_keys(app).len() as f32;
     Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
 }
 
 /// A colour bar and marker keys in the view's top-left corner.
-fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
+fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
     let p = ui.painter_at(rect);
     let panel = legend_rect(app, rect);
     p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
@@ -425,7 +480,7 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
         }
         let range = app
             .shown_snapshot()
-            .map(|snap| super::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
+            .map(|snap| render::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
             .unwrap_or([0.0, 1.0]);
         let small = FontId::proportional(11.0);
         let below = pos2(bar.left(), bar.bottom() + 2.0);
@@ -498,7 +553,7 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
         .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label));
     };
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
-    for (k, (color, label, kind)) in legend_keys().into_iter().enumerate() {
+    for (k, (color, label, kind)) in legend_keys(app).into_iter().enumerate() {
         let color = color.unwrap_or_else(|| {
             if label == "Start" {
                 rgb(START_COLOR)
@@ -506,7 +561,7 @@ fn legend(app: &IacaApp, ui: &Ui, rect: Rect) {
                 rgb(GOAL_COLOR)
             }
         });
-        key(y + 18.0 * k as f32, color, label, kind);
+        key(y + 18.0 * k as f32, color, &label, kind);
     }
 }
 
@@ -523,27 +578,49 @@ enum Key {
     Ring,
 }
 
-/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label, look.
-fn legend_keys() -> [(Option<Color32>, &'static str, Key); 9] {
-    [
-        (None, "Start", Key::Swatch),
-        (None, "Goal", Key::Swatch),
-        (Some(palette::BEST), "Best path", Key::Line(4.0)),
-        (Some(palette::OPTIMUM), "Optimum", Key::Dashed),
-        (Some(palette::TOUR), "Ant tours", Key::Line(1.5)),
-        (Some(palette::DEAD_ANT), "Dead ants", Key::Line(1.5)),
-        (Some(palette::SELECTION), "Selection", Key::Ring),
+/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label,
+/// look. Side by side adds the rival's best path (and names the colony's), the ghost
+/// layer its path when one is drawn.
+fn legend_keys(app: &IacaApp) -> Vec<(Option<Color32>, String, Key)> {
+    let mut keys: Vec<(Option<Color32>, String, Key)> = vec![
+        (None, "Start".into(), Key::Swatch),
+        (None, "Goal".into(), Key::Swatch),
+    ];
+    match super::rival::rival_label(app) {
+        Some(rival) => {
+            keys.push((
+                Some(palette::BEST),
+                super::rival::main_best_label(app),
+                Key::Line(4.0),
+            ));
+            keys.push((Some(palette::RIVAL), rival, Key::Line(4.0)));
+        }
+        None => keys.push((Some(palette::BEST), "Best path".into(), Key::Line(4.0))),
+    }
+    if super::rival::shown_ghost(app).is_some() {
+        keys.push((
+            Some(palette::GHOST),
+            super::rival::GHOST_LABEL.into(),
+            Key::Line(2.0),
+        ));
+    }
+    keys.extend([
+        (Some(palette::OPTIMUM), "Optimum".into(), Key::Dashed),
+        (Some(palette::TOUR), "Ant tours".into(), Key::Line(1.5)),
+        (Some(palette::DEAD_ANT), "Dead ants".into(), Key::Line(1.5)),
+        (Some(palette::SELECTION), "Selection".into(), Key::Ring),
         (
             Some(Color32::from_rgba_unmultiplied(130, 160, 255, 170)),
-            "Wind-shear area",
+            "Wind-shear area".into(),
             Key::Swatch,
         ),
         (
             Some(Color32::from_rgb(205, 30, 25)),
-            "Blocked / above ceiling",
+            "Blocked / above ceiling".into(),
             Key::Swatch,
         ),
-    ]
+    ]);
+    keys
 }
 
 /// The inferno colour map (the same polynomial as the terrain shader), t in 0..1.
