@@ -94,7 +94,16 @@ pub fn render(
         )?);
     }
     if !data.layouts.is_empty() {
-        layouts_section(&mut md, &data, &stats, &turns, &optima, &layout_optima);
+        let bound = octile_bound_km(base)?;
+        layouts_section(
+            &mut md,
+            &data,
+            &stats,
+            &turns,
+            &optima,
+            &layout_optima,
+            bound,
+        );
         written.push(figure(
             &fig_dir,
             "layouts.png",
@@ -127,6 +136,22 @@ fn optimum(s: &Scenario, turn: f64) -> Option<f64> {
     s.aircraft.max_turn_deg = turn;
     let world = World::new(&s).ok()?;
     optimal::shortest_path(&world).length_km()
+}
+
+/// The shortest path on the grid with no threat at all: octile distance × pitch.
+fn octile_bound_km(s: &Scenario) -> Result<f64> {
+    let world = World::new(s)?;
+    let (a, b) = (world.node_ij(world.start()), world.node_ij(world.goal()));
+    let dx = f64::from(a.0.abs_diff(b.0));
+    let dy = f64::from(a.1.abs_diff(b.1));
+    let [px, py] = world.pitch_km();
+    let diag = dx.min(dy);
+    let (straight, pitch) = if dx > dy {
+        (dx - dy, px)
+    } else {
+        (dy - dx, py)
+    };
+    Ok(diag * px.hypot(py) + straight * pitch)
 }
 
 /// The optimum of every layout that has its scenario in `data_dir/layouts/`.
@@ -1063,6 +1088,7 @@ fn layouts_section(
     turns: &[f64],
     optima: &[Option<f64>],
     layout_optima: &BTreeMap<String, Vec<Option<f64>>>,
+    bound_km: f64,
 ) {
     let names = layout_names(data);
     let first = data.layouts.values().next();
@@ -1138,6 +1164,27 @@ fn layouts_section(
                 );
             }
         }
+    }
+    let at_bound: Vec<&String> = names
+        .iter()
+        .filter(|n| {
+            layout_optima.get(*n).is_some_and(|o| {
+                !o.is_empty()
+                    && o.iter()
+                        .all(|v| v.is_some_and(|v| (v - bound_km).abs() < 1e-6))
+            })
+        })
+        .collect();
+    if !at_bound.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nThe exact optimum of {} of the {} random layouts is {bound_km:.2} km at every turn \
+             limit: the grid's bound for start and goal (their octile distance, no detour at all), so \
+             no threat blocks the direct route there, and the colonies' mean lengths above are \
+             still well above it.",
+            at_bound.len(),
+            names.len()
+        );
     }
     let mut empty = Vec::new();
     for n in &names {
@@ -1369,7 +1416,7 @@ fn verdict_section(
     {
         let _ = writeln!(
             md,
-            "- **As shipped** (45°, `best`: the reading of the README's own Table 1) the gain \
+            "- **As shipped** (45°, `best`: the shipped file and `iaca compare`'s default statistic) the gain \
              is {g:+.2} %: the paper's claim {} there.",
             if *g >= paper[0] / 2.0 {
                 "reproduces at least in part"
