@@ -1617,9 +1617,9 @@ fn open_section(md: &mut String, data: &StudyData, stats: &[String], turns: &[f6
          and the range, none of which the paper states. {turn_effect}\n\
          - **The threat coordinates**: 8 peaks and 8 wind-shear areas are named but not \
          placed; lengths and gains change with the layout (section 5).\n\
-         - **The unit of L** in Q/L (km, grid steps or metres): it scales every deposit, and \
-         so decides whether the former IACA's pheromone does anything at all (Q in \
-         section 4).\n\
+         - **The unit of L** in Q/L (km, grid steps or metres): it scales every deposit like Q \
+         does, and the gain with it (section 4, where Q = 120 and Q = 0.06 stand for L in grid \
+         pitches and in metres).\n\
          - **The statistic of Table 1**: the best path of each run or its final iteration's \
          (`best` and `last` above), and the initial pheromone τ0 and the goal's \"big \
          value\", which it does not give either (ours: τ0 = 1, goal τ = τ_max)."
