@@ -33,6 +33,7 @@ pub mod params;
 pub mod plan;
 pub mod scenario;
 pub mod stats;
+pub mod study;
 pub mod sweep;
 pub mod terrain;
 pub mod tolerance;

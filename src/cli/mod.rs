@@ -6,6 +6,7 @@ mod merge;
 mod plan;
 #[cfg(feature = "gui")]
 mod render;
+mod study;
 mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -36,6 +37,8 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// The reproduction study: random layouts, and the report from `iaca sweep` output.
+    Study(study::StudyArgs),
     /// Open the desktop app on a scenario file.
     #[cfg(feature = "gui")]
     Open(OpenArgs),
@@ -186,6 +189,7 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Check(a)) => check::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),
+        Some(Command::Study(a)) => study::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Render(a)) => render::run(&a),
         #[cfg(feature = "gui")]
