@@ -43,13 +43,89 @@ impl OptimumState {
     }
 }
 
-/// The request slot the "optimum" thread takes from: only the latest world waits there.
-#[derive(Default)]
-struct Slot {
-    /// The latest world asked for, not yet taken.
-    next: Option<(u64, Arc<World>)>,
+/// A one-entry request slot shared with a worker thread: only the latest request waits
+/// there (a newer one replaces it before the thread takes it).
+struct LatestSlot<T> {
+    state: Mutex<SlotState<T>>,
+    cv: Condvar,
+}
+
+struct SlotState<T> {
+    /// The latest request (its ticket and input), not yet taken.
+    next: Option<(u64, T)>,
     /// The app is gone: the thread ends.
     closed: bool,
+}
+
+impl<T> Default for LatestSlot<T> {
+    fn default() -> Self {
+        Self {
+            state: Mutex::new(SlotState {
+                next: None,
+                closed: false,
+            }),
+            cv: Condvar::new(),
+        }
+    }
+}
+
+impl<T> LatestSlot<T> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, SlotState<T>> {
+        self.state.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Ask for `input` under `ticket`, replacing a request not yet taken.
+    fn put(&self, ticket: u64, input: T) {
+        self.lock().next = Some((ticket, input));
+        self.cv.notify_one();
+    }
+
+    /// End the thread.
+    fn close(&self) {
+        self.lock().closed = true;
+        self.cv.notify_one();
+    }
+
+    /// The next request (waits for one); `None` once closed.
+    fn take(&self) -> Option<(u64, T)> {
+        let mut s = self.lock();
+        loop {
+            if s.closed {
+                return None;
+            }
+            if let Some(next) = s.next.take() {
+                return Some(next);
+            }
+            s = self.cv.wait(s).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// Start thread `name`, which answers each latest request of `slot` with `work`, sends
+/// the answer with its ticket on `tx` and wakes `ctx`; `false` if it cannot start.
+fn spawn_latest<T: Send + 'static, R: Send + 'static>(
+    name: &str,
+    slot: Arc<LatestSlot<T>>,
+    tx: Sender<(u64, R)>,
+    ctx: Option<egui::Context>,
+    mut work: impl FnMut(T) -> R + Send + 'static,
+) -> bool {
+    let spawned = std::thread::Builder::new()
+        .name(name.into())
+        .spawn(move || {
+            while let Some((ticket, input)) = slot.take() {
+                if tx.send((ticket, work(input))).is_err() {
+                    return;
+                }
+                if let Some(ctx) = &ctx {
+                    ctx.request_repaint();
+                }
+            }
+        });
+    if let Err(e) = &spawned {
+        eprintln!("cannot start the {name} thread: {e}");
+    }
+    spawned.is_ok()
 }
 
 /// Runs the exact search on one "optimum" thread, for the latest world asked for: while
@@ -60,7 +136,7 @@ pub struct OptimumJobs {
     rx: Receiver<(u64, OptimumState)>,
     /// Woken when an answer arrives.
     ctx: Option<egui::Context>,
-    slot: Arc<(Mutex<Slot>, Condvar)>,
+    slot: Arc<LatestSlot<Arc<World>>>,
     started: bool,
     /// Searches run to the end (tests).
     #[cfg(test)]
@@ -89,49 +165,24 @@ impl OptimumJobs {
             let _ = self.tx.send((generation, OptimumState::Unknown));
             return;
         }
-        let (lock, cv) = &*self.slot;
-        lock.lock().unwrap_or_else(|e| e.into_inner()).next = Some((generation, world));
-        cv.notify_one();
+        self.slot.put(generation, world);
     }
 
     fn spawn(&mut self) -> bool {
-        let tx = self.tx.clone();
-        let ctx = self.ctx.clone();
-        let slot = self.slot.clone();
         #[cfg(test)]
         let searches = self.searches.clone();
-        let spawned = std::thread::Builder::new()
-            .name("optimum".into())
-            .spawn(move || {
-                loop {
-                    let (generation, world) = {
-                        let (lock, cv) = &*slot;
-                        let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
-                        loop {
-                            if s.closed {
-                                return;
-                            }
-                            if let Some(next) = s.next.take() {
-                                break next;
-                            }
-                            s = cv.wait(s).unwrap_or_else(|e| e.into_inner());
-                        }
-                    };
-                    let state = OptimumState::of(&optimal::shortest_path(&world));
-                    #[cfg(test)]
-                    searches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                    if tx.send((generation, state)).is_err() {
-                        return;
-                    }
-                    if let Some(ctx) = &ctx {
-                        ctx.request_repaint();
-                    }
-                }
-            });
-        match spawned {
-            Ok(_) => self.started = true,
-            Err(e) => eprintln!("cannot start the optimum thread: {e}"),
-        }
+        self.started = spawn_latest(
+            "optimum",
+            self.slot.clone(),
+            self.tx.clone(),
+            self.ctx.clone(),
+            move |world: Arc<World>| {
+                let state = OptimumState::of(&optimal::shortest_path(&world));
+                #[cfg(test)]
+                searches.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                state
+            },
+        );
         self.started
     }
 
@@ -261,13 +312,6 @@ impl LoadJobs {
 /// where it costs less than a frame.
 pub const ASYNC_WORLD_NODES: u64 = 90_000;
 
-/// The request slot of the "world" thread: only the latest edited scenario waits there.
-#[derive(Default)]
-struct WorldSlot {
-    next: Option<(u64, Scenario)>,
-    closed: bool,
-}
-
 /// Builds the world of an edited scenario on one "world" thread, for the latest edit
 /// asked for (a drag over a large grid builds one world at a time, not one per frame);
 /// answers for an edit that has since been replaced are dropped.
@@ -275,7 +319,7 @@ pub struct WorldJobs {
     tx: Sender<(u64, Result<World, iaca::Invalid>)>,
     rx: Receiver<(u64, Result<World, iaca::Invalid>)>,
     ctx: Option<egui::Context>,
-    slot: Arc<(Mutex<WorldSlot>, Condvar)>,
+    slot: Arc<LatestSlot<Scenario>>,
     started: bool,
     /// The edit whose world is being built (its ticket).
     pending: Option<u64>,
@@ -312,9 +356,7 @@ impl WorldJobs {
             let _ = self.tx.send((ticket, world));
             return;
         }
-        let (lock, cv) = &*self.slot;
-        lock.lock().unwrap_or_else(|e| e.into_inner()).next = Some((ticket, scenario));
-        cv.notify_one();
+        self.slot.put(ticket, scenario);
     }
 
     /// Forget the world under way (the document was replaced).
@@ -323,38 +365,13 @@ impl WorldJobs {
     }
 
     fn spawn(&mut self) -> bool {
-        let tx = self.tx.clone();
-        let ctx = self.ctx.clone();
-        let slot = self.slot.clone();
-        let spawned = std::thread::Builder::new()
-            .name("world".into())
-            .spawn(move || {
-                loop {
-                    let (ticket, scenario) = {
-                        let (lock, cv) = &*slot;
-                        let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
-                        loop {
-                            if s.closed {
-                                return;
-                            }
-                            if let Some(next) = s.next.take() {
-                                break next;
-                            }
-                            s = cv.wait(s).unwrap_or_else(|e| e.into_inner());
-                        }
-                    };
-                    if tx.send((ticket, World::new(&scenario))).is_err() {
-                        return;
-                    }
-                    if let Some(ctx) = &ctx {
-                        ctx.request_repaint();
-                    }
-                }
-            });
-        match spawned {
-            Ok(_) => self.started = true,
-            Err(e) => eprintln!("cannot start the world thread: {e}"),
-        }
+        self.started = spawn_latest(
+            "world",
+            self.slot.clone(),
+            self.tx.clone(),
+            self.ctx.clone(),
+            |scenario: Scenario| World::new(&scenario),
+        );
         self.started
     }
 
@@ -385,16 +402,12 @@ impl WorldJobs {
 
 impl Drop for WorldJobs {
     fn drop(&mut self) {
-        let (lock, cv) = &*self.slot;
-        lock.lock().unwrap_or_else(|e| e.into_inner()).closed = true;
-        cv.notify_one();
+        self.slot.close();
     }
 }
 
 impl Drop for OptimumJobs {
     fn drop(&mut self) {
-        let (lock, cv) = &*self.slot;
-        lock.lock().unwrap_or_else(|e| e.into_inner()).closed = true;
-        cv.notify_one();
+        self.slot.close();
     }
 }
