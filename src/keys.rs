@@ -108,6 +108,12 @@ impl FromF64 for f64 {
     }
 }
 
+impl FromF64 for bool {
+    fn from_f64(v: f64) -> Self {
+        v != 0.0
+    }
+}
+
 impl FromF64 for u32 {
     #[expect(
         clippy::cast_possible_truncation,
@@ -272,6 +278,30 @@ keys! {
         /// Initial pheromone of the goal node (the paper: "a big value").
         TauGoal = tau_goal => row("τ goal", "", "Initial pheromone of the goal node",
             Interval::POSITIVE, (0.01, 50.0), Log, 6.0, None, false, C),
+        /// `iaca-plus`: backtrack out of dead ends (1) instead of dying (0).
+        PlusBacktrack = plus_backtrack => row("plus: backtrack", "",
+            "iaca-plus: a stuck ant steps back, the dead end tabu (1 on, 0 off)",
+            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, C),
+        /// `iaca-plus`: best-so-far reinforcement with MAX–MIN bounds derived from it.
+        PlusBestSoFar = plus_best_so_far => row("plus: best-so-far", "",
+            "iaca-plus: reinforce the best-so-far path, MAX-MIN bounds from its length (1 on, 0 off)",
+            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, C),
+        /// `iaca-plus`: the pitch-independent heuristic instead of eq. (11).
+        PlusHeuristic = plus_heuristic => row("plus: heuristic", "",
+            "iaca-plus: pitch-independent heuristic, goal alignment x safety (1 on, 0 eq. 11)",
+            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, H),
+        /// `iaca-plus`: safety length of the plus heuristic (0: no safety term).
+        PlusSafetyKm = plus_safety_km => row("plus: safety length", "km",
+            "iaca-plus: distance to a threat centre at which the safety factor reaches 1 (0 off)",
+            Interval::closed(0.0, 1.0e4), (0.0, 50.0), Linear, 4.0, None, false, H),
+        /// `iaca-plus`: longest detour of the bounded-window local search.
+        PlusLocalSearchLegs = plus_local_search_legs => row("plus: local search legs", "",
+            "iaca-plus: longest detour (legs) of the local search on each iteration's best (0 off)",
+            Interval::closed(0.0, 8.0), (0.0, 8.0), Linear, 4.0, None, true, C),
+        /// `iaca-plus`: longest sub-path replaced by a straight shortcut.
+        PlusShortcutLegs = plus_shortcut_legs => row("plus: shortcut legs", "",
+            "iaca-plus: longest sub-path (legs) the shortcut local search replaces (0 off)",
+            Interval::closed(0.0, 100_000.0), (0.0, 1000.0), Linear, 128.0, None, true, C),
     }
     aircraft(Aircraft): Aircraft {
         /// Height above terrain at every node.
@@ -531,7 +561,9 @@ mod tests {
             // A value inside the range that differs from the current one.
             let (lo, hi) = (*key.slider_range().start(), *key.slider_range().end());
             let v = if key.is_integer() {
-                (lo + 1.0).min(hi)
+                // A switch on by default is turned off.
+                let up = (lo + 1.0).min(hi);
+                if up == key.get(&s) { lo } else { up }
             } else {
                 lo + (hi - lo) * 0.375
             };

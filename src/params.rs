@@ -39,6 +39,18 @@ pub struct ColonyParams {
     pub tau0: f64,
     /// Initial pheromone of the goal node (not given by the paper: "a big value").
     pub tau_goal: f64,
+    /// `iaca-plus` only: a stuck ant steps back (the dead end stays tabu) instead of dying.
+    pub plus_backtrack: bool,
+    /// `iaca-plus` only: reinforce the best-so-far path, with MAX–MIN bounds derived from it.
+    pub plus_best_so_far: bool,
+    /// `iaca-plus` only: the pitch-independent heuristic (goal alignment × safety).
+    pub plus_heuristic: bool,
+    /// `iaca-plus` only: the safety length of the plus heuristic, km (0: no safety term).
+    pub plus_safety_km: f64,
+    /// `iaca-plus` only: longest detour of the bounded-window local search, legs (0: off).
+    pub plus_local_search_legs: u32,
+    /// `iaca-plus` only: longest sub-path the shortcut local search replaces, legs (0: off).
+    pub plus_shortcut_legs: u32,
 }
 
 impl Default for ColonyParams {
@@ -167,7 +179,7 @@ pub fn fmt_num(v: f64) -> String {
 
 /// The allowed range of every floating-point colony parameter, by TOML key,
 /// in table order: derived from [`Key`]'s table (the one place ranges are written).
-pub const FLOAT_RANGES: [(&str, Interval); 11] = crate::keys::colony_float_ranges();
+pub const FLOAT_RANGES: [(&str, Interval); 12] = crate::keys::colony_float_ranges();
 
 /// Largest number of ants per iteration.
 pub const MAX_ANTS: u32 = 100_000;
@@ -197,6 +209,12 @@ impl ColonyParams {
             q0: Key::Q0.default_value(),
             tau0: Key::Tau0.default_value(),
             tau_goal: Key::TauGoal.default_value(),
+            plus_backtrack: Key::PlusBacktrack.default_value() != 0.0,
+            plus_best_so_far: Key::PlusBestSoFar.default_value() != 0.0,
+            plus_heuristic: Key::PlusHeuristic.default_value() != 0.0,
+            plus_safety_km: Key::PlusSafetyKm.default_value(),
+            plus_local_search_legs: Key::PlusLocalSearchLegs.default_value() as u32,
+            plus_shortcut_legs: Key::PlusShortcutLegs.default_value() as u32,
         }
     }
 

@@ -23,10 +23,11 @@ pub enum Algorithm {
 
 impl Algorithm {
     /// Every algorithm in the order of the paper's comparison.
-    pub const ALL: [Self; 4] = [
+    pub const ALL: [Self; 5] = [
         Self::Colony(Variant::FormerIaca),
         Self::Colony(Variant::Iaca),
         Self::Colony(Variant::Aca),
+        Self::Colony(Variant::IacaPlus),
         Self::Optimal,
     ];
 
@@ -52,7 +53,7 @@ impl FromStr for Algorithm {
             .into_iter()
             .find(|a| a.name() == s)
             .ok_or_else(|| {
-                format!("unknown algorithm `{s}`; expected one of iaca, former-iaca, aca, optimal")
+                format!("unknown algorithm `{s}`; expected one of iaca, former-iaca, aca, iaca-plus, optimal")
             })
     }
 }

@@ -449,9 +449,17 @@ impl Prepared {
         let runs = exp.runs;
 
         // η tables: one per world, variant, w and β.
-        type HKey = (usize, Variant, u64, u64);
-        let hkey =
-            |p: &Point, v: Variant| (p.world, v, p.params.w.to_bits(), p.params.beta.to_bits());
+        type HKey = (usize, Variant, u64, u64, bool, u64);
+        let hkey = |p: &Point, v: Variant| {
+            (
+                p.world,
+                v,
+                p.params.w.to_bits(),
+                p.params.beta.to_bits(),
+                p.params.plus_heuristic,
+                p.params.plus_safety_km.to_bits(),
+            )
+        };
         let mut wanted: Vec<(HKey, &Point, Variant)> = Vec::new();
         for p in &selected {
             for alg in &exp.algorithms {

@@ -132,6 +132,8 @@ fn expected_after(variant: Variant, p: &ColonyParams, before: &[f64], tours: &[T
             }
             // Ant System: no local update, the plain sum of Q/L_n, no clamp.
             Variant::Aca => (1.0 - p.rho) * before[j] + all[j],
+            // Not a paper variant; its own rules are tested in tests/plus.rs.
+            Variant::IacaPlus => unreachable!("iaca-plus is not checked here"),
         })
         .collect()
 }

@@ -7,6 +7,12 @@
 //! * [`Variant::FormerIaca`]: the same, but the global update adds only Δτ*.
 //! * [`Variant::Aca`]: the conventional ACA: uniform pheromone, η = 1/d_ij,
 //!   rule (13) only, no local update, Ant System update from all ants, no clamp.
+//! * [`Variant::IacaPlus`]: not from the paper: the IACA with improvements from
+//!   the ant colony literature, each switched by a `plus_*` key of `[colony]`
+//!   (backtracking out of dead ends, best-so-far reinforcement with MAX–MIN bounds
+//!   derived from it, a pitch-independent heuristic, local search on each
+//!   iteration's best tour; see [`plus`] and the README). The paper's three
+//!   variants ignore those keys and run exactly as before.
 //!
 //! Reference: "Improved ant colony algorithm for path planning of fixed wing
 //! unmanned aerial vehicle" (`shared/paper/iaca-fixed-wing-uav.md`).
@@ -16,6 +22,7 @@
 //! ([`pheromone`]), so an iteration costs O(tour lengths), not O(grid).
 
 pub mod pheromone;
+pub mod plus;
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -38,6 +45,8 @@ pub enum Variant {
     FormerIaca,
     /// The conventional ant colony algorithm (Ant System).
     Aca,
+    /// The IACA with the `plus_*` improvements (not in the paper).
+    IacaPlus,
 }
 
 impl Variant {
@@ -47,6 +56,7 @@ impl Variant {
             Self::Iaca => "iaca",
             Self::FormerIaca => "former-iaca",
             Self::Aca => "aca",
+            Self::IacaPlus => "iaca-plus",
         }
     }
 }
@@ -58,6 +68,7 @@ pub struct Heuristic {
     kind: HeuristicKind,
     w: f64,
     beta: f64,
+    safety_km: f64,
 }
 
 /// Which heuristic a [`Heuristic`] was built for.
@@ -67,11 +78,24 @@ pub enum HeuristicKind {
     Safety,
     /// Conventional: η = 1 / d_ij.
     InverseDistance,
+    /// `iaca-plus`: the pitch-independent heuristic of [`plus::eta`].
+    Plus,
 }
 
 impl Heuristic {
     /// Precompute η^β for every feasible leg of `world`.
     pub fn new(world: &World, kind: HeuristicKind, w: f64, beta: f64) -> Self {
+        Self::with_safety(world, kind, w, beta, 0.0)
+    }
+
+    /// Like [`Heuristic::new`], with the safety length of [`HeuristicKind::Plus`].
+    pub fn with_safety(
+        world: &World,
+        kind: HeuristicKind,
+        w: f64,
+        beta: f64,
+        safety_km: f64,
+    ) -> Self {
         let n = world.node_count();
         let mut eta_pow = vec![0.0; n * 8];
         for node in 0..n as NodeId {
@@ -83,8 +107,12 @@ impl Heuristic {
                 let Some(next) = world.neighbor(node, d) else {
                     continue;
                 };
-                eta_pow[node as usize * 8 + usize::from(d)] =
-                    eta(world, kind, w, node, d, next).powf(beta);
+                let e = if kind == HeuristicKind::Plus {
+                    plus::eta(world, safety_km, node, d, next)
+                } else {
+                    eta(world, kind, w, node, d, next)
+                };
+                eta_pow[node as usize * 8 + usize::from(d)] = e.powf(beta);
             }
         }
         Self {
@@ -92,6 +120,7 @@ impl Heuristic {
             kind,
             w,
             beta,
+            safety_km,
         }
     }
 
@@ -100,25 +129,21 @@ impl Heuristic {
         self.eta_pow[node as usize * 8 + usize::from(dir)]
     }
 
-    fn matches(&self, kind: HeuristicKind, w: f64, beta: f64) -> bool {
+    fn matches(&self, kind: HeuristicKind, p: &ColonyParams) -> bool {
         self.kind == kind
-            && (kind == HeuristicKind::InverseDistance || self.w.to_bits() == w.to_bits())
-            && self.beta.to_bits() == beta.to_bits()
+            && (kind != HeuristicKind::Safety || self.w.to_bits() == p.w.to_bits())
+            && (kind != HeuristicKind::Plus
+                || self.safety_km.to_bits() == p.plus_safety_km.to_bits())
+            && self.beta.to_bits() == p.beta.to_bits()
     }
 }
 
 /// η of one leg (eq. 7–11, or 1/d_ij). Without threats hf_j is taken as 1 km.
-pub fn eta(
-    world: &World,
-    kind: HeuristicKind,
-    w: f64,
-    _from: NodeId,
-    dir: u8,
-    next: NodeId,
-) -> f64 {
+pub fn eta(world: &World, kind: HeuristicKind, w: f64, from: NodeId, dir: u8, next: NodeId) -> f64 {
     let d_ij = world.leg_len_km(dir);
     match kind {
         HeuristicKind::InverseDistance => 1.0 / d_ij,
+        HeuristicKind::Plus => plus::eta(world, 0.0, from, dir, next),
         HeuristicKind::Safety => {
             let hf = world.safety_km(next);
             let hf = if hf.is_finite() { hf } else { 1.0 };
@@ -221,6 +246,12 @@ pub struct Colony {
     delta: Vec<f64>,
     touched: Vec<u32>,
     reports: Vec<IterationReport>,
+    /// `iaca-plus`: (heading, length) before each step of the walking ant, for backtracking.
+    back: Vec<(u8, f64)>,
+    /// `iaca-plus`: the local search's buffers (built on first use).
+    local_search: Option<Box<plus::LocalSearch>>,
+    /// `iaca-plus`: the MAX–MIN bounds derived from the best-so-far path, once there is one.
+    plus_bounds: Option<[f64; 2]>,
 }
 
 impl Colony {
@@ -238,7 +269,13 @@ impl Colony {
 
     /// The heuristic table this variant and these parameters need.
     pub fn build_heuristic(world: &World, variant: Variant, params: &ColonyParams) -> Heuristic {
-        Heuristic::new(world, heuristic_kind(variant), params.w, params.beta)
+        Heuristic::with_safety(
+            world,
+            heuristic_kind(variant, params),
+            params.w,
+            params.beta,
+            params.plus_safety_km,
+        )
     }
 
     /// Like [`Colony::new`], sharing a precomputed heuristic (Monte-Carlo runs share one).
@@ -251,7 +288,7 @@ impl Colony {
         heuristic: Arc<Heuristic>,
     ) -> Result<Self, ParamError> {
         params.validate()?;
-        let heuristic = if heuristic.matches(heuristic_kind(variant), params.w, params.beta) {
+        let heuristic = if heuristic.matches(heuristic_kind(variant, &params), &params) {
             heuristic
         } else {
             Arc::new(Self::build_heuristic(&world, variant, &params))
@@ -279,6 +316,9 @@ impl Colony {
             delta: vec![0.0; n],
             touched: Vec::new(),
             reports: Vec::with_capacity(params.iterations as usize),
+            back: Vec::new(),
+            local_search: None,
+            plus_bounds: None,
             params,
             world,
         })
@@ -314,8 +354,16 @@ impl Colony {
         let t0 = Instant::now();
         self.tour_nodes.clear();
         self.tours.clear();
+        let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack;
         for _ in 0..self.params.ants {
-            self.walk();
+            if backtrack {
+                self.walk_backtracking();
+            } else {
+                self.walk();
+            }
+        }
+        if self.variant == Variant::IacaPlus {
+            self.plus_after_walks();
         }
         self.global_update();
         self.iteration += 1;
@@ -448,6 +496,164 @@ impl Colony {
         });
     }
 
+    /// `iaca-plus`: a walk that steps back out of dead ends. The stuck node keeps its
+    /// visited mark, so it is tabu for the rest of this ant's walk and every node is
+    /// entered at most once: the walk ends, at the goal or back at the start with
+    /// nothing left to try.
+    fn walk_backtracking(&mut self) {
+        let world = &*self.world;
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.visited.fill(0);
+            self.stamp = 1;
+        }
+        let stamp = self.stamp;
+        let start_offset = self.tour_nodes.len() as u32;
+        let goal = world.goal();
+        let max_range = world.scenario().aircraft.max_range_km;
+        let exploit = self.params.q0;
+        self.back.clear();
+
+        let mut cur = world.start();
+        let mut heading = NO_HEADING;
+        let mut length_km = 0.0;
+        self.visited[cur as usize] = stamp;
+        self.tour_nodes.push(cur);
+        let reached = loop {
+            if cur == goal {
+                break true;
+            }
+            let mask = world.legal_mask(cur) & world.turn_mask(heading);
+            let mut dirs = [0u8; 8];
+            let mut weights = [0.0f64; 8];
+            let mut n = 0usize;
+            let mut total = 0.0;
+            for d in 0..8u8 {
+                if mask >> d & 1 == 0 {
+                    continue;
+                }
+                let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
+                if self.visited[next] == stamp
+                    || !within_km(length_km + world.leg_len_km(d), max_range)
+                {
+                    continue;
+                }
+                let wgt = self.pheromone.weight(next) * self.heuristic.eta_pow(cur, d);
+                dirs[n] = d;
+                weights[n] = wgt;
+                total += wgt;
+                n += 1;
+            }
+            if n == 0 {
+                // Step back: `cur` stays marked, so this ant never enters it again.
+                let Some((h, l)) = self.back.pop() else {
+                    break false;
+                };
+                self.tour_nodes.pop();
+                cur = *self.tour_nodes.last().expect("the start stays");
+                heading = h;
+                length_km = l;
+                continue;
+            }
+            let pick = if self.rng.random::<f64>() <= exploit {
+                argmax(&weights[..n])
+            } else {
+                roulette(&weights[..n], total, &mut self.rng)
+            };
+            let d = dirs[pick];
+            let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as NodeId;
+            self.back.push((heading, length_km));
+            length_km += world.leg_len_km(d);
+            self.pheromone
+                .local_update(next as usize, self.keep, self.keep_pow);
+            self.visited[next as usize] = stamp;
+            self.tour_nodes.push(next);
+            cur = next;
+            heading = d;
+        };
+        self.tours.push(TourMeta {
+            start: start_offset,
+            len: self.tour_nodes.len() as u32 - start_offset,
+            length_km,
+            reached,
+        });
+    }
+
+    /// `iaca-plus`, between the walks and the global update: local search on the
+    /// iteration-best tour (the improved tour replaces it, so it is what the global
+    /// update reinforces), then the best-so-far path and its MAX–MIN bounds.
+    fn plus_after_walks(&mut self) {
+        let Some(b) = self
+            .tours
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.reached)
+            .min_by(|a, b| a.1.length_km.total_cmp(&b.1.length_km))
+            .map(|(k, _)| k)
+        else {
+            return;
+        };
+        let (detour, shortcut) = (
+            self.params.plus_local_search_legs,
+            self.params.plus_shortcut_legs,
+        );
+        if detour > 0 || shortcut >= 2 {
+            let t = self.tours[b];
+            let mut path = self.tour_nodes[t.start as usize..(t.start + t.len) as usize].to_vec();
+            let ls = self
+                .local_search
+                .get_or_insert_with(|| Box::new(plus::LocalSearch::new(self.world.node_count())));
+            if ls.improve(&self.world, &mut path, detour, shortcut) {
+                let length_km = self.world.path_length_km(&path);
+                let start = self.tour_nodes.len() as u32;
+                self.tour_nodes.extend_from_slice(&path);
+                self.tours[b] = TourMeta {
+                    start,
+                    len: path.len() as u32,
+                    length_km,
+                    reached: true,
+                };
+            }
+        }
+        let t = self.tours[b];
+        if self
+            .best
+            .as_ref()
+            .is_none_or(|best| t.length_km < best.length_km)
+        {
+            self.best = Some(BestPath {
+                nodes: self.tour_nodes[t.start as usize..(t.start + t.len) as usize].to_vec(),
+                length_km: t.length_km,
+                iteration: self.iteration + 1,
+            });
+            if self.params.plus_best_so_far {
+                let bounds = self.derived_bounds();
+                let p = &self.params;
+                self.pheromone.reconfigure(p.alpha, p.rho, bounds);
+            }
+        }
+    }
+
+    /// `iaca-plus`: MAX–MIN bounds from the best-so-far path (Stützle & Hoos 2000),
+    /// in eq. (3)'s scaling: τ_max = (N + 2)·Q / L_bs, the fixed point of eq. (3) on a
+    /// node that every ant, the iteration best and the best-so-far path deposit on;
+    /// τ_min = min(τ_max·(1 − p^(1/n)) / ((c − 1)·p^(1/n)), τ_max/2) with p = 0.05, n the
+    /// legs of the best path and c the directions the turn limit leaves (at least 2). Stored in
+    /// `plus_bounds`.
+    fn derived_bounds(&mut self) -> [f64; 2] {
+        let best = self.best.as_ref().expect("a best-so-far path");
+        let p = &self.params;
+        let tau_max = (f64::from(p.ants) + 2.0) * p.q / best.length_km;
+        let n = (best.nodes.len().max(2) - 1) as f64;
+        let c = f64::from(self.world.turn_mask(0).count_ones().max(2));
+        let root = PLUS_P_BEST.powf(1.0 / n);
+        // Capped at τ_max / 2 (on very short paths the formula exceeds τ_max).
+        let tau_min = (tau_max * (1.0 - root) / ((c - 1.0) * root)).min(tau_max / 2.0);
+        let bounds = [tau_min, tau_max];
+        self.plus_bounds = Some(bounds);
+        bounds
+    }
+
     fn global_update(&mut self) {
         let q = self.params.q;
         let iter_best = self
@@ -457,7 +663,7 @@ impl Colony {
             .min_by(|a, b| a.length_km.total_cmp(&b.length_km))
             .copied();
         let (all_ants, best_again, scale) = match self.variant {
-            Variant::Iaca => (true, true, self.params.rho),
+            Variant::Iaca | Variant::IacaPlus => (true, true, self.params.rho),
             Variant::FormerIaca => (false, true, self.params.rho),
             Variant::Aca => (true, false, 1.0),
         };
@@ -479,6 +685,19 @@ impl Colony {
         if best_again && let Some(b) = iter_best {
             add(&b, &mut self.delta, &mut self.touched, &self.tour_nodes);
         }
+        if self.variant == Variant::IacaPlus
+            && self.params.plus_best_so_far
+            && let Some(best) = &self.best
+        {
+            // Δτ of the best-so-far path, Q / L_bs on every node it enters.
+            let amount = q / best.length_km;
+            for &j in &best.nodes[1..] {
+                if self.delta[j as usize] == 0.0 {
+                    self.touched.push(j);
+                }
+                self.delta[j as usize] += amount;
+            }
+        }
         self.pheromone
             .global_update(&self.touched, &self.delta, scale);
         for &j in &self.touched {
@@ -495,18 +714,26 @@ impl Colony {
         if old == *p {
             return Ok(ParamChange::Unchanged);
         }
+        let plus = self.variant == Variant::IacaPlus;
+        let plus_changed = plus
+            && (old.plus_best_so_far != p.plus_best_so_far || old.ants != p.ants || old.q != p.q);
         if old.alpha != p.alpha
             || old.rho != p.rho
             || old.tau_min != p.tau_min
             || old.tau_max != p.tau_max
+            || plus_changed
         {
-            self.pheromone
-                .reconfigure(p.alpha, p.rho, pheromone_bounds(self.variant, p));
+            let bounds = if plus && p.plus_best_so_far && self.best.is_some() {
+                self.derived_bounds()
+            } else {
+                self.plus_bounds = None;
+                pheromone_bounds(self.variant, &self.params)
+            };
+            let p = &self.params;
+            self.pheromone.reconfigure(p.alpha, p.rho, bounds);
         }
-        if !self
-            .heuristic
-            .matches(heuristic_kind(self.variant), p.w, p.beta)
-        {
+        let p = &self.params;
+        if !self.heuristic.matches(heuristic_kind(self.variant, p), p) {
             self.heuristic = Arc::new(Self::build_heuristic(&self.world, self.variant, p));
         }
         (self.keep, self.keep_pow) = keep_factors(self.variant, p);
@@ -572,9 +799,10 @@ impl Colony {
     }
 }
 
-fn heuristic_kind(variant: Variant) -> HeuristicKind {
+fn heuristic_kind(variant: Variant, p: &ColonyParams) -> HeuristicKind {
     match variant {
         Variant::Aca => HeuristicKind::InverseDistance,
+        Variant::IacaPlus if p.plus_heuristic => HeuristicKind::Plus,
         _ => HeuristicKind::Safety,
     }
 }
@@ -592,6 +820,9 @@ fn keep_factors(variant: Variant, p: &ColonyParams) -> (f64, f64) {
         _ => (1.0 - p.xi, (1.0 - p.xi).powf(p.alpha)),
     }
 }
+
+/// p_best of the MAX–MIN bounds (Stützle & Hoos 2000, Section 3.3).
+const PLUS_P_BEST: f64 = 0.05;
 
 /// Eq. (12), q ≤ q0: the candidate with the largest τ^α η^β (the first on ties).
 fn argmax(weights: &[f64]) -> usize {

@@ -1,0 +1,269 @@
+//! The `iaca-plus` colony: every path it returns obeys the flight rules and is never
+//! shorter than the exact optimum, it finds nothing where the optimum proves there is
+//! nothing, it is deterministic per seed on any thread count, every `plus_*` switch
+//! changes what it does, the paper's variants ignore those switches, and on the
+//! paper scenario it beats the IACA.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use iaca::colony::plus::LocalSearch;
+use iaca::scenario::{Aircraft, Mission, Peak, Space, WindShear};
+use iaca::{
+    Algorithm, Colony, ColonyParams, Scenario, Variant, World, optimal, plan, stats, verify,
+};
+use proptest::prelude::*;
+
+const PLUS: Algorithm = Algorithm::Colony(Variant::IacaPlus);
+
+fn point(ex: f64, ey: f64) -> impl Strategy<Value = [f64; 2]> {
+    (0.0..=ex, 0.0..=ey).prop_map(|(x, y)| [x, y])
+}
+
+prop_compose! {
+    /// A small random scenario, as in tests/properties.rs, with the plus switches drawn too.
+    fn scenario()(
+        nx in 6u32..=16, ny in 6u32..=16,
+        ex in 5.0f64..40.0, ey in 5.0f64..40.0,
+    )(
+        start in point(ex, ey), goal in point(ex, ey),
+        peaks in prop::collection::vec((point(ex, ey), 0.0f64..3.0, 1.0f64..8.0, 1.0f64..8.0), 0..5),
+        shears in prop::collection::vec((point(ex, ey), 0.3f64..4.0, 0.5f64..4.0), 0..6),
+        turn in 30.0f64..=180.0, climb in 5.0f64..60.0, dive in 5.0f64..60.0,
+        range_factor in 1.0f64..3.0,
+        ceiling in 1.5f64..4.0,
+        switches in (any::<bool>(), any::<bool>(), any::<bool>(), 0.0f64..10.0, 0u32..=6, 0u32..=40),
+        nx in Just(nx), ny in Just(ny), ex in Just(ex), ey in Just(ey),
+    ) -> Scenario {
+        let d = (goal[0] - start[0]).hypot(goal[1] - start[1]);
+        let (backtrack, best_so_far, heuristic, safety, legs, shortcut) = switches;
+        Scenario {
+            name: "random".into(),
+            space: Space { extent_km: [ex, ey], ceiling_km: ceiling, grid: [nx, ny], base_altitude_km: 0.0 },
+            mission: Mission { start_km: start, goal_km: goal },
+            aircraft: Aircraft {
+                clearance_km: 0.2,
+                max_turn_deg: turn,
+                max_climb_deg: climb,
+                max_dive_deg: dive,
+                max_range_km: d * range_factor + 1.0,
+            },
+            peaks: peaks.into_iter().map(|(c, h, sx, sy)| Peak { center_km: c, height_km: h, spread_km: [sx, sy] }).collect(),
+            wind_shears: shears.into_iter().map(|(c, r, h)| WindShear { center_km: c, radius_km: r, height_km: h }).collect(),
+            colony: ColonyParams {
+                iterations: 12,
+                ants: 10,
+                plus_backtrack: backtrack,
+                plus_best_so_far: best_so_far,
+                plus_heuristic: heuristic,
+                plus_safety_km: safety,
+                plus_local_search_legs: legs,
+                plus_shortcut_legs: shortcut,
+                ..ColonyParams::paper_defaults()
+            },
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, max_global_rejects: 100_000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn plus_paths_obey_the_rules_and_the_optimum(s in scenario(), seed in 0u64..1000) {
+        let w = s.world();
+        prop_assume!(w.is_ok());
+        let w = Arc::new(w.expect("checked"));
+        let answer = optimal::shortest_path(&w);
+        prop_assert!(answer.found().is_some(), "optimum unknown");
+        let r = plan(&w, PLUS, &w.scenario().colony, seed, None).expect("plan");
+        if r.found() {
+            prop_assert_eq!(verify::check_path(&w, &r.nodes), Ok(()));
+            let Some(o) = answer.path() else {
+                return Err(TestCaseError::fail("iaca-plus found a path where the optimum proves none"));
+            };
+            let l = r.length_km.expect("length");
+            prop_assert!(l >= o.length_km - 1e-9, "{} shorter than the optimum {}", l, o.length_km);
+        }
+    }
+
+    #[test]
+    fn local_search_keeps_paths_feasible_and_never_longer(s in scenario(), seed in 0u64..1000) {
+        let w = s.world();
+        prop_assume!(w.is_ok());
+        let w = Arc::new(w.expect("checked"));
+        // Paths of the paper's IACA, improved by the local search alone.
+        let r = plan(&w, Algorithm::Colony(Variant::Iaca), &w.scenario().colony, seed, None).expect("plan");
+        prop_assume!(r.found());
+        let mut path = r.nodes.clone();
+        let mut ls = LocalSearch::new(w.node_count());
+        let legs = s.colony.plus_local_search_legs.max(1);
+        let changed = ls.improve(&w, &mut path, legs, s.colony.plus_shortcut_legs);
+        prop_assert_eq!(verify::check_path(&w, &path), Ok(()));
+        let (before, after) = (w.path_length_km(&r.nodes), w.path_length_km(&path));
+        prop_assert!(after <= before, "{} > {}", after, before);
+        prop_assert_eq!(changed, path != r.nodes);
+        if changed {
+            prop_assert!(after < before);
+        }
+    }
+}
+
+fn load(rel: &str) -> Arc<World> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
+    let s = Scenario::load(&p).expect("load");
+    Arc::new(World::new(&s).expect("world"))
+}
+
+/// Everything a run reports except wall times.
+fn fingerprint(c: &Colony) -> String {
+    let reports: Vec<_> = c
+        .reports()
+        .iter()
+        .map(|r| (r.succeeded, r.iteration_best_km, r.mean_km, r.best_km))
+        .collect();
+    let tau: Vec<u64> = c.pheromone().iter().map(|t| t.to_bits()).collect();
+    format!("{:?} {reports:?} {tau:?}", c.best())
+}
+
+fn run(w: &Arc<World>, variant: Variant, p: &ColonyParams, seed: u64) -> Colony {
+    let mut c = Colony::new(w.clone(), variant, p.clone(), seed).expect("colony");
+    c.run_to_end();
+    c
+}
+
+#[test]
+fn the_shipped_infeasible_scenario_gives_no_plus_path() {
+    let w = load("scenarios/infeasible.toml");
+    assert_eq!(optimal::shortest_path(&w), optimal::Answer::NoPath);
+    for seed in 0..3 {
+        let r = plan(&w, PLUS, &w.scenario().colony, seed, None).expect("plan");
+        assert!(!r.found());
+    }
+}
+
+#[test]
+fn plus_runs_are_deterministic_on_any_thread_count() {
+    let w = load("scenarios/plus/plus-slalom-50.toml");
+    let p = ColonyParams {
+        iterations: 15,
+        ..w.scenario().colony.clone()
+    };
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(|| stats::monte_carlo(&w, PLUS, &p, 6, 1, &|| {}).expect("runs"))
+            .into_iter()
+            .map(|r| (r.nodes, r.best_per_iteration_km, r.ants_reached))
+            .collect::<Vec<_>>()
+    };
+    let one = on(1);
+    assert_eq!(one, on(3));
+    assert!(one.iter().all(|r| !r.0.is_empty()));
+    // And a colony stepped twice from one seed gives the same everything.
+    assert_eq!(
+        fingerprint(&run(&w, Variant::IacaPlus, &p, 4)),
+        fingerprint(&run(&w, Variant::IacaPlus, &p, 4))
+    );
+}
+
+#[test]
+fn every_plus_switch_changes_what_the_colony_does() {
+    let w = load("scenarios/plus/plus-passages-50.toml");
+    let base = ColonyParams {
+        iterations: 8,
+        ..w.scenario().colony.clone()
+    };
+    type Flip = (&'static str, fn(&mut ColonyParams));
+    let flips: [Flip; 6] = [
+        ("plus_backtrack", |p| p.plus_backtrack = !p.plus_backtrack),
+        ("plus_best_so_far", |p| {
+            p.plus_best_so_far = !p.plus_best_so_far
+        }),
+        ("plus_heuristic", |p| p.plus_heuristic = !p.plus_heuristic),
+        ("plus_safety_km", |p| p.plus_safety_km = 0.0),
+        ("plus_local_search_legs", |p| p.plus_local_search_legs = 0),
+        ("plus_shortcut_legs", |p| p.plus_shortcut_legs = 0),
+    ];
+    for (name, flip) in flips {
+        let mut other = base.clone();
+        flip(&mut other);
+        assert_ne!(other, base, "{name}");
+        let differs = (1..=4).any(|seed| {
+            fingerprint(&run(&w, Variant::IacaPlus, &base, seed))
+                != fingerprint(&run(&w, Variant::IacaPlus, &other, seed))
+        });
+        assert!(differs, "{name} changed nothing on seeds 1..=4");
+    }
+}
+
+#[test]
+fn the_paper_variants_ignore_the_plus_switches() {
+    let w = load("scenarios/paper.toml");
+    let base = ColonyParams {
+        iterations: 10,
+        ..ColonyParams::paper_defaults()
+    };
+    let flipped = ColonyParams {
+        plus_backtrack: !base.plus_backtrack,
+        plus_best_so_far: !base.plus_best_so_far,
+        plus_heuristic: !base.plus_heuristic,
+        plus_safety_km: 0.0,
+        plus_local_search_legs: 0,
+        plus_shortcut_legs: 0,
+        ..base.clone()
+    };
+    for v in [Variant::Iaca, Variant::FormerIaca, Variant::Aca] {
+        for seed in [1, 2] {
+            assert_eq!(
+                fingerprint(&run(&w, v, &base, seed)),
+                fingerprint(&run(&w, v, &flipped, seed)),
+                "{v:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn plus_beats_the_iaca_on_the_paper_scenario() {
+    // A loose bound that cannot pass by accident: over 20 seeds the IACA's mean is
+    // 16 % above the optimum (README), iaca-plus's at most a few %.
+    let w = load("scenarios/paper.toml");
+    let p = ColonyParams::paper_defaults();
+    let mean = |alg| {
+        let runs = stats::monte_carlo(&w, alg, &p, 20, 1, &|| {}).expect("runs");
+        let s = stats::summarize(alg, &runs);
+        assert_eq!(s.found, 20, "{alg}");
+        s.mean_km.expect("mean")
+    };
+    let opt = optimal::shortest_path(&w).length_km().expect("optimum");
+    let (iaca, plus) = (mean(Algorithm::Colony(Variant::Iaca)), mean(PLUS));
+    assert!(plus < iaca, "iaca-plus {plus} vs iaca {iaca}");
+    assert!(plus <= 1.05 * opt, "iaca-plus {plus} vs optimum {opt}");
+    assert!(plus >= opt - 1e-9);
+}
+
+#[test]
+fn backtracking_reaches_the_goal_where_ants_would_die() {
+    // On the passages layout most ants die in dead ends; with backtracking most
+    // arrive (measured: 16 of 20 in the first iteration, against 0 to 2 without).
+    let w = load("scenarios/plus/plus-passages-50.toml");
+    let p = ColonyParams {
+        iterations: 1,
+        ..w.scenario().colony.clone()
+    };
+    let with = run(&w, Variant::IacaPlus, &p, 1);
+    assert!(with.reports()[0].succeeded >= p.ants / 2);
+    let without = run(
+        &w,
+        Variant::IacaPlus,
+        &ColonyParams {
+            plus_backtrack: false,
+            ..p.clone()
+        },
+        1,
+    );
+    println!("without backtracking: {}", without.reports()[0].succeeded);
+    assert!(without.reports()[0].succeeded < with.reports()[0].succeeded);
+}
