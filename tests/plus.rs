@@ -187,6 +187,15 @@ fn every_plus_switch_changes_what_the_colony_does() {
         ("plus_shortcut_legs", |p| p.plus_shortcut_legs = 0),
     ];
     for (name, flip) in flips {
+        // The shortcut move leaves the detour little to do: measure the detour without it.
+        let base = if name == "plus_local_search_legs" {
+            ColonyParams {
+                plus_shortcut_legs: 0,
+                ..base.clone()
+            }
+        } else {
+            base.clone()
+        };
         let mut other = base.clone();
         flip(&mut other);
         assert_ne!(other, base, "{name}");
@@ -266,4 +275,25 @@ fn backtracking_reaches_the_goal_where_ants_would_die() {
     );
     println!("without backtracking: {}", without.reports()[0].succeeded);
     assert!(without.reports()[0].succeeded < with.reports()[0].succeeded);
+}
+
+#[test]
+fn plus_with_every_switch_off_is_the_iaca() {
+    // The ablation's baseline row: no improvement on is the paper's IACA, bit for bit.
+    let w = load("scenarios/paper.toml");
+    let off = ColonyParams {
+        iterations: 10,
+        plus_backtrack: false,
+        plus_best_so_far: false,
+        plus_heuristic: false,
+        plus_local_search_legs: 0,
+        plus_shortcut_legs: 0,
+        ..ColonyParams::paper_defaults()
+    };
+    for seed in [1, 2, 3] {
+        assert_eq!(
+            fingerprint(&run(&w, Variant::IacaPlus, &off, seed)),
+            fingerprint(&run(&w, Variant::Iaca, &off, seed))
+        );
+    }
 }

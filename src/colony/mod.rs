@@ -252,6 +252,10 @@ pub struct Colony {
     local_search: Option<Box<plus::LocalSearch>>,
     /// `iaca-plus`: the MAX–MIN bounds derived from the best-so-far path, once there is one.
     plus_bounds: Option<[f64; 2]>,
+    /// `iaca-plus`: moves forward per node of nx + ny an ant may make (see `walk_backtracking`).
+    plus_moves: u64,
+    /// `iaca-plus`: the last tour given to the local search and what it made of it.
+    ls_cache: (Vec<NodeId>, Vec<NodeId>),
 }
 
 impl Colony {
@@ -319,6 +323,8 @@ impl Colony {
             back: Vec::new(),
             local_search: None,
             plus_bounds: None,
+            ls_cache: (Vec::new(), Vec::new()),
+            plus_moves: PLUS_MOVES_PER_SIDE,
             params,
             world,
         })
@@ -498,8 +504,13 @@ impl Colony {
 
     /// `iaca-plus`: a walk that steps back out of dead ends. The stuck node keeps its
     /// visited mark, so it is tabu for the rest of this ant's walk and every node is
-    /// entered at most once: the walk ends, at the goal or back at the start with
-    /// nothing left to try.
+    /// entered at most once: the walk ends, at the goal, back at the start with
+    /// nothing left to try, or after b·(nx + ny) moves forward (then the ant dies
+    /// where it stands, as the paper's ants do). Until a first path is found the
+    /// budget b starts at [`PLUS_MOVES_PER_SIDE`] and doubles after every iteration in
+    /// which no ant reached the goal, up to [`PLUS_MOVES_MAX`] (deep pockets between
+    /// start and goal need more than a straight approach); once there is a best path
+    /// of n nodes the budget is max([`PLUS_MOVES_PER_SIDE`]·(nx + ny), 2n) moves.
     fn walk_backtracking(&mut self) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
@@ -513,6 +524,11 @@ impl Colony {
         let max_range = world.scenario().aircraft.max_range_km;
         let exploit = self.params.q0;
         self.back.clear();
+        let sides = u64::from(world.nx()) + u64::from(world.ny());
+        let mut moves_left = match &self.best {
+            Some(best) => (PLUS_MOVES_PER_SIDE * sides).max(2 * best.nodes.len() as u64),
+            None => self.plus_moves * sides,
+        };
 
         let mut cur = world.start();
         let mut heading = NO_HEADING;
@@ -544,6 +560,9 @@ impl Colony {
                 total += wgt;
                 n += 1;
             }
+            if moves_left == 0 {
+                break false;
+            }
             if n == 0 {
                 // Step back: `cur` stays marked, so this ant never enters it again.
                 let Some((h, l)) = self.back.pop() else {
@@ -563,6 +582,7 @@ impl Colony {
             let d = dirs[pick];
             let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as NodeId;
             self.back.push((heading, length_km));
+            moves_left -= 1;
             length_km += world.leg_len_km(d);
             self.pheromone
                 .local_update(next as usize, self.keep, self.keep_pow);
@@ -591,6 +611,9 @@ impl Colony {
             .min_by(|a, b| a.1.length_km.total_cmp(&b.1.length_km))
             .map(|(k, _)| k)
         else {
+            if self.params.plus_backtrack {
+                self.plus_moves = (self.plus_moves * 2).min(PLUS_MOVES_MAX);
+            }
             return;
         };
         let (detour, shortcut) = (
@@ -600,10 +623,20 @@ impl Colony {
         if detour > 0 || shortcut >= 2 {
             let t = self.tours[b];
             let mut path = self.tour_nodes[t.start as usize..(t.start + t.len) as usize].to_vec();
-            let ls = self
-                .local_search
-                .get_or_insert_with(|| Box::new(plus::LocalSearch::new(self.world.node_count())));
-            if ls.improve(&self.world, &mut path, detour, shortcut) {
+            // The same tour as last time (a converged colony) gives the same answer.
+            let changed = if path == self.ls_cache.0 {
+                path.clone_from(&self.ls_cache.1);
+                self.ls_cache.0 != self.ls_cache.1
+            } else {
+                let ls = self.local_search.get_or_insert_with(|| {
+                    Box::new(plus::LocalSearch::new(self.world.node_count()))
+                });
+                self.ls_cache.0.clone_from(&path);
+                let changed = ls.improve(&self.world, &mut path, detour, shortcut);
+                self.ls_cache.1.clone_from(&path);
+                changed
+            };
+            if changed {
                 let length_km = self.world.path_length_km(&path);
                 let start = self.tour_nodes.len() as u32;
                 self.tour_nodes.extend_from_slice(&path);
@@ -710,6 +743,8 @@ impl Colony {
     pub fn set_params(&mut self, params: ColonyParams) -> Result<ParamChange, ParamError> {
         params.validate()?;
         let old = std::mem::replace(&mut self.params, params);
+        // The local search's keys may have changed.
+        self.ls_cache.0.clear();
         let p = &self.params;
         if old == *p {
             return Ok(ParamChange::Unchanged);
@@ -820,6 +855,11 @@ fn keep_factors(variant: Variant, p: &ColonyParams) -> (f64, f64) {
         _ => (1.0 - p.xi, (1.0 - p.xi).powf(p.alpha)),
     }
 }
+
+/// `iaca-plus`: moves forward an ant may make, per node of the grid's sides (nx + ny).
+const PLUS_MOVES_PER_SIDE: u64 = 4;
+/// `iaca-plus`: the largest that budget grows to.
+const PLUS_MOVES_MAX: u64 = 256;
 
 /// p_best of the MAX–MIN bounds (Stützle & Hoos 2000, Section 3.3).
 const PLUS_P_BEST: f64 = 0.05;
