@@ -632,7 +632,8 @@ impl Colony {
                     Box::new(plus::LocalSearch::new(self.world.node_count()))
                 });
                 self.ls_cache.0.clone_from(&path);
-                let changed = ls.improve(&self.world, &mut path, detour, shortcut);
+                let good = self.best.as_ref().map(|b| b.length_km);
+                let changed = ls.improve_towards(&self.world, &mut path, detour, shortcut, good);
                 self.ls_cache.1.clone_from(&path);
                 changed
             };

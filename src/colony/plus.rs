@@ -25,7 +25,9 @@
 //!   nothing, then moves on.
 //!
 //! The two moves alternate, shortcut first, until a round improves nothing
-//! (at most [`MAX_ROUNDS`] rounds).
+//! (at most [`MAX_ROUNDS`] rounds). The colony passes its best-so-far length:
+//! once a shortcut pass has brought the tour down to it, the search stops (the
+//! detour is what costs; a tour as short as the best is left to the pheromone).
 
 use crate::world::{DIRS, NO_HEADING, NodeId, World};
 
@@ -103,6 +105,20 @@ impl LocalSearch {
         detour_legs: u32,
         shortcut_legs: u32,
     ) -> bool {
+        self.improve_towards(world, path, detour_legs, shortcut_legs, None)
+    }
+
+    /// [`LocalSearch::improve`], stopping as soon as the path is no longer than
+    /// `good_km` (the colony passes its best-so-far length: a tour that the
+    /// shortcut move brings down to it is left to the pheromone).
+    pub fn improve_towards(
+        &mut self,
+        world: &World,
+        path: &mut Vec<NodeId>,
+        detour_legs: u32,
+        shortcut_legs: u32,
+        good_km: Option<f64>,
+    ) -> bool {
         if path.len() < 3 || (detour_legs == 0 && shortcut_legs == 0) {
             return false;
         }
@@ -112,6 +128,10 @@ impl LocalSearch {
             let mut round = false;
             if shortcut_legs >= 2 {
                 round |= self.shortcut_pass(world, path, shortcut_legs as usize);
+            }
+            if good_km.is_some_and(|g| self.cum.last().is_some_and(|&l| l <= g + EPS_KM)) {
+                changed |= round;
+                break;
             }
             if detour_legs > 0 {
                 round |= self.detour_pass(world, path, detour_legs as usize);
