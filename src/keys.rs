@@ -108,12 +108,6 @@ impl FromF64 for f64 {
     }
 }
 
-impl FromF64 for bool {
-    fn from_f64(v: f64) -> Self {
-        v != 0.0
-    }
-}
-
 impl FromF64 for u32 {
     #[expect(
         clippy::cast_possible_truncation,
@@ -278,18 +272,18 @@ keys! {
         /// Initial pheromone of the goal node (the paper: "a big value").
         TauGoal = tau_goal => row("τ goal", "", "Initial pheromone of the goal node",
             Interval::POSITIVE, (0.01, 50.0), Log, 6.0, None, false, C),
-        /// `iaca-plus`: backtrack out of dead ends (1) instead of dying (0).
+        /// `iaca-plus`: backtrack out of dead ends; move budget per node of nx + ny (0: off).
         PlusBacktrack = plus_backtrack => row("plus: backtrack", "",
-            "iaca-plus: a stuck ant steps back, the dead end tabu (1 on, 0 off)",
-            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, C),
-        /// `iaca-plus`: best-so-far reinforcement with MAX–MIN bounds derived from it.
-        PlusBestSoFar = plus_best_so_far => row("plus: best-so-far", "",
-            "iaca-plus: reinforce the best-so-far path, MAX-MIN bounds from its length (1 on, 0 off)",
-            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, C),
-        /// `iaca-plus`: the pitch-independent heuristic instead of eq. (11).
-        PlusHeuristic = plus_heuristic => row("plus: heuristic", "",
-            "iaca-plus: pitch-independent heuristic, goal alignment x safety (1 on, 0 eq. 11)",
-            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 1.0, None, true, H),
+            "iaca-plus: a stuck ant steps back, the dead end tabu; its moves per node of nx + ny (0 off)",
+            Interval::closed(0.0, 256.0), (0.0, 64.0), Linear, 4.0, None, true, C),
+        /// `iaca-plus`: p_best of the MAX–MIN bounds from the best-so-far path (0: off).
+        PlusPBest = plus_p_best => row("plus: MMAS p_best", "",
+            "iaca-plus: reinforce the best-so-far path, MAX-MIN bounds from it with this p_best (0 off)",
+            Interval::closed(0.0, 0.99), (0.0, 0.5), Linear, 0.05, None, false, C),
+        /// `iaca-plus`: floor ε of the pitch-independent heuristic (0: eq. (11)).
+        PlusHeuristicFloor = plus_heuristic_floor => row("plus: heuristic floor", "",
+            "iaca-plus: pitch-independent heuristic (eps + (1 + cos)/2) x safety with this eps (0: eq. 11)",
+            Interval::closed(0.0, 10.0), (0.0, 1.0), Linear, 0.1, None, false, H),
         /// `iaca-plus`: safety length of the plus heuristic (0: no safety term).
         PlusSafetyKm = plus_safety_km => row("plus: safety length", "km",
             "iaca-plus: distance to a threat centre at which the safety factor reaches 1 (0 off)",

@@ -39,12 +39,14 @@ pub struct ColonyParams {
     pub tau0: f64,
     /// Initial pheromone of the goal node (not given by the paper: "a big value").
     pub tau_goal: f64,
-    /// `iaca-plus` only: a stuck ant steps back (the dead end stays tabu) instead of dying.
-    pub plus_backtrack: bool,
-    /// `iaca-plus` only: reinforce the best-so-far path, with MAX–MIN bounds derived from it.
-    pub plus_best_so_far: bool,
-    /// `iaca-plus` only: the pitch-independent heuristic (goal alignment × safety).
-    pub plus_heuristic: bool,
+    /// `iaca-plus` only: a stuck ant steps back (the dead end stays tabu) instead of
+    /// dying; the value is its move budget per node of nx + ny (0: off, ants die).
+    pub plus_backtrack: u32,
+    /// `iaca-plus` only: p_best of the MAX–MIN bounds derived from the best-so-far path,
+    /// which is reinforced too (0: off).
+    pub plus_p_best: f64,
+    /// `iaca-plus` only: the floor ε of the pitch-independent heuristic (0: eq. (11) instead).
+    pub plus_heuristic_floor: f64,
     /// `iaca-plus` only: the safety length of the plus heuristic, km (0: no safety term).
     pub plus_safety_km: f64,
     /// `iaca-plus` only: longest detour of the bounded-window local search, legs (0: off).
@@ -179,7 +181,7 @@ pub fn fmt_num(v: f64) -> String {
 
 /// The allowed range of every floating-point colony parameter, by TOML key,
 /// in table order: derived from [`Key`]'s table (the one place ranges are written).
-pub const FLOAT_RANGES: [(&str, Interval); 12] = crate::keys::colony_float_ranges();
+pub const FLOAT_RANGES: [(&str, Interval); 14] = crate::keys::colony_float_ranges();
 
 /// Largest number of ants per iteration.
 pub const MAX_ANTS: u32 = 100_000;
@@ -209,9 +211,9 @@ impl ColonyParams {
             q0: Key::Q0.default_value(),
             tau0: Key::Tau0.default_value(),
             tau_goal: Key::TauGoal.default_value(),
-            plus_backtrack: Key::PlusBacktrack.default_value() != 0.0,
-            plus_best_so_far: Key::PlusBestSoFar.default_value() != 0.0,
-            plus_heuristic: Key::PlusHeuristic.default_value() != 0.0,
+            plus_backtrack: Key::PlusBacktrack.default_value() as u32,
+            plus_p_best: Key::PlusPBest.default_value(),
+            plus_heuristic_floor: Key::PlusHeuristicFloor.default_value(),
             plus_safety_km: Key::PlusSafetyKm.default_value(),
             plus_local_search_legs: Key::PlusLocalSearchLegs.default_value() as u32,
             plus_shortcut_legs: Key::PlusShortcutLegs.default_value() as u32,

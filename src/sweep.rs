@@ -449,14 +449,14 @@ impl Prepared {
         let runs = exp.runs;
 
         // η tables: one per world, variant, w and β.
-        type HKey = (usize, Variant, u64, u64, bool, u64);
+        type HKey = (usize, Variant, u64, u64, u64, u64);
         let hkey = |p: &Point, v: Variant| {
             (
                 p.world,
                 v,
                 p.params.w.to_bits(),
                 p.params.beta.to_bits(),
-                p.params.plus_heuristic,
+                p.params.plus_heuristic_floor.to_bits(),
                 p.params.plus_safety_km.to_bits(),
             )
         };

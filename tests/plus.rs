@@ -32,11 +32,11 @@ prop_compose! {
         turn in 30.0f64..=180.0, climb in 5.0f64..60.0, dive in 5.0f64..60.0,
         range_factor in 1.0f64..3.0,
         ceiling in 1.5f64..4.0,
-        switches in (any::<bool>(), any::<bool>(), any::<bool>(), 0.0f64..10.0, 0u32..=6, 0u32..=40),
+        switches in (0u32..=8, prop_oneof![Just(0.0), 0.01f64..0.5], prop_oneof![Just(0.0), 0.01f64..1.0], 0.0f64..10.0, 0u32..=6, 0u32..=40),
         nx in Just(nx), ny in Just(ny), ex in Just(ex), ey in Just(ey),
     ) -> Scenario {
         let d = (goal[0] - start[0]).hypot(goal[1] - start[1]);
-        let (backtrack, best_so_far, heuristic, safety, legs, shortcut) = switches;
+        let (backtrack, p_best, floor, safety, legs, shortcut) = switches;
         Scenario {
             name: "random".into(),
             space: Space { extent_km: [ex, ey], ceiling_km: ceiling, grid: [nx, ny], base_altitude_km: 0.0 },
@@ -54,8 +54,8 @@ prop_compose! {
                 iterations: 12,
                 ants: 10,
                 plus_backtrack: backtrack,
-                plus_best_so_far: best_so_far,
-                plus_heuristic: heuristic,
+                plus_p_best: p_best,
+                plus_heuristic_floor: floor,
                 plus_safety_km: safety,
                 plus_local_search_legs: legs,
                 plus_shortcut_legs: shortcut,
@@ -177,11 +177,9 @@ fn every_plus_switch_changes_what_the_colony_does() {
     };
     type Flip = (&'static str, fn(&mut ColonyParams));
     let flips: [Flip; 6] = [
-        ("plus_backtrack", |p| p.plus_backtrack = !p.plus_backtrack),
-        ("plus_best_so_far", |p| {
-            p.plus_best_so_far = !p.plus_best_so_far
-        }),
-        ("plus_heuristic", |p| p.plus_heuristic = !p.plus_heuristic),
+        ("plus_backtrack", |p| p.plus_backtrack = 0),
+        ("plus_p_best", |p| p.plus_p_best = 0.0),
+        ("plus_heuristic_floor", |p| p.plus_heuristic_floor = 0.0),
         ("plus_safety_km", |p| p.plus_safety_km = 0.0),
         ("plus_local_search_legs", |p| p.plus_local_search_legs = 0),
         ("plus_shortcut_legs", |p| p.plus_shortcut_legs = 0),
@@ -215,9 +213,9 @@ fn the_paper_variants_ignore_the_plus_switches() {
         ..ColonyParams::paper_defaults()
     };
     let flipped = ColonyParams {
-        plus_backtrack: !base.plus_backtrack,
-        plus_best_so_far: !base.plus_best_so_far,
-        plus_heuristic: !base.plus_heuristic,
+        plus_backtrack: 0,
+        plus_p_best: 0.0,
+        plus_heuristic_floor: 0.0,
         plus_safety_km: 0.0,
         plus_local_search_legs: 0,
         plus_shortcut_legs: 0,
@@ -268,7 +266,7 @@ fn backtracking_reaches_the_goal_where_ants_would_die() {
         &w,
         Variant::IacaPlus,
         &ColonyParams {
-            plus_backtrack: false,
+            plus_backtrack: 0,
             ..p.clone()
         },
         1,
@@ -283,9 +281,9 @@ fn plus_with_every_switch_off_is_the_iaca() {
     let w = load("scenarios/paper.toml");
     let off = ColonyParams {
         iterations: 10,
-        plus_backtrack: false,
-        plus_best_so_far: false,
-        plus_heuristic: false,
+        plus_backtrack: 0,
+        plus_p_best: 0.0,
+        plus_heuristic_floor: 0.0,
         plus_local_search_legs: 0,
         plus_shortcut_legs: 0,
         ..ColonyParams::paper_defaults()

@@ -69,6 +69,7 @@ pub struct Heuristic {
     w: f64,
     beta: f64,
     safety_km: f64,
+    floor: f64,
 }
 
 /// Which heuristic a [`Heuristic`] was built for.
@@ -85,15 +86,16 @@ pub enum HeuristicKind {
 impl Heuristic {
     /// Precompute η^β for every feasible leg of `world`.
     pub fn new(world: &World, kind: HeuristicKind, w: f64, beta: f64) -> Self {
-        Self::with_safety(world, kind, w, beta, 0.0)
+        Self::with_safety(world, kind, w, beta, 0.1, 0.0)
     }
 
-    /// Like [`Heuristic::new`], with the safety length of [`HeuristicKind::Plus`].
+    /// Like [`Heuristic::new`], with the floor and safety length of [`HeuristicKind::Plus`].
     pub fn with_safety(
         world: &World,
         kind: HeuristicKind,
         w: f64,
         beta: f64,
+        floor: f64,
         safety_km: f64,
     ) -> Self {
         let n = world.node_count();
@@ -108,7 +110,7 @@ impl Heuristic {
                     continue;
                 };
                 let e = if kind == HeuristicKind::Plus {
-                    plus::eta(world, safety_km, node, d, next)
+                    plus::eta(world, floor, safety_km, node, d, next)
                 } else {
                     eta(world, kind, w, node, d, next)
                 };
@@ -121,6 +123,7 @@ impl Heuristic {
             w,
             beta,
             safety_km,
+            floor,
         }
     }
 
@@ -133,17 +136,19 @@ impl Heuristic {
         self.kind == kind
             && (kind != HeuristicKind::Safety || self.w.to_bits() == p.w.to_bits())
             && (kind != HeuristicKind::Plus
-                || self.safety_km.to_bits() == p.plus_safety_km.to_bits())
+                || (self.safety_km.to_bits() == p.plus_safety_km.to_bits()
+                    && self.floor.to_bits() == p.plus_heuristic_floor.to_bits()))
             && self.beta.to_bits() == p.beta.to_bits()
     }
 }
 
-/// η of one leg (eq. 7–11, or 1/d_ij). Without threats hf_j is taken as 1 km.
+/// η of one leg (eq. 7–11, or 1/d_ij, or [`plus::eta`] without its safety factor).
+/// Without threats hf_j is taken as 1 km.
 pub fn eta(world: &World, kind: HeuristicKind, w: f64, from: NodeId, dir: u8, next: NodeId) -> f64 {
     let d_ij = world.leg_len_km(dir);
     match kind {
         HeuristicKind::InverseDistance => 1.0 / d_ij,
-        HeuristicKind::Plus => plus::eta(world, 0.0, from, dir, next),
+        HeuristicKind::Plus => plus::eta(world, 0.1, 0.0, from, dir, next),
         HeuristicKind::Safety => {
             let hf = world.safety_km(next);
             let hf = if hf.is_finite() { hf } else { 1.0 };
@@ -278,6 +283,7 @@ impl Colony {
             heuristic_kind(variant, params),
             params.w,
             params.beta,
+            params.plus_heuristic_floor,
             params.plus_safety_km,
         )
     }
@@ -324,7 +330,7 @@ impl Colony {
             local_search: None,
             plus_bounds: None,
             ls_cache: (Vec::new(), Vec::new()),
-            plus_moves: PLUS_MOVES_PER_SIDE,
+            plus_moves: 0,
             params,
             world,
         })
@@ -360,7 +366,7 @@ impl Colony {
         let t0 = Instant::now();
         self.tour_nodes.clear();
         self.tours.clear();
-        let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack;
+        let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack > 0;
         for _ in 0..self.params.ants {
             if backtrack {
                 self.walk_backtracking();
@@ -507,10 +513,10 @@ impl Colony {
     /// entered at most once: the walk ends, at the goal, back at the start with
     /// nothing left to try, or after b·(nx + ny) moves forward (then the ant dies
     /// where it stands, as the paper's ants do). Until a first path is found the
-    /// budget b starts at [`PLUS_MOVES_PER_SIDE`] and doubles after every iteration in
+    /// budget b starts at `plus_backtrack` and doubles after every iteration in
     /// which no ant reached the goal, up to [`PLUS_MOVES_MAX`] (deep pockets between
     /// start and goal need more than a straight approach); once there is a best path
-    /// of n nodes the budget is max([`PLUS_MOVES_PER_SIDE`]·(nx + ny), 2n) moves.
+    /// of n nodes the budget is max(`plus_backtrack`·(nx + ny), 2n) moves.
     fn walk_backtracking(&mut self) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
@@ -525,9 +531,10 @@ impl Colony {
         let exploit = self.params.q0;
         self.back.clear();
         let sides = u64::from(world.nx()) + u64::from(world.ny());
+        let b = u64::from(self.params.plus_backtrack);
         let mut moves_left = match &self.best {
-            Some(best) => (PLUS_MOVES_PER_SIDE * sides).max(2 * best.nodes.len() as u64),
-            None => self.plus_moves * sides,
+            Some(best) => (b * sides).max(2 * best.nodes.len() as u64),
+            None => self.plus_moves.max(b) * sides,
         };
 
         let mut cur = world.start();
@@ -611,8 +618,9 @@ impl Colony {
             .min_by(|a, b| a.1.length_km.total_cmp(&b.1.length_km))
             .map(|(k, _)| k)
         else {
-            if self.params.plus_backtrack {
-                self.plus_moves = (self.plus_moves * 2).min(PLUS_MOVES_MAX);
+            let b = u64::from(self.params.plus_backtrack);
+            if b > 0 {
+                self.plus_moves = (self.plus_moves.max(b) * 2).min(PLUS_MOVES_MAX.max(b));
             }
             return;
         };
@@ -660,7 +668,7 @@ impl Colony {
                 length_km: t.length_km,
                 iteration: self.iteration + 1,
             });
-            if self.params.plus_best_so_far {
+            if self.params.plus_p_best > 0.0 {
                 let bounds = self.derived_bounds();
                 let p = &self.params;
                 self.pheromone.reconfigure(p.alpha, p.rho, bounds);
@@ -671,7 +679,7 @@ impl Colony {
     /// `iaca-plus`: MAX–MIN bounds from the best-so-far path (Stützle & Hoos 2000),
     /// in eq. (3)'s scaling: τ_max = (N + 2)·Q / L_bs, the fixed point of eq. (3) on a
     /// node that every ant, the iteration best and the best-so-far path deposit on;
-    /// τ_min = min(τ_max·(1 − p^(1/n)) / ((c − 1)·p^(1/n)), τ_max/2) with p = 0.05, n the
+    /// τ_min = min(τ_max·(1 − p^(1/n)) / ((c − 1)·p^(1/n)), τ_max/2) with p = `plus_p_best`, n the
     /// legs of the best path and c the directions the turn limit leaves (at least 2). Stored in
     /// `plus_bounds`.
     fn derived_bounds(&mut self) -> [f64; 2] {
@@ -680,7 +688,7 @@ impl Colony {
         let tau_max = (f64::from(p.ants) + 2.0) * p.q / best.length_km;
         let n = (best.nodes.len().max(2) - 1) as f64;
         let c = f64::from(self.world.turn_mask(0).count_ones().max(2));
-        let root = PLUS_P_BEST.powf(1.0 / n);
+        let root = p.plus_p_best.powf(1.0 / n);
         // Capped at τ_max / 2 (on very short paths the formula exceeds τ_max).
         let tau_min = (tau_max * (1.0 - root) / ((c - 1.0) * root)).min(tau_max / 2.0);
         let bounds = [tau_min, tau_max];
@@ -720,7 +728,7 @@ impl Colony {
             add(&b, &mut self.delta, &mut self.touched, &self.tour_nodes);
         }
         if self.variant == Variant::IacaPlus
-            && self.params.plus_best_so_far
+            && self.params.plus_p_best > 0.0
             && let Some(best) = &self.best
         {
             // Δτ of the best-so-far path, Q / L_bs on every node it enters.
@@ -751,15 +759,15 @@ impl Colony {
             return Ok(ParamChange::Unchanged);
         }
         let plus = self.variant == Variant::IacaPlus;
-        let plus_changed = plus
-            && (old.plus_best_so_far != p.plus_best_so_far || old.ants != p.ants || old.q != p.q);
+        let plus_changed =
+            plus && (old.plus_p_best != p.plus_p_best || old.ants != p.ants || old.q != p.q);
         if old.alpha != p.alpha
             || old.rho != p.rho
             || old.tau_min != p.tau_min
             || old.tau_max != p.tau_max
             || plus_changed
         {
-            let bounds = if plus && p.plus_best_so_far && self.best.is_some() {
+            let bounds = if plus && p.plus_p_best > 0.0 && self.best.is_some() {
                 self.derived_bounds()
             } else {
                 self.plus_bounds = None;
@@ -838,7 +846,7 @@ impl Colony {
 fn heuristic_kind(variant: Variant, p: &ColonyParams) -> HeuristicKind {
     match variant {
         Variant::Aca => HeuristicKind::InverseDistance,
-        Variant::IacaPlus if p.plus_heuristic => HeuristicKind::Plus,
+        Variant::IacaPlus if p.plus_heuristic_floor > 0.0 => HeuristicKind::Plus,
         _ => HeuristicKind::Safety,
     }
 }
@@ -857,13 +865,8 @@ fn keep_factors(variant: Variant, p: &ColonyParams) -> (f64, f64) {
     }
 }
 
-/// `iaca-plus`: moves forward an ant may make, per node of the grid's sides (nx + ny).
-const PLUS_MOVES_PER_SIDE: u64 = 4;
 /// `iaca-plus`: the largest that budget grows to.
 const PLUS_MOVES_MAX: u64 = 256;
-
-/// p_best of the MAX–MIN bounds (Stützle & Hoos 2000, Section 3.3).
-const PLUS_P_BEST: f64 = 0.05;
 
 /// Eq. (12), q ≤ q0: the candidate with the largest τ^α η^β (the first on ties).
 fn argmax(weights: &[f64]) -> usize {

@@ -38,15 +38,15 @@ const NONE: u32 = u32::MAX;
 const EPS_KM: f64 = 1e-9;
 
 /// η of the plus heuristic for the leg from `from` in direction `dir` to `next`:
-/// `(0.1 + (1 + cos θ)/2) · s_j`, where `cos θ = (d_iG − d_jG)/d_ij` (clamped to
+/// `(floor + (1 + cos θ)/2) · s_j`, where `cos θ = (d_iG − d_jG)/d_ij` (clamped to
 /// [−1, 1]) is how well the leg points at the goal, and the safety factor
 /// `s_j = clamp(hf_j / safety_km, 0.1, 1)` (1 when `safety_km` is 0 or there are no
 /// threats). Both factors are ratios of lengths of one scale, so η does not change
 /// with the grid's pitch.
-pub fn eta(world: &World, safety_km: f64, from: NodeId, dir: u8, next: NodeId) -> f64 {
+pub fn eta(world: &World, floor: f64, safety_km: f64, from: NodeId, dir: u8, next: NodeId) -> f64 {
     let d_ij = world.leg_len_km(dir);
     let cos = ((world.goal_dist_km(from) - world.goal_dist_km(next)) / d_ij).clamp(-1.0, 1.0);
-    let align = 0.1 + 0.5 * (1.0 + cos);
+    let align = floor + 0.5 * (1.0 + cos);
     let hf = world.safety_km(next);
     let safety = if safety_km > 0.0 && hf.is_finite() {
         (hf / safety_km).clamp(0.1, 1.0)
