@@ -272,6 +272,30 @@ keys! {
         /// Initial pheromone of the goal node (the paper: "a big value").
         TauGoal = tau_goal => row("τ goal", "", "Initial pheromone of the goal node",
             Interval::POSITIVE, (0.01, 50.0), Log, 6.0, None, false, C),
+        /// `iaca-plus`: backtrack out of dead ends; move budget per node of nx + ny (0: off).
+        PlusBacktrack = plus_backtrack => row("plus: backtrack", "",
+            "iaca-plus: a stuck ant steps back, the dead end tabu; its moves per node of nx + ny (0 off)",
+            Interval::closed(0.0, 256.0), (0.0, 64.0), Linear, 4.0, None, true, C),
+        /// `iaca-plus`: p_best of the MAX–MIN bounds from the best-so-far path (0: off).
+        PlusPBest = plus_p_best => row("plus: MMAS p_best", "",
+            "iaca-plus: reinforce the best-so-far path, MAX-MIN bounds from it with this p_best (0 off)",
+            Interval::closed(0.0, 0.99), (0.0, 0.5), Linear, 0.05, None, false, C),
+        /// `iaca-plus`: floor ε of the pitch-independent heuristic (0: eq. (11)).
+        PlusHeuristicFloor = plus_heuristic_floor => row("plus: heuristic floor", "",
+            "iaca-plus: pitch-independent heuristic (eps + (1 + cos)/2) x safety with this eps (0: eq. 11)",
+            Interval::closed(0.0, 10.0), (0.0, 1.0), Linear, 0.1, None, false, H),
+        /// `iaca-plus`: safety length of the plus heuristic (0: no safety term).
+        PlusSafetyKm = plus_safety_km => row("plus: safety length", "km",
+            "iaca-plus: distance to a threat centre at which the safety factor reaches 1 (0 off)",
+            Interval::closed(0.0, 1.0e4), (0.0, 50.0), Linear, 4.0, None, false, H),
+        /// `iaca-plus`: longest detour of the bounded-window local search.
+        PlusLocalSearchLegs = plus_local_search_legs => row("plus: local search legs", "",
+            "iaca-plus: longest detour (legs) of the local search on each iteration's best (0 off)",
+            Interval::closed(0.0, 8.0), (0.0, 8.0), Linear, 4.0, None, true, C),
+        /// `iaca-plus`: longest sub-path replaced by a straight shortcut.
+        PlusShortcutLegs = plus_shortcut_legs => row("plus: shortcut legs", "",
+            "iaca-plus: longest sub-path (legs) the shortcut local search replaces (0 off)",
+            Interval::closed(0.0, 100_000.0), (0.0, 1000.0), Linear, 128.0, None, true, C),
     }
     aircraft(Aircraft): Aircraft {
         /// Height above terrain at every node.
@@ -531,7 +555,9 @@ mod tests {
             // A value inside the range that differs from the current one.
             let (lo, hi) = (*key.slider_range().start(), *key.slider_range().end());
             let v = if key.is_integer() {
-                (lo + 1.0).min(hi)
+                // A switch on by default is turned off.
+                let up = (lo + 1.0).min(hi);
+                if up == key.get(&s) { lo } else { up }
             } else {
                 lo + (hi - lo) * 0.375
             };

@@ -346,6 +346,10 @@ fn ignored_by(alg: AlgorithmChoice, key: Key) -> Option<&'static str> {
         (AlgorithmChoice::Aca, Key::Xi) => {
             Some("Conventional ACA ignores ξ: it has no local pheromone update")
         }
+        (AlgorithmChoice::IacaPlus, _) => None,
+        (_, k) if k.name().starts_with("plus_") => {
+            Some("Only IACA+ (iaca-plus) uses the plus_* switches")
+        }
         _ => None,
     }
 }

@@ -34,10 +34,11 @@ pub enum RivalChoice {
 
 impl RivalChoice {
     /// The choices in menu order.
-    pub const ALL: [Self; 4] = [
+    pub const ALL: [Self; 5] = [
         Self::Algorithm(AlgorithmChoice::Iaca),
         Self::Algorithm(AlgorithmChoice::FormerIaca),
         Self::Algorithm(AlgorithmChoice::Aca),
+        Self::Algorithm(AlgorithmChoice::IacaPlus),
         Self::Pinned,
     ];
 
@@ -56,6 +57,7 @@ pub fn short_label(a: AlgorithmChoice) -> &'static str {
         AlgorithmChoice::Iaca => "IACA",
         AlgorithmChoice::FormerIaca => "Former IACA",
         AlgorithmChoice::Aca => "ACA",
+        AlgorithmChoice::IacaPlus => "IACA+",
     }
 }
 

@@ -28,11 +28,13 @@ pub enum AlgorithmChoice {
     FormerIaca,
     /// Conventional ACA.
     Aca,
+    /// The paper's IACA with the documented improvements (`iaca-plus`).
+    IacaPlus,
 }
 
 impl AlgorithmChoice {
     /// All choices in menu order.
-    pub const ALL: [Self; 3] = [Self::Iaca, Self::FormerIaca, Self::Aca];
+    pub const ALL: [Self; 4] = [Self::Iaca, Self::FormerIaca, Self::Aca, Self::IacaPlus];
 
     /// The engine's variant.
     pub fn variant(self) -> Variant {
@@ -40,6 +42,7 @@ impl AlgorithmChoice {
             Self::Iaca => Variant::Iaca,
             Self::FormerIaca => Variant::FormerIaca,
             Self::Aca => Variant::Aca,
+            Self::IacaPlus => Variant::IacaPlus,
         }
     }
 
@@ -49,6 +52,7 @@ impl AlgorithmChoice {
             Self::Iaca => "IACA (paper)",
             Self::FormerIaca => "Former IACA",
             Self::Aca => "Conventional ACA",
+            Self::IacaPlus => "IACA+ (iaca-plus)",
         }
     }
 }

@@ -3450,3 +3450,46 @@ fn an_edit_of_a_large_grid_builds_its_world_off_the_ui_thread() {
         h.state().message()
     );
 }
+
+/// Guards iaca-plus in the app: it is in the algorithm menu and in side by side against
+/// the paper's IACA, where its best is exactly a headless `iaca-plus` colony's on the same
+/// world, parameters and seed, and the status line names it.
+#[test]
+fn iaca_plus_runs_side_by_side_against_the_papers_iaca() {
+    let mut h = harness();
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    h.state_mut().push(super::AppCommand::SetRival(
+        super::rival::RivalChoice::Algorithm(super::AlgorithmChoice::IacaPlus),
+    ));
+    h.run_steps(2);
+    settle(&mut h);
+    run_both_to_end(&mut h);
+    let app = h.state();
+    let rival = app.rival.run().expect("the rival runs");
+    let mut colony = iaca::Colony::new(
+        app.doc.world.clone(),
+        iaca::Variant::IacaPlus,
+        app.doc.scenario.colony.clone(),
+        app.state.seed,
+    )
+    .expect("a colony");
+    let headless = colony
+        .run_to_end()
+        .cloned()
+        .expect("iaca-plus finds a path");
+    let theirs = rival
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("the rival's best");
+    assert_eq!(theirs.nodes, headless.nodes);
+    assert_eq!(
+        iaca::verify::check_path(&app.doc.world, &theirs.nodes),
+        Ok(())
+    );
+    assert!(
+        h.query_by_label_contains(&format!("IACA+ best {:.2} km", theirs.length_km))
+            .is_some(),
+        "the status line names it"
+    );
+}

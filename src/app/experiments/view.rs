@@ -31,6 +31,7 @@ pub fn color_of(a: Algorithm) -> Color32 {
         Algorithm::Colony(Variant::Iaca) => palette::BEST,
         Algorithm::Colony(Variant::FormerIaca) => palette::RIVAL,
         Algorithm::Colony(Variant::Aca) => Color32::from_rgb(220, 120, 255),
+        Algorithm::Colony(Variant::IacaPlus) => Color32::from_rgb(250, 210, 60),
         Algorithm::Optimal => palette::OPTIMUM,
     }
 }
