@@ -29,7 +29,7 @@ use ordered_float::OrderedFloat;
 use pathfinding::directed::astar::astar;
 
 use crate::tolerance::within_km;
-use crate::world::{NO_HEADING, NodeId, World};
+use crate::world::{DIRS, NO_HEADING, NodeId, World};
 
 /// The shortest simple feasible path.
 #[derive(Debug, Clone, PartialEq)]
@@ -261,8 +261,11 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
             }
         }
     };
+    if conflicts.count == 0 && exact.is_none() {
+        // The relaxed round (always the first): no visited set, dense state ids.
+        return relaxed_astar(world);
+    }
     if conflicts.count == 0 {
-        // The relaxed round: no visited set, a smaller state (it is the common case).
         let found = astar(
             &(world.start(), NO_HEADING),
             |&(node, heading): &(NodeId, u8)| {
@@ -316,6 +319,128 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
         Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _, _)| n).collect()),
         None => Search::None,
     }
+}
+
+/// An open-list entry, ordered exactly as `pathfinding`'s A* orders its own (smallest
+/// estimate first, then the largest cost; the state takes no part), so that the same
+/// pushes pop in the same order and ties resolve to the same path. Costs and estimates
+/// are sums of leg lengths and distances, never negative nor NaN, so comparing their
+/// bits as integers is comparing them as `OrderedFloat`s.
+struct Open {
+    estimate_bits: u64,
+    cost_bits: u64,
+    state: u32,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, other: &Self) -> bool {
+        self.estimate_bits == other.estimate_bits && self.cost_bits == other.cost_bits
+    }
+}
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other
+            .estimate_bits
+            .cmp(&self.estimate_bits)
+            .then_with(|| self.cost_bits.cmp(&other.cost_bits))
+    }
+}
+
+/// The nine states (one per incoming heading) of a node reached by [`relaxed_astar`]:
+/// best cost so far (infinite: not reached), parent state, and the node's straight-line
+/// distance to the goal.
+struct NodeStates {
+    cost: [f64; 9],
+    parent: [u32; 9],
+    to_goal_km: f64,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// The relaxed round: A* over the states `node·9 + incoming heading` with the
+/// straight-line distance to the goal, step for step the `pathfinding` A* it replaces
+/// (same expansions in the same order, same tie-breaking, hence the same walk), with
+/// its state map kept compact: a per-node slot table and one block of nine states per
+/// node reached, instead of a hash map of states.
+fn relaxed_astar(world: &World) -> Search {
+    let goal = world.goal();
+    let nx = i64::from(world.nx());
+    let offset: [i64; 8] =
+        std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx);
+    let mut slot = vec![NONE; world.node_count()];
+    let mut blocks: Vec<NodeStates> = Vec::new();
+    let mut open = BinaryHeap::new();
+    let block_of = |slot: &mut [u32], blocks: &mut Vec<NodeStates>, node: NodeId| -> usize {
+        let s = &mut slot[node as usize];
+        if *s == NONE {
+            *s = blocks.len() as u32;
+            blocks.push(NodeStates {
+                cost: [f64::INFINITY; 9],
+                parent: [NONE; 9],
+                to_goal_km: world.goal_dist_km(node),
+            });
+        }
+        *s as usize
+    };
+    let start = world.start();
+    let b = block_of(&mut slot, &mut blocks, start);
+    blocks[b].cost[usize::from(NO_HEADING)] = 0.0;
+    open.push(Open {
+        estimate_bits: 0.0f64.to_bits(),
+        cost_bits: 0.0f64.to_bits(),
+        state: start * 9 + u32::from(NO_HEADING),
+    });
+    while let Some(Open {
+        cost_bits, state, ..
+    }) = open.pop()
+    {
+        let cost = f64::from_bits(cost_bits);
+        let (node, heading) = (state / 9, (state % 9) as u8);
+        if node == goal {
+            let mut walk = Vec::new();
+            let mut s = state;
+            while s != NONE {
+                walk.push(s / 9);
+                s = blocks[slot[(s / 9) as usize] as usize].parent[(s % 9) as usize];
+            }
+            walk.reverse();
+            return Search::Walk(walk);
+        }
+        let here = slot[node as usize] as usize;
+        if cost > blocks[here].cost[usize::from(heading)] {
+            continue;
+        }
+        let mask = world.legal_mask(node) & world.turn_mask(heading);
+        for d in 0..8u8 {
+            if mask >> d & 1 == 0 {
+                continue;
+            }
+            // A legal leg stays inside the grid.
+            let next = (i64::from(node) + offset[usize::from(d)]) as NodeId;
+            let new_cost = cost + world.leg_len_km(d);
+            let b = block_of(&mut slot, &mut blocks, next);
+            let target = &mut blocks[b];
+            let h = target.to_goal_km;
+            // Not reached yet (infinite) or reached at a higher cost.
+            if !h.is_finite() || target.cost[usize::from(d)] <= new_cost {
+                continue;
+            }
+            target.cost[usize::from(d)] = new_cost;
+            target.parent[usize::from(d)] = state;
+            open.push(Open {
+                estimate_bits: (new_cost + h).to_bits(),
+                cost_bits: new_cost.to_bits(),
+                state: next * 9 + u32::from(d),
+            });
+        }
+    }
+    Search::None
 }
 
 /// The legs allowed out of `node` after arriving with `heading`: (next node, direction).

@@ -5,6 +5,10 @@
 
 use crate::scenario::{Peak, Scenario, WindShear};
 
+/// Relative margin around a squared distance within which only the exact `hypot`
+/// decides (squares and `hypot` differ by a few ulps, far less than this).
+const SQ_MARGIN: f64 = 1e-9;
+
 /// Terrain altitude z1(x, y) of eq. (1) and the threats above it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
@@ -50,20 +54,54 @@ impl Terrain {
 
     /// The first wind-shear cylinder that contains the point `(x, y, z)`:
     /// horizontal distance ≤ r_m and z ≤ h'_m, within the [`tolerance`](crate::tolerance).
+    ///
+    /// Exactly [`tolerance::inside_cylinder`](crate::tolerance::inside_cylinder) of the
+    /// `hypot` distance, but the (slow) `hypot` is only computed for points whose squared
+    /// distance lies within a relative 10⁻⁹ of the rim: far from it the squared distance
+    /// decides the same way.
     pub fn wind_shear_at(&self, x_km: f64, y_km: f64, z_km: f64) -> Option<usize> {
         self.wind_shears.iter().position(|w| {
-            let d = (x_km - w.center_km[0]).hypot(y_km - w.center_km[1]);
-            crate::tolerance::inside_cylinder(d, w.radius_km, z_km, w.height_km)
+            if !crate::tolerance::within_km(z_km, w.height_km) {
+                return false;
+            }
+            let (dx, dy) = (x_km - w.center_km[0], y_km - w.center_km[1]);
+            let rim = w.radius_km + crate::tolerance::LENGTH_TOL_KM;
+            let (d2, rim2) = (dx * dx + dy * dy, rim * rim);
+            if d2 > rim2 * (1.0 + SQ_MARGIN) {
+                false
+            } else if d2 < rim2 * (1.0 - SQ_MARGIN) {
+                true
+            } else {
+                crate::tolerance::inside_cylinder(dx.hypot(dy), w.radius_km, z_km, w.height_km)
+            }
         })
     }
 
     /// Eq. (8)–(10): the smallest horizontal distance from `(x, y)` to any peak
     /// centre or wind-shear centre (hf_j). Infinite when there are no threats.
+    ///
+    /// The `hypot` distance of the nearest centre, as if every centre's were compared;
+    /// only the centres whose squared distance is within a relative 10⁻⁹ of the smallest
+    /// one get their `hypot` computed (the others cannot be the minimum).
     pub fn safety_km(&self, x_km: f64, y_km: f64) -> f64 {
-        self.peaks
-            .iter()
-            .map(|p| p.center_km)
-            .chain(self.wind_shears.iter().map(|w| w.center_km))
+        let centres = || {
+            self.peaks
+                .iter()
+                .map(|p| p.center_km)
+                .chain(self.wind_shears.iter().map(|w| w.center_km))
+        };
+        let d2 = |c: [f64; 2]| (x_km - c[0]).powi(2) + (y_km - c[1]).powi(2);
+        let near2 = centres().map(d2).fold(f64::INFINITY, f64::min);
+        if !near2.is_finite() {
+            // No threats (or distances too large to square): compare every hypot.
+            return centres()
+                .map(|c| (x_km - c[0]).hypot(y_km - c[1]))
+                .fold(f64::INFINITY, f64::min);
+        }
+        // The absolute term keeps every candidate where the squares are subnormal.
+        let cut = near2 * (1.0 + SQ_MARGIN) + 1e-300;
+        centres()
+            .filter(|&c| d2(c) <= cut)
             .map(|c| (x_km - c[0]).hypot(y_km - c[1]))
             .fold(f64::INFINITY, f64::min)
     }

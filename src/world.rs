@@ -106,16 +106,17 @@ pub struct World {
     nx: u32,
     ny: u32,
     pitch_km: [f64; 2],
+    /// The aircraft's clearance: flight altitude = terrain + clearance.
+    clearance_km: f64,
     terrain_km: Vec<f64>,
-    altitude_km: Vec<f64>,
     /// 0 = free, 1 = above ceiling, 2 + k = inside wind shear k.
     block_code: Vec<u16>,
     /// Per node, bit d set when the leg in direction d is feasible (see [`LegStatus`]).
     legal: Vec<u8>,
     leg_len_km: [f64; 8],
     turn_ok: [u8; 9],
-    safety_km: Vec<f64>,
-    goal_dist_km: Vec<f64>,
+    /// Ground position of the goal node (d_jG and hf_j are computed on demand).
+    goal_pos_km: [f64; 2],
     start: NodeId,
     goal: NodeId,
 }
@@ -138,40 +139,45 @@ impl World {
             s.space.extent_km[1] / f64::from(ny),
         ];
         let n = nx as usize * ny as usize;
+        let nxu = nx as usize;
         let clearance = s.aircraft.clearance_km;
+        let ceiling_km = s.space.ceiling_km;
         let pos = |id: usize| {
             [
-                (id % nx as usize) as f64 * pitch_km[0],
-                (id / nx as usize) as f64 * pitch_km[1],
+                (id % nxu) as f64 * pitch_km[0],
+                (id / nxu) as f64 * pitch_km[1],
             ]
         };
 
-        let terrain_km: Vec<f64> = (0..n)
-            .into_par_iter()
-            .map(|id| {
-                let [x, y] = pos(id);
-                terrain.altitude_km(x, y)
-            })
-            .collect();
-        let altitude_km: Vec<f64> = terrain_km.iter().map(|z| z + clearance).collect();
-        let block_code: Vec<u16> = (0..n)
-            .into_par_iter()
-            .map(|id| {
-                let [x, y] = pos(id);
-                block_code_at(&terrain, s.space.ceiling_km, x, y, altitude_km[id])
-            })
-            .collect();
+        // Every node is evaluated on its own, row by row over the cores: the result
+        // does not depend on the thread count.
+        let mut terrain_km = vec![0.0; n];
+        let mut block_code = vec![0u16; n];
+        terrain_km
+            .par_chunks_mut(nxu)
+            .zip(block_code.par_chunks_mut(nxu))
+            .enumerate()
+            .for_each(|(j, (z_row, code_row))| {
+                for (i, (z, code)) in z_row.iter_mut().zip(code_row).enumerate() {
+                    let [x, y] = pos(j * nxu + i);
+                    *z = terrain.altitude_km(x, y);
+                    *code = block_code_at(&terrain, ceiling_km, x, y, *z + clearance);
+                }
+            });
         // Cell centres: the shared midpoint of the four diagonal legs of a grid cell.
-        let cells_x = nx as usize - 1;
-        let cell_blocked: Vec<bool> = (0..cells_x * (ny as usize - 1))
-            .into_par_iter()
-            .map(|c| {
-                let x = ((c % cells_x) as f64 + 0.5) * pitch_km[0];
-                let y = ((c / cells_x) as f64 + 0.5) * pitch_km[1];
-                let z = terrain.altitude_km(x, y) + clearance;
-                block_code_at(&terrain, s.space.ceiling_km, x, y, z) != 0
-            })
-            .collect();
+        let cells_x = nxu - 1;
+        let mut cell_blocked = vec![false; cells_x * (ny as usize - 1)];
+        cell_blocked
+            .par_chunks_mut(cells_x.max(1))
+            .enumerate()
+            .for_each(|(cj, row)| {
+                let y = (cj as f64 + 0.5) * pitch_km[1];
+                for (ci, blocked) in row.iter_mut().enumerate() {
+                    let x = (ci as f64 + 0.5) * pitch_km[0];
+                    let z = terrain.altitude_km(x, y) + clearance;
+                    *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
+                }
+            });
 
         let leg_len_km = std::array::from_fn(|d| {
             let (di, dj) = DIRS[d];
@@ -190,11 +196,13 @@ impl World {
                 }
             })
         });
-        let (max_climb_deg, max_dive_deg) = (s.aircraft.max_climb_deg, s.aircraft.max_dive_deg);
-        let legal: Vec<u8> = (0..n)
-            .into_par_iter()
-            .map(|id| {
-                let (i, j) = ((id % nx as usize) as i64, (id / nx as usize) as i64);
+        let climb = ClimbCheck::new(s.aircraft.max_climb_deg, s.aircraft.max_dive_deg);
+        let mut legal = vec![0u8; n];
+        legal.par_chunks_mut(nxu).enumerate().for_each(|(jj, row)| {
+            let j = jj as i64;
+            for (ii, out) in row.iter_mut().enumerate() {
+                let (i, id) = (ii as i64, jj * nxu + ii);
+                let from_km = terrain_km[id] + clearance;
                 let mut mask = 0u8;
                 for (d, (di, dj)) in DIRS.iter().enumerate() {
                     let (ti, tj) = (i + i64::from(*di), j + i64::from(*dj));
@@ -211,14 +219,14 @@ impl World {
                             continue;
                         }
                     }
-                    let angle_deg = climb_angle_deg(altitude_km[id], altitude_km[t], leg_len_km[d]);
-                    if tolerance::climb_ok(angle_deg, max_climb_deg, max_dive_deg) {
+                    if climb.ok(from_km, terrain_km[t] + clearance, leg_len_km[d]) {
                         mask |= 1 << d;
                     }
                 }
-                mask
-            })
-            .collect();
+                *out = mask;
+            }
+        });
+        drop(cell_blocked);
 
         let snap = |p: [f64; 2]| -> NodeId {
             let i = tolerance::snap_index(p[0], pitch_km[0], nx);
@@ -227,34 +235,20 @@ impl World {
         };
         let start = snap(s.mission.start_km);
         let goal = snap(s.mission.goal_km);
-        let goal_pos = pos(goal as usize);
-        let safety_km = (0..n)
-            .into_par_iter()
-            .map(|id| {
-                let [x, y] = pos(id);
-                terrain.safety_km(x, y)
-            })
-            .collect();
-        let goal_dist_km = (0..n)
-            .map(|id| {
-                let [x, y] = pos(id);
-                (x - goal_pos[0]).hypot(y - goal_pos[1])
-            })
-            .collect();
+        let goal_pos_km = pos(goal as usize);
 
         let world = Self {
             terrain,
             nx,
             ny,
             pitch_km,
+            clearance_km: clearance,
             terrain_km,
-            altitude_km,
             block_code,
             legal,
             leg_len_km,
             turn_ok,
-            safety_km,
-            goal_dist_km,
+            goal_pos_km,
             start,
             goal,
             scenario: s,
@@ -301,7 +295,7 @@ impl World {
     }
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
-        self.altitude_km.len()
+        self.terrain_km.len()
     }
     /// Node spacing `[X/nx, Y/ny]` in km.
     pub fn pitch_km(&self) -> [f64; 2] {
@@ -337,7 +331,7 @@ impl World {
     }
     /// Flight altitude at a node (terrain + clearance), km.
     pub fn altitude_km(&self, node: NodeId) -> f64 {
-        self.altitude_km[node as usize]
+        self.terrain_km[node as usize] + self.clearance_km
     }
     /// Whether a node can be flown through.
     pub fn is_blocked(&self, node: NodeId) -> bool {
@@ -406,13 +400,16 @@ impl World {
         let dz = self.altitude_km(b) - self.altitude_km(a);
         ((xb - xa).powi(2) + (yb - ya).powi(2) + dz * dz).sqrt()
     }
-    /// hf_j of eq. (10) at a node, km.
+    /// hf_j of eq. (10) at a node, km (computed on each call: the η table reads it once
+    /// per node).
     pub fn safety_km(&self, node: NodeId) -> f64 {
-        self.safety_km[node as usize]
+        let [x, y] = self.node_pos_km(node);
+        self.terrain.safety_km(x, y)
     }
     /// d_jG of eq. (7): horizontal distance from a node to the goal node, km.
     pub fn goal_dist_km(&self, node: NodeId) -> f64 {
-        self.goal_dist_km[node as usize]
+        let [x, y] = self.node_pos_km(node);
+        (x - self.goal_pos_km[0]).hypot(y - self.goal_pos_km[1])
     }
     /// Why the leg from `node` in direction `dir` is (not) flyable.
     pub fn leg_status(&self, node: NodeId, dir: u8) -> LegStatus {
@@ -484,6 +481,51 @@ impl World {
 /// degrees (negative for a dive).
 pub fn climb_angle_deg(from_km: f64, to_km: f64, len_km: f64) -> f64 {
     ((to_km - from_km) / len_km).atan().to_degrees()
+}
+
+/// [`tolerance::climb_ok`] of [`climb_angle_deg`], with the `atan` skipped where the
+/// slope is clearly (relative 10⁻⁹) inside or outside the limits' tangents.
+struct ClimbCheck {
+    max_climb_deg: f64,
+    max_dive_deg: f64,
+    /// `tan` of the climb and dive limits (with the tolerance), when both are in (0°, 89°).
+    tangents: Option<(f64, f64)>,
+}
+
+impl ClimbCheck {
+    const MARGIN: f64 = 1e-9;
+
+    fn new(max_climb_deg: f64, max_dive_deg: f64) -> Self {
+        let (up, down) = (
+            max_climb_deg + tolerance::ANGLE_TOL_DEG,
+            max_dive_deg + tolerance::ANGLE_TOL_DEG,
+        );
+        let usable = |a: f64| a > 0.0 && a < 89.0;
+        Self {
+            max_climb_deg,
+            max_dive_deg,
+            tangents: (usable(up) && usable(down))
+                .then(|| (up.to_radians().tan(), down.to_radians().tan())),
+        }
+    }
+
+    #[inline]
+    fn ok(&self, from_km: f64, to_km: f64, len_km: f64) -> bool {
+        if let Some((up, down)) = self.tangents {
+            let slope = (to_km - from_km) / len_km;
+            if slope < up * (1.0 - Self::MARGIN) && slope > -down * (1.0 - Self::MARGIN) {
+                return true;
+            }
+            if slope > up * (1.0 + Self::MARGIN) || slope < -down * (1.0 + Self::MARGIN) {
+                return false;
+            }
+        }
+        tolerance::climb_ok(
+            climb_angle_deg(from_km, to_km, len_km),
+            self.max_climb_deg,
+            self.max_dive_deg,
+        )
+    }
 }
 
 fn block_code_at(terrain: &Terrain, ceiling_km: f64, x: f64, y: f64, z: f64) -> u16 {

@@ -15,6 +15,7 @@
 //! marks are generation stamps, and pheromone evaporates lazily
 //! ([`pheromone`]), so an iteration costs O(tour lengths), not O(grid).
 
+pub mod heuristic;
 pub mod pheromone;
 
 use std::sync::Arc;
@@ -27,6 +28,7 @@ use crate::error::ParamError;
 use crate::params::ColonyParams;
 use crate::tolerance::within_km;
 use crate::world::{DIRS, NO_HEADING, NodeId, World};
+pub use heuristic::{Heuristic, HeuristicKind, eta};
 use pheromone::Pheromone;
 
 /// Which colony algorithm runs.
@@ -47,82 +49,6 @@ impl Variant {
             Self::Iaca => "iaca",
             Self::FormerIaca => "former-iaca",
             Self::Aca => "aca",
-        }
-    }
-}
-
-/// η^β of every feasible leg, indexed `node·8 + dir`; depends only on the world, w and β.
-#[derive(Debug, Clone)]
-pub struct Heuristic {
-    eta_pow: Vec<f64>,
-    kind: HeuristicKind,
-    w: f64,
-    beta: f64,
-}
-
-/// Which heuristic a [`Heuristic`] was built for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HeuristicKind {
-    /// Eq. (11): η = hf_j / (w·d_ij + (1−w)·d_jG).
-    Safety,
-    /// Conventional: η = 1 / d_ij.
-    InverseDistance,
-}
-
-impl Heuristic {
-    /// Precompute η^β for every feasible leg of `world`.
-    pub fn new(world: &World, kind: HeuristicKind, w: f64, beta: f64) -> Self {
-        let n = world.node_count();
-        let mut eta_pow = vec![0.0; n * 8];
-        for node in 0..n as NodeId {
-            let mask = world.legal_mask(node);
-            for d in 0..8u8 {
-                if mask >> d & 1 == 0 {
-                    continue;
-                }
-                let Some(next) = world.neighbor(node, d) else {
-                    continue;
-                };
-                eta_pow[node as usize * 8 + usize::from(d)] =
-                    eta(world, kind, w, node, d, next).powf(beta);
-            }
-        }
-        Self {
-            eta_pow,
-            kind,
-            w,
-            beta,
-        }
-    }
-
-    /// η^β of the leg from `node` in direction `dir` (0 for an infeasible leg).
-    pub fn eta_pow(&self, node: NodeId, dir: u8) -> f64 {
-        self.eta_pow[node as usize * 8 + usize::from(dir)]
-    }
-
-    fn matches(&self, kind: HeuristicKind, w: f64, beta: f64) -> bool {
-        self.kind == kind
-            && (kind == HeuristicKind::InverseDistance || self.w.to_bits() == w.to_bits())
-            && self.beta.to_bits() == beta.to_bits()
-    }
-}
-
-/// η of one leg (eq. 7–11, or 1/d_ij). Without threats hf_j is taken as 1 km.
-pub fn eta(
-    world: &World,
-    kind: HeuristicKind,
-    w: f64,
-    _from: NodeId,
-    dir: u8,
-    next: NodeId,
-) -> f64 {
-    let d_ij = world.leg_len_km(dir);
-    match kind {
-        HeuristicKind::InverseDistance => 1.0 / d_ij,
-        HeuristicKind::Safety => {
-            let hf = world.safety_km(next);
-            let hf = if hf.is_finite() { hf } else { 1.0 };
-            hf / (w * d_ij + (1.0 - w) * world.goal_dist_km(next))
         }
     }
 }

@@ -1,0 +1,175 @@
+//! The heuristic table η^β of every feasible leg (eq. 7–11), shared by every run
+//! on the same world, w and β.
+//!
+//! η of a leg depends only on its target node and its length d_ij (eq. 11), and a
+//! grid has at most three leg lengths (along x, along y, diagonal). So the table is
+//! built from one `powf` per target node and leg length — not one per leg — over
+//! the cores, each node on its own (the table does not depend on the thread count).
+
+use rayon::prelude::*;
+
+use crate::world::{NodeId, World};
+
+/// η^β of every feasible leg, indexed `node·8 + dir`; depends only on the world, w and β.
+#[derive(Debug, Clone)]
+pub struct Heuristic {
+    eta_pow: Vec<f64>,
+    kind: HeuristicKind,
+    w: f64,
+    beta: f64,
+}
+
+/// Which heuristic a [`Heuristic`] was built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeuristicKind {
+    /// Eq. (11): η = hf_j / (w·d_ij + (1−w)·d_jG).
+    Safety,
+    /// Conventional: η = 1 / d_ij.
+    InverseDistance,
+}
+
+impl Heuristic {
+    /// Precompute η^β for every feasible leg of `world`.
+    pub fn new(world: &World, kind: HeuristicKind, w: f64, beta: f64) -> Self {
+        let n = world.node_count();
+        let nx = world.nx() as usize;
+        // Leg-length classes: directions whose lengths are bit-equal share η at a node.
+        let mut lengths: Vec<u64> = Vec::with_capacity(8);
+        let class: [usize; 8] = std::array::from_fn(|d| {
+            let bits = world.leg_len_km(d as u8).to_bits();
+            lengths.iter().position(|&b| b == bits).unwrap_or_else(|| {
+                lengths.push(bits);
+                lengths.len() - 1
+            })
+        });
+        let lengths: Vec<f64> = lengths.into_iter().map(f64::from_bits).collect();
+        let k = lengths.len();
+
+        // η^β per (target node, length class), for every node a leg can enter.
+        let mut per_target = vec![0.0; n * k];
+        per_target
+            .par_chunks_mut(nx * k)
+            .enumerate()
+            .for_each(|(j, row)| {
+                for (i, out) in row.chunks_mut(k).enumerate() {
+                    let next = (j * nx + i) as NodeId;
+                    if world.is_blocked(next) {
+                        continue;
+                    }
+                    let target = Target::of(world, kind, next);
+                    for (o, &d_ij) in out.iter_mut().zip(&lengths) {
+                        *o = target.eta(kind, w, d_ij).powf(beta);
+                    }
+                }
+            });
+
+        let mut eta_pow = vec![0.0; n * 8];
+        eta_pow
+            .par_chunks_mut(nx * 8)
+            .enumerate()
+            .for_each(|(j, row)| {
+                for (i, out) in row.chunks_mut(8).enumerate() {
+                    let node = (j * nx + i) as NodeId;
+                    let mask = world.legal_mask(node);
+                    for (d, o) in out.iter_mut().enumerate() {
+                        if mask >> d & 1 == 0 {
+                            continue;
+                        }
+                        if let Some(next) = world.neighbor(node, d as u8) {
+                            *o = per_target[next as usize * k + class[d]];
+                        }
+                    }
+                }
+            });
+        Self {
+            eta_pow,
+            kind,
+            w,
+            beta,
+        }
+    }
+
+    /// η^β of the leg from `node` in direction `dir` (0 for an infeasible leg).
+    pub fn eta_pow(&self, node: NodeId, dir: u8) -> f64 {
+        self.eta_pow[node as usize * 8 + usize::from(dir)]
+    }
+
+    /// Whether this table was built for `kind`, `w` and `beta`.
+    pub(super) fn matches(&self, kind: HeuristicKind, w: f64, beta: f64) -> bool {
+        self.kind == kind
+            && (kind == HeuristicKind::InverseDistance || self.w.to_bits() == w.to_bits())
+            && self.beta.to_bits() == beta.to_bits()
+    }
+}
+
+/// What η needs of a leg's target node: hf_j (1 km without threats) and d_jG.
+struct Target {
+    hf_km: f64,
+    goal_dist_km: f64,
+}
+
+impl Target {
+    fn of(world: &World, kind: HeuristicKind, next: NodeId) -> Self {
+        match kind {
+            HeuristicKind::InverseDistance => Self {
+                hf_km: 1.0,
+                goal_dist_km: 0.0,
+            },
+            HeuristicKind::Safety => {
+                let hf = world.safety_km(next);
+                Self {
+                    hf_km: if hf.is_finite() { hf } else { 1.0 },
+                    goal_dist_km: world.goal_dist_km(next),
+                }
+            }
+        }
+    }
+
+    fn eta(&self, kind: HeuristicKind, w: f64, d_ij: f64) -> f64 {
+        match kind {
+            HeuristicKind::InverseDistance => 1.0 / d_ij,
+            HeuristicKind::Safety => self.hf_km / (w * d_ij + (1.0 - w) * self.goal_dist_km),
+        }
+    }
+}
+
+/// η of one leg (eq. 7–11, or 1/d_ij). Without threats hf_j is taken as 1 km.
+pub fn eta(
+    world: &World,
+    kind: HeuristicKind,
+    w: f64,
+    _from: NodeId,
+    dir: u8,
+    next: NodeId,
+) -> f64 {
+    Target::of(world, kind, next).eta(kind, w, world.leg_len_km(dir))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+
+    #[test]
+    fn table_is_eta_pow_of_every_leg_bit_for_bit() {
+        let mut s = Scenario::paper();
+        for grid in [[50, 50], [37, 61]] {
+            s.space.grid = grid;
+            let world = World::new(&s).unwrap();
+            for kind in [HeuristicKind::Safety, HeuristicKind::InverseDistance] {
+                let h = Heuristic::new(&world, kind, 0.3, 1.5);
+                for node in 0..world.node_count() as NodeId {
+                    for d in 0..8u8 {
+                        let want = match world.neighbor(node, d) {
+                            Some(next) if world.legal_mask(node) >> d & 1 == 1 => {
+                                eta(&world, kind, 0.3, node, d, next).powf(1.5)
+                            }
+                            _ => 0.0,
+                        };
+                        assert_eq!(h.eta_pow(node, d).to_bits(), want.to_bits(), "{node} {d}");
+                    }
+                }
+            }
+        }
+    }
+}
