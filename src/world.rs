@@ -151,6 +151,17 @@ impl World {
 
         // Every node is evaluated on its own, row by row over the cores: the result
         // does not depend on the thread count.
+        // Eq. (1)'s terms split by axis: along a row y is fixed, along a column x is.
+        let peaks = PeakTerms { terrain: &terrain };
+        let np = terrain.peaks.len();
+        let x_km = |i: f64| i * pitch_km[0];
+        let y_km = |j: f64| j * pitch_km[1];
+        let node_dx2: Vec<f64> = (0..nxu)
+            .flat_map(|i| peaks.neg_dx2(x_km(i as f64)))
+            .collect();
+        let cell_dx2: Vec<f64> = (0..nxu - 1)
+            .flat_map(|i| peaks.neg_dx2((i as f64 + 0.5) * pitch_km[0]))
+            .collect();
         let mut terrain_km = vec![0.0; n];
         let mut block_code = vec![0u16; n];
         terrain_km
@@ -158,9 +169,10 @@ impl World {
             .zip(block_code.par_chunks_mut(nxu))
             .enumerate()
             .for_each(|(j, (z_row, code_row))| {
+                let dy2 = peaks.dy2(y_km(j as f64));
                 for (i, (z, code)) in z_row.iter_mut().zip(code_row).enumerate() {
                     let [x, y] = pos(j * nxu + i);
-                    *z = terrain.altitude_km(x, y);
+                    *z = peaks.altitude_km(&node_dx2[i * np..(i + 1) * np], &dy2);
                     *code = block_code_at(&terrain, ceiling_km, x, y, *z + clearance);
                 }
             });
@@ -172,9 +184,10 @@ impl World {
             .enumerate()
             .for_each(|(cj, row)| {
                 let y = (cj as f64 + 0.5) * pitch_km[1];
+                let dy2 = peaks.dy2(y);
                 for (ci, blocked) in row.iter_mut().enumerate() {
                     let x = (ci as f64 + 0.5) * pitch_km[0];
-                    let z = terrain.altitude_km(x, y) + clearance;
+                    let z = peaks.altitude_km(&cell_dx2[ci * np..(ci + 1) * np], &dy2) + clearance;
                     *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
                 }
             });
@@ -483,6 +496,46 @@ pub fn climb_angle_deg(from_km: f64, to_km: f64, len_km: f64) -> f64 {
     ((to_km - from_km) / len_km).atan().to_degrees()
 }
 
+/// [`Terrain::altitude_km`] from per-axis parts, bit for bit the same: eq. (1)'s term
+/// of peak m is `h_m · exp(−dx² − dy²)` with `dx = (x − x_m)/x_sm`, `dy = (y − y_m)/y_sm`,
+/// so a grid needs the divisions and squares once per column and once per row.
+struct PeakTerms<'a> {
+    terrain: &'a Terrain,
+}
+
+impl PeakTerms<'_> {
+    /// `−dx²` of every peak at `x`.
+    fn neg_dx2(&self, x_km: f64) -> impl Iterator<Item = f64> + '_ {
+        self.terrain.peaks.iter().map(move |p| {
+            let dx = (x_km - p.center_km[0]) / p.spread_km[0];
+            -(dx * dx)
+        })
+    }
+    /// `dy²` of every peak at `y`.
+    fn dy2(&self, y_km: f64) -> Vec<f64> {
+        self.terrain
+            .peaks
+            .iter()
+            .map(|p| {
+                let dy = (y_km - p.center_km[1]) / p.spread_km[1];
+                dy * dy
+            })
+            .collect()
+    }
+    /// z1 from one point's `−dx²` and `dy²` per peak.
+    #[inline]
+    fn altitude_km(&self, neg_dx2: &[f64], dy2: &[f64]) -> f64 {
+        self.terrain.base_altitude_km
+            + self
+                .terrain
+                .peaks
+                .iter()
+                .zip(neg_dx2.iter().zip(dy2))
+                .map(|(p, (a, b))| p.height_km * (a - b).exp())
+                .sum::<f64>()
+    }
+}
+
 /// [`tolerance::climb_ok`] of [`climb_angle_deg`], with the `atan` skipped where the
 /// slope is clearly (relative 10⁻⁹) inside or outside the limits' tangents.
 struct ClimbCheck {
@@ -562,6 +615,24 @@ mod tests {
         // heading E (0): E, NE, SE allowed.
         assert_eq!(w.turn_mask(0), 0b1000_0011);
         assert_eq!(w.turn_mask(NO_HEADING), 0xff);
+    }
+
+    #[test]
+    fn terrain_is_eq1_bit_for_bit() {
+        let mut s = Scenario::paper();
+        s.space.grid = [97, 41];
+        let w = World::new(&s).unwrap();
+        for node in 0..w.node_count() as NodeId {
+            let [x, y] = w.node_pos_km(node);
+            assert_eq!(
+                w.terrain_km(node).to_bits(),
+                w.terrain().altitude_km(x, y).to_bits()
+            );
+            assert_eq!(
+                w.altitude_km(node).to_bits(),
+                (w.terrain().altitude_km(x, y) + s.aircraft.clearance_km).to_bits()
+            );
+        }
     }
 
     #[test]

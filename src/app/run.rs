@@ -194,7 +194,7 @@ impl RunState {
     pub fn latest_pheromone(&self) -> Option<Vec<f64>> {
         self.history
             .last()
-            .map(|s| s.pheromone.iter().map(|&v| f64::from(v)).collect())
+            .map(|s| s.pheromone.values().iter().map(|&v| f64::from(v)).collect())
     }
 
     /// Restart the ant animation when the shown iteration changed.

@@ -105,7 +105,7 @@ pub fn node_image(
     let (nx, ny) = (world.nx() as usize, world.ny() as usize);
     let tau = snap
         .filter(|_| layers.heatmap)
-        .map(|s| normalized_pheromone(&s.pheromone, world.goal()).0);
+        .map(|s| normalized_pheromone(&s.pheromone.values(), world.goal()).0);
     let mut pixels = Vec::with_capacity(nx * ny);
     for r in 0..ny {
         let j = ny - 1 - r;

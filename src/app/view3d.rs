@@ -480,7 +480,9 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         }
         let range = app
             .shown_snapshot()
-            .map(|snap| render::normalized_pheromone(&snap.pheromone, app.doc.world.goal()).1)
+            .map(|snap| {
+                render::normalized_pheromone(&snap.pheromone.values(), app.doc.world.goal()).1
+            })
             .unwrap_or([0.0, 1.0]);
         let small = FontId::proportional(11.0);
         let below = pos2(bar.left(), bar.bottom() + 2.0);

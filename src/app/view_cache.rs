@@ -184,7 +184,7 @@ pub(crate) fn snapshot_overlays(
     Overlays {
         pheromone: l
             .heatmap
-            .then(|| normalized_pheromone(&snap.pheromone, world.goal()).0),
+            .then(|| normalized_pheromone(&snap.pheromone.values(), world.goal()).0),
         tours: tours(true),
         dead_tours: tours(false),
         best: l

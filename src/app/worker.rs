@@ -62,6 +62,89 @@ pub struct Tour {
     pub reached: bool,
 }
 
+/// τ per node of one snapshot, as `f32`: a keyframe shared with the snapshots around it,
+/// plus this snapshot's nodes whose value differs from it. On a large grid most nodes sit
+/// at τ_min after a few iterations, so a snapshot costs its tours' neighbourhood, not the
+/// grid; a new keyframe is taken when more than a quarter of the nodes differ, so no
+/// snapshot holds more than a keyframe's worth (4 bytes a node) of its own.
+#[derive(Debug, Clone)]
+pub struct PheromoneFrame {
+    key: Arc<[f32]>,
+    /// `(node, τ)` where τ differs from the keyframe's, by node.
+    changes: Vec<(u32, f32)>,
+}
+
+impl PheromoneFrame {
+    /// A frame for `tau`, against `prev`'s keyframe when it still fits.
+    fn new(prev: Option<&Self>, tau: Vec<f32>) -> Self {
+        if let Some(prev) = prev
+            && prev.key.len() == tau.len()
+        {
+            let most = tau.len() / 4;
+            let mut changes = Vec::new();
+            for (j, (t, k)) in tau.iter().zip(prev.key.iter()).enumerate() {
+                if t.to_bits() != k.to_bits() {
+                    if changes.len() == most {
+                        return Self::key(tau);
+                    }
+                    changes.push((j as u32, *t));
+                }
+            }
+            return Self {
+                key: prev.key.clone(),
+                changes,
+            };
+        }
+        Self::key(tau)
+    }
+
+    fn key(tau: Vec<f32>) -> Self {
+        Self {
+            key: tau.into(),
+            changes: Vec::new(),
+        }
+    }
+
+    /// τ of one node.
+    pub fn get(&self, node: usize) -> Option<f32> {
+        match self.changes.binary_search_by_key(&(node as u32), |c| c.0) {
+            Ok(k) => Some(self.changes[k].1),
+            Err(_) => self.key.get(node).copied(),
+        }
+    }
+
+    /// τ of every node (borrowed when this snapshot is its own keyframe).
+    pub fn values(&self) -> std::borrow::Cow<'_, [f32]> {
+        if self.changes.is_empty() {
+            return std::borrow::Cow::Borrowed(&self.key);
+        }
+        let mut v = self.key.to_vec();
+        for &(j, t) in &self.changes {
+            v[j as usize] = t;
+        }
+        std::borrow::Cow::Owned(v)
+    }
+
+    /// The keyframe (shared; count it once per history).
+    #[cfg(test)]
+    pub fn keyframe(&self) -> &Arc<[f32]> {
+        &self.key
+    }
+
+    /// Bytes this frame holds beyond its keyframe.
+    #[cfg(test)]
+    pub fn own_bytes(&self) -> usize {
+        self.changes.capacity() * std::mem::size_of::<(u32, f32)>()
+    }
+}
+
+impl PartialEq for PheromoneFrame {
+    /// Equal values, whatever the keyframes.
+    fn eq(&self, other: &Self) -> bool {
+        self.key.len() == other.key.len() && *self.values() == *other.values()
+    }
+}
+
 /// The state after one iteration (iteration 0: the initial pheromone).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IterSnapshot {
@@ -70,7 +153,7 @@ pub struct IterSnapshot {
     /// What the iteration did (`None` for iteration 0).
     pub report: Option<IterationReport>,
     /// τ per node.
-    pub pheromone: Vec<f32>,
+    pub pheromone: PheromoneFrame,
     /// The iteration's tours.
     pub tours: Vec<Tour>,
     /// Best so far.
@@ -78,11 +161,15 @@ pub struct IterSnapshot {
 }
 
 impl IterSnapshot {
-    fn of(colony: &Colony) -> Self {
+    /// The colony's state now; `prev` (the snapshot before) lends its keyframe.
+    fn of(colony: &Colony, prev: Option<&Self>) -> Self {
         Self {
             iteration: colony.iteration(),
             report: colony.reports().last().cloned(),
-            pheromone: colony.pheromone().into_iter().map(|v| v as f32).collect(),
+            pheromone: PheromoneFrame::new(
+                prev.map(|p| &p.pheromone),
+                colony.pheromone().into_iter().map(|v| v as f32).collect(),
+            ),
             tours: if colony.iteration() == 0 {
                 Vec::new()
             } else {
@@ -138,14 +225,20 @@ impl EngineHandle {
             variant: spec.variant,
             params: spec.params.clone(),
             seed: spec.seed,
-            history: vec![Arc::new(IterSnapshot::of(&colony))],
+            history: vec![Arc::new(IterSnapshot::of(&colony, None))],
             playing: false,
             finished: colony.is_finished(),
             last_change: ParamChange::Unchanged,
         }));
         let (tx, rx) = mpsc::channel();
+        let last = shared
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .history[0]
+            .clone();
         let worker = Worker {
             colony,
+            last,
             shared: shared.clone(),
             rx,
             repaint,
@@ -214,6 +307,8 @@ fn new_colony(spec: &RunSpec) -> Colony {
 
 struct Worker {
     colony: Colony,
+    /// The newest snapshot (the next one takes its keyframe).
+    last: Arc<IterSnapshot>,
     shared: Arc<Mutex<Shared>>,
     rx: Receiver<EngineCommand>,
     repaint: Box<dyn Fn() + Send>,
@@ -274,7 +369,8 @@ impl Worker {
                     playing = false;
                     to_end = false;
                     self.colony = new_colony(&spec);
-                    let first = Arc::new(IterSnapshot::of(&self.colony));
+                    let first = Arc::new(IterSnapshot::of(&self.colony, None));
+                    self.last = first.clone();
                     let mut sh = self.lock();
                     sh.run_id += 1;
                     sh.world = spec.world.clone();
@@ -324,7 +420,8 @@ impl Worker {
             return false;
         }
         self.colony.step();
-        let snap = Arc::new(IterSnapshot::of(&self.colony));
+        let snap = Arc::new(IterSnapshot::of(&self.colony, Some(&self.last)));
+        self.last = snap.clone();
         {
             let mut sh = self.lock();
             sh.history.push(snap);
@@ -339,5 +436,87 @@ impl Worker {
             self.last_repaint = Instant::now();
             (self.repaint)();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use iaca::Scenario;
+
+    /// Bytes a history holds: each keyframe once, every frame's changes, the tours.
+    fn history_bytes(history: &[Arc<IterSnapshot>]) -> usize {
+        let mut keys: Vec<*const f32> = Vec::new();
+        let mut bytes = 0;
+        for s in history {
+            let key = s.pheromone.keyframe();
+            if !keys.contains(&key.as_ptr()) {
+                keys.push(key.as_ptr());
+                bytes += std::mem::size_of_val(&**key);
+            }
+            bytes += std::mem::size_of::<IterSnapshot>() + s.pheromone.own_bytes();
+            bytes += s
+                .tours
+                .iter()
+                .map(|t| std::mem::size_of::<Tour>() + t.nodes.capacity() * 4)
+                .sum::<usize>();
+            bytes += s.best.as_ref().map_or(0, |b| b.nodes.capacity() * 4);
+        }
+        bytes
+    }
+
+    #[test]
+    fn a_1000_squared_history_of_50_iterations_fits_in_500_mb_and_scrubs_exactly() {
+        let mut s = Scenario::paper();
+        s.space.grid = [1000, 1000];
+        let world = Arc::new(World::new(&s).expect("world"));
+        let mut colony =
+            Colony::new(world, Variant::Iaca, ColonyParams::paper_defaults(), 1).expect("colony");
+        let mut history = vec![Arc::new(IterSnapshot::of(&colony, None))];
+        let mut full = vec![colony.pheromone()];
+        while !colony.is_finished() {
+            colony.step();
+            let snap = IterSnapshot::of(&colony, history.last().map(|s| &**s));
+            history.push(Arc::new(snap));
+            full.push(colony.pheromone());
+        }
+        assert_eq!(history.len(), 51);
+        // Scrubbing: every iteration shows exactly its own τ (as f32, as before).
+        for (snap, tau) in history.iter().zip(&full) {
+            let want: Vec<f32> = tau.iter().map(|&v| v as f32).collect();
+            assert_eq!(
+                *snap.pheromone.values(),
+                *want,
+                "iteration {}",
+                snap.iteration
+            );
+            for node in [0, 1234, 500_500, 999_999] {
+                assert_eq!(snap.pheromone.get(node), Some(want[node]));
+            }
+        }
+        let bytes = history_bytes(&history);
+        let full_bytes = 51 * 1_000_000 * 8;
+        eprintln!(
+            "50-iteration 1000² history: {:.1} MB (full f64 snapshots: {:.0} MB)",
+            bytes as f64 / 1e6,
+            full_bytes as f64 / 1e6
+        );
+        assert!(bytes <= 500_000_000, "{bytes} bytes");
+    }
+
+    #[test]
+    fn a_frame_that_differs_everywhere_becomes_a_keyframe() {
+        let a = PheromoneFrame::new(None, vec![1.0; 100]);
+        let b = PheromoneFrame::new(Some(&a), vec![2.0; 100]);
+        assert!(!Arc::ptr_eq(a.keyframe(), b.keyframe()));
+        assert_eq!(b.own_bytes(), 0);
+        let mut few = vec![2.0; 100];
+        few[7] = 3.0;
+        let c = PheromoneFrame::new(Some(&b), few.clone());
+        assert!(Arc::ptr_eq(b.keyframe(), c.keyframe()));
+        assert_eq!(*c.values(), *few);
+        assert_eq!(c.get(7), Some(3.0));
+        assert_eq!(c.get(8), Some(2.0));
+        assert_eq!(c.get(100), None);
     }
 }
