@@ -7,7 +7,7 @@ use crate::scenario::{Peak, Scenario, WindShear};
 
 /// Relative margin around a squared distance within which only the exact `hypot`
 /// decides (squares and `hypot` differ by a few ulps, far less than this).
-const SQ_MARGIN: f64 = 1e-9;
+pub(crate) const SQ_MARGIN: f64 = 1e-9;
 
 /// Terrain altitude z1(x, y) of eq. (1) and the threats above it.
 #[derive(Debug, Clone, PartialEq)]

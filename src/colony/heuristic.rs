@@ -8,7 +8,7 @@
 
 use rayon::prelude::*;
 
-use crate::world::{NodeId, World};
+use crate::world::{DIRS, NodeId, World};
 
 /// η^β of every feasible leg, indexed `node·8 + dir`; depends only on the world, w and β.
 #[derive(Debug, Clone)]
@@ -45,39 +45,65 @@ impl Heuristic {
         let lengths: Vec<f64> = lengths.into_iter().map(f64::from_bits).collect();
         let k = lengths.len();
 
+        // Threat centres in the order hf_j scans them, and their squared x distances per column.
+        let t = world.terrain();
+        let centres: Vec<[f64; 2]> = t
+            .peaks
+            .iter()
+            .map(|p| p.center_km)
+            .chain(t.wind_shears.iter().map(|w| w.center_km))
+            .collect();
+        let pitch = world.pitch_km();
+        let dx2: Vec<f64> = (0..nx)
+            .flat_map(|i| {
+                let x = i as f64 * pitch[0];
+                centres.iter().map(move |c| (x - c[0]) * (x - c[0]))
+            })
+            .collect();
+
         // η^β per (target node, length class), for every node a leg can enter.
         let mut per_target = vec![0.0; n * k];
         per_target
             .par_chunks_mut(nx * k)
             .enumerate()
             .for_each(|(j, row)| {
+                let y = j as f64 * pitch[1];
+                let dy2: Vec<f64> = centres.iter().map(|c| (y - c[1]) * (y - c[1])).collect();
                 for (i, out) in row.chunks_mut(k).enumerate() {
                     let next = (j * nx + i) as NodeId;
                     if world.is_blocked(next) {
                         continue;
                     }
-                    let target = Target::of(world, kind, next);
+                    let target = match kind {
+                        HeuristicKind::Safety => {
+                            let d2 = &dx2[i * centres.len()..(i + 1) * centres.len()];
+                            Target::safety(world, next, &centres, d2, &dy2)
+                        }
+                        HeuristicKind::InverseDistance => Target::of(world, kind, next),
+                    };
                     for (o, &d_ij) in out.iter_mut().zip(&lengths) {
                         *o = target.eta(kind, w, d_ij).powf(beta);
                     }
                 }
             });
 
+        let offset: [i64; 8] =
+            std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx as i64);
         let mut eta_pow = vec![0.0; n * 8];
         eta_pow
             .par_chunks_mut(nx * 8)
             .enumerate()
             .for_each(|(j, row)| {
                 for (i, out) in row.chunks_mut(8).enumerate() {
-                    let node = (j * nx + i) as NodeId;
-                    let mask = world.legal_mask(node);
+                    let node = j * nx + i;
+                    let mask = world.legal_mask(node as NodeId);
                     for (d, o) in out.iter_mut().enumerate() {
                         if mask >> d & 1 == 0 {
                             continue;
                         }
-                        if let Some(next) = world.neighbor(node, d as u8) {
-                            *o = per_target[next as usize * k + class[d]];
-                        }
+                        // A legal leg stays inside the grid.
+                        let next = (node as i64 + offset[d]) as usize;
+                        *o = per_target[next * k + class[d]];
                     }
                 }
             });
@@ -122,6 +148,34 @@ impl Target {
                     goal_dist_km: world.goal_dist_km(next),
                 }
             }
+        }
+    }
+
+    /// [`Target::of`] for the safety heuristic, hf_j from the squared distances to the
+    /// threat centres (`dx2[c] + dy2[c]`): the same value as [`World::safety_km`] (the
+    /// same candidates get their `hypot` compared, in the same order; see
+    /// [`Terrain::safety_km`](crate::Terrain::safety_km)).
+    fn safety(world: &World, next: NodeId, centres: &[[f64; 2]], dx2: &[f64], dy2: &[f64]) -> Self {
+        let near2 = dx2
+            .iter()
+            .zip(dy2)
+            .map(|(a, b)| a + b)
+            .fold(f64::INFINITY, f64::min);
+        let hf = if near2.is_finite() {
+            let cut = near2 * (1.0 + crate::terrain::SQ_MARGIN) + 1e-300;
+            let [x, y] = world.node_pos_km(next);
+            centres
+                .iter()
+                .zip(dx2.iter().zip(dy2))
+                .filter(|(_, (a, b))| *a + *b <= cut)
+                .map(|(c, _)| (x - c[0]).hypot(y - c[1]))
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            world.safety_km(next)
+        };
+        Self {
+            hf_km: if hf.is_finite() { hf } else { 1.0 },
+            goal_dist_km: world.goal_dist_km(next),
         }
     }
 
