@@ -374,7 +374,9 @@ fn relaxed_astar(world: &World) -> Search {
     let offset: [i64; 8] =
         std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx);
     let mut slot = vec![NONE; world.node_count()];
-    let mut blocks: Vec<NodeStates> = Vec::new();
+    // Room for an eighth of the nodes up front (untouched capacity costs no memory):
+    // fewer copies as the blocks grow, and no old and new buffer side by side until then.
+    let mut blocks: Vec<NodeStates> = Vec::with_capacity(world.node_count() / 8);
     let mut open = BinaryHeap::new();
     let block_of = |slot: &mut [u32], blocks: &mut Vec<NodeStates>, node: NodeId| -> usize {
         let s = &mut slot[node as usize];

@@ -636,6 +636,34 @@ mod tests {
     }
 
     #[test]
+    fn the_world_and_its_eta_table_do_not_depend_on_the_thread_count() {
+        use crate::colony::{Heuristic, HeuristicKind};
+        let mut s = Scenario::paper();
+        s.space.grid = [123, 77];
+        let build = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    let w = World::new(&s).unwrap();
+                    let h = Heuristic::new(&w, HeuristicKind::Safety, 0.3, 1.5);
+                    (w, h)
+                })
+        };
+        let (w1, h1) = build(1);
+        let (w3, h3) = build(3);
+        for node in 0..w1.node_count() as NodeId {
+            assert_eq!(w1.terrain_km(node).to_bits(), w3.terrain_km(node).to_bits());
+            assert_eq!(w1.legal_mask(node), w3.legal_mask(node));
+            assert_eq!(w1.block_reason(node), w3.block_reason(node));
+            for d in 0..8 {
+                assert_eq!(h1.eta_pow(node, d).to_bits(), h3.eta_pow(node, d).to_bits());
+            }
+        }
+    }
+
+    #[test]
     fn legal_mask_agrees_with_leg_status() {
         let w = World::new(&Scenario::paper()).unwrap();
         for node in 0..w.node_count() as NodeId {
