@@ -14,8 +14,10 @@ use proptest::prelude::*;
 use proptest::sample::Index;
 
 /// Each parse must return within this time: a hang guard, not a speed test (the
-/// shipped files parse, validate and build their world in a few milliseconds).
-const LIMIT: Duration = Duration::from_secs(2);
+/// shipped files parse, validate and build their world in a few milliseconds, but a
+/// mutation may ask for a grid of millions of nodes, whose world a debug build on two
+/// loaded cores takes seconds to build; 2 s failed there once, so the guard is wide).
+const LIMIT: Duration = Duration::from_secs(30);
 
 /// The shipped scenarios, the seeds of the mutations.
 const SEEDS: [&str; 4] = [
