@@ -170,7 +170,9 @@ fn cancel_stops_before_all_runs_and_frames_go_on() {
     while frames < 20 {
         let f = Instant::now();
         h.run_steps(1);
-        assert!(f.elapsed() < Duration::from_secs(2), "a frame waited");
+        // A frame that waited for the table would take the 2000 runs' time (~50 s in
+        // a debug build); 10 s leaves room for a loaded CI machine.
+        assert!(f.elapsed() < Duration::from_secs(10), "a frame waited");
         frames += 1;
     }
     // The table fills in as runs finish (frames go on meanwhile).
