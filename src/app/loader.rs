@@ -11,6 +11,25 @@ use std::time::{Duration, Instant};
 
 use iaca::{NodeId, Scenario, World, optimal};
 
+/// The answer for `ticket` from `rx`, waiting at most `wait` (`None`: only what has
+/// arrived); answers for other tickets (replaced requests) are dropped on the way.
+fn recv_ticket<T>(rx: &Receiver<(u64, T)>, ticket: u64, wait: Option<Duration>) -> Option<T> {
+    let end = wait.map(|w| Instant::now() + w);
+    loop {
+        let got = match end {
+            Some(end) => rx
+                .recv_timeout(end.saturating_duration_since(Instant::now()))
+                .ok(),
+            None => rx.try_recv().ok(),
+        };
+        match got {
+            Some((t, answer)) if t == ticket => return Some(answer),
+            Some(_) => {}
+            None => return None,
+        }
+    }
+}
+
 /// The exact optimum of the document's world, as far as it is known.
 #[derive(Debug, Clone, PartialEq)]
 pub enum OptimumState {
@@ -201,15 +220,7 @@ impl OptimumJobs {
     /// Wait (at most `limit`) for the answer for `generation` (tests).
     #[cfg(test)]
     pub fn wait(&self, generation: u64, limit: Duration) -> Option<OptimumState> {
-        let end = Instant::now() + limit;
-        loop {
-            let left = end.checked_duration_since(Instant::now())?;
-            match self.rx.recv_timeout(left) {
-                Ok((g, s)) if g == generation => return Some(s),
-                Ok(_) => {}
-                Err(_) => return None,
-            }
-        }
+        recv_ticket(&self.rx, generation, Some(limit))
     }
 }
 
@@ -285,25 +296,9 @@ impl LoadJobs {
     /// loads that were replaced are dropped.
     pub fn poll(&mut self, wait: Option<Duration>) -> Option<Box<Loaded>> {
         let (seq, _) = self.pending.as_ref()?;
-        let seq = *seq;
-        let end = wait.map(|w| Instant::now() + w);
-        loop {
-            let got = match end {
-                Some(end) => {
-                    let left = end.saturating_duration_since(Instant::now());
-                    self.rx.recv_timeout(left).ok()
-                }
-                None => self.rx.try_recv().ok(),
-            };
-            match got {
-                Some((s, loaded)) if s == seq => {
-                    self.pending = None;
-                    return Some(loaded);
-                }
-                Some(_) => {}
-                None => return None,
-            }
-        }
+        let loaded = recv_ticket(&self.rx, *seq, wait)?;
+        self.pending = None;
+        Some(loaded)
     }
 }
 
@@ -378,25 +373,9 @@ impl WorldJobs {
     /// The latest edit's world once built (waiting at most `wait`, tests); worlds of
     /// replaced edits are dropped.
     pub fn poll(&mut self, wait: Option<Duration>) -> Option<Result<World, iaca::Invalid>> {
-        let ticket = self.pending?;
-        let end = wait.map(|w| Instant::now() + w);
-        loop {
-            let got = match end {
-                Some(end) => {
-                    let left = end.saturating_duration_since(Instant::now());
-                    self.rx.recv_timeout(left).ok()
-                }
-                None => self.rx.try_recv().ok(),
-            };
-            match got {
-                Some((t, world)) if t == ticket => {
-                    self.pending = None;
-                    return Some(world);
-                }
-                Some(_) => {}
-                None => return None,
-            }
-        }
+        let world = recv_ticket(&self.rx, self.pending?, wait)?;
+        self.pending = None;
+        Some(world)
     }
 }
 

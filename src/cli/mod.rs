@@ -9,7 +9,7 @@ mod render;
 mod study;
 mod sweep;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context as _, Result, bail};
@@ -55,7 +55,7 @@ enum Command {
 #[derive(Debug, Args)]
 struct OpenArgs {
     /// Scenario file (TOML).
-    scenario: PathBuf,
+    scenario: std::path::PathBuf,
 }
 
 /// The exact search's budget (`optimal`, and the optimum shown by `check`, `plan`
