@@ -8,12 +8,22 @@
 //! and is brought up to date only when an ant reads it or a deposit lands on it.
 //! Per-iteration work is then proportional to the tours, not to the grid.
 
+/// One node's pheromone state. An ant reads all three at once, so they are kept
+/// together: one cache line per candidate instead of three.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    /// τ_j as of `epoch`.
+    tau: f64,
+    /// τ_j^α as of `epoch`.
+    tau_pow: f64,
+    /// The global update count at which `tau` and `tau_pow` were current.
+    epoch: u32,
+}
+
 /// Pheromone of every node, kept lazily (see the module docs).
 #[derive(Debug, Clone)]
 pub struct Pheromone {
-    tau: Vec<f64>,
-    tau_pow: Vec<f64>,
-    epoch: Vec<u32>,
+    cells: Vec<Cell>,
     now: u32,
     /// `(1−ρ)^k` for k = 0..=now.
     decay: Vec<f64>,
@@ -24,6 +34,8 @@ pub struct Pheromone {
     tau_min: f64,
     tau_max: f64,
     tau_min_pow: f64,
+    /// τ_max^α.
+    tau_max_pow: f64,
 }
 
 impl Pheromone {
@@ -37,15 +49,18 @@ impl Pheromone {
         alpha: f64,
         rho: f64,
     ) -> Self {
-        let mut tau = vec![tau0; nodes];
-        if let Some(g) = tau.get_mut(goal) {
-            *g = tau_goal;
-        }
-        let tau_pow = tau.iter().map(|t| t.powf(alpha)).collect();
-        Self {
+        let cell = |tau: f64| Cell {
             tau,
-            tau_pow,
-            epoch: vec![0; nodes],
+            tau_pow: tau.powf(alpha),
+            epoch: 0,
+        };
+        // One powf for the whole grid, not one per node.
+        let mut cells = vec![cell(tau0); nodes];
+        if let Some(g) = cells.get_mut(goal) {
+            *g = cell(tau_goal);
+        }
+        Self {
+            cells,
             now: 0,
             decay: vec![1.0],
             decay_pow: vec![1.0],
@@ -54,69 +69,83 @@ impl Pheromone {
             tau_min: bounds[0],
             tau_max: bounds[1],
             tau_min_pow: bounds[0].powf(alpha),
+            tau_max_pow: bounds[1].powf(alpha),
         }
     }
 
     /// Bring node `j` up to the current epoch.
     #[inline]
-    fn refresh(&mut self, j: usize) {
-        let k = (self.now - self.epoch[j]) as usize;
+    fn refresh(&mut self, j: usize) -> &mut Cell {
+        let now = self.now;
+        let c = &mut self.cells[j];
+        let k = (now - c.epoch) as usize;
         if k != 0 {
-            let t = self.tau[j] * self.decay[k];
+            let t = c.tau * self.decay[k];
             if t <= self.tau_min {
-                self.tau[j] = self.tau_min;
-                self.tau_pow[j] = self.tau_min_pow;
+                c.tau = self.tau_min;
+                c.tau_pow = self.tau_min_pow;
             } else {
-                self.tau[j] = t;
-                self.tau_pow[j] *= self.decay_pow[k];
+                c.tau = t;
+                c.tau_pow *= self.decay_pow[k];
             }
-            self.epoch[j] = self.now;
+            c.epoch = now;
         }
+        c
     }
 
     /// τ_j^α, up to date.
     #[inline]
     pub fn weight(&mut self, j: usize) -> f64 {
-        self.refresh(j);
-        self.tau_pow[j]
+        self.refresh(j).tau_pow
     }
 
     /// τ_j, up to date, without changing anything.
     pub fn value(&self, j: usize) -> f64 {
-        let k = (self.now - self.epoch[j]) as usize;
-        (self.tau[j] * self.decay[k]).max(self.tau_min)
+        let c = &self.cells[j];
+        let k = (self.now - c.epoch) as usize;
+        (c.tau * self.decay[k]).max(self.tau_min)
     }
 
     /// Every node's τ (O(area); for display and tests).
     pub fn values(&self) -> Vec<f64> {
-        (0..self.tau.len()).map(|j| self.value(j)).collect()
+        (0..self.cells.len()).map(|j| self.value(j)).collect()
     }
 
     /// Eq. (2): τ_j ← (1−ξ)·τ_j, then clamped to the bounds.
     #[inline]
     pub fn local_update(&mut self, j: usize, keep: f64, keep_pow: f64) {
-        self.refresh(j);
-        let t = self.tau[j] * keep;
-        if t <= self.tau_min {
-            self.tau[j] = self.tau_min;
-            self.tau_pow[j] = self.tau_min_pow;
+        let (tau_min, tau_min_pow) = (self.tau_min, self.tau_min_pow);
+        let c = self.refresh(j);
+        let t = c.tau * keep;
+        // Selects, not a branch: whether a node sits at τ_min is a coin toss to the CPU.
+        let low = t <= tau_min;
+        c.tau_pow = if low {
+            tau_min_pow
         } else {
-            self.tau[j] = t;
-            self.tau_pow[j] *= keep_pow;
-        }
+            c.tau_pow * keep_pow
+        };
+        c.tau = if low { tau_min } else { t };
     }
 
     /// Eq. (3) for every node at once: τ_j ← clamp((1−ρ)·τ_j + scale·Δ_j).
     /// Nodes outside `touched` (Δ_j = 0) evaporate lazily; `delta` is indexed by node
     /// and read only at `touched` (each listed once).
     pub fn global_update(&mut self, touched: &[u32], delta: &[f64], scale: f64) {
+        let (rho, alpha, bounds) = (self.rho, self.alpha, [self.tau_min, self.tau_max]);
+        let (tau_min_pow, tau_max_pow) = (self.tau_min_pow, self.tau_max_pow);
         for &j in touched {
             let j = j as usize;
-            self.refresh(j);
-            let t = ((1.0 - self.rho) * self.tau[j] + scale * delta[j])
-                .clamp(self.tau_min, self.tau_max);
-            self.tau[j] = t;
-            self.tau_pow[j] = t.powf(self.alpha);
+            let c = self.refresh(j);
+            let t = ((1.0 - rho) * c.tau + scale * delta[j]).clamp(bounds[0], bounds[1]);
+            c.tau = t;
+            // A node clamped to a bound (often τ_max on a converged path) needs no powf.
+            c.tau_pow = if t == bounds[1] {
+                tau_max_pow
+            } else if t == bounds[0] {
+                tau_min_pow
+            } else {
+                t.powf(alpha)
+            };
         }
         self.now += 1;
         let k = self.now as usize;
@@ -126,7 +155,7 @@ impl Pheromone {
                 .push((1.0 - self.rho).powf(self.alpha * k as f64));
         }
         for &j in touched {
-            self.epoch[j as usize] = self.now;
+            self.cells[j as usize].epoch = self.now;
         }
     }
 
@@ -138,11 +167,12 @@ impl Pheromone {
         self.tau_min = bounds[0];
         self.tau_max = bounds[1];
         self.tau_min_pow = bounds[0].powf(alpha);
-        for (j, v) in values.into_iter().enumerate() {
+        self.tau_max_pow = bounds[1].powf(alpha);
+        for (c, v) in self.cells.iter_mut().zip(values) {
             let v = v.clamp(bounds[0], bounds[1]);
-            self.tau[j] = v;
-            self.tau_pow[j] = v.powf(alpha);
-            self.epoch[j] = 0;
+            c.tau = v;
+            c.tau_pow = v.powf(alpha);
+            c.epoch = 0;
         }
         self.now = 0;
         self.decay = vec![1.0];
@@ -151,11 +181,11 @@ impl Pheromone {
 
     /// Replace every node's value (used to carry pheromone over to an edited world).
     pub fn set_values(&mut self, values: &[f64]) {
-        for (j, v) in values.iter().enumerate().take(self.tau.len()) {
+        for (c, v) in self.cells.iter_mut().zip(values) {
             let v = v.clamp(self.tau_min, self.tau_max);
-            self.tau[j] = v;
-            self.tau_pow[j] = v.powf(self.alpha);
-            self.epoch[j] = self.now;
+            c.tau = v;
+            c.tau_pow = v.powf(self.alpha);
+            c.epoch = self.now;
         }
     }
 }
