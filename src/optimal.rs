@@ -3,8 +3,8 @@
 //! diagonal midpoints, climb, dive, turn), and the range limit.
 //!
 //! # Method
-//! 1. A* over states (node, incoming heading) with the straight-line distance to
-//!    the goal as its heuristic. The no-revisit rule is relaxed, so its answer is a
+//! 1. A* over states (node, incoming heading) with the octile distance to the goal
+//!    (the unobstructed grid's own shortest distance) as its heuristic. The no-revisit rule is relaxed, so its answer is a
 //!    lower bound; when that walk visits no node twice it is the optimum.
 //! 2. When the walk revisits nodes, those nodes become *conflict nodes* and the
 //!    search runs again over states (node, heading, set of conflict nodes visited),
@@ -363,8 +363,43 @@ struct NodeStates {
 
 const NONE: u32 = u32::MAX;
 
+/// The grid distance to the goal ignoring obstacles, climbs and turns: with a and b
+/// the steps along x and y, min(a, b) diagonal legs and |a − b| straight ones. It is
+/// the exact cost-to-go of the unobstructed 8-connected grid, so a consistent A*
+/// heuristic, and much tighter than the straight line (100 against 104.9 km from the
+/// paper's start to its goal, whose optimum is 105.2 km), so A* expands far fewer
+/// states. Scaled down by 10⁻⁹ so that rounding cannot make it exceed a path's summed
+/// leg lengths.
+struct Octile {
+    goal: (i64, i64),
+    nx: u32,
+    axis_km: [f64; 2],
+    diagonal_km: f64,
+}
+
+impl Octile {
+    fn new(world: &World) -> Self {
+        let (gi, gj) = world.node_ij(world.goal());
+        let p = world.pitch_km();
+        Self {
+            goal: (i64::from(gi), i64::from(gj)),
+            nx: world.nx(),
+            axis_km: p,
+            diagonal_km: p[0].hypot(p[1]),
+        }
+    }
+
+    fn km(&self, node: NodeId) -> f64 {
+        let (i, j) = (i64::from(node % self.nx), i64::from(node / self.nx));
+        let (a, b) = ((i - self.goal.0).abs(), (j - self.goal.1).abs());
+        let m = a.min(b);
+        let straight = (a - m) as f64 * self.axis_km[0] + (b - m) as f64 * self.axis_km[1];
+        (m as f64 * self.diagonal_km + straight) * (1.0 - 1e-9)
+    }
+}
+
 /// The relaxed round: A* over the states `node·9 + incoming heading` with the
-/// straight-line distance to the goal, step for step the `pathfinding` A* it replaces
+/// [`Octile`] distance to the goal, step for step the `pathfinding` A* it replaces
 /// (same expansions in the same order, same tie-breaking, hence the same walk), with
 /// its state map kept compact: a per-node slot table and one block of nine states per
 /// node reached, instead of a hash map of states.
@@ -378,6 +413,7 @@ fn relaxed_astar(world: &World) -> Search {
     // fewer copies as the blocks grow, and no old and new buffer side by side until then.
     let mut blocks: Vec<NodeStates> = Vec::with_capacity(world.node_count() / 8);
     let mut open = BinaryHeap::new();
+    let octile = Octile::new(world);
     let block_of = |slot: &mut [u32], blocks: &mut Vec<NodeStates>, node: NodeId| -> usize {
         let s = &mut slot[node as usize];
         if *s == NONE {
@@ -385,7 +421,7 @@ fn relaxed_astar(world: &World) -> Search {
             blocks.push(NodeStates {
                 cost: [f64::INFINITY; 9],
                 parent: [NONE; 9],
-                to_goal_km: world.goal_dist_km(node),
+                to_goal_km: octile.km(node),
             });
         }
         *s as usize

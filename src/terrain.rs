@@ -77,6 +77,16 @@ impl Terrain {
         })
     }
 
+    /// Whether `(x, y)` may lie inside some cylinder at some height: horizontally
+    /// within its rim, or within the relative margin where only `hypot` decides.
+    pub(crate) fn near_wind_shear(&self, x_km: f64, y_km: f64) -> bool {
+        self.wind_shears.iter().any(|w| {
+            let (dx, dy) = (x_km - w.center_km[0], y_km - w.center_km[1]);
+            let rim = w.radius_km + crate::tolerance::LENGTH_TOL_KM;
+            dx * dx + dy * dy <= rim * rim * (1.0 + SQ_MARGIN)
+        })
+    }
+
     /// Eq. (8)–(10): the smallest horizontal distance from `(x, y)` to any peak
     /// centre or wind-shear centre (hf_j). Infinite when there are no threats.
     ///

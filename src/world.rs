@@ -177,6 +177,12 @@ impl World {
                 }
             });
         // Cell centres: the shared midpoint of the four diagonal legs of a grid cell.
+        // The terrain's slope is bounded (see `terrain_slope_bound`), so a centre's
+        // altitude lies within `slack` of each corner's: where that decides the ceiling
+        // test and no cylinder is near, the centre's own eq. (1) is not needed.
+        let slack_km =
+            terrain_slope_bound(&terrain) * 0.5 * pitch_km[0].hypot(pitch_km[1]) * (1.0 + 1e-9)
+                + 1e-9;
         let cells_x = nxu - 1;
         let mut cell_blocked = vec![false; cells_x * (ny as usize - 1)];
         cell_blocked
@@ -186,7 +192,27 @@ impl World {
                 let y = (cj as f64 + 0.5) * pitch_km[1];
                 let dy2 = peaks.dy2(y);
                 for (ci, blocked) in row.iter_mut().enumerate() {
+                    // Read only for a diagonal into a free node: a cell whose four
+                    // corners are all blocked is never read, so its centre is not computed.
+                    let corner = cj * nxu + ci;
+                    if [corner, corner + 1, corner + nxu, corner + nxu + 1]
+                        .iter()
+                        .all(|&k| block_code[k] != 0)
+                    {
+                        *blocked = true;
+                        continue;
+                    }
                     let x = (ci as f64 + 0.5) * pitch_km[0];
+                    let corners_km = [corner, corner + 1, corner + nxu, corner + nxu + 1]
+                        .map(|k| terrain_km[k] + clearance);
+                    if let Some(b) =
+                        cell_blocked_from_corners(corners_km, slack_km, ceiling_km, || {
+                            terrain.near_wind_shear(x, y)
+                        })
+                    {
+                        *blocked = b;
+                        continue;
+                    }
                     let z = peaks.altitude_km(&cell_dx2[ci * np..(ci + 1) * np], &dy2) + clearance;
                     *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
                 }
@@ -209,7 +235,11 @@ impl World {
                 }
             })
         });
-        let climb = ClimbCheck::new(s.aircraft.max_climb_deg, s.aircraft.max_dive_deg);
+        let climb = ClimbCheck::new(
+            s.aircraft.max_climb_deg,
+            s.aircraft.max_dive_deg,
+            &leg_len_km,
+        );
         let mut legal = vec![0u8; n];
         legal.par_chunks_mut(nxu).enumerate().for_each(|(jj, row)| {
             let j = jj as i64;
@@ -232,7 +262,7 @@ impl World {
                             continue;
                         }
                     }
-                    if climb.ok(from_km, terrain_km[t] + clearance, leg_len_km[d]) {
+                    if climb.ok(from_km, terrain_km[t] + clearance, d, leg_len_km[d]) {
                         mask |= 1 << d;
                     }
                 }
@@ -600,38 +630,64 @@ impl PeakTerms<'_> {
 
 /// [`tolerance::climb_ok`] of [`climb_angle_deg`], with the `atan` skipped where the
 /// slope is clearly (relative 10⁻⁹) inside or outside the limits' tangents.
+///
+/// The clear cases compare the height change with per-direction thresholds
+/// (tangent × margin × leg length), so no division is needed either: the thresholds
+/// are within a few ulps of the band's edges, 10⁷ times closer than the band is wide,
+/// and anything inside the band goes to the exact test.
 struct ClimbCheck {
     max_climb_deg: f64,
     max_dive_deg: f64,
-    /// `tan` of the climb and dive limits (with the tolerance), when both are in (0°, 89°).
-    tangents: Option<(f64, f64)>,
+    /// Per direction, when both limits are in (0°, 89°): the height change below which a
+    /// leg clearly climbs within the limit, the one above which it clearly dives within
+    /// it, and the two beyond which it clearly does not.
+    thresholds: Option<[ClimbThresholds; 8]>,
+}
+
+#[derive(Clone, Copy)]
+struct ClimbThresholds {
+    up_in_km: f64,
+    down_in_km: f64,
+    up_out_km: f64,
+    down_out_km: f64,
 }
 
 impl ClimbCheck {
     const MARGIN: f64 = 1e-9;
 
-    fn new(max_climb_deg: f64, max_dive_deg: f64) -> Self {
+    fn new(max_climb_deg: f64, max_dive_deg: f64, leg_len_km: &[f64; 8]) -> Self {
         let (up, down) = (
             max_climb_deg + tolerance::ANGLE_TOL_DEG,
             max_dive_deg + tolerance::ANGLE_TOL_DEG,
         );
         let usable = |a: f64| a > 0.0 && a < 89.0;
+        let thresholds = (usable(up) && usable(down)).then(|| {
+            let (up, down) = (up.to_radians().tan(), down.to_radians().tan());
+            leg_len_km.map(|len| ClimbThresholds {
+                up_in_km: up * (1.0 - Self::MARGIN) * len,
+                down_in_km: -down * (1.0 - Self::MARGIN) * len,
+                up_out_km: up * (1.0 + Self::MARGIN) * len,
+                down_out_km: -down * (1.0 + Self::MARGIN) * len,
+            })
+        });
         Self {
             max_climb_deg,
             max_dive_deg,
-            tangents: (usable(up) && usable(down))
-                .then(|| (up.to_radians().tan(), down.to_radians().tan())),
+            thresholds,
         }
     }
 
+    /// Whether the leg in direction `dir` (of length `len_km`) from `from_km` to `to_km`
+    /// keeps within the climb and dive limits.
     #[inline]
-    fn ok(&self, from_km: f64, to_km: f64, len_km: f64) -> bool {
-        if let Some((up, down)) = self.tangents {
-            let slope = (to_km - from_km) / len_km;
-            if slope < up * (1.0 - Self::MARGIN) && slope > -down * (1.0 - Self::MARGIN) {
+    fn ok(&self, from_km: f64, to_km: f64, dir: usize, len_km: f64) -> bool {
+        if let Some(t) = &self.thresholds {
+            let t = t[dir];
+            let dz = to_km - from_km;
+            if dz < t.up_in_km && dz > t.down_in_km {
                 return true;
             }
-            if slope > up * (1.0 + Self::MARGIN) || slope < -down * (1.0 + Self::MARGIN) {
+            if dz > t.up_out_km || dz < t.down_out_km {
                 return false;
             }
         }
@@ -641,6 +697,41 @@ impl ClimbCheck {
             self.max_dive_deg,
         )
     }
+}
+
+/// A cell centre's blocked state from its corners' flight altitudes alone, where
+/// they decide it: the centre's altitude is within `slack_km` of each corner's, so
+/// it is above the ceiling if the highest corner is more than `slack_km` above it, and
+/// below it if the lowest is more than `slack_km` below and no cylinder is `near`.
+/// `None`: only the centre's own altitude decides.
+#[inline]
+fn cell_blocked_from_corners(
+    corners_km: [f64; 4],
+    slack_km: f64,
+    ceiling_km: f64,
+    near: impl FnOnce() -> bool,
+) -> Option<bool> {
+    let lowest = corners_km.iter().copied().fold(f64::INFINITY, f64::min);
+    let highest = corners_km.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if highest - slack_km > ceiling_km + tolerance::LENGTH_TOL_KM {
+        Some(true)
+    } else if lowest + slack_km < ceiling_km && !near() {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// A bound on |∇z1| of eq. (1): each peak's slope is at most √(2/e)·|h|/min(x_s, y_s)
+/// (at distance 1/√2 in spread units), and the slopes add up.
+fn terrain_slope_bound(terrain: &Terrain) -> f64 {
+    // √(2/e) = 0.857 763 88…, rounded up.
+    const GAUSS_SLOPE_MAX: f64 = 0.857_763_9;
+    terrain
+        .peaks
+        .iter()
+        .map(|p| GAUSS_SLOPE_MAX * p.height_km.abs() / p.spread_km[0].min(p.spread_km[1]))
+        .sum()
 }
 
 fn block_code_at(terrain: &Terrain, ceiling_km: f64, x: f64, y: f64, z: f64) -> u16 {
@@ -670,6 +761,71 @@ fn turn_angle_rad(pitch_km: [f64; 2], a: usize, b: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The corner shortcut for cell centres never disagrees with the centre's own
+    /// eq. (1), on random steep and gentle terrains at coarse and fine pitches.
+    #[test]
+    fn cell_shortcut_agrees_with_the_centre_altitude() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(11);
+        let mut decided = [0usize; 2];
+        for _ in 0..60 {
+            let mut s = Scenario::paper();
+            let side = rng.random_range(8..160u32);
+            s.space.grid = [side, rng.random_range(8..160u32)];
+            s.space.ceiling_km = rng.random_range(1.0..6.0);
+            s.aircraft.clearance_km = rng.random_range(0.0..0.5);
+            let pitch = [
+                s.space.extent_km[0] / f64::from(s.space.grid[0]),
+                s.space.extent_km[1] / f64::from(s.space.grid[1]),
+            ];
+            let sharp = rng.random_bool(0.5);
+            if sharp {
+                s.peaks.truncate(rng.random_range(1..3));
+            }
+            for p in &mut s.peaks {
+                if sharp {
+                    // A narrow peak whose top, at a cell centre, just clears or just
+                    // breaks the ceiling while its cell's corners stay far lower.
+                    let cell = [0, 1].map(|a| {
+                        (f64::from(rng.random_range(1..s.space.grid[a] - 2)) + 0.5) * pitch[a]
+                    });
+                    p.center_km = cell;
+                    p.spread_km = [0, 1].map(|a| pitch[a] * rng.random_range(0.3..2.0));
+                    p.height_km =
+                        s.space.ceiling_km - s.aircraft.clearance_km + rng.random_range(-0.3..0.3);
+                } else {
+                    p.height_km = rng.random_range(0.2..7.0);
+                    p.spread_km = [rng.random_range(0.3..20.0), rng.random_range(0.3..20.0)];
+                }
+            }
+            let terrain = Terrain::new(&s);
+            let slack =
+                terrain_slope_bound(&terrain) * 0.5 * pitch[0].hypot(pitch[1]) * (1.0 + 1e-9)
+                    + 1e-9;
+            let c = s.aircraft.clearance_km;
+            let z = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
+            for cj in 0..s.space.grid[1] - 1 {
+                for ci in 0..s.space.grid[0] - 1 {
+                    let (x0, y0) = (f64::from(ci) * pitch[0], f64::from(cj) * pitch[1]);
+                    let (x1, y1) = (x0 + pitch[0], y0 + pitch[1]);
+                    let (x, y) = (x0 + 0.5 * pitch[0], y0 + 0.5 * pitch[1]);
+                    let corners = [z(x0, y0), z(x1, y0), z(x0, y1), z(x1, y1)];
+                    let exact = block_code_at(&terrain, s.space.ceiling_km, x, y, z(x, y)) != 0;
+                    if let Some(b) =
+                        cell_blocked_from_corners(corners, slack, s.space.ceiling_km, || {
+                            terrain.near_wind_shear(x, y)
+                        })
+                    {
+                        decided[usize::from(b)] += 1;
+                        assert_eq!(b, exact, "cell ({ci}, {cj}) of a {:?} grid", s.space.grid);
+                    }
+                }
+            }
+        }
+        // Both shortcuts must be taken, or this tests nothing.
+        assert!(decided[0] > 10_000 && decided[1] > 500, "{decided:?}");
+    }
 
     #[test]
     fn turn_mask_allows_45_degrees_on_a_square_grid() {

@@ -140,11 +140,12 @@ fn local_update_lowers_the_pheromone_of_entered_nodes() {
 #[test]
 fn every_returned_path_is_feasible_and_never_shorter_than_the_optimum() {
     // Runs out of 12 that must find a path (measured: easy 12/12/12, maze 8/8/0,
-    // paper 12/12/7 for iaca/former-iaca/aca at 15 iterations), so that the checks
+    // paper 12/12/7, peer-discs 12/12/3 for iaca/former-iaca/aca at 15 iterations), so that the checks
     // below cannot pass because nothing was found.
     let at_least = |name: &str, alg: Variant| match (name, alg) {
         ("infeasible", _) | ("maze", Variant::Aca) => 0,
         ("maze", _) | ("paper", Variant::Aca) => 5,
+        ("peer-discs", Variant::Aca) => 2,
         _ => 10,
     };
     for (name, w) in shipped() {
