@@ -776,11 +776,12 @@ const PLUS_MOVES_MAX: u64 = 256;
 
 /// Eq. (12), q ≤ q0: the candidate with the largest τ^α η^β (the first on ties).
 fn argmax(weights: &[f64]) -> usize {
-    let mut best = 0;
-    for (k, w) in weights.iter().enumerate().skip(1) {
-        if *w > weights[best] {
-            best = k;
-        }
+    // Selects, not branches: which candidate leads is a coin toss to the CPU.
+    let (mut best, mut best_w) = (0, weights[0]);
+    for (k, &w) in weights.iter().enumerate().skip(1) {
+        let ahead = w > best_w;
+        best = if ahead { k } else { best };
+        best_w = if ahead { w } else { best_w };
     }
     best
 }
