@@ -2,24 +2,53 @@
 //! on the same world, w and β.
 //!
 //! η of a leg depends only on its target node and its length d_ij (eq. 11), and a
-//! grid has at most three leg lengths (along x, along y, diagonal). So the table is
-//! built from one `powf` per target node and leg length — not one per leg — over
-//! the cores, each node on its own (the table does not depend on the thread count).
+//! grid has at most three leg lengths (along x, along y, diagonal). So the table
+//! holds one η^β per target node and leg length — not one per leg: one `powf` each,
+//! a quarter of the memory, built over the cores, each node on its own (the table
+//! does not depend on the thread count). `iaca-plus`'s heuristic also depends on
+//! the leg's origin, so its table is per leg.
 
 use rayon::prelude::*;
 
 use crate::params::ColonyParams;
 use crate::world::{DIRS, NodeId, World};
 
-/// η^β of every feasible leg, indexed `node·8 + dir`; depends only on the world, w and β.
+/// η^β of every feasible leg; depends only on the world, w and β.
 #[derive(Debug, Clone)]
 pub struct Heuristic {
-    eta_pow: Vec<f64>,
+    table: Table,
+    /// The world's legal masks, so that [`Heuristic::eta_pow`] can answer 0 for an
+    /// infeasible leg.
+    legal: Vec<u8>,
+    /// Node offset of each direction.
+    offset: [i64; 8],
     kind: HeuristicKind,
     w: f64,
     beta: f64,
     safety_km: f64,
     floor: f64,
+}
+
+/// Grids of up to this many nodes get the per-leg table (8 values a node) for the
+/// paper's heuristics too; larger ones keep the per-target table (4 a node), which
+/// builds in about two thirds of the time and half the memory.
+pub const PER_LEG_MAX_NODES: usize = 250_000;
+
+/// How η^β is stored.
+#[derive(Debug, Clone)]
+pub enum Table {
+    /// Per leg, `values[node·8 + dir]` (0 for an infeasible leg): `iaca-plus`'s
+    /// heuristic, and the paper's on grids of up to [`PER_LEG_MAX_NODES`] nodes.
+    PerLeg(Vec<f64>),
+    /// Per target node and leg length, `values[target·4 + class[dir]]`, the class
+    /// being the leg's length among the grid's (at most three) distinct leg lengths:
+    /// the paper's heuristics on larger grids.
+    PerTarget {
+        /// η^β by target node and length class, rows of four.
+        values: Vec<f64>,
+        /// The length class of each direction.
+        class: [u8; 8],
+    },
 }
 
 /// Which heuristic a [`Heuristic`] was built for.
@@ -49,13 +78,32 @@ impl Heuristic {
         floor: f64,
         safety_km: f64,
     ) -> Self {
-        let eta_pow = if kind == HeuristicKind::Plus {
-            Self::per_leg(world, beta, floor, safety_km)
+        let per_leg_max = PER_LEG_MAX_NODES;
+        Self::with_layout(world, kind, [w, beta, floor, safety_km], per_leg_max)
+    }
+
+    /// [`Heuristic::with_safety`] (`[w, β, floor, safety_km]`) with the paper's
+    /// heuristics kept per target node on grids of more than `per_leg_max_nodes`
+    /// nodes (the layout of large grids; `0` forces it on any grid, which gives the
+    /// same η^β for every leg).
+    pub fn with_layout(
+        world: &World,
+        kind: HeuristicKind,
+        [w, beta, floor, safety_km]: [f64; 4],
+        per_leg_max_nodes: usize,
+    ) -> Self {
+        let table = if kind == HeuristicKind::Plus {
+            Table::PerLeg(Self::per_leg(world, beta, floor, safety_km))
         } else {
-            Self::per_target(world, kind, w, beta)
+            Self::per_target(world, kind, w, beta, per_leg_max_nodes)
         };
+        let nx = i64::from(world.nx());
         Self {
-            eta_pow,
+            table,
+            legal: (0..world.node_count() as NodeId)
+                .map(|n| world.legal_mask(n))
+                .collect(),
+            offset: std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx),
             kind,
             w,
             beta,
@@ -91,7 +139,13 @@ impl Heuristic {
     }
 
     /// The paper's tables (eq. 11 and 1/d_ij): η depends on the target and d_ij only.
-    fn per_target(world: &World, kind: HeuristicKind, w: f64, beta: f64) -> Vec<f64> {
+    fn per_target(
+        world: &World,
+        kind: HeuristicKind,
+        w: f64,
+        beta: f64,
+        per_leg_max_nodes: usize,
+    ) -> Table {
         let n = world.node_count();
         let nx = world.nx() as usize;
         // Leg-length classes: directions whose lengths are bit-equal share η at a node.
@@ -104,7 +158,8 @@ impl Heuristic {
             })
         });
         let lengths: Vec<f64> = lengths.into_iter().map(f64::from_bits).collect();
-        let k = lengths.len();
+        // Rows of four (a grid has at most three leg lengths), so that an index is shifts.
+        let k = 4;
 
         // Threat centres in the order hf_j scans them, and their squared x distances per column.
         let t = world.terrain();
@@ -150,10 +205,17 @@ impl Heuristic {
                 }
             });
 
+        if n > per_leg_max_nodes {
+            return Table::PerTarget {
+                values: per_target,
+                class: class.map(|c| c as u8),
+            };
+        }
+        // Small grids: spread out per leg (8 per node), the ants' fastest layout.
         let offset: [i64; 8] =
             std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx as i64);
-        let mut eta_pow = vec![0.0; n * 8];
-        eta_pow
+        let mut values = vec![0.0; n * 8];
+        values
             .par_chunks_mut(nx * 8)
             .enumerate()
             .for_each(|(j, row)| {
@@ -170,12 +232,34 @@ impl Heuristic {
                     }
                 }
             });
-        eta_pow
+        Table::PerLeg(values)
     }
 
     /// η^β of the leg from `node` in direction `dir` (0 for an infeasible leg).
     pub fn eta_pow(&self, node: NodeId, dir: u8) -> f64 {
-        self.eta_pow[node as usize * 8 + usize::from(dir)]
+        if self.legal[node as usize] >> dir & 1 == 0 {
+            return 0.0;
+        }
+        // A legal leg stays inside the grid.
+        let next = (i64::from(node) + self.offset[usize::from(dir)]) as NodeId;
+        self.eta_pow_of_leg(node, dir, next)
+    }
+
+    /// η^β of the feasible leg from `node` in direction `dir` to `next` (an infeasible
+    /// leg gives an unspecified value).
+    #[inline]
+    pub fn eta_pow_of_leg(&self, node: NodeId, dir: u8, next: NodeId) -> f64 {
+        match &self.table {
+            Table::PerLeg(values) => values[node as usize * 8 + usize::from(dir)],
+            Table::PerTarget { values, class } => {
+                values[next as usize * 4 + usize::from(class[usize::from(dir)])]
+            }
+        }
+    }
+
+    /// The table itself, for an inner loop that picks its layout once.
+    pub fn table(&self) -> &Table {
+        &self.table
     }
 
     /// Whether this table was built for `kind` and the parameters of `p` it depends on.
@@ -269,16 +353,27 @@ mod tests {
             s.space.grid = grid;
             let world = World::new(&s).unwrap();
             for kind in [HeuristicKind::Safety, HeuristicKind::InverseDistance] {
-                let h = Heuristic::new(&world, kind, 0.3, 1.5);
-                for node in 0..world.node_count() as NodeId {
-                    for d in 0..8u8 {
-                        let want = match world.neighbor(node, d) {
-                            Some(next) if world.legal_mask(node) >> d & 1 == 1 => {
-                                eta(&world, kind, 0.3, node, d, next).powf(1.5)
-                            }
-                            _ => 0.0,
-                        };
-                        assert_eq!(h.eta_pow(node, d).to_bits(), want.to_bits(), "{node} {d}");
+                // Both layouts: per leg (this grid's own) and per target (forced).
+                let tables = [
+                    Heuristic::new(&world, kind, 0.3, 1.5),
+                    Heuristic::with_layout(&world, kind, [0.3, 1.5, 0.1, 0.0], 0),
+                ];
+                assert!(matches!(tables[0].table(), Table::PerLeg(_)));
+                assert!(matches!(tables[1].table(), Table::PerTarget { .. }));
+                for h in &tables {
+                    for node in 0..world.node_count() as NodeId {
+                        for d in 0..8u8 {
+                            let want = match world.neighbor(node, d) {
+                                Some(next) if world.legal_mask(node) >> d & 1 == 1 => {
+                                    let want = eta(&world, kind, 0.3, node, d, next).powf(1.5);
+                                    let got = h.eta_pow_of_leg(node, d, next);
+                                    assert_eq!(got.to_bits(), want.to_bits(), "{node} {d}");
+                                    want
+                                }
+                                _ => 0.0,
+                            };
+                            assert_eq!(h.eta_pow(node, d).to_bits(), want.to_bits(), "{node} {d}");
+                        }
                     }
                 }
             }

@@ -35,7 +35,7 @@ use crate::error::ParamError;
 use crate::params::ColonyParams;
 use crate::tolerance::within_km;
 use crate::world::{DIRS, NO_HEADING, NodeId, World};
-pub use heuristic::{Heuristic, HeuristicKind, eta};
+pub use heuristic::{Heuristic, HeuristicKind, Table, eta};
 use pheromone::Pheromone;
 
 /// Which colony algorithm runs.
@@ -272,12 +272,16 @@ impl Colony {
         let t0 = Instant::now();
         self.tour_nodes.clear();
         self.tours.clear();
-        let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack > 0;
-        for _ in 0..self.params.ants {
-            if backtrack {
-                self.walk_backtracking();
-            } else {
-                self.walk();
+        // The table's layout is picked once, so each walk's inner loop is compiled for it.
+        let heuristic = Arc::clone(&self.heuristic);
+        match heuristic.table() {
+            Table::PerLeg(values) => {
+                self.walks(|cur, d, _| values[cur as usize * 8 + usize::from(d)]);
+            }
+            Table::PerTarget { values, class } => {
+                self.walks(|_, d, next| {
+                    values[next as usize * 4 + usize::from(class[usize::from(d)])]
+                });
             }
         }
         if self.variant == Variant::IacaPlus {
@@ -338,7 +342,19 @@ impl Colony {
         self.iteration >= self.params.iterations
     }
 
-    fn walk(&mut self) {
+    /// Every ant's walk of one iteration; `eta(node, dir, next)` is η^β of a feasible leg.
+    fn walks(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64 + Copy) {
+        let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack > 0;
+        for _ in 0..self.params.ants {
+            if backtrack {
+                self.walk_backtracking(eta);
+            } else {
+                self.walk(eta);
+            }
+        }
+    }
+
+    fn walk(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -380,7 +396,7 @@ impl Colony {
                 {
                     continue;
                 }
-                let wgt = self.pheromone.weight(next) * self.heuristic.eta_pow(cur, d);
+                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
                 dirs[n] = d;
                 weights[n] = wgt;
                 total += wgt;
@@ -423,7 +439,7 @@ impl Colony {
     /// which no ant reached the goal, up to [`PLUS_MOVES_MAX`] (deep pockets between
     /// start and goal need more than a straight approach); once there is a best path
     /// of n nodes the budget is max(`plus_backtrack`·(nx + ny), 2n) moves.
-    fn walk_backtracking(&mut self) {
+    fn walk_backtracking(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -467,7 +483,7 @@ impl Colony {
                 {
                     continue;
                 }
-                let wgt = self.pheromone.weight(next) * self.heuristic.eta_pow(cur, d);
+                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
                 dirs[n] = d;
                 weights[n] = wgt;
                 total += wgt;
@@ -805,6 +821,48 @@ fn roulette(weights: &[f64], total: f64, rng: &mut Xoshiro256PlusPlus) -> usize 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A run reads the per-target table (large grids) exactly as the per-leg one.
+    #[test]
+    fn both_table_layouts_give_the_same_run() {
+        let easy = crate::Scenario::load(std::path::Path::new("scenarios/easy.toml")).unwrap();
+        for s in [crate::Scenario::paper(), easy] {
+            let grid = s.space.grid;
+            let world = Arc::new(World::new(&s).unwrap());
+            for variant in [Variant::Iaca, Variant::FormerIaca, Variant::Aca] {
+                let p = ColonyParams::paper_defaults();
+                let kind = heuristic_kind(variant, &p);
+                let layouts = [PER_LEG_MAX_NODES_FOR_TESTS, 0].map(|max| {
+                    Arc::new(Heuristic::with_layout(
+                        &world,
+                        kind,
+                        [p.w, p.beta, p.plus_heuristic_floor, p.plus_safety_km],
+                        max,
+                    ))
+                });
+                let mut found = 0;
+                for seed in 1..=4 {
+                    let [a, b] = layouts.clone().map(|h| {
+                        let mut c =
+                            Colony::with_heuristic(world.clone(), variant, p.clone(), seed, h)
+                                .unwrap();
+                        c.run_to_end();
+                        (c.best().cloned(), c.pheromone())
+                    });
+                    found += usize::from(a.0.is_some());
+                    assert_eq!(a.0, b.0, "{variant:?} {grid:?} seed {seed}");
+                    assert!(
+                        a.1.iter()
+                            .zip(&b.1)
+                            .all(|(x, y)| x.to_bits() == y.to_bits())
+                    );
+                }
+                assert!(found > 0, "{variant:?} {grid:?}: no run found a path");
+            }
+        }
+    }
+
+    const PER_LEG_MAX_NODES_FOR_TESTS: usize = heuristic::PER_LEG_MAX_NODES;
 
     #[test]
     fn argmax_takes_the_first_largest() {
