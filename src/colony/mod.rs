@@ -791,6 +791,7 @@ fn keep_factors(variant: Variant, p: &ColonyParams) -> (f64, f64) {
 const PLUS_MOVES_MAX: u64 = 256;
 
 /// Eq. (12), q ≤ q0: the candidate with the largest τ^α η^β (the first on ties).
+#[inline(always)]
 fn argmax(weights: &[f64]) -> usize {
     // Selects, not branches: which candidate leads is a coin toss to the CPU.
     let (mut best, mut best_w) = (0, weights[0]);
@@ -803,6 +804,7 @@ fn argmax(weights: &[f64]) -> usize {
 }
 
 /// Eq. (13): pick k with probability weights[k] / total; uniformly if every weight is 0.
+#[inline(always)]
 fn roulette(weights: &[f64], total: f64, rng: &mut Xoshiro256PlusPlus) -> usize {
     if !(total > 0.0 && total.is_finite()) {
         return rng.random_range(0..weights.len());

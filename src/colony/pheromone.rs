@@ -161,17 +161,27 @@ impl Pheromone {
 
     /// Change α, ρ or the bounds: every node is brought up to date first (O(area)).
     pub fn reconfigure(&mut self, alpha: f64, rho: f64, bounds: [f64; 2]) {
-        let values = self.values();
+        // Every node's τ as [`Pheromone::value`] gives it, before the change.
+        let (now, old_min, decay) = (self.now, self.tau_min, std::mem::take(&mut self.decay));
         self.alpha = alpha;
         self.rho = rho;
         self.tau_min = bounds[0];
         self.tau_max = bounds[1];
         self.tau_min_pow = bounds[0].powf(alpha);
         self.tau_max_pow = bounds[1].powf(alpha);
-        for (c, v) in self.cells.iter_mut().zip(values) {
-            let v = v.clamp(bounds[0], bounds[1]);
+        // Most nodes share a handful of values (untouched ones evaporate alike), so a
+        // small cache of v → v^α saves most of the grid's powf; the results are the same.
+        let mut memo = [(u64::MAX, 0.0f64); 64];
+        for c in &mut self.cells {
+            let k = (now - c.epoch) as usize;
+            let v = (c.tau * decay[k]).max(old_min).clamp(bounds[0], bounds[1]);
+            let bits = v.to_bits();
+            let slot = &mut memo[((bits ^ bits >> 23 ^ bits >> 41) & 63) as usize];
+            if slot.0 != bits {
+                *slot = (bits, v.powf(alpha));
+            }
             c.tau = v;
-            c.tau_pow = v.powf(alpha);
+            c.tau_pow = slot.1;
             c.epoch = 0;
         }
         self.now = 0;
