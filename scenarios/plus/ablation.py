@@ -7,7 +7,7 @@ import os
 B = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "target", "release", "iaca")
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 JSON = os.path.join(ROOT, "target", "ablation.json")
-OFF = {"backtrack": "--plus-backtrack 0", "best": "--plus-best-so-far 0", "heur": "--plus-heuristic 0",
+OFF = {"backtrack": "--plus-backtrack 0", "best": "--plus-p-best 0", "heur": "--plus-heuristic-floor 0",
        "detour": "--plus-local-search-legs 0", "short": "--plus-shortcut-legs 0"}
 ALL_OFF = " ".join(OFF.values())
 configs = [("none (= iaca)", ALL_OFF)]
@@ -24,7 +24,12 @@ out = {}
 for s in scen:
     for name, flags in configs:
         cmd = f"{B} compare scenarios/{s}.toml --runs {runs} --algorithms iaca,iaca-plus,optimal {flags} --json {JSON}"
-        subprocess.run(cmd, shell=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+        # A failed call must not leave the previous call's JSON to be read.
+        if os.path.exists(JSON):
+            os.remove(JSON)
+        done = subprocess.run(cmd, shell=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=ROOT, text=True)
+        if done.returncode != 0:
+            sys.exit(f"ablation: `{cmd}` failed ({done.returncode}):\n{done.stderr}")
         d = json.load(open(JSON))["results"]
         r = {a["algorithm"]: a for a in d}
         p, i, o = r["iaca-plus"], r["iaca"], r["optimal"]
@@ -42,5 +47,6 @@ for name, _ in configs:
         if g is None:
             cells.append(f"0/{runs}, —")
         else:
-            cells.append(f"{f}/{runs}, +{g:.2f} %, {ms:.1f} ms ({ratio:.1f}×)")
+            g = round(g, 2) + 0.0  # no "-0.00" from rounding noise
+            cells.append(f"{f}/{runs}, {g:+.2f} %, {ms:.1f} ms ({ratio:.1f}×)")
     print(f"| {name} | " + " | ".join(cells) + " |")

@@ -18,7 +18,7 @@ use super::{ExactBudget, ParamOverrides, load_scenario, write_output};
 pub struct PlanArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Planner: iaca, former-iaca, aca or optimal.
+    /// Planner: iaca, former-iaca, aca, iaca-plus or optimal.
     #[arg(long, short, default_value = "iaca")]
     algorithm: Algorithm,
     /// RNG seed (ignored by optimal).

@@ -39,7 +39,7 @@ pub struct RenderArgs {
     /// RNG seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Colony: iaca, former-iaca or aca.
+    /// Colony: iaca, former-iaca, aca or iaca-plus.
     #[arg(long, short, default_value = "iaca")]
     algorithm: Algorithm,
     /// Look straight down instead of the default 3/4 view.
@@ -73,7 +73,7 @@ fn parse_size(s: &str) -> Result<ImageSize, String> {
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     let Algorithm::Colony(variant) = args.algorithm else {
         bail!(
-            "--algorithm {}: render needs a colony (iaca, former-iaca or aca)",
+            "--algorithm {}: render needs a colony (iaca, former-iaca, aca or iaca-plus)",
             args.algorithm
         );
     };
