@@ -438,7 +438,9 @@ impl Colony {
     /// budget b starts at `plus_backtrack` and doubles after every iteration in
     /// which no ant reached the goal, up to [`PLUS_MOVES_MAX`] (deep pockets between
     /// start and goal need more than a straight approach); once there is a best path
-    /// of n nodes the budget is max(`plus_backtrack`·(nx + ny), 2n) moves.
+    /// of n nodes the budget is 2n moves (an ant that has not arrived by then is lost:
+    /// with the larger budget of the first path's search, the few lost ants of a
+    /// converged colony made a third of all moves).
     fn walk_backtracking(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
@@ -455,7 +457,7 @@ impl Colony {
         let sides = u64::from(world.nx()) + u64::from(world.ny());
         let b = u64::from(self.params.plus_backtrack);
         let mut moves_left = match &self.best {
-            Some(best) => (b * sides).max(2 * best.nodes.len() as u64),
+            Some(best) => 2 * best.nodes.len() as u64,
             None => self.plus_moves.max(b) * sides,
         };
 
