@@ -383,6 +383,7 @@ impl Colony {
             }
             let mask = world.legal_mask(cur) & world.turn_mask(heading);
             let mut dirs = [0u8; 8];
+            let mut nexts = [0 as NodeId; 8];
             let mut weights = [0.0f64; 8];
             let mut n = 0usize;
             let mut total = 0.0;
@@ -398,6 +399,7 @@ impl Colony {
                 }
                 let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
                 dirs[n] = d;
+                nexts[n] = next as NodeId;
                 weights[n] = wgt;
                 total += wgt;
                 n += 1;
@@ -405,13 +407,21 @@ impl Colony {
             if n == 0 {
                 break false;
             }
-            let pick = if exploit >= 0.0 && self.rng.random::<f64>() <= exploit {
-                argmax(&weights[..n])
+            let (d, next) = if exploit >= 0.0 && self.rng.random::<f64>() <= exploit {
+                // Eq. (12)'s argmax, carrying the direction and the node along (selects,
+                // the first largest), so that the next step does not wait on a lookup.
+                let (mut best_w, mut d, mut next) = (weights[0], dirs[0], nexts[0]);
+                for k in 1..n {
+                    let ahead = weights[k] > best_w;
+                    best_w = if ahead { weights[k] } else { best_w };
+                    d = if ahead { dirs[k] } else { d };
+                    next = if ahead { nexts[k] } else { next };
+                }
+                (d, next)
             } else {
-                roulette(&weights[..n], total, &mut self.rng)
+                let k = roulette(&weights[..n], total, &mut self.rng);
+                (dirs[k], nexts[k])
             };
-            let d = dirs[pick];
-            let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as NodeId;
             length_km += world.leg_len_km(d);
             if local {
                 self.pheromone
