@@ -29,7 +29,7 @@ use ordered_float::OrderedFloat;
 use pathfinding::directed::astar::astar;
 
 use crate::tolerance::within_km;
-use crate::world::{DIRS, NO_HEADING, NodeId, World};
+use crate::world::{NO_HEADING, NodeId, World};
 
 /// The shortest simple feasible path.
 #[derive(Debug, Clone, PartialEq)]
@@ -405,9 +405,7 @@ impl Octile {
 /// node reached, instead of a hash map of states.
 fn relaxed_astar(world: &World) -> Search {
     let goal = world.goal();
-    let nx = i64::from(world.nx());
-    let offset: [i64; 8] =
-        std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx);
+    let offset = world.dir_offsets();
     let mut slot = vec![NONE; world.node_count()];
     // Room for an eighth of the nodes up front (untouched capacity costs no memory):
     // fewer copies as the blocks grow, and no old and new buffer side by side until then.

@@ -398,6 +398,12 @@ impl World {
     pub fn blocked_count(&self) -> usize {
         self.block_code.iter().filter(|&&c| c != 0).count()
     }
+    /// Node offset of each direction: the leg from `n` in direction d, when legal
+    /// (it then stays inside the grid), ends at `n + offset[d]`.
+    pub fn dir_offsets(&self) -> [i64; 8] {
+        let nx = i64::from(self.nx);
+        std::array::from_fn(|d| i64::from(DIRS[d].0) + i64::from(DIRS[d].1) * nx)
+    }
     /// The neighbour of `node` in direction `dir`, if inside the grid.
     pub fn neighbor(&self, node: NodeId, dir: u8) -> Option<NodeId> {
         let (i, j) = self.node_ij(node);
