@@ -93,20 +93,7 @@ impl Exporter {
 
 /// The file name offered: the scenario's name, `.plan`.
 fn file_name(app: &IacaApp) -> String {
-    let name: String = app
-        .doc
-        .scenario
-        .name
-        .chars()
-        .map(|c| {
-            if c.is_alphanumeric() || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("{}.plan", if name.is_empty() { "path" } else { &name })
+    files::file_name_for(&app.doc.scenario.name, "path", "plan")
 }
 
 /// The save dialog with one filter per format.

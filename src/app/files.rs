@@ -66,6 +66,22 @@ pub fn pick_open(blocker: Option<&str>) -> Picked {
     )
 }
 
+/// A file name offered by a save dialog: the scenario's name with every character
+/// but letters, digits and `-` made `_` (`fallback` when it is empty), then `.ext`.
+pub fn file_name_for(scenario_name: &str, fallback: &str, ext: &str) -> String {
+    let name: String = scenario_name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("{}.{ext}", if name.is_empty() { fallback } else { &name })
+}
+
 /// Ask where to save; `blocker` as for [`pick_open`].
 pub fn pick_save(blocker: Option<&str>, current: Option<&Path>, name: &str) -> Picked {
     if let Some(why) = blocker {

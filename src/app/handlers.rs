@@ -143,9 +143,7 @@ impl IacaApp {
                 self.on_rival(RunState::run_to_end);
             }
             AppCommand::Reset => {
-                self.run.reset(self.spec());
-                let rspec = self.rival_spec();
-                self.on_rival(|r| r.reset(rspec));
+                self.restart_runs();
             }
             AppCommand::SetSpeed(speed) => {
                 (self.state.speed_ips, self.state.max_speed) = match speed {
@@ -172,16 +170,12 @@ impl IacaApp {
             AppCommand::SetAlgorithm(a) => {
                 self.keep_ghost(false);
                 self.state.algorithm = a;
-                self.run.reset(self.spec());
-                let rspec = self.rival_spec();
-                self.on_rival(|r| r.reset(rspec));
+                self.restart_runs();
             }
             AppCommand::SetSeed(s) => {
                 self.keep_ghost(false);
                 self.state.seed = s;
-                self.run.reset(self.spec());
-                let rspec = self.rival_spec();
-                self.on_rival(|r| r.reset(rspec));
+                self.restart_runs();
             }
             AppCommand::ShowIteration(k) => {
                 if let Some(m) = self.run.show_iteration(k, scrub_pause) {
@@ -201,6 +195,13 @@ impl IacaApp {
         if let Some(r) = self.rival.run_mut() {
             f(r);
         }
+    }
+
+    /// A new run of the colony, and of the rival when there is one, from iteration 0.
+    fn restart_runs(&mut self) {
+        self.run.reset(self.spec());
+        let rspec = self.rival_spec();
+        self.on_rival(|r| r.reset(rspec));
     }
 
     /// Keep the run's best path as the ghost (when it has one). `once_per_iteration`:
@@ -611,9 +612,7 @@ impl IacaApp {
                 self.view.top_texture = None;
                 self.message = None;
                 self.edit.opened();
-                self.run.reset(self.spec());
-                let rspec = self.rival_spec();
-                self.on_rival(|r| r.reset(rspec));
+                self.restart_runs();
             }
             Err(e) => {
                 self.error = Some(format!(

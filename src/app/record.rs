@@ -114,20 +114,7 @@ impl Recorder {
 
 /// A file name from the scenario's name.
 fn file_name(app: &IacaApp, ext: &str) -> String {
-    let name: String = app
-        .doc
-        .scenario
-        .name
-        .chars()
-        .map(|c| {
-            if c.is_alphanumeric() || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("{}.{ext}", if name.is_empty() { "iaca" } else { &name })
+    super::files::file_name_for(&app.doc.scenario.name, "iaca", ext)
 }
 
 /// The camera of the picture: the app's, or the default fitted to `size`.

@@ -228,6 +228,33 @@ fn mean_gain(f: &SweepFile, at: &[(&str, f64)]) -> Option<f64> {
     gains(f, at)[0]
 }
 
+/// The gain on the mean over the random layouts at one statistic and turn limit.
+struct LayoutGains {
+    lo: f64,
+    hi: f64,
+    mean: f64,
+    count: usize,
+}
+
+/// [`LayoutGains`] of the layouts `names` that have a sweep of statistic `stat`
+/// with a point at turn limit `turn`; `None` when none has.
+fn layout_gains(data: &StudyData, names: &[String], stat: &str, turn: f64) -> Option<LayoutGains> {
+    let g: Vec<f64> = names
+        .iter()
+        .filter_map(|n| {
+            data.layouts
+                .get(&(n.clone(), stat.to_owned()))
+                .and_then(|f| mean_gain(f, &[(TURN_KEY, turn)]))
+        })
+        .collect();
+    Some(LayoutGains {
+        lo: g.iter().copied().reduce(f64::min)?,
+        hi: g.iter().copied().reduce(f64::max)?,
+        mean: g.iter().sum::<f64>() / g.len() as f64,
+        count: g.len(),
+    })
+}
+
 fn statistic_meaning(stat: &str) -> &'static str {
     match stat {
         "best" => "the best path each run found over all its iterations",
@@ -1144,23 +1171,16 @@ fn layouts_section(
     let _ = writeln!(md);
     for s in stats {
         for &t in turns {
-            let g: Vec<f64> = names
-                .iter()
-                .filter_map(|n| {
-                    data.layouts
-                        .get(&(n.clone(), s.clone()))
-                        .and_then(|f| mean_gain(f, &[(TURN_KEY, t)]))
-                })
-                .collect();
-            if let (Some(lo), Some(hi)) = (
-                g.iter().copied().reduce(f64::min),
-                g.iter().copied().reduce(f64::max),
-            ) {
-                let mean = g.iter().sum::<f64>() / g.len() as f64;
+            if let Some(LayoutGains {
+                lo,
+                hi,
+                mean,
+                count,
+            }) = layout_gains(data, &names, s, t)
+            {
                 let _ = writeln!(
                     md,
-                    "- `{s}`, {t}°: gain {lo:+.2} % to {hi:+.2} % over the {} random layouts, mean {mean:+.2} %.",
-                    g.len()
+                    "- `{s}`, {t}°: gain {lo:+.2} % to {hi:+.2} % over the {count} random layouts, mean {mean:+.2} %.",
                 );
             }
         }
@@ -1545,19 +1565,7 @@ fn verdict_section(
         let mut parts = Vec::new();
         for s in stats {
             for &t in turns {
-                let g: Vec<f64> = names
-                    .iter()
-                    .filter_map(|n| {
-                        data.layouts
-                            .get(&(n.clone(), s.clone()))
-                            .and_then(|f| mean_gain(f, &[(TURN_KEY, t)]))
-                    })
-                    .collect();
-                if let (Some(lo), Some(hi)) = (
-                    g.iter().copied().reduce(f64::min),
-                    g.iter().copied().reduce(f64::max),
-                ) {
-                    let mean = g.iter().sum::<f64>() / g.len() as f64;
+                if let Some(LayoutGains { lo, hi, mean, .. }) = layout_gains(data, &names, s, t) {
                     parts.push(format!(
                         "{} to {} % (mean {} %) at {t}° (`{s}`)",
                         signed1(lo),
