@@ -202,6 +202,24 @@ fn drag(h: &mut Harness<'static, IacaApp>, from: egui::Pos2, to: egui::Pos2) {
 }
 
 /// Ctrl (Cmd) + `key`.
+/// In the path field that stands in for a missing file dialog: check the file name it
+/// offers, replace it with `path` and press `button`.
+fn replace_offered_path(
+    h: &mut Harness<'static, IacaApp>,
+    offered: &str,
+    path: &std::path::Path,
+    button: &str,
+) {
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(field.value().as_deref(), Some(offered), "offers a name");
+    field.focus();
+    h.run_steps(1);
+    press_command(h, egui::Key::A);
+    h.event(egui::Event::Text(path.display().to_string()));
+    h.run_steps(2);
+    h.get_by_label(button).click();
+}
+
 fn press_command(h: &mut Harness<'static, IacaApp>, key: egui::Key) {
     h.event(egui::Event::Key {
         key,
@@ -527,18 +545,7 @@ fn without_a_file_dialog_a_path_field_is_offered() {
         "the save path field"
     );
     assert!(h.query_by_label_contains(why).is_some(), "it says why");
-    let field = h.get_by_role_and_label(Role::TextInput, "Path");
-    assert_eq!(
-        field.value().as_deref(),
-        Some("paper.toml"),
-        "offers the name"
-    );
-    field.focus();
-    h.run_steps(1);
-    press_command(&mut h, egui::Key::A);
-    h.event(egui::Event::Text(path.display().to_string()));
-    h.run_steps(2);
-    h.get_by_label("Save").click();
+    replace_offered_path(&mut h, "paper.toml", &path, "Save");
     h.run_steps(3);
     let saved = Scenario::load(&path).expect("saved through the path field");
     assert_eq!(saved.peaks.len(), 7);
@@ -2117,14 +2124,7 @@ fn record_gif_from_the_file_menu_through_the_path_field_shows_progress() {
     h.run_steps(2);
     h.get_by_label_contains("Record GIF…").click();
     h.run_steps(4);
-    let field = h.get_by_role_and_label(Role::TextInput, "Path");
-    assert_eq!(field.value().as_deref(), Some("paper.gif"), "offers a name");
-    field.focus();
-    h.run_steps(1);
-    press_command(&mut h, egui::Key::A);
-    h.event(egui::Event::Text(path.display().to_string()));
-    h.run_steps(2);
-    h.get_by_label("Record").click();
+    replace_offered_path(&mut h, "paper.gif", &path, "Record");
     h.run_steps(2);
     assert!(h.state().record.busy(), "recording started");
     let mut seen = false;
@@ -3186,18 +3186,7 @@ fn export_path_through_the_path_field_writes_the_best_path_shown() {
     h.run_steps(2);
     h.get_by_label_contains("Export path…").click();
     h.run_steps(4);
-    let field = h.get_by_role_and_label(Role::TextInput, "Path");
-    assert_eq!(
-        field.value().as_deref(),
-        Some("paper.plan"),
-        "offers a name"
-    );
-    field.focus();
-    h.run_steps(1);
-    press_command(&mut h, egui::Key::A);
-    h.event(egui::Event::Text(path.display().to_string()));
-    h.run_steps(2);
-    h.get_by_label("Export").click();
+    replace_offered_path(&mut h, "paper.plan", &path, "Export");
     h.run_steps(2);
     let message = h.state().message.as_ref().map(|m| m.text.clone());
     assert!(
