@@ -354,19 +354,14 @@ impl Colony {
         }
     }
 
-    /// A fresh visited stamp for the next ant (every mark cleared when it wraps).
-    fn next_stamp(&mut self) -> u32 {
+    fn walk(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
+        let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.visited.fill(0);
             self.stamp = 1;
         }
-        self.stamp
-    }
-
-    fn walk(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
-        let stamp = self.next_stamp();
-        let world = &*self.world;
+        let stamp = self.stamp;
         let start_offset = self.tour_nodes.len() as u32;
         let goal = world.goal();
         let max_range = world.scenario().aircraft.max_range_km;
@@ -457,12 +452,19 @@ impl Colony {
     /// with the larger budget of the first path's search, the few lost ants of a
     /// converged colony made a third of all moves).
     ///
-    /// Its candidate loop is [`Colony::walk`]'s, written out again on purpose: sharing
-    /// it through a helper, inlined or not, measured 3–25 % slower per paper run (the
-    /// loop is a chain of dependent loads, and the compiler's register use is fragile).
+    /// Its start and candidate loop are [`Colony::walk`]'s, written out again on
+    /// purpose: sharing the candidate loop through a helper, inlined or not, measured
+    /// 3–25 % slower per paper run (the loop is a chain of dependent loads, and the
+    /// compiler's register use is fragile), and even a shared stamp helper moved
+    /// `World::new` at 1000² from 38.4 to 40.6 ms through the crate's code layout.
     fn walk_backtracking(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
-        let stamp = self.next_stamp();
         let world = &*self.world;
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.visited.fill(0);
+            self.stamp = 1;
+        }
+        let stamp = self.stamp;
         let start_offset = self.tour_nodes.len() as u32;
         let goal = world.goal();
         let max_range = world.scenario().aircraft.max_range_km;
