@@ -424,6 +424,14 @@ impl World {
     pub fn turn_mask(&self, heading: u8) -> u8 {
         self.turn_ok[usize::from(heading)]
     }
+    /// The most directions any heading's turn mask allows (8 at the start).
+    pub fn max_turn_candidates(&self) -> u32 {
+        self.turn_ok[..8]
+            .iter()
+            .map(|m| m.count_ones())
+            .max()
+            .unwrap_or(0)
+    }
     /// Horizontal length of a leg in direction `dir`, km.
     pub fn leg_len_km(&self, dir: u8) -> f64 {
         self.leg_len_km[usize::from(dir)]

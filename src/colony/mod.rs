@@ -345,16 +345,19 @@ impl Colony {
     /// Every ant's walk of one iteration; `eta(node, dir, next)` is η^β of a feasible leg.
     fn walks(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64 + Copy) {
         let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack > 0;
+        let sparse = self.world.max_turn_candidates() <= SPARSE_CANDIDATES;
         for _ in 0..self.params.ants {
             if backtrack {
                 self.walk_backtracking(eta);
+            } else if sparse {
+                self.walk::<true>(eta);
             } else {
-                self.walk(eta);
+                self.walk::<false>(eta);
             }
         }
     }
 
-    fn walk(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
+    fn walk<const SPARSE: bool>(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -387,22 +390,41 @@ impl Colony {
             let mut weights = [0.0f64; 8];
             let mut n = 0usize;
             let mut total = 0.0;
-            for d in 0..8u8 {
-                if mask >> d & 1 == 0 {
-                    continue;
+            // One candidate leg `d`, in direction order: its weight τ^α η^β.
+            macro_rules! candidate {
+                ($d:expr) => {{
+                    let d: u8 = $d;
+                    let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
+                    if self.visited[next] == stamp
+                        || !within_km(length_km + world.leg_len_km(d), max_range)
+                    {
+                        continue;
+                    }
+                    let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
+                    dirs[n] = d;
+                    nexts[n] = next as NodeId;
+                    weights[n] = wgt;
+                    total += wgt;
+                    n += 1;
+                }};
+            }
+            if SPARSE {
+                // A loop of as many rounds as there are candidates.
+                let mut bits = mask;
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as u8;
+                    bits &= bits - 1;
+                    candidate!(d);
                 }
-                let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
-                if self.visited[next] == stamp
-                    || !within_km(length_km + world.leg_len_km(d), max_range)
-                {
-                    continue;
+            } else {
+                // All eight directions: the CPU predicts their skips better than the
+                // rounds of a loop over many set bits.
+                for d in 0..8u8 {
+                    if mask >> d & 1 == 0 {
+                        continue;
+                    }
+                    candidate!(d);
                 }
-                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
-                dirs[n] = d;
-                nexts[n] = next as NodeId;
-                weights[n] = wgt;
-                total += wgt;
-                n += 1;
             }
             if n == 0 {
                 break false;
@@ -807,6 +829,11 @@ fn keep_factors(variant: Variant, p: &ColonyParams) -> (f64, f64) {
 
 /// `iaca-plus`: the largest that budget grows to.
 const PLUS_MOVES_MAX: u64 = 256;
+
+/// Up to this many directions after a turn, [`Colony::walk`] visits the candidates
+/// by the mask's set bits (a loop of as many rounds as there are candidates);
+/// beyond, over all eight directions, whose skips the CPU predicts better.
+const SPARSE_CANDIDATES: u32 = 4;
 
 /// Eq. (12), q ≤ q0: the candidate with the largest τ^α η^β (the first on ties).
 #[inline(always)]
