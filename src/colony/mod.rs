@@ -380,14 +380,15 @@ impl Colony {
         let mut length_km = 0.0;
         self.visited[cur as usize] = stamp;
         self.tour_nodes.push(cur);
+        // The step's candidates (only the first n of each are read).
+        let mut dirs = [0u8; 8];
+        let mut nexts = [0 as NodeId; 8];
+        let mut weights = [0.0f64; 8];
         let reached = loop {
             if cur == goal {
                 break true;
             }
             let mask = world.legal_mask(cur) & world.turn_mask(heading);
-            let mut dirs = [0u8; 8];
-            let mut nexts = [0 as NodeId; 8];
-            let mut weights = [0.0f64; 8];
             let mut n = 0usize;
             let mut total = 0.0;
             // One candidate leg `d`, in direction order: its weight τ^α η^β.
