@@ -167,6 +167,10 @@ pub struct Colony {
     plus_moves: u64,
     /// `iaca-plus`: the last tour given to the local search and what it made of it.
     ls_cache: (Vec<NodeId>, Vec<NodeId>),
+    /// Tests: force [`Colony::walk`]'s candidate loop (`Some(true)` by set bits,
+    /// `Some(false)` over all eight) instead of choosing it by the turn limit.
+    #[cfg(test)]
+    sparse_override: Option<bool>,
 }
 
 impl Colony {
@@ -236,6 +240,8 @@ impl Colony {
             local_search: None,
             plus_bounds: None,
             ls_cache: (Vec::new(), Vec::new()),
+            #[cfg(test)]
+            sparse_override: None,
             plus_moves: 0,
             params,
             world,
@@ -346,6 +352,8 @@ impl Colony {
     fn walks(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64 + Copy) {
         let backtrack = self.variant == Variant::IacaPlus && self.params.plus_backtrack > 0;
         let sparse = self.world.max_turn_candidates() <= SPARSE_CANDIDATES;
+        #[cfg(test)]
+        let sparse = self.sparse_override.unwrap_or(sparse);
         for _ in 0..self.params.ants {
             if backtrack {
                 self.walk_backtracking(eta);
@@ -911,6 +919,42 @@ mod tests {
     }
 
     const PER_LEG_MAX_NODES_FOR_TESTS: usize = heuristic::PER_LEG_MAX_NODES;
+
+    /// The walk's two candidate loops (by set bits, over all eight directions) make
+    /// the same runs, bit for bit, under a narrow and a wide turn limit.
+    #[test]
+    fn both_candidate_loops_give_the_same_run() {
+        let easy = crate::Scenario::load(std::path::Path::new("scenarios/easy.toml")).unwrap();
+        let mut wide = crate::Scenario::paper();
+        wide.aircraft.max_turn_deg = 135.0;
+        for s in [crate::Scenario::paper(), easy, wide] {
+            let world = Arc::new(World::new(&s).unwrap());
+            let mut found = 0;
+            for variant in [Variant::Iaca, Variant::FormerIaca, Variant::Aca] {
+                for seed in 1..=3 {
+                    let [a, b] = [true, false].map(|sparse| {
+                        let mut c =
+                            Colony::new(world.clone(), variant, s.colony.clone(), seed).unwrap();
+                        c.sparse_override = Some(sparse);
+                        c.run_to_end();
+                        (c.best().cloned(), c.reports.clone(), c.pheromone())
+                    });
+                    found += usize::from(a.0.is_some());
+                    assert_eq!(a.0, b.0, "{variant:?} {} seed {seed}", s.name);
+                    assert_eq!(a.1.len(), b.1.len());
+                    for (x, y) in a.1.iter().zip(&b.1) {
+                        assert_eq!((x.succeeded, x.best_km), (y.succeeded, y.best_km));
+                    }
+                    assert!(
+                        a.2.iter()
+                            .zip(&b.2)
+                            .all(|(x, y)| x.to_bits() == y.to_bits())
+                    );
+                }
+            }
+            assert!(found > 0, "{}: no run found a path", s.name);
+        }
+    }
 
     #[test]
     fn argmax_takes_the_first_largest() {
