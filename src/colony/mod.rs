@@ -358,8 +358,10 @@ impl Colony {
         #[cfg(test)]
         let sparse = self.sparse_override.unwrap_or(sparse);
         for _ in 0..self.params.ants {
-            if backtrack {
-                self.walk_backtracking(eta);
+            if backtrack && sparse {
+                self.walk_backtracking::<true>(eta);
+            } else if backtrack {
+                self.walk_backtracking::<false>(eta);
             } else if sparse {
                 self.walk::<true>(eta);
             } else {
@@ -491,7 +493,7 @@ impl Colony {
     /// 3–25 % slower per paper run (the loop is a chain of dependent loads, and the
     /// compiler's register use is fragile), and even a shared stamp helper moved
     /// `World::new` at 1000² from 38.4 to 40.6 ms through the crate's code layout.
-    fn walk_backtracking(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
+    fn walk_backtracking<const SPARSE: bool>(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -516,30 +518,45 @@ impl Colony {
         let mut length_km = 0.0;
         self.visited[cur as usize] = stamp;
         self.tour_nodes.push(cur);
+        let mut dirs = [0u8; 8];
+        let mut weights = [0.0f64; 8];
         let reached = loop {
             if cur == goal {
                 break true;
             }
             let mask = world.legal_mask(cur) & world.turn_mask(heading);
-            let mut dirs = [0u8; 8];
-            let mut weights = [0.0f64; 8];
             let mut n = 0usize;
             let mut total = 0.0;
-            for d in 0..8u8 {
-                if mask >> d & 1 == 0 {
-                    continue;
+            macro_rules! candidate {
+                ($d:expr) => {{
+                    let d: u8 = $d;
+                    let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
+                    if self.visited[next] == stamp
+                        || !within_km(length_km + world.leg_len_km(d), max_range)
+                    {
+                        continue;
+                    }
+                    let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
+                    dirs[n] = d;
+                    weights[n] = wgt;
+                    total += wgt;
+                    n += 1;
+                }};
+            }
+            if SPARSE {
+                let mut bits = mask;
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as u8;
+                    bits &= bits - 1;
+                    candidate!(d);
                 }
-                let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
-                if self.visited[next] == stamp
-                    || !within_km(length_km + world.leg_len_km(d), max_range)
-                {
-                    continue;
+            } else {
+                for d in 0..8u8 {
+                    if mask >> d & 1 == 0 {
+                        continue;
+                    }
+                    candidate!(d);
                 }
-                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
-                dirs[n] = d;
-                weights[n] = wgt;
-                total += wgt;
-                n += 1;
             }
             if moves_left == 0 {
                 break false;
@@ -927,8 +944,9 @@ mod tests {
 
     const PER_LEG_MAX_NODES_FOR_TESTS: usize = heuristic::PER_LEG_MAX_NODES;
 
-    /// The walk's two candidate loops (by set bits, over all eight directions) make
-    /// the same runs, bit for bit, under a narrow and a wide turn limit.
+    /// The walks' two candidate loops (by set bits, over all eight directions) make
+    /// the same runs, bit for bit, under a narrow and a wide turn limit, for every
+    /// variant (iaca-plus's backtracking walk included).
     #[test]
     fn both_candidate_loops_give_the_same_run() {
         let easy = crate::Scenario::load(std::path::Path::new("scenarios/easy.toml")).unwrap();
@@ -937,7 +955,12 @@ mod tests {
         for s in [crate::Scenario::paper(), easy, wide] {
             let world = Arc::new(World::new(&s).unwrap());
             let mut found = 0;
-            for variant in [Variant::Iaca, Variant::FormerIaca, Variant::Aca] {
+            for variant in [
+                Variant::Iaca,
+                Variant::FormerIaca,
+                Variant::Aca,
+                Variant::IacaPlus,
+            ] {
                 for seed in 1..=3 {
                     let [a, b] = [true, false].map(|sparse| {
                         let mut c =
