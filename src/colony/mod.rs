@@ -123,6 +123,34 @@ pub enum ParamChange {
     NeedsRestart,
 }
 
+/// Runs `$body` for each direction `$d` set in the bit mask `$mask`, in increasing
+/// order: by the set bits when `$sparse` (see [`SPARSE_CANDIDATES`]), else over all
+/// eight directions, skipping the unset ones. A `continue` in the body goes on to
+/// the next direction.
+macro_rules! for_each_direction {
+    ($sparse:expr, $mask:expr, |$d:ident| $body:block) => {
+        if $sparse {
+            // A loop of as many rounds as there are candidates.
+            let mut bits: u8 = $mask;
+            while bits != 0 {
+                let $d = bits.trailing_zeros() as u8;
+                bits &= bits - 1;
+                $body
+            }
+        } else {
+            // All eight: the CPU predicts their skips better than the rounds of a
+            // loop over many set bits.
+            let mask: u8 = $mask;
+            for $d in 0..8u8 {
+                if mask >> $d & 1 == 0 {
+                    continue;
+                }
+                $body
+            }
+        }
+    };
+}
+
 /// A colony run: the problem, the parameters, the RNG and the state, stepped by [`Colony::step`].
 ///
 /// ```
@@ -404,42 +432,21 @@ impl Colony {
             let mask = world.legal_mask(cur) & world.turn_mask(heading);
             let mut n = 0usize;
             let mut total = 0.0;
-            // One candidate leg `d`, in direction order: its weight τ^α η^β.
-            macro_rules! candidate {
-                ($d:expr) => {{
-                    let d: u8 = $d;
-                    let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
-                    if self.visited[next] == stamp
-                        || !within_km(length_km + world.leg_len_km(d), max_range)
-                    {
-                        continue;
-                    }
-                    let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
-                    dirs[n] = d;
-                    nexts[n] = next as NodeId;
-                    weights[n] = wgt;
-                    total += wgt;
-                    n += 1;
-                }};
-            }
-            if SPARSE {
-                // A loop of as many rounds as there are candidates.
-                let mut bits = mask;
-                while bits != 0 {
-                    let d = bits.trailing_zeros() as u8;
-                    bits &= bits - 1;
-                    candidate!(d);
+            // Each candidate leg `d`, in direction order: its weight τ^α η^β.
+            for_each_direction!(SPARSE, mask, |d| {
+                let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
+                if self.visited[next] == stamp
+                    || !within_km(length_km + world.leg_len_km(d), max_range)
+                {
+                    continue;
                 }
-            } else {
-                // All eight directions: the CPU predicts their skips better than the
-                // rounds of a loop over many set bits.
-                for d in 0..8u8 {
-                    if mask >> d & 1 == 0 {
-                        continue;
-                    }
-                    candidate!(d);
-                }
-            }
+                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
+                dirs[n] = d;
+                nexts[n] = next as NodeId;
+                weights[n] = wgt;
+                total += wgt;
+                n += 1;
+            });
             if n == 0 {
                 break false;
             }
@@ -527,37 +534,19 @@ impl Colony {
             let mask = world.legal_mask(cur) & world.turn_mask(heading);
             let mut n = 0usize;
             let mut total = 0.0;
-            macro_rules! candidate {
-                ($d:expr) => {{
-                    let d: u8 = $d;
-                    let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
-                    if self.visited[next] == stamp
-                        || !within_km(length_km + world.leg_len_km(d), max_range)
-                    {
-                        continue;
-                    }
-                    let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
-                    dirs[n] = d;
-                    weights[n] = wgt;
-                    total += wgt;
-                    n += 1;
-                }};
-            }
-            if SPARSE {
-                let mut bits = mask;
-                while bits != 0 {
-                    let d = bits.trailing_zeros() as u8;
-                    bits &= bits - 1;
-                    candidate!(d);
+            for_each_direction!(SPARSE, mask, |d| {
+                let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
+                if self.visited[next] == stamp
+                    || !within_km(length_km + world.leg_len_km(d), max_range)
+                {
+                    continue;
                 }
-            } else {
-                for d in 0..8u8 {
-                    if mask >> d & 1 == 0 {
-                        continue;
-                    }
-                    candidate!(d);
-                }
-            }
+                let wgt = self.pheromone.weight(next) * eta(cur, d, next as NodeId);
+                dirs[n] = d;
+                weights[n] = wgt;
+                total += wgt;
+                n += 1;
+            });
             if moves_left == 0 {
                 break false;
             }
