@@ -495,8 +495,9 @@ impl Colony {
     /// with the larger budget of the first path's search, the few lost ants of a
     /// converged colony made a third of all moves).
     ///
-    /// Its start and candidate loop are [`Colony::walk`]'s, written out again on
-    /// purpose: sharing the candidate loop through a helper, inlined or not, measured
+    /// Its start and candidate body are [`Colony::walk`]'s (the direction loop is the
+    /// shared [`for_each_direction!`]), written out again on
+    /// purpose: sharing the candidate body through a helper, inlined or not, measured
     /// 3–25 % slower per paper run (the loop is a chain of dependent loads, and the
     /// compiler's register use is fragile), and even a shared stamp helper moved
     /// `World::new` at 1000² from 38.4 to 40.6 ms through the crate's code layout.
