@@ -300,7 +300,7 @@ keys! {
     aircraft(Aircraft): Aircraft {
         /// Height above terrain at every node.
         ClearanceKm = clearance_km => row("Clearance", "km", "Height above terrain at every node",
-            Interval::NON_NEGATIVE, (0.0, 2.0), Linear, 0.3, None, false, Wd),
+            Interval::closed(0.0, 1.0e3), (0.0, 2.0), Linear, 0.3, None, false, Wd),
         /// Largest heading change between two legs.
         MaxTurnDeg = max_turn_deg => row("Max turn", "°", "Largest heading change between two legs",
             Interval::left_open(0.0, 180.0), (1.0, 180.0), Linear, 45.0, None, false, Wd),
@@ -320,9 +320,13 @@ keys! {
             Interval::closed(-1.0e3, 1.0e3), (0.0, 5.0), Linear, 0.0, None, false, Wd),
         /// Highest allowed flight altitude (above `base_altitude_km`).
         CeilingKm = ceiling_km => row("Ceiling", "km", "Highest allowed flight altitude",
-            Interval::open(-1.0e3, f64::INFINITY), (0.5, 20.0), Linear, 4.0, Some(4.0), false, Wd),
+            Interval::left_open(-1.0e3, MAX_CEILING_KM), (0.5, 20.0), Linear, 4.0, Some(4.0), false, Wd),
     }
 }
+
+/// The highest ceiling, km: above the highest terrain eq. (1) allows here
+/// (a base altitude of 1000 km plus peaks of 1000 km), so it never binds a real map.
+pub const MAX_CEILING_KM: f64 = 2.0e3;
 
 impl Key {
     /// The colony sliders shown first in the app.
@@ -352,7 +356,7 @@ impl Key {
     /// The range in the context of `scenario`: the ceiling must lie above the base altitude.
     pub fn allowed(self, scenario: &Scenario) -> Interval {
         match self {
-            Self::CeilingKm => Interval::open(scenario.space.base_altitude_km, f64::INFINITY),
+            Self::CeilingKm => Interval::left_open(scenario.space.base_altitude_km, MAX_CEILING_KM),
             _ => self.range(),
         }
     }
@@ -687,7 +691,7 @@ mod tests {
         s.space.ceiling_km = 0.5;
         assert_eq!(
             e(Key::CeilingKm.validate(&s)),
-            "`space.ceiling_km` = 0.5: must be in (1.0, ∞) (above base_altitude_km)"
+            "`space.ceiling_km` = 0.5: must be in (1.0, 2000.0] (above base_altitude_km)"
         );
         assert!(Key::CeilingKm.check(0.5).is_ok(), "its own range allows it");
     }

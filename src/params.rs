@@ -179,6 +179,20 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// A number as Rust's `{}` writes it (`100`, `0.3`), but in the shortest exponent
+/// form where [`fmt_num`] uses it (`1e-9`, `1e308`): for summaries, which never spell
+/// out hundreds of digits either; −0 is written 0.
+pub fn fmt_short(v: f64) -> String {
+    // −0 (a sum of nothing, a rounding) reads as 0.
+    let v = if v == 0.0 { 0.0 } else { v };
+    let a = v.abs();
+    if v.is_finite() && (a >= 1e15 || (a > 0.0 && a < 1e-6)) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// The allowed range of every floating-point colony parameter, by TOML key,
 /// in table order: derived from [`Key`]'s table (the one place ranges are written).
 pub const FLOAT_RANGES: [(&str, Interval); 14] = crate::keys::colony_float_ranges();
@@ -241,23 +255,74 @@ impl ColonyParams {
     }
 
     fn check(&self) -> Result<(), Invalid> {
-        let key = |k: &'static str| KeyPath::keys(&["colony", k]);
+        self.check_blaming(&|k| k.get_colony(self) != Some(k.default_value()))
+    }
+
+    /// [`ColonyParams::validate`], where a rule between two keys (`tau_min < tau_max`,
+    /// `tau0` and `tau_goal` between the bounds) blames the one `set_by_user` says
+    /// the user set when only one was: `--tau-max 0.1` over the default `tau_min` is
+    /// reported on `tau_max`. `validate` takes "differs from the default" for it.
+    pub fn validate_blaming(&self, set_by_user: &dyn Fn(Key) -> bool) -> Result<(), ParamError> {
+        self.check_blaming(set_by_user).map_err(ParamError)
+    }
+
+    fn check_blaming(&self, set_by_user: &dyn Fn(Key) -> bool) -> Result<(), Invalid> {
         // Each key's own range, from the table, in table order.
         for k in Key::in_section(Section::Colony) {
             k.check(k.get_colony(self).unwrap_or(f64::NAN))?;
         }
-        if self.tau_min >= self.tau_max {
-            return Err(Invalid {
-                key: key("tau_min"),
-                value: fmt_num(self.tau_min),
-                reason: format!("must be below tau_max = {}", fmt_num(self.tau_max)),
-            });
-        }
-        for (name, v) in [("tau0", self.tau0), ("tau_goal", self.tau_goal)] {
-            Interval::closed(self.tau_min, self.tau_max)
-                .check(key(name), v)
+        // `low` must lie below `high` (or at most at it, when `strict` is false).
+        let order = |low: (Key, f64), high: (Key, f64), strict: bool| -> Result<(), Invalid> {
+            let bad = if strict {
+                low.1 >= high.1
+            } else {
+                low.1 > high.1
+            };
+            if !bad {
+                return Ok(());
+            }
+            let (lk, hk) = (low.0.name(), high.0.name());
+            Err(if set_by_user(high.0) && !set_by_user(low.0) {
+                Invalid {
+                    key: high.0.key_path(),
+                    value: fmt_num(high.1),
+                    reason: format!(
+                        "must be {} {lk} = {}",
+                        if strict { "above" } else { "at least" },
+                        fmt_num(low.1)
+                    ),
+                }
+            } else {
+                Invalid {
+                    key: low.0.key_path(),
+                    value: fmt_num(low.1),
+                    reason: format!(
+                        "must be {} {hk} = {}",
+                        if strict { "below" } else { "at most" },
+                        fmt_num(high.1)
+                    ),
+                }
+            })
+        };
+        let (min, max) = ((Key::TauMin, self.tau_min), (Key::TauMax, self.tau_max));
+        order(min, max, true)?;
+        for v in [(Key::Tau0, self.tau0), (Key::TauGoal, self.tau_goal)] {
+            if set_by_user(v.0) || !(set_by_user(min.0) || set_by_user(max.0)) {
+                Interval::closed(self.tau_min, self.tau_max)
+                    .check(v.0.key_path(), v.1)
+                    .map_err(|mut e| {
+                        e.reason.push_str(" (between tau_min and tau_max)");
+                        e
+                    })?;
+            }
+            // The user moved a bound past a value they left: blame the bound.
+            order(min, v, false)
+                .and_then(|()| order(v, max, false))
                 .map_err(|mut e| {
-                    e.reason.push_str(" (between tau_min and tau_max)");
+                    e.reason.push_str(&format!(
+                        " ({} lies between tau_min and tau_max)",
+                        v.0.name()
+                    ));
                     e
                 })?;
         }
@@ -291,6 +356,11 @@ mod tests {
         assert_eq!(fmt_num(-1.5e20), "-1.5e20");
         assert_eq!(fmt_num(f64::MAX), "1.7976931348623157e308");
         assert_eq!(fmt_num(1e-9), "1e-9");
+        assert_eq!(fmt_short(1e-300), "1e-300");
+        assert_eq!(fmt_short(1e308), "1e308");
+        assert_eq!(fmt_short(100.0), "100");
+        assert_eq!(fmt_short(0.3), "0.3");
+        assert_eq!(fmt_short(-0.0), "0");
         assert_eq!(fmt_num(5e-324), "5e-324");
         assert_eq!(fmt_num(f64::NAN), "NaN");
         assert_eq!(fmt_num(f64::NEG_INFINITY), "-inf");

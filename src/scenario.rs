@@ -198,7 +198,7 @@ impl Scenario {
         let k = KeyPath::keys;
         let s = &self.space;
         for (axis, v) in s.extent_km.iter().enumerate() {
-            Interval::POSITIVE.check(
+            EXTENT_KM.check(
                 KeyPath(vec![
                     KeySeg::Key("space"),
                     KeySeg::Key("extent_km"),
@@ -289,6 +289,12 @@ impl Scenario {
     }
 }
 
+/// The allowed side of the area, km: from 1 m (below, half a pitch of a fine grid
+/// falls under the 10⁻⁹ km length tolerance that snaps points to nodes) to
+/// 20 000 km, half the Earth's circumference (beyond, squared lengths head for
+/// overflow long before the map means anything).
+pub const EXTENT_KM: Interval = Interval::closed(1.0e-3, 2.0e4);
+
 /// Write an output file (a JSON or CSV of results, an export) atomically, without a
 /// backup: a reader never sees half a file, and a failure leaves nothing new behind.
 pub fn write_output_atomically(path: &Path, text: &str) -> std::io::Result<()> {
@@ -299,8 +305,35 @@ pub fn write_output_atomically(path: &Path, text: &str) -> std::io::Result<()> {
 /// and synced, then renamed over `path`; with `keep_backup` the previous file is kept
 /// as `NAME.bak` (atomically too). On failure nothing new is left behind.
 ///
+/// A symbolic link is followed: its target is what gets replaced, the link stays.
+/// A path that is not a regular file nor a folder (a device such as `/dev/stdout`, a
+/// named pipe) is written in place, as a shell's `>` would: renaming over it would
+/// replace the device or pipe with a plain file.
+///
 /// The scenario saves and the path exports ([`crate::export`]) both write through it.
 pub(crate) fn write_atomically(path: &Path, text: &str, keep_backup: bool) -> std::io::Result<()> {
+    // What the path leads to, links followed.
+    if let Ok(m) = std::fs::metadata(path) {
+        if m.is_dir() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a folder, not a file",
+            ));
+        }
+        if !m.is_file() {
+            let mut f = std::fs::OpenOptions::new().write(true).open(path)?;
+            f.write_all(text.as_bytes())?;
+            return f.flush();
+        }
+    }
+    let resolved;
+    let path = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => {
+            resolved = resolve_link(path)?;
+            resolved.as_path()
+        }
+        _ => path,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -348,6 +381,27 @@ pub(crate) fn write_atomically(path: &Path, text: &str, keep_backup: bool) -> st
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
     })
+}
+
+/// Where the symbolic link `link` finally points (its target need not exist yet).
+fn resolve_link(link: &Path) -> std::io::Result<std::path::PathBuf> {
+    if let Ok(p) = std::fs::canonicalize(link) {
+        return Ok(p);
+    }
+    // A dangling link: its target, relative to the link's folder, is the file to create.
+    let mut p = link.to_path_buf();
+    for _ in 0..40 {
+        let target = std::fs::read_link(&p)?;
+        p = match p.parent() {
+            Some(dir) => dir.join(target),
+            None => target,
+        };
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => continue,
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
 }
 
 impl Peak {
@@ -526,6 +580,13 @@ fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
         || raw.starts_with("invalid value")
     {
         match span.and_then(|s| key_and_value_at(text, s)) {
+            // TOML hands a date-time to the schema as a map: name it for what it is.
+            Some((key, value)) if raw.starts_with("invalid type: map") && is_datetime(&value) => {
+                format!(
+                    "`{key}` = {value}: invalid type: a date-time, {}",
+                    raw.split_once(", ").map_or("", |(_, rest)| rest)
+                )
+            }
             Some((key, value)) => format!("`{key}` = {value}: {raw}"),
             None => raw.to_owned(),
         }
@@ -554,6 +615,19 @@ fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
         location: location_of(text, file, offset),
         message,
     }
+}
+
+/// Whether a value as written is a TOML date, time or date-time (`1979-05-27`,
+/// `07:32:00`, `1979-05-27T07:32:00Z`).
+fn is_datetime(value: &str) -> bool {
+    let b = value.trim().as_bytes();
+    let date = b.len() >= 10
+        && b[..4].iter().all(u8::is_ascii_digit)
+        && b[4] == b'-'
+        && b[5..7].iter().all(u8::is_ascii_digit)
+        && b[7] == b'-';
+    let time = b.len() >= 8 && b[..2].iter().all(u8::is_ascii_digit) && b[2] == b':';
+    date || time
 }
 
 /// "duplicate key `k` in [t]: first on line A, again on line B" for a duplicate whose

@@ -164,7 +164,8 @@ impl ResultRecord {
     }
 }
 
-/// Run `algorithm` `runs` times with seeds `seed, seed+1, …`; `on_run` is called after each run.
+/// Run `algorithm` `runs` times with seeds `seed, seed+1, …` (wrapping past `u64::MAX`;
+/// the command line refuses such seeds); `on_run` is called after each run.
 pub fn monte_carlo(
     world: &Arc<World>,
     algorithm: Algorithm,
@@ -185,7 +186,7 @@ pub fn monte_carlo(
                 world,
                 algorithm,
                 params,
-                seed + u64::from(k),
+                seed.wrapping_add(u64::from(k)),
                 heuristic.as_ref(),
             );
             on_run();

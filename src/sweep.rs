@@ -216,10 +216,20 @@ impl FromStr for Shard {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || SweepError::Syntax(format!("`{s}` is not K/N with 1 ≤ K ≤ N"));
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count): (u32, u32) = (
-            k.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
+        let number = |t: &str| -> Result<u32, SweepError> {
+            let t = t.trim();
+            t.parse().map_err(|_| {
+                if !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit()) {
+                    SweepError::Syntax(format!(
+                        "`{s}`: {t} is above the largest shard count, {}",
+                        u32::MAX
+                    ))
+                } else {
+                    bad()
+                }
+            })
+        };
+        let (index, count) = (number(k)?, number(n)?);
         if index == 0 || index > count {
             return Err(bad());
         }
@@ -530,7 +540,7 @@ impl Prepared {
                             &self.worlds[p.world],
                             a,
                             &p.params,
-                            exp.seed + u64::from(run),
+                            exp.seed.wrapping_add(u64::from(run)),
                             h,
                             &exp.budget,
                         );
@@ -588,6 +598,7 @@ impl Prepared {
         }
         Ok(SweepResult {
             scenario: exp.scenario.name.clone(),
+            scenario_digest: Some(scenario_digest(&exp.scenario)),
             runs,
             seed: exp.seed,
             statistic: exp.statistic,
@@ -631,6 +642,11 @@ pub struct PointRecord {
 pub struct SweepResult {
     /// The scenario's name.
     pub scenario: String,
+    /// A digest of the whole scenario (its canonical TOML, FNV-1a 64, hex), so that
+    /// `merge` refuses shards of two scenarios that share a name. Absent in files
+    /// written before it existed (then only the name is compared).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenario_digest: Option<String>,
     /// Runs per point and algorithm.
     pub runs: u32,
     /// Seed of run 0.
@@ -702,13 +718,63 @@ impl SweepResult {
     }
 }
 
+/// The digest [`SweepResult::scenario_digest`] records: FNV-1a 64 of the scenario's
+/// canonical TOML, as 16 hex digits.
+pub fn scenario_digest(scenario: &Scenario) -> String {
+    let h = scenario
+        .to_toml_string()
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+    format!("{h:016x}")
+}
+
+/// What a result file must hold to be merged: what `iaca sweep` itself never writes
+/// otherwise (no runs, one or more than two keys, a value twice, more runs with a
+/// path than runs).
+fn check_part(name: &str, r: &SweepResult) -> Result<(), SweepError> {
+    let bad = |what: String| Err(SweepError::Merge(format!("{name}: {what}")));
+    if r.runs == 0 {
+        return bad("\"runs\" is 0; a sweep has at least 1 run per point".into());
+    }
+    if !(1..=2).contains(&r.vary.len()) {
+        return bad(format!(
+            "\"vary\" lists {} keys; a sweep varies one or two",
+            r.vary.len()
+        ));
+    }
+    for v in &r.vary {
+        for (i, x) in v.values.iter().enumerate() {
+            if v.values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
+                return bad(format!("the values of {} list {x} twice", v.key));
+            }
+        }
+    }
+    for p in &r.points {
+        for x in &p.results {
+            if x.found > r.runs {
+                return bad(format!(
+                    "the point {:?}: {} found a path in {} of {} runs",
+                    p.set, x.algorithm, x.found, r.runs
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Join shards (`name`, result) into one result in grid order, after checking that
-/// scenario, seed, runs, statistic, grid and algorithms agree; a point present twice
-/// is refused. `complete` is whether every point of the grid is present.
+/// each is a sweep's result, and that scenario (name and digest), seed, runs,
+/// statistic, grid and algorithms agree; a point present twice is refused.
+/// `complete` is whether every point of the grid is present.
 pub fn merge(parts: &[(String, SweepResult)]) -> Result<SweepResult, SweepError> {
     let Some((first_name, first)) = parts.first() else {
         return Err(SweepError::Merge("no results to merge".into()));
     };
+    for (name, r) in parts {
+        check_part(name, r)?;
+    }
     let algorithms = |r: &SweepResult| {
         r.points.first().map(|p| {
             p.results
@@ -727,6 +793,15 @@ pub fn merge(parts: &[(String, SweepResult)]) -> Result<SweepResult, SweepError>
         };
         if r.scenario != first.scenario {
             return Err(differ("scenario", &r.scenario, &first.scenario));
+        }
+        if let (Some(a), Some(b)) = (&r.scenario_digest, &first.scenario_digest)
+            && a != b
+        {
+            return Err(differ(
+                "scenario content (same name, another map, aircraft or colony)",
+                a,
+                b,
+            ));
         }
         if r.seed != first.seed {
             return Err(differ("seed", &r.seed, &first.seed));
@@ -789,6 +864,7 @@ pub fn merge(parts: &[(String, SweepResult)]) -> Result<SweepResult, SweepError>
     let points: Vec<PointRecord> = slots.into_iter().flatten().map(|(_, p)| p).collect();
     Ok(SweepResult {
         scenario: first.scenario.clone(),
+        scenario_digest: first.scenario_digest.clone(),
         runs: first.runs,
         seed: first.seed,
         statistic: first.statistic,

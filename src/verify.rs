@@ -11,6 +11,7 @@
 
 use std::fmt;
 
+use crate::params::fmt_short;
 use crate::plan::PlanRecord;
 use crate::scenario::Scenario;
 use crate::terrain::Terrain;
@@ -309,7 +310,9 @@ impl fmt::Display for Violation {
                 actual_km,
             } => write!(
                 f,
-                "{key} is stated as {stated_km} km, the path's is {actual_km} km"
+                "{key} is stated as {} km, but the path's length is {} km",
+                fmt_short(*stated_km),
+                fmt_short(*actual_km)
             ),
             Self::MovedWaypoint {
                 index,
@@ -319,11 +322,11 @@ impl fmt::Display for Violation {
             } => write!(
                 f,
                 "waypoint {index} ({}, {}) km is not at node {}, which lies at ({}, {}) km",
-                stated_km[0],
-                stated_km[1],
+                fmt_short(stated_km[0]),
+                fmt_short(stated_km[1]),
                 ij(*node),
-                actual_km[0],
-                actual_km[1]
+                fmt_short(actual_km[0]),
+                fmt_short(actual_km[1])
             ),
             Self::WrongAltitude {
                 index,
@@ -332,9 +335,11 @@ impl fmt::Display for Violation {
                 actual_km,
             } => write!(
                 f,
-                "waypoint {index} at node {} states altitude {stated_km} km, the flight altitude \
-                 (terrain + clearance) is {actual_km} km",
-                ij(*node)
+                "waypoint {index} at node {} states altitude {} km, the flight altitude \
+                 (terrain + clearance) is {} km",
+                ij(*node),
+                fmt_short(*stated_km),
+                fmt_short(*actual_km)
             ),
             Self::WaypointCount { waypoints, nodes } => {
                 write!(f, "{waypoints} waypoints listed for {nodes} nodes")

@@ -171,7 +171,7 @@ fn nan_and_infinity_blame_the_key_that_holds_them() {
     assert_has(
         &check_fails(&text),
         &[&format!(
-            "bad.toml:{}: `space.ceiling_km` = NaN: must be in (0.0, ∞) (above base_altitude_km)",
+            "bad.toml:{}: `space.ceiling_km` = NaN: must be in (0.0, 2000.0] (above base_altitude_km)",
             at(&text, "ceiling_km = nan")
         )],
     );

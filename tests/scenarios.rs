@@ -166,7 +166,10 @@ fn negative_extent() {
     check(
         "extent_km = [100.0, 100.0]",
         "extent_km = [-100.0, 100.0]",
-        &["`space.extent_km[0]` = -100.0", "must be in (0.0, ∞)"],
+        &[
+            "`space.extent_km[0]` = -100.0",
+            "must be in [0.001, 20000.0]",
+        ],
     );
 }
 

@@ -239,6 +239,40 @@ fn merge_refuses_results_that_do_not_agree() {
         let err = fails(&["merge", &pa, &pb, "--json", "-"]);
         assert!(err.contains(&format!("differ in {what}")), "{err}");
     }
+    // Same name, another scenario: the digest of the whole scenario differs.
+    let mut b = other.clone();
+    b["scenario_digest"] = serde_json::json!("0000000000000000");
+    let pb = write_json(dir.path(), "b.json", &b);
+    let err = fails(&["merge", &pa, &pb, "--json", "-"]);
+    assert!(err.contains("differ in scenario content"), "{err}");
+    // What no sweep writes: no runs, more paths than runs, a value twice, three keys.
+    for (edit, says) in [
+        (
+            Box::new(|v: &mut Value| v["runs"] = serde_json::json!(0)) as Box<dyn Fn(&mut Value)>,
+            "\"runs\" is 0",
+        ),
+        (
+            Box::new(|v: &mut Value| v["points"][0]["results"][0]["found"] = serde_json::json!(99)),
+            "found a path in 99 of 3 runs",
+        ),
+        (
+            Box::new(|v: &mut Value| v["vary"][0]["values"] = serde_json::json!([1.0, 1.0])),
+            "list 1 twice",
+        ),
+        (
+            Box::new(|v: &mut Value| {
+                let extra = v["vary"][0].clone();
+                v["vary"].as_array_mut().expect("vary").push(extra);
+            }),
+            "\"vary\" lists 3 keys",
+        ),
+    ] {
+        let mut b = other.clone();
+        edit(&mut b);
+        let pb = write_json(dir.path(), "b.json", &b);
+        let err = fails(&["merge", &pa, &pb, "--json", "-"]);
+        assert!(err.contains(says), "{says}: {err}");
+    }
     // A different grid, really run.
     let paper = scenario("paper");
     let g = json_of(&[

@@ -654,7 +654,7 @@ fn start_table(
                             &world,
                             algs[alg],
                             &params,
-                            seed + u64::from(run),
+                            seed.wrapping_add(u64::from(run)),
                             heuristics[alg].as_ref(),
                         )
                         .map(|o| RunResult::of(&o))
@@ -922,6 +922,7 @@ pub fn export_text(ex: &Experiments, what: What, format: Format) -> Result<Strin
                 .map_err(|e| e.to_string())?,
                 Format::Csv => sweep_text(&SweepResult {
                     scenario: t.scenario.name.clone(),
+                    scenario_digest: None,
                     runs: t.setup.runs,
                     seed: t.setup.seed,
                     statistic: t.setup.statistic,

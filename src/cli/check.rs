@@ -7,6 +7,7 @@ use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use clap::Args;
+use iaca::params::fmt_short as f;
 use iaca::plan::PlanRecord;
 use iaca::{BlockReason, World, optimal, verify};
 
@@ -39,73 +40,94 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             None => {}
         }
     }
-    println!("{}: valid scenario \"{}\"", args.scenario.display(), s.name);
-    println!(
+    outln!("{}: valid scenario \"{}\"", args.scenario.display(), s.name);
+    outln!(
         "space      {} × {} km, ceiling {} km, base altitude {} km",
-        s.space.extent_km[0], s.space.extent_km[1], s.space.ceiling_km, s.space.base_altitude_km
+        f(s.space.extent_km[0]),
+        f(s.space.extent_km[1]),
+        f(s.space.ceiling_km),
+        f(s.space.base_altitude_km)
     );
     let [px, py] = world.pitch_km();
-    println!(
-        "grid       {} × {} nodes, pitch {px} × {py} km",
+    outln!(
+        "grid       {} × {} nodes, pitch {} × {} km",
         world.nx(),
-        world.ny()
+        world.ny(),
+        f(px),
+        f(py)
     );
     for (what, node, p) in [
         ("start", world.start(), s.mission.start_km),
         ("goal", world.goal(), s.mission.goal_km),
     ] {
         let (i, j) = world.node_ij(node);
-        println!(
+        outln!(
             "{what:<10} ({}, {}) km → node ({i}, {j}), terrain {:.3} km, flight altitude {:.3} km",
-            p[0],
-            p[1],
+            f(p[0]),
+            f(p[1]),
             world.terrain_km(node),
             world.altitude_km(node)
         );
+        let at = world.node_pos_km(node);
+        let pitch = world.pitch_km();
+        if (0..2).any(|a| (p[a] - at[a]).abs() > 0.5 * pitch[a] + iaca::tolerance::LENGTH_TOL_KM) {
+            // Nodes sit at i·extent/n: a point past the last node snaps back to it.
+            outln!(
+                "note       the {what} ({}, {}) km is {:.3} km from its node, at ({}, {}) km \
+                 (nodes sit at i × pitch, the last one a pitch short of the far edge)",
+                f(p[0]),
+                f(p[1]),
+                (p[0] - at[0]).hypot(p[1] - at[1]),
+                f(at[0]),
+                f(at[1])
+            );
+        }
     }
-    println!(
+    outln!(
         "aircraft   clearance {} km, turn ≤ {}°, climb ≤ {}°, dive ≤ {}°, range ≤ {} km",
-        s.aircraft.clearance_km,
-        s.aircraft.max_turn_deg,
-        s.aircraft.max_climb_deg,
-        s.aircraft.max_dive_deg,
-        s.aircraft.max_range_km
+        f(s.aircraft.clearance_km),
+        f(s.aircraft.max_turn_deg),
+        f(s.aircraft.max_climb_deg),
+        f(s.aircraft.max_dive_deg),
+        f(s.aircraft.max_range_km)
     );
-    println!(
+    outln!(
         "threats    {} peaks, {} wind-shear areas",
         s.peaks.len(),
         s.wind_shears.len()
     );
     match s.geo {
-        Some(g) => println!(
+        Some(g) => outln!(
             "geo        x = 0, y = 0 at {}°, {}° (WGS84), z = 0 at {} m above mean sea level",
-            g.origin_lat_deg, g.origin_lon_deg, g.origin_amsl_m
+            f(g.origin_lat_deg),
+            f(g.origin_lon_deg),
+            f(g.origin_amsl_m)
         ),
-        None => println!("geo        none (path exports need a [geo] section or --origin)"),
+        None => outln!("geo        none (path exports need a [geo] section or --origin)"),
     }
-    println!(
+    outln!(
         "blocked    {} of {} nodes ({ceiling} above the ceiling, {shear} in wind shear)",
         ceiling + shear,
         world.node_count()
     );
     let c = &s.colony;
-    println!(
+    outln!(
         "colony     {} iterations × {} ants, α {} β {} ρ {} ξ {} q0 {} Q {} w {} τ [{}, {}] τ0 {} τ_goal {}",
         c.iterations,
         c.ants,
-        c.alpha,
-        c.beta,
-        c.rho,
-        c.xi,
-        c.q0,
-        c.q,
-        c.w,
-        c.tau_min,
-        c.tau_max,
-        c.tau0,
-        c.tau_goal
+        f(c.alpha),
+        f(c.beta),
+        f(c.rho),
+        f(c.xi),
+        f(c.q0),
+        f(c.q),
+        f(c.w),
+        f(c.tau_min),
+        f(c.tau_max),
+        f(c.tau0),
+        f(c.tau_goal)
     );
-    println!(
+    outln!(
         "optimum    {}",
         optimal::shortest_path_with(&world, &args.budget.budget())
     );
@@ -146,18 +168,18 @@ fn check_plan(
     if violations.is_empty() {
         match (plan.nodes.is_empty(), answer.length_km()) {
             (true, _) => {
-                println!("{name}: valid: states no path, and the exact search says: {answer}")
+                outln!("{name}: valid: states no path, and the exact search says: {answer}")
             }
             (false, Some(o)) => {
                 let l = verify_length_km(world, &plan);
-                println!(
+                outln!(
                     "{name}: valid plan on {}: {} nodes, {l:.2} km ({:+.2} % vs the optimum {o:.2} km)",
                     scenario.display(),
                     plan.nodes.len(),
                     iaca::stats::percent_longer(l, o)
                 );
             }
-            (false, None) => println!(
+            (false, None) => outln!(
                 "{name}: valid plan on {}: {} nodes, {:.2} km",
                 scenario.display(),
                 plan.nodes.len(),
@@ -166,13 +188,13 @@ fn check_plan(
         }
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "{name}: invalid plan on {}: {} violation(s)",
         scenario.display(),
         violations.len()
     );
     for v in &violations {
-        println!("  {v}");
+        outln!("  {v}");
     }
     Ok(ExitCode::FAILURE)
 }

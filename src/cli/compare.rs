@@ -64,6 +64,10 @@ struct CompareJson<'a> {
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
+    super::check_seeds(args.seed, u64::from(args.runs))?;
+    if let Some(json) = &args.json {
+        super::check_distinct_outputs(&[("the scenario", &args.scenario)], &[("--json", json)])?;
+    }
     let mut scenario = load_scenario(&args.scenario)?;
     apply_set(&mut scenario, &args.set)?;
     let params = args.params.apply(&scenario.colony)?;
@@ -128,7 +132,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             }
         };
     let threads = pool.current_num_threads();
-    print!(
+    out!(
         "{}",
         format_table(
             &scenario.name,
@@ -141,7 +145,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         )
     );
     if optimum_unknown {
-        println!(
+        outln!(
             "optimum    unknown: the exact search's budget ran out before it proved an answer, \
              so the gap column is blank"
         );
@@ -169,7 +173,8 @@ fn format_table(
         "Table 1 on \"{name}\": {} runs per algorithm, seeds {}..={}, {} iterations × {} ants{}",
         args.runs,
         args.seed,
-        args.seed + u64::from(args.runs) - 1,
+        args.seed
+            .saturating_add(u64::from(args.runs).saturating_sub(1)),
         params.iterations,
         params.ants,
         if args.statistic == Statistic::Last {

@@ -1,5 +1,22 @@
 //! Command-line front end (clap + anyhow): argument definitions and dispatch.
 
+/// `println!` that hands back the write's error instead of panicking: standard output
+/// may be a closed pipe (`iaca check … | head -1`) or a full disk. `main` exits
+/// quietly on a closed pipe and reports any other error.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+/// `print!`, as [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
 mod check;
 mod compare;
 mod merge;
@@ -149,7 +166,9 @@ impl ParamOverrides {
         for &(key, v) in &self.0 {
             key.set_colony(&mut p, v).map_err(|e| flag_error(&e))?;
         }
-        p.validate().map_err(|e| flag_error(&e.0))?;
+        // A rule between two keys blames the one given on the command line.
+        p.validate_blaming(&|k| self.0.iter().any(|&(set, _)| set == k))
+            .map_err(|e| flag_error(&e.0))?;
         Ok(p)
     }
 }
@@ -157,15 +176,78 @@ impl ParamOverrides {
 /// Apply `--set KEY=VALUE` settings to `scenario` (each checked against its key's
 /// range; the whole scenario is validated when its world is built).
 pub fn apply_set(scenario: &mut Scenario, settings: &[String]) -> Result<()> {
+    let mut set = Vec::new();
     for s in settings {
         let (key, v) = iaca::sweep::parse_set(s).with_context(|| format!("--set {s}"))?;
         key.set(scenario, v).with_context(|| format!("--set {s}"))?;
+        set.push(key);
     }
     if !settings.is_empty() {
         scenario
             .colony
-            .validate()
+            .validate_blaming(&|k| set.contains(&k))
             .map_err(|e| anyhow::anyhow!("{} (after --set)", e.0))?;
+    }
+    Ok(())
+}
+
+/// Refuse two outputs of one command that name the same file (or both standard
+/// output, `-`), or an output that names an input: one would silently overwrite the
+/// other, their texts would run together, or the scenario would be lost. Each entry
+/// pairs a flag (or "the scenario") with its path.
+pub fn check_distinct_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
+    // A path as it will be written: `-`, or its folder resolved plus its name.
+    let key = |p: &Path| -> std::path::PathBuf {
+        if p.as_os_str() == "-" {
+            return p.to_path_buf();
+        }
+        std::fs::canonicalize(p).unwrap_or_else(|_| {
+            let dir = match p.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => Path::new("."),
+            };
+            let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+            p.file_name().map_or_else(|| dir.clone(), |f| dir.join(f))
+        })
+    };
+    let shown = |p: &Path| {
+        if p.as_os_str() == "-" {
+            "standard output (-)".to_string()
+        } else {
+            p.display().to_string()
+        }
+    };
+    for (i, (flag, out)) in outputs.iter().enumerate() {
+        for (other, input) in inputs {
+            if key(out) == key(input) {
+                bail!(
+                    "{flag} {} is {other}: it would be overwritten",
+                    out.display()
+                );
+            }
+        }
+        for (earlier, prev) in &outputs[..i] {
+            if key(out) == key(prev) {
+                bail!(
+                    "{earlier} and {flag} both write {}: give each output its own file",
+                    shown(out)
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuse `--seed` and `--runs` (or `--count`) whose seeds `seed, seed + 1, …` would
+/// run past the largest seed instead of wrapping round to 0.
+pub fn check_seeds(seed: u64, runs: u64) -> Result<()> {
+    if runs > 0 && seed.checked_add(runs - 1).is_none() {
+        bail!(
+            "--seed {seed}: with {runs} runs the seeds would run past {} (the largest); \
+             use a seed of at most {}",
+            u64::MAX,
+            u64::MAX - (runs - 1)
+        );
     }
     Ok(())
 }

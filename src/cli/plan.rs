@@ -44,6 +44,13 @@ pub struct PlanArgs {
 }
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
+    let outputs: Vec<(&str, &std::path::Path)> = args
+        .json
+        .iter()
+        .map(|p| ("--json", p.as_path()))
+        .chain(args.export.iter().map(|p| ("--export", p.as_path())))
+        .collect();
+    super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
     let origin = match &args.origin {
@@ -92,7 +99,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
 
     let (si, sj) = world.node_ij(world.start());
     let (gi, gj) = world.node_ij(world.goal());
-    println!(
+    outln!(
         "scenario   {} ({}), {}×{} grid, {} of {} nodes blocked, start node ({si}, {sj}), goal node ({gi}, {gj})",
         scenario.name,
         args.scenario.display(),
@@ -102,12 +109,15 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         world.node_count()
     );
     match args.algorithm {
-        Algorithm::Optimal => println!(
+        Algorithm::Optimal => outln!(
             "algorithm  optimal (exact: A* over node × heading, refined until the path is simple)"
         ),
-        Algorithm::Colony(_) => println!(
+        Algorithm::Colony(_) => outln!(
             "algorithm  {}, seed {}, {} iterations × {} ants",
-            args.algorithm, args.seed, params.iterations, params.ants
+            args.algorithm,
+            args.seed,
+            params.iterations,
+            params.ants
         ),
     }
     match (out.length_km, out.length_3d_km) {
@@ -120,29 +130,29 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             let at = found_at
                 .map(|i| format!(", best found in iteration {i}"))
                 .unwrap_or_default();
-            println!(
+            outln!(
                 "path       {l:.2} km horizontal, {l3:.2} km 3D, {} nodes{at}",
                 out.nodes.len()
             );
             if args.algorithm != Algorithm::Optimal {
                 match optimal::shortest_path_with(&world, &budget) {
-                    optimal::Answer::Found(opt) => println!(
+                    optimal::Answer::Found(opt) => outln!(
                         "optimum    {:.2} km (this path is {:+.2} % longer)",
                         opt.length_km,
                         iaca::stats::percent_longer(l, opt.length_km)
                     ),
-                    other => println!("optimum    {other}"),
+                    other => outln!("optimum    {other}"),
                 }
             }
         }
-        _ if out.optimum_unknown => println!(
+        _ if out.optimum_unknown => outln!(
             "path       optimum unknown: the exact search's budget ran out before it proved an answer"
         ),
-        _ => println!("path       none found"),
+        _ => outln!("path       none found"),
     }
-    println!("time       {:.3} ms", out.elapsed_s * 1e3);
+    outln!("time       {:.3} ms", out.elapsed_s * 1e3);
     for e in exported {
-        println!("exported   {e}");
+        outln!("exported   {e}");
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -117,7 +117,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         .map(|p| render::gif::GifWriter::create(p, args.size.0, args.frame_ms))
         .transpose()?;
     let (device, queue, info) = render::headless_device().map_err(anyhow::Error::msg)?;
-    println!("adapter    {} ({:?})", info.name, info.backend);
+    outln!("adapter    {} ({:?})", info.name, info.backend);
     if let (Some(gif), Some(path)) = (gif.as_mut(), args.gif.as_deref()) {
         let total = u64::from(args.iterations) + 1;
         let bar = ProgressBar::new(total).with_style(
@@ -140,7 +140,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         })
         .with_context(|| format!("writing {}", path.display()))?;
         bar.finish_and_clear();
-        println!(
+        outln!(
             "wrote      {} ({} frames of {}×{} px, {} ms each, in {:.1} s)",
             path.display(),
             gif.frames(),
@@ -185,7 +185,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     let opt = optimum
         .as_ref()
         .map_or_else(String::new, |o| format!(", optimum {:.2} km", o.length_km));
-    println!(
+    outln!(
         "wrote      {} ({}×{} px; {}, {} seed {}, {} iterations, {best}{opt})",
         out.display(),
         args.size.0[0],

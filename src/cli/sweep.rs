@@ -70,6 +70,12 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 }
 
 pub fn run(args: &SweepArgs) -> Result<ExitCode> {
+    super::check_seeds(args.seed, u64::from(args.runs))?;
+    let outputs: Vec<(&str, &std::path::Path)> = [("--json", &args.json), ("--csv", &args.csv)]
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect();
+    super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
     if args.vary.len() > 2 {
         bail!(
@@ -140,8 +146,8 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         to_stdout |= path.as_os_str() == "-";
     }
     if !to_stdout {
-        print!("{}", format_table(&result));
-        println!(
+        out!("{}", format_table(&result));
+        outln!(
             "wall time {wall_s:.3} s on {} thread(s){}",
             pool.current_num_threads(),
             if result.complete {
@@ -171,7 +177,7 @@ fn format_table(r: &SweepResult) -> String {
         r.scenario,
         r.runs,
         r.seed,
-        r.seed + u64::from(r.runs) - 1,
+        r.seed.saturating_add(u64::from(r.runs).saturating_sub(1)),
         r.statistic
     );
     for v in &r.vary {

@@ -219,7 +219,9 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             t.scenario.name,
             t.setup.runs,
             t.setup.seed,
-            t.setup.seed + u64::from(t.setup.runs) - 1,
+            t.setup
+                .seed
+                .saturating_add(u64::from(t.setup.runs).saturating_sub(1)),
             p.iterations,
             p.ants,
             if t.setup.statistic == Statistic::Last {

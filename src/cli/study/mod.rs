@@ -83,7 +83,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode> {
             };
             let written = report::render(&a.data, &a.out, &base, &opts)?;
             for p in written {
-                println!("wrote {}", p.display());
+                outln!("wrote {}", p.display());
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -92,10 +92,11 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode> {
 
 fn layouts(a: &LayoutsArgs) -> Result<ExitCode> {
     use iaca::study::layouts::{random_layout, to_file_text};
+    crate::cli::check_seeds(a.seed, a.count)?;
     let base = load_scenario(&a.base)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     for k in 0..a.count {
-        let seed = a.seed + k;
+        let seed = a.seed.wrapping_add(k);
         let Some((s, draws)) = random_layout(&base, seed) else {
             bail!(
                 "seed {seed}: no acceptable layout in {} draws",
@@ -105,7 +106,7 @@ fn layouts(a: &LayoutsArgs) -> Result<ExitCode> {
         let path = a.out.join(format!("{}.toml", s.name));
         std::fs::write(&path, to_file_text(&s, seed, draws))
             .with_context(|| format!("writing {}", path.display()))?;
-        println!("wrote {} (draw {draws})", path.display());
+        outln!("wrote {} (draw {draws})", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -327,7 +327,7 @@ fn intro(md: &mut String, data: &StudyData, base: &Scenario, opts: &Options) {
             "\nTable 1 uses {} runs per algorithm and point (seeds {}..={}).",
             f.runs,
             f.seed,
-            f.seed + u64::from(f.runs) - 1
+            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
         );
     }
     if let Some(s) = opts.sweep_seconds {
@@ -382,7 +382,7 @@ fn table1_section(
             "**Statistic `{stat}`** ({} runs per algorithm and turn limit, seeds {}..={}):\n",
             f.runs,
             f.seed,
-            f.seed + u64::from(f.runs) - 1
+            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
         );
         let _ = writeln!(
             md,
@@ -947,7 +947,9 @@ fn sensitivity_section(
             param_name(&key),
             first.runs,
             first.seed,
-            first.seed + u64::from(first.runs) - 1
+            first
+                .seed
+                .saturating_add(u64::from(first.runs).saturating_sub(1))
         );
         let _ = write!(md, "| {} |", param_name(&key));
         for &t in turns {
@@ -1134,7 +1136,7 @@ fn layouts_section(
             ", {} runs per algorithm and point (seeds {}..={})",
             f.runs,
             f.seed,
-            f.seed + u64::from(f.runs) - 1
+            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
         ))
     );
     let _ = write!(md, "| layout |");
