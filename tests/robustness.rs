@@ -301,3 +301,33 @@ fn a_point_far_from_its_node_gets_a_note() {
         .expect("run");
     assert!(!String::from_utf8_lossy(&paper.stdout).contains("note"));
 }
+
+/// A negative number for an option that takes none fails with that option's own
+/// message, not with clap's "unexpected argument".
+#[test]
+fn negative_values_name_their_option() {
+    for (args, says) in [
+        (
+            vec!["compare", "--seed", "-1"],
+            "invalid value '-1' for '--seed <SEED>'",
+        ),
+        (
+            vec!["check", "--exact-max-states", "-5"],
+            "invalid value '-5' for '--exact-max-states",
+        ),
+        (
+            vec!["sweep", "--vary", "colony.alpha=1,2", "--shard", "-1/2"],
+            "`-1/2` is not K/N",
+        ),
+    ] {
+        let paper = scenario("paper");
+        let mut full = vec![args[0], paper.as_str()];
+        full.extend(&args[1..]);
+        iaca()
+            .args(&full)
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(says))
+            .stderr(predicate::str::contains("unexpected argument").not());
+    }
+}

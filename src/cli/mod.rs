@@ -252,12 +252,34 @@ pub fn check_seeds(seed: u64, runs: u64) -> Result<()> {
     Ok(())
 }
 
+/// The command line's definition: [`Cli`]'s, where every option that takes a value
+/// accepts one that looks like a negative number (`--seed -1`), so that it fails
+/// with the option's own message, not clap's "unexpected argument '-1'".
+fn command() -> clap::Command {
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            let takes = matches!(
+                a.get_action(),
+                clap::ArgAction::Set | clap::ArgAction::Append
+            );
+            a.allow_negative_numbers(takes)
+        })
+        .mut_subcommands(negatives)
+    }
+    use clap::CommandFactory as _;
+    negatives(Cli::command())
+}
+
 /// Parse the command line and run it.
 ///
 /// A bad command line exits with status 1 like every other bad input (clap's own
 /// default is 2); `--help` and `--version` exit with 0.
 pub fn run() -> Result<ExitCode> {
-    let cli = match Cli::try_parse() {
+    use clap::FromArgMatches as _;
+    let parsed = command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => e.exit(),
         Err(e) => {
@@ -346,5 +368,15 @@ pub fn write_output(path: &std::path::Path, text: &str) -> Result<()> {
         // Atomically: a sweep stopped by Ctrl+C, or a full disk, never leaves half a file.
         iaca::scenario::write_output_atomically(path, &format!("{text}\n"))
             .with_context(|| format!("writing {}", path.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// clap's own consistency checks over every subcommand (they run only in debug
+    /// builds, when a command is parsed).
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        super::command().debug_assert();
     }
 }

@@ -58,7 +58,7 @@ pub struct SweepArgs {
     #[arg(long)]
     csv: Option<PathBuf>,
     /// Run only the points p with p mod N = K − 1 (join the shards with `iaca merge`).
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, allow_hyphen_values = true)]
     shard: Option<Shard>,
     #[command(flatten)]
     budget: ExactBudget,
