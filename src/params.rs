@@ -281,27 +281,19 @@ impl ColonyParams {
             if !bad {
                 return Ok(());
             }
-            let (lk, hk) = (low.0.name(), high.0.name());
-            Err(if set_by_user(high.0) && !set_by_user(low.0) {
-                Invalid {
-                    key: high.0.key_path(),
-                    value: fmt_num(high.1),
-                    reason: format!(
-                        "must be {} {lk} = {}",
-                        if strict { "above" } else { "at least" },
-                        fmt_num(low.1)
-                    ),
-                }
-            } else {
-                Invalid {
-                    key: low.0.key_path(),
-                    value: fmt_num(low.1),
-                    reason: format!(
-                        "must be {} {hk} = {}",
-                        if strict { "below" } else { "at most" },
-                        fmt_num(high.1)
-                    ),
-                }
+            // Blame `high` when only it was given, else `low`.
+            let blame_high = set_by_user(high.0) && !set_by_user(low.0);
+            let ((key, v), (other, w)) = if blame_high { (high, low) } else { (low, high) };
+            let relation = match (blame_high, strict) {
+                (true, true) => "above",
+                (true, false) => "at least",
+                (false, true) => "below",
+                (false, false) => "at most",
+            };
+            Err(Invalid {
+                key: key.key_path(),
+                value: fmt_num(v),
+                reason: format!("must be {relation} {} = {}", other.name(), fmt_num(w)),
             })
         };
         let (min, max) = ((Key::TauMin, self.tau_min), (Key::TauMax, self.tau_max));
