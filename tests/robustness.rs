@@ -331,3 +331,34 @@ fn negative_values_name_their_option() {
             .stderr(predicate::str::contains("unexpected argument").not());
     }
 }
+
+/// `--plus-*` flags without iaca-plus among the algorithms get a note, not silence.
+#[test]
+fn plus_flags_without_iaca_plus_get_a_note() {
+    iaca()
+        .args([
+            "plan",
+            &scenario("paper"),
+            "-a",
+            "iaca",
+            "--plus-backtrack",
+            "5",
+        ])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "note: --plus-backtrack only affects iaca-plus, which this command does not run",
+        ));
+    iaca()
+        .args([
+            "plan",
+            &scenario("paper"),
+            "-a",
+            "iaca-plus",
+            "--plus-backtrack",
+            "5",
+        ])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("note:").not());
+}

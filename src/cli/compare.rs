@@ -71,6 +71,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     let mut scenario = load_scenario(&args.scenario)?;
     apply_set(&mut scenario, &args.set)?;
     let params = args.params.apply(&scenario.colony)?;
+    args.params.note_unused_plus(&args.algorithms);
     scenario.colony = params.clone();
     let world = Arc::new(
         scenario

@@ -151,6 +151,28 @@ impl Args for ParamOverrides {
 }
 
 impl ParamOverrides {
+    /// A note on stderr when a `--plus-*` flag is given but no algorithm run is
+    /// `iaca-plus`, the only one that reads those keys.
+    fn note_unused_plus(&self, algorithms: &[iaca::Algorithm]) {
+        let plus = iaca::Algorithm::Colony(iaca::Variant::IacaPlus);
+        if algorithms.contains(&plus) {
+            return;
+        }
+        let unused: Vec<String> = self
+            .0
+            .iter()
+            .filter(|(k, _)| k.name().starts_with("plus_"))
+            .map(|(k, _)| format!("--{}", k.flag()))
+            .collect();
+        if !unused.is_empty() {
+            eprintln!(
+                "note: {} only affect{} iaca-plus, which this command does not run",
+                unused.join(", "),
+                if unused.len() == 1 { "s" } else { "" }
+            );
+        }
+    }
+
     /// The scenario's parameters with these overrides applied and validated.
     fn apply(&self, base: &ColonyParams) -> Result<ColonyParams> {
         let flag_error = |e: &iaca::Invalid| {

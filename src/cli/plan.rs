@@ -53,6 +53,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
+    args.params.note_unused_plus(&[args.algorithm]);
     let origin = match &args.origin {
         Some(s) => Some(GeoRef::parse_origin(
             s,
