@@ -864,7 +864,12 @@ pub fn merge(parts: &[(String, SweepResult)]) -> Result<SweepResult, SweepError>
     let points: Vec<PointRecord> = slots.into_iter().flatten().map(|(_, p)| p).collect();
     Ok(SweepResult {
         scenario: first.scenario.clone(),
-        scenario_digest: first.scenario_digest.clone(),
+        // Vouched for only when every part carries it (they then all agree).
+        scenario_digest: parts
+            .iter()
+            .all(|(_, r)| r.scenario_digest.is_some())
+            .then(|| first.scenario_digest.clone())
+            .flatten(),
         runs: first.runs,
         seed: first.seed,
         statistic: first.statistic,

@@ -477,7 +477,12 @@ pub fn violations(world: &World, nodes: &[[i64; 2]]) -> Vec<Violation> {
             continue;
         }
         let prev = nodes[k - 1];
-        let (di, dj) = (n[0] - prev[0], n[1] - prev[1]);
+        // In i128: a plan's nodes are any i64 (another tool's file), and their
+        // difference must not wrap round into a neighbour.
+        let (di, dj) = (
+            i128::from(n[0]) - i128::from(prev[0]),
+            i128::from(n[1]) - i128::from(prev[1]),
+        );
         if di.abs() > 1 || dj.abs() > 1 || (di == 0 && dj == 0) {
             out.push(Violation::NotNeighbour {
                 leg: k,

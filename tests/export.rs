@@ -1056,3 +1056,47 @@ fn check_shows_the_geo_reference() {
         "{stdout}"
     );
 }
+
+/// Within 1000 km of the origin the conversion agrees with the independent one to
+/// 1e-9°; farther out the tangent plane's points rise above the ellipsoid and
+/// `map_3d`'s one-step geodetic inversion drifts (the README gives the measured
+/// drift; `-- --ignored --nocapture` prints it).
+#[test]
+fn conversion_is_exact_within_1000_km() {
+    for (d, tol) in [(250.0, 1e-12), (1000.0, 1e-9)] {
+        let worst = worst_latitude_error_deg(d);
+        assert!(worst < tol, "{d} km: {worst:e}°");
+    }
+}
+
+#[test]
+#[ignore = "a measurement for the README"]
+fn conversion_drift_far_from_the_origin() {
+    for d in [250.0, 1000.0, 2000.0, 5000.0, 10000.0, 20000.0] {
+        println!(
+            "{d} km: worst latitude difference {:e}°",
+            worst_latitude_error_deg(d)
+        );
+    }
+}
+
+/// The largest latitude difference from the independent conversion over a few
+/// origins and points `d` km away.
+fn worst_latitude_error_deg(d: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (lat0, lon0) in [
+        (46.55, 7.98),
+        (0.0, 0.0),
+        (-45.0, -120.0),
+        (60.0, 179.99),
+        (89.99, 0.0),
+    ] {
+        let g = geo(lat0, lon0, 0.0);
+        for (x, y) in [(d, 0.0), (0.0, d), (-d, d), (d * 0.7, -d * 0.7)] {
+            let got = g.to_geo([x, y, 0.0]);
+            let want = expected(&g, [x, y, 0.0]);
+            worst = worst.max((got.lat_deg - want.0).abs());
+        }
+    }
+    worst
+}

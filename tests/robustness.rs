@@ -362,3 +362,106 @@ fn plus_flags_without_iaca_plus_get_a_note() {
         .success()
         .stderr(predicate::str::contains("note:").not());
 }
+
+/// Another tool's plan with nodes at the ends of i64 is not taken for a leg between
+/// neighbours (the difference wraps round in i64); a plan with a byte-order mark
+/// reads; a plan of very many bad nodes prints a bounded report.
+#[test]
+fn hostile_plans_are_judged_right() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plan = dir.path().join("p.json");
+    std::fs::write(
+        &plan,
+        r#"{"nodes": [[9223372036854775807, 0], [-9223372036854775808, 0]]}"#,
+    )
+    .expect("write");
+    iaca()
+        .args(["check", &scenario("easy"), "--plan"])
+        .arg(&plan)
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains(
+            "joins nodes that are not grid neighbours",
+        ))
+        .stdout(predicate::str::contains("range:").not());
+    // A byte-order mark before the JSON.
+    let paper = scenario("paper");
+    let out = iaca()
+        .args(["plan", &paper, "--json", "-"])
+        .output()
+        .expect("plan");
+    let mut bom = "\u{feff}".as_bytes().to_vec();
+    bom.extend(&out.stdout);
+    std::fs::write(&plan, bom).expect("write");
+    iaca()
+        .args(["check", &paper, "--plan"])
+        .arg(&plan)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("valid plan"));
+    // 5 000 nodes off the grid: 200 lines shown, the rest counted.
+    let nodes: Vec<String> = (0..5000).map(|k| format!("[{}, -7]", 100 + k)).collect();
+    std::fs::write(&plan, format!("{{\"nodes\": [{}]}}", nodes.join(","))).expect("write");
+    let out = iaca()
+        .args(["check", &paper, "--plan"])
+        .arg(&plan)
+        .output()
+        .expect("check");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stdout.lines().count() <= 202,
+        "{} lines",
+        stdout.lines().count()
+    );
+    assert!(
+        stdout.contains("more (the first 200 are shown)"),
+        "{stdout}"
+    );
+}
+
+/// `study report` refuses data no sweep writes, and a `--sweep-seconds` that is no
+/// duration, before writing anything.
+#[test]
+fn study_report_refuses_impossible_input() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/data");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let copy = dir.path().join("data");
+    // docs/data copied (its files, and its layouts folder as a whole), with one
+    // sweep file's runs set to 0.
+    let copied = std::process::Command::new("cp")
+        .arg("-r")
+        .arg(&data)
+        .arg(dir.path())
+        .status()
+        .expect("cp");
+    assert!(copied.success());
+    let edited = "table1-best.json";
+    let file = copy.join(edited);
+    let text = std::fs::read_to_string(&file).expect("read");
+    assert!(text.contains("\"runs\": 1000"), "{edited} has 1000 runs");
+    std::fs::write(&file, text.replacen("\"runs\": 1000", "\"runs\": 0", 1)).expect("write");
+    let out = dir.path().join("out");
+    iaca()
+        .args(["study", "report"])
+        .arg(&copy)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(format!("{edited}: \"runs\" is 0")));
+    assert!(
+        !out.join("reproduction.md").exists(),
+        "written despite the error"
+    );
+    iaca()
+        .args(["study", "report"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .args(["--sweep-seconds", "NaN"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("must be in [0, 10000000] s"));
+    assert!(!out.join("reproduction.md").exists());
+}

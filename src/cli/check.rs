@@ -193,11 +193,21 @@ fn check_plan(
         scenario.display(),
         violations.len()
     );
-    for v in &violations {
+    for v in violations.iter().take(MAX_VIOLATIONS_SHOWN) {
         outln!("  {v}");
+    }
+    if violations.len() > MAX_VIOLATIONS_SHOWN {
+        outln!(
+            "  … and {} more (the first {MAX_VIOLATIONS_SHOWN} are shown)",
+            violations.len() - MAX_VIOLATIONS_SHOWN
+        );
     }
     Ok(ExitCode::FAILURE)
 }
+
+/// Violations printed one per line; the rest are counted (a plan of a million bad
+/// nodes would otherwise print millions of lines).
+const MAX_VIOLATIONS_SHOWN: usize = 200;
 
 /// The plan's horizontal length from its nodes.
 fn verify_length_km(world: &World, plan: &PlanRecord) -> f64 {

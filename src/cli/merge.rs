@@ -35,6 +35,19 @@ pub fn run(args: &MergeArgs) -> Result<ExitCode> {
         parts.push((path.display().to_string(), r));
     }
     let merged = merge(&parts)?;
+    let undigested: Vec<&str> = parts
+        .iter()
+        .filter(|(_, r)| r.scenario_digest.is_none())
+        .map(|(name, _)| name.as_str())
+        .collect();
+    if !undigested.is_empty() {
+        eprintln!(
+            "note: {} carr{} no scenario_digest (written by an older iaca): only the scenario \
+             names were compared, and the merged file carries no digest",
+            undigested.join(", "),
+            if undigested.len() == 1 { "ies" } else { "y" }
+        );
+    }
     write_output(&args.json, &serde_json::to_string_pretty(&merged)?)?;
     if let Some(path) = &args.csv {
         write_output(path, merged.to_csv().trim_end())?;

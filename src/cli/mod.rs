@@ -375,7 +375,13 @@ pub fn read_text(path: &Path, what: &str) -> Result<String> {
         E::Io { error, .. } => anyhow::anyhow!("{name}: cannot read the {what}: {error}"),
         other => other.into(),
     })?;
-    String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{name}: the {what} is not UTF-8 text"))
+    let text = String::from_utf8(bytes)
+        .map_err(|_| anyhow::anyhow!("{name}: the {what} is not UTF-8 text"))?;
+    // A byte-order mark (editors on Windows write one) is not part of the JSON.
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    })
 }
 
 /// Write `text` to `path` (atomically), or to stdout when `path` is `-`.

@@ -90,7 +90,75 @@ impl SweepFile {
                 }
             }
         }
+        f.check(name)?;
         Ok(f)
+    }
+
+    /// What `iaca sweep` itself never writes otherwise, refused as `merge` refuses
+    /// it: no runs, an unknown statistic, no or more than two keys, a value twice,
+    /// more paths than runs, lengths that are negative, not finite or out of order
+    /// (min ≤ mean ≤ max), a share of ants outside [0, 100] %.
+    fn check(&self, name: &str) -> Result<()> {
+        if self.runs == 0 {
+            bail!("{name}: \"runs\" is 0; a sweep has at least 1 run per point");
+        }
+        if !matches!(self.statistic.as_str(), "best" | "last") {
+            bail!(
+                "{name}: \"statistic\" is \"{}\"; it is \"best\" or \"last\"",
+                self.statistic
+            );
+        }
+        if !(1..=2).contains(&self.vary.len()) {
+            bail!(
+                "{name}: \"vary\" lists {} keys; a sweep varies one or two",
+                self.vary.len()
+            );
+        }
+        for v in &self.vary {
+            for (i, x) in v.values.iter().enumerate() {
+                if v.values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
+                    bail!("{name}: the values of {} list {x} twice", v.key);
+                }
+            }
+        }
+        for p in &self.points {
+            for r in &p.results {
+                let at = || format!("{name}: the point {:?}, {}", p.set, r.algorithm);
+                if r.found > self.runs {
+                    bail!("{}: a path in {} of {} runs", at(), r.found, self.runs);
+                }
+                for (what, v) in [
+                    ("mean_km", r.mean_km),
+                    ("max_km", r.max_km),
+                    ("min_km", r.min_km),
+                ] {
+                    if let Some(v) = v
+                        && !(v.is_finite() && v >= 0.0)
+                    {
+                        bail!("{}: {what} = {v} is not a length (finite, ≥ 0)", at());
+                    }
+                }
+                if let (Some(lo), Some(mean), Some(hi)) = (r.min_km, r.mean_km, r.max_km)
+                    && !(lo <= mean * (1.0 + 1e-12) && mean <= hi * (1.0 + 1e-12))
+                {
+                    bail!(
+                        "{}: mean_km = {mean} is not between min_km = {lo} and max_km = {hi}",
+                        at()
+                    );
+                }
+                if let Some(ms) = r.mean_ms
+                    && !(ms.is_finite() && ms >= 0.0)
+                {
+                    bail!("{}: mean_ms = {ms} is not a time (finite, ≥ 0)", at());
+                }
+                if let Some(pct) = r.ants_reached_pct
+                    && !(0.0..=100.0).contains(&pct)
+                {
+                    bail!("{}: ants_reached_pct = {pct} is not in [0, 100]", at());
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The varied keys, in order.

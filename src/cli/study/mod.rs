@@ -66,8 +66,8 @@ struct ReportArgs {
     /// Runs per algorithm and turn limit of the pheromone trace (seeds 1..=N).
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     trace_runs: u32,
-    /// Wall time of the sweeps in seconds, to state in the document.
-    #[arg(long)]
+    /// Wall time of the sweeps in seconds, to state in the document (0 to 10⁷).
+    #[arg(long, value_parser = parse_seconds)]
     sweep_seconds: Option<f64>,
 }
 
@@ -109,4 +109,17 @@ fn layouts(a: &LayoutsArgs) -> Result<ExitCode> {
         outln!("wrote {} (draw {draws})", path.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--sweep-seconds`: a finite number of seconds in [0, 10⁷] (about 116 days).
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|e| format!("`{s}` is not a number: {e}"))?;
+    if v.is_finite() && (0.0..=1.0e7).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("`{s}`: must be in [0, 10000000] s"))
+    }
 }
