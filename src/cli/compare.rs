@@ -64,7 +64,7 @@ struct CompareJson<'a> {
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    super::check_seeds(args.seed, u64::from(args.runs))?;
+    super::check_seeds(args.seed, u64::from(args.runs), "runs")?;
     if let Some(json) = &args.json {
         super::check_distinct_outputs(&[("the scenario", &args.scenario)], &[("--json", json)])?;
     }

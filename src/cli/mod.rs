@@ -262,10 +262,10 @@ pub fn check_distinct_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)
 
 /// Refuse `--seed` and `--runs` (or `--count`) whose seeds `seed, seed + 1, …` would
 /// run past the largest seed instead of wrapping round to 0.
-pub fn check_seeds(seed: u64, runs: u64) -> Result<()> {
+pub fn check_seeds(seed: u64, runs: u64, what: &str) -> Result<()> {
     if runs > 0 && seed.checked_add(runs - 1).is_none() {
         bail!(
-            "--seed {seed}: with {runs} runs the seeds would run past {} (the largest); \
+            "--seed {seed}: with {runs} {what} the seeds would run past {} (the largest); \
              use a seed of at most {}",
             u64::MAX,
             u64::MAX - (runs - 1)

@@ -70,7 +70,7 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 }
 
 pub fn run(args: &SweepArgs) -> Result<ExitCode> {
-    super::check_seeds(args.seed, u64::from(args.runs))?;
+    super::check_seeds(args.seed, u64::from(args.runs), "runs")?;
     let outputs: Vec<(&str, &std::path::Path)> = [("--json", &args.json), ("--csv", &args.csv)]
         .into_iter()
         .filter_map(|(f, p)| Some((f, p.as_deref()?)))

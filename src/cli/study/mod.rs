@@ -92,7 +92,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode> {
 
 fn layouts(a: &LayoutsArgs) -> Result<ExitCode> {
     use iaca::study::layouts::{random_layout, to_file_text};
-    crate::cli::check_seeds(a.seed, a.count)?;
+    crate::cli::check_seeds(a.seed, a.count, "layouts")?;
     let base = load_scenario(&a.base)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     for k in 0..a.count {
