@@ -465,3 +465,36 @@ fn study_report_refuses_impossible_input() {
         .stderr(predicate::str::contains("must be in [0, 10000000] s"));
     assert!(!out.join("reproduction.md").exists());
 }
+
+/// `study report` is all or nothing: with a folder where one of its figures goes,
+/// it fails and leaves the previous report as it was, with no staging folder behind.
+#[test]
+fn study_report_is_all_or_nothing() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/data");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("figures/layouts.png")).expect("mkdir");
+    std::fs::write(out.join("reproduction.md"), "the previous report").expect("write");
+    iaca()
+        .args(["study", "report"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .args(["--trace-runs", "2"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("layouts.png is a folder"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("reproduction.md")).expect("read"),
+        "the previous report"
+    );
+    assert!(
+        !out.join("figures/table1.png").exists(),
+        "a figure was written"
+    );
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .expect("out")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+}

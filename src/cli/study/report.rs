@@ -39,7 +39,49 @@ const ACA: &str = "aca";
 
 /// Write `out/reproduction.md` and `out/figures/*.png` from the sweeps in `data_dir`.
 /// Returns the paths written.
+///
+/// All or nothing: everything is drawn into a staging folder inside `out` first,
+/// and moved into place only once all of it is there and no target is in the way
+/// (a folder where a file goes), so a failure leaves the previous report whole.
 pub fn render(
+    data_dir: &Path,
+    out: &Path,
+    base: &Scenario,
+    opts: &Options,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let stage = out.join(format!(".report-{}.tmp", std::process::id()));
+    let staged = render_into(data_dir, &stage, base, opts).and_then(|names| {
+        for name in &names {
+            let target = out.join(name);
+            if target.is_dir() {
+                bail!(
+                    "{} is a folder: the report cannot write its file there",
+                    target.display()
+                );
+            }
+        }
+        Ok(names)
+    });
+    let moved = staged.and_then(|names| {
+        std::fs::create_dir_all(out.join("figures"))
+            .with_context(|| format!("creating {}", out.join("figures").display()))?;
+        names
+            .iter()
+            .map(|name| {
+                let target = out.join(name);
+                std::fs::rename(stage.join(name), &target)
+                    .with_context(|| format!("writing {}", target.display()))?;
+                Ok(target)
+            })
+            .collect::<Result<Vec<_>>>()
+    });
+    let _ = std::fs::remove_dir_all(&stage);
+    moved
+}
+
+/// [`render`]'s work, into the folder `out`; returns the files' paths relative to it.
+fn render_into(
     data_dir: &Path,
     out: &Path,
     base: &Scenario,
@@ -121,7 +163,10 @@ pub fn render(
     let md_path = out.join("reproduction.md");
     std::fs::write(&md_path, md).with_context(|| format!("writing {}", md_path.display()))?;
     written.insert(0, md_path);
-    Ok(written)
+    Ok(written
+        .into_iter()
+        .map(|p| p.strip_prefix(out).map(Path::to_path_buf).unwrap_or(p))
+        .collect())
 }
 
 fn figure(dir: &Path, name: &str, fig: Figure) -> Result<PathBuf> {
