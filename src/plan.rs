@@ -216,9 +216,10 @@ pub struct PlanRecord {
     #[serde(default)]
     pub length_3d_km: Option<f64>,
     /// Grid nodes `[i, j]` from start to goal.
+    #[serde(deserialize_with = "exact_list::<_, i64, 2>")]
     pub nodes: Vec<[i64; 2]>,
     /// `[x, y, z]` of every node at flight altitude, km.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_list::<_, f64, 3>")]
     pub waypoints_km: Vec<[f64; 3]>,
     /// Best length so far after each iteration (colonies).
     #[serde(default)]
@@ -226,6 +227,25 @@ pub struct PlanRecord {
     /// Wall time of the run, ms.
     #[serde(default)]
     pub elapsed_ms: f64,
+}
+
+/// A list of arrays of exactly `N` elements each: one of another length is named as
+/// such (`must have exactly 2 elements [i, j], found 3`) instead of serde's "trailing
+/// characters".
+fn exact_list<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    struct Item<T, const N: usize>([T; N]);
+    impl<'de, T: serde::Deserialize<'de>, const N: usize> serde::Deserialize<'de> for Item<T, N> {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            let shape = if N == 2 { "[i, j]" } else { "[x, y, z]" };
+            crate::scenario::exact(d, shape).map(Item)
+        }
+    }
+    let items = <Vec<Item<T, N>> as serde::Deserialize>::deserialize(d)?;
+    Ok(items.into_iter().map(|i| i.0).collect())
 }
 
 impl PlanRecord {

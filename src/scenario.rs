@@ -442,7 +442,10 @@ fn check_point(key: KeyPath, p: [f64; 2]) -> Result<(), Invalid> {
 /// Deserialize an array of exactly `N` elements; `shape` names them in the error
 /// (`must have exactly 2 elements [x, y], found 3`). Serde's own arrays stop reading
 /// after `N` elements and so would accept, and silently drop, extra ones.
-fn exact<'de, D, T, const N: usize>(d: D, shape: &'static str) -> Result<[T; N], D::Error>
+pub(crate) fn exact<'de, D, T, const N: usize>(
+    d: D,
+    shape: &'static str,
+) -> Result<[T; N], D::Error>
 where
     D: Deserializer<'de>,
     T: Deserialize<'de>,

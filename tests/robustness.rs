@@ -384,6 +384,16 @@ fn hostile_plans_are_judged_right() {
             "joins nodes that are not grid neighbours",
         ))
         .stdout(predicate::str::contains("range:").not());
+    // A node of three numbers is named as such.
+    std::fs::write(&plan, r#"{"nodes": [[0, 10], [1, 11, 5]]}"#).expect("write");
+    iaca()
+        .args(["check", &scenario("paper"), "--plan"])
+        .arg(&plan)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "must have exactly 2 elements [i, j], found 3",
+        ));
     // A byte-order mark before the JSON.
     let paper = scenario("paper");
     let out = iaca()
