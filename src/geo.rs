@@ -83,6 +83,11 @@ impl GeoRef {
             given: s.to_owned(),
             reason,
         };
+        if s.trim().is_empty() {
+            return Err(fail(
+                "is empty: expected LAT,LON or LAT,LON,AMSL_M (degrees, degrees, metres)".into(),
+            ));
+        }
         let parts: Vec<&str> = s.split(',').map(str::trim).collect();
         if !(2..=3).contains(&parts.len()) {
             return Err(fail(format!(
@@ -176,6 +181,7 @@ mod tests {
         let e = |s| GeoRef::parse_origin(s, 0.0).unwrap_err().to_string();
         assert!(e("1").contains("found 1 value"), "{}", e("1"));
         assert!(e("1,2,3,4").contains("found 4 values"));
+        assert!(e(" ").contains("is empty"), "{}", e(" "));
         assert!(e("1,x").contains("longitude `x` is not a number"));
         assert!(e("1,181").contains("longitude 181.0 must be in [-180.0, 180.0]"));
         assert!(e("1,2,20000").contains("altitude AMSL 20000.0 must be in [-1000.0, 10000.0]"));
