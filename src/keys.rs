@@ -392,6 +392,11 @@ impl Key {
         self.spec().affects
     }
 
+    /// Whether only `iaca-plus` reads the key (the `plus_*` switches).
+    pub fn is_plus_only(self) -> bool {
+        self.name().starts_with("plus_")
+    }
+
     /// The command-line flag's name (`tau-min` for `--tau-min`).
     pub fn flag(self) -> String {
         self.name().replace('_', "-")

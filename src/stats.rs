@@ -164,6 +164,12 @@ impl ResultRecord {
     }
 }
 
+/// The seed of the last of `runs` runs from `seed` (`seed + runs − 1`, for display;
+/// it stays at `u64::MAX` rather than wrap, and is `seed` for no run).
+pub fn last_seed(seed: u64, runs: u32) -> u64 {
+    seed.saturating_add(u64::from(runs).saturating_sub(1))
+}
+
 /// Run `algorithm` `runs` times with seeds `seed, seed+1, …` (wrapping past `u64::MAX`;
 /// the command line refuses such seeds); `on_run` is called after each run.
 pub fn monte_carlo(

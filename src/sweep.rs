@@ -730,38 +730,55 @@ pub fn scenario_digest(scenario: &Scenario) -> String {
     format!("{h:016x}")
 }
 
-/// What a result file must hold to be merged: what `iaca sweep` itself never writes
-/// otherwise (no runs, one or more than two keys, a value twice, more runs with a
-/// path than runs).
-fn check_part(name: &str, r: &SweepResult) -> Result<(), SweepError> {
-    let bad = |what: String| Err(SweepError::Merge(format!("{name}: {what}")));
-    if r.runs == 0 {
-        return bad("\"runs\" is 0; a sweep has at least 1 run per point".into());
+/// The shape every sweep result has, which `iaca sweep` never writes otherwise: at
+/// least 1 run, one or two varied keys, no value listed twice, no more runs with a
+/// path than runs. `vary` is each key with its values, `found` each result row as
+/// (point, algorithm, runs with a path). `merge` and the study's report both check
+/// their files with it; the message names no file.
+pub fn check_shape<'a>(
+    runs: u32,
+    vary: &[(&str, &[f64])],
+    found: impl IntoIterator<Item = (&'a BTreeMap<String, f64>, &'a str, u32)>,
+) -> Result<(), String> {
+    if runs == 0 {
+        return Err("\"runs\" is 0; a sweep has at least 1 run per point".into());
     }
-    if !(1..=2).contains(&r.vary.len()) {
-        return bad(format!(
+    if !(1..=2).contains(&vary.len()) {
+        return Err(format!(
             "\"vary\" lists {} keys; a sweep varies one or two",
-            r.vary.len()
+            vary.len()
         ));
     }
-    for v in &r.vary {
-        for (i, x) in v.values.iter().enumerate() {
-            if v.values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
-                return bad(format!("the values of {} list {x} twice", v.key));
+    for (key, values) in vary {
+        for (i, x) in values.iter().enumerate() {
+            if values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
+                return Err(format!("the values of {key} list {x} twice"));
             }
         }
     }
-    for p in &r.points {
-        for x in &p.results {
-            if x.found > r.runs {
-                return bad(format!(
-                    "the point {:?}: {} found a path in {} of {} runs",
-                    p.set, x.algorithm, x.found, r.runs
-                ));
-            }
+    for (set, algorithm, n) in found {
+        if n > runs {
+            return Err(format!(
+                "the point {set:?}: {algorithm} found a path in {n} of {runs} runs"
+            ));
         }
     }
     Ok(())
+}
+
+/// [`check_shape`] of one file to merge.
+fn check_part(name: &str, r: &SweepResult) -> Result<(), SweepError> {
+    let vary: Vec<(&str, &[f64])> = r
+        .vary
+        .iter()
+        .map(|v| (v.key.as_str(), v.values.as_slice()))
+        .collect();
+    let found = r.points.iter().flat_map(|p| {
+        p.results
+            .iter()
+            .map(move |x| (&p.set, x.algorithm.as_str(), x.found))
+    });
+    check_shape(r.runs, &vary, found).map_err(|e| SweepError::Merge(format!("{name}: {e}")))
 }
 
 /// Join shards (`name`, result) into one result in grid order, after checking that

@@ -347,9 +347,7 @@ fn ignored_by(alg: AlgorithmChoice, key: Key) -> Option<&'static str> {
             Some("Conventional ACA ignores ξ: it has no local pheromone update")
         }
         (AlgorithmChoice::IacaPlus, _) => None,
-        (_, k) if k.name().starts_with("plus_") => {
-            Some("Only IACA+ (iaca-plus) uses the plus_* switches")
-        }
+        (_, k) if k.is_plus_only() => Some("Only IACA+ (iaca-plus) uses the plus_* switches"),
         _ => None,
     }
 }

@@ -48,7 +48,8 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         f(s.space.ceiling_km),
         f(s.space.base_altitude_km)
     );
-    let [px, py] = world.pitch_km();
+    let pitch = world.pitch_km();
+    let [px, py] = pitch;
     outln!(
         "grid       {} × {} nodes, pitch {} × {} km",
         world.nx(),
@@ -69,7 +70,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             world.altitude_km(node)
         );
         let at = world.node_pos_km(node);
-        let pitch = world.pitch_km();
         if (0..2).any(|a| (p[a] - at[a]).abs() > 0.5 * pitch[a] + iaca::tolerance::LENGTH_TOL_KM) {
             // Nodes sit at i·extent/n: a point past the last node snaps back to it.
             outln!(

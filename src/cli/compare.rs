@@ -174,8 +174,7 @@ fn format_table(
         "Table 1 on \"{name}\": {} runs per algorithm, seeds {}..={}, {} iterations × {} ants{}",
         args.runs,
         args.seed,
-        args.seed
-            .saturating_add(u64::from(args.runs).saturating_sub(1)),
+        iaca::stats::last_seed(args.seed, args.runs),
         params.iterations,
         params.ants,
         if args.statistic == Statistic::Last {

@@ -161,7 +161,7 @@ impl ParamOverrides {
         let unused: Vec<String> = self
             .0
             .iter()
-            .filter(|(k, _)| k.name().starts_with("plus_"))
+            .filter(|(k, _)| k.is_plus_only())
             .map(|(k, _)| format!("--{}", k.flag()))
             .collect();
         if !unused.is_empty() {

@@ -177,7 +177,7 @@ fn format_table(r: &SweepResult) -> String {
         r.scenario,
         r.runs,
         r.seed,
-        r.seed.saturating_add(u64::from(r.runs).saturating_sub(1)),
+        iaca::stats::last_seed(r.seed, r.runs),
         r.statistic
     );
     for v in &r.vary {

@@ -219,9 +219,7 @@ fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             t.scenario.name,
             t.setup.runs,
             t.setup.seed,
-            t.setup
-                .seed
-                .saturating_add(u64::from(t.setup.runs).saturating_sub(1)),
+            iaca::stats::last_seed(t.setup.seed, t.setup.runs),
             p.iterations,
             p.ants,
             if t.setup.statistic == Statistic::Last {

@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context as _, Result, bail};
+use anyhow::{Context as _, Result, anyhow, bail};
 use serde::Deserialize;
 
 /// The key of the turn limit, varied by every sweep of the study.
@@ -94,39 +94,31 @@ impl SweepFile {
         Ok(f)
     }
 
-    /// What `iaca sweep` itself never writes otherwise, refused as `merge` refuses
-    /// it: no runs, an unknown statistic, no or more than two keys, a value twice,
-    /// more paths than runs, lengths that are negative, not finite or out of order
-    /// (min ≤ mean ≤ max), a share of ants outside [0, 100] %.
+    /// What `iaca sweep` itself never writes otherwise: the shape `merge` checks too
+    /// ([`iaca::sweep::check_shape`]), then an unknown statistic, lengths that are
+    /// negative, not finite or out of order (min ≤ mean ≤ max), times that are not,
+    /// a share of ants outside [0, 100] %.
     fn check(&self, name: &str) -> Result<()> {
-        if self.runs == 0 {
-            bail!("{name}: \"runs\" is 0; a sweep has at least 1 run per point");
-        }
+        let vary: Vec<(&str, &[f64])> = self
+            .vary
+            .iter()
+            .map(|v| (v.key.as_str(), v.values.as_slice()))
+            .collect();
+        let found = self.points.iter().flat_map(|p| {
+            p.results
+                .iter()
+                .map(move |r| (&p.set, r.algorithm.as_str(), r.found))
+        });
+        iaca::sweep::check_shape(self.runs, &vary, found).map_err(|e| anyhow!("{name}: {e}"))?;
         if !matches!(self.statistic.as_str(), "best" | "last") {
             bail!(
                 "{name}: \"statistic\" is \"{}\"; it is \"best\" or \"last\"",
                 self.statistic
             );
         }
-        if !(1..=2).contains(&self.vary.len()) {
-            bail!(
-                "{name}: \"vary\" lists {} keys; a sweep varies one or two",
-                self.vary.len()
-            );
-        }
-        for v in &self.vary {
-            for (i, x) in v.values.iter().enumerate() {
-                if v.values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
-                    bail!("{name}: the values of {} list {x} twice", v.key);
-                }
-            }
-        }
         for p in &self.points {
             for r in &p.results {
                 let at = || format!("{name}: the point {:?}, {}", p.set, r.algorithm);
-                if r.found > self.runs {
-                    bail!("{}: a path in {} of {} runs", at(), r.found, self.runs);
-                }
                 for (what, v) in [
                     ("mean_km", r.mean_km),
                     ("max_km", r.max_km),

@@ -372,7 +372,7 @@ fn intro(md: &mut String, data: &StudyData, base: &Scenario, opts: &Options) {
             "\nTable 1 uses {} runs per algorithm and point (seeds {}..={}).",
             f.runs,
             f.seed,
-            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
+            iaca::stats::last_seed(f.seed, f.runs)
         );
     }
     if let Some(s) = opts.sweep_seconds {
@@ -427,7 +427,7 @@ fn table1_section(
             "**Statistic `{stat}`** ({} runs per algorithm and turn limit, seeds {}..={}):\n",
             f.runs,
             f.seed,
-            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
+            iaca::stats::last_seed(f.seed, f.runs)
         );
         let _ = writeln!(
             md,
@@ -992,9 +992,7 @@ fn sensitivity_section(
             param_name(&key),
             first.runs,
             first.seed,
-            first
-                .seed
-                .saturating_add(u64::from(first.runs).saturating_sub(1))
+            iaca::stats::last_seed(first.seed, first.runs)
         );
         let _ = write!(md, "| {} |", param_name(&key));
         for &t in turns {
@@ -1181,7 +1179,7 @@ fn layouts_section(
             ", {} runs per algorithm and point (seeds {}..={})",
             f.runs,
             f.seed,
-            f.seed.saturating_add(u64::from(f.runs).saturating_sub(1))
+            iaca::stats::last_seed(f.seed, f.runs)
         ))
     );
     let _ = write!(md, "| layout |");
