@@ -174,28 +174,34 @@ fn seeds_past_the_largest_are_refused() {
 /// A rule between two keys is reported on the one the user gave.
 #[test]
 fn a_rule_between_two_keys_blames_the_one_given() {
-    iaca()
-        .args(["plan", &scenario("paper"), "--tau-max", "0.1"])
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains(
+    let paper = scenario("paper");
+    for (args, says) in [
+        (
+            vec!["plan", &paper, "--tau-max", "0.1"],
             "--tau-max 0.1: must be above tau_min = 0.4",
-        ));
-    iaca()
-        .args(["plan", &scenario("paper"), "--tau-min", "7"])
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains(
+        ),
+        (
+            vec!["plan", &paper, "--tau-min", "7"],
             "--tau-min 7.0: must be below tau_max = 6.0",
-        ));
-    iaca()
-        .args(["compare", &scenario("paper"), "--runs", "1"])
-        .args(["--set", "colony.tau_max=3"])
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains(
+        ),
+        (
+            vec![
+                "compare",
+                &paper,
+                "--runs",
+                "1",
+                "--set",
+                "colony.tau_max=3",
+            ],
             "`colony.tau_max` = 3.0: must be at least tau_goal = 6.0",
-        ));
+        ),
+    ] {
+        iaca()
+            .args(&args)
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(says));
+    }
     // In a file that sets only tau_max, the error points at tau_max's line.
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("s.toml");
