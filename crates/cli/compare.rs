@@ -52,6 +52,8 @@ pub struct CompareArgs {
     params: ParamOverrides,
     #[command(flatten)]
     budget: ExactBudget,
+    #[command(flatten)]
+    memory: crate::memory::MemoryArgs,
 }
 
 #[derive(Serialize)]
@@ -75,16 +77,22 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     let params = args.params.apply(&scenario.colony)?;
     args.params.note_unused_plus(&args.algorithms);
     scenario.colony = params.clone();
+    // Checked before the world is built: a job that cannot fit is refused at once.
+    let threads = crate::memory::fit_threads(
+        &iaca::memory::compare_estimate(&scenario, &args.algorithms),
+        crate::memory::wanted_threads(args.threads),
+        args.memory.limit()?.as_ref(),
+        &job_name(&scenario, &args.algorithms),
+    )?;
     let world = Arc::new(
         scenario
             .world()
             .context("the scenario after the command-line settings")?,
     );
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
-        pool = pool.num_threads(n);
-    }
-    let pool = pool.build().context("starting the worker threads")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
 
     let total = u64::from(args.runs) * args.algorithms.len() as u64;
     let bar = ProgressBar::new(total).with_style(
@@ -155,6 +163,13 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// "4000 × 4000 nodes with iaca-plus, optimal", for the memory messages.
+pub fn job_name(scenario: &iaca::Scenario, algorithms: &[Algorithm]) -> String {
+    let [nx, ny] = scenario.space.grid;
+    let names: Vec<&str> = algorithms.iter().map(|a| a.name()).collect();
+    format!("{nx} × {ny} nodes with {}", names.join(", "))
 }
 
 fn km(v: Option<f64>) -> String {

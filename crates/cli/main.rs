@@ -23,6 +23,7 @@ macro_rules! out {
 mod bench_frames;
 mod check;
 mod compare;
+mod memory;
 mod merge;
 mod plan;
 mod render;

@@ -42,6 +42,8 @@ pub struct PlanArgs {
     params: ParamOverrides,
     #[command(flatten)]
     budget: ExactBudget,
+    #[command(flatten)]
+    memory: crate::memory::MemoryArgs,
 }
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
@@ -77,6 +79,14 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             args.scenario.display()
         ),
     };
+    let mut planned = scenario.clone();
+    planned.colony = params.clone();
+    crate::memory::fit_threads(
+        &iaca::memory::compare_estimate(&planned, &[args.algorithm]),
+        1,
+        args.memory.limit()?.as_ref(),
+        &super::compare::job_name(&scenario, &[args.algorithm]),
+    )?;
     let world = Arc::new(World::new(&scenario)?);
     let budget = args.budget.budget();
     let out = plan_with(&world, args.algorithm, &params, args.seed, None, &budget)?;
@@ -150,6 +160,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         _ if out.optimum_unknown => outln!(
             "path       optimum unknown: the exact search's budget ran out before it proved an answer"
         ),
+        _ if out.no_path_proved => outln!("path       none exists: {}", no_path_proof(&out)),
         _ => outln!("path       none found"),
     }
     outln!("time       {:.3} ms", out.elapsed_s * 1e3);
@@ -159,12 +170,24 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// How a run proved that no path exists.
+fn no_path_proof(out: &PlanOutcome) -> &'static str {
+    match out.algorithm {
+        Algorithm::Optimal => "proved by the exact search",
+        Algorithm::Colony(_) => {
+            "no walk of feasible legs within the turn limit leads from the start to the goal, \
+             proved before the colony ran, so no ant walked"
+        }
+    }
+}
+
 /// Why a run found no path, for the export's error.
 fn no_path_reason(out: &PlanOutcome, iterations: u32) -> String {
     match out.algorithm {
         Algorithm::Optimal if out.optimum_unknown => {
             "the exact search's budget ran out before it proved an answer".into()
         }
+        _ if out.no_path_proved => format!("no feasible path exists ({})", no_path_proof(out)),
         Algorithm::Optimal => "no feasible path exists (proved by the exact search)".into(),
         Algorithm::Colony(_) => format!(
             "no ant of {} (seed {}) reached the goal in {iterations} iterations",

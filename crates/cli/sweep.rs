@@ -62,6 +62,8 @@ pub struct SweepArgs {
     shard: Option<Shard>,
     #[command(flatten)]
     budget: ExactBudget,
+    #[command(flatten)]
+    memory: crate::memory::MemoryArgs,
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
@@ -98,15 +100,27 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         budget: args.budget.budget(),
         shard: args.shard,
     };
-    let prepared = experiment.prepare()?;
+    let mut prepared = experiment.prepare()?;
+    // As many worlds alive as threads, else one at a time; then as many threads as fit.
+    let wanted = crate::memory::wanted_threads(args.threads);
+    let limit = args.memory.limit()?;
+    prepared.set_worlds_at_once(wanted.min(prepared.world_count()));
+    if !crate::memory::fits(&prepared.memory_estimate(), wanted, limit.as_ref()) {
+        prepared.set_worlds_at_once(1);
+    }
+    let threads = crate::memory::fit_threads(
+        &prepared.memory_estimate(),
+        wanted,
+        limit.as_ref(),
+        &super::compare::job_name(&experiment.scenario, &args.algorithms),
+    )?;
     // Every output is opened now: one that cannot be written fails before the runs.
     let [json_out, csv_out] = Output::open_all([args.json.as_deref(), args.csv.as_deref()])?;
 
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
-        pool = pool.num_threads(n);
-    }
-    let pool = pool.build().context("starting the worker threads")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
 
     // Ctrl+C: no new run starts; what has finished is written, exit status 130.
     let stop = Arc::new(AtomicBool::new(false));
@@ -117,7 +131,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     }
     let total = prepared.total_runs();
     eprintln!(
-        "sweep: {} point(s){} × {} algorithm(s) × {} run(s) = {total} runs, {} world(s), {} thread(s)",
+        "sweep: {} point(s){} × {} algorithm(s) × {} run(s) = {total} runs, {} world(s){}, {} thread(s)",
         prepared.shard_points(),
         args.shard
             .map(|s| format!(" of {} (shard {s})", prepared.grid_points()))
@@ -125,6 +139,11 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         args.algorithms.len(),
         args.runs,
         prepared.world_count(),
+        if prepared.worlds_at_once() < prepared.world_count() {
+            format!(" ({} at a time)", prepared.worlds_at_once())
+        } else {
+            String::new()
+        },
         pool.current_num_threads()
     );
     let bar = ProgressBar::new(total).with_style(

@@ -185,4 +185,7 @@ pub enum PlanError {
     /// Colony parameters out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The world cannot be built (a blocked start or goal).
+    #[error(transparent)]
+    World(#[from] Invalid),
 }

@@ -177,6 +177,10 @@ type State = (NodeId, u8, u128);
 
 /// The shortest simple feasible path within `budget`.
 pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
+    if !world.goal_reachable() {
+        // Proved at the cost of a few bytes a node: no state of the goal is reachable.
+        return Answer::NoPath;
+    }
     let max_range_km = world.scenario().aircraft.max_range_km;
     let max_conflicts = budget.max_conflict_nodes.min(128);
     let mut conflicts = Conflicts {

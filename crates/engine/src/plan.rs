@@ -38,6 +38,10 @@ pub struct PlanOutcome {
     /// `optimal` only: its budget ran out ([`optimal::Answer::Unknown`]), so no path
     /// is given although one may exist. Always `false` for a colony.
     pub optimum_unknown: bool,
+    /// No planner can find a path, and that is proved: by [`World::goal_reachable`]
+    /// before anything ran (a colony's ants then do not walk: the outcome is the one
+    /// its run would give, every ant of every iteration dead), or by the exact search.
+    pub no_path_proved: bool,
 }
 
 impl PlanOutcome {
@@ -91,14 +95,26 @@ pub fn plan_with(
     let mut optimum_unknown = false;
     let mut last_iteration_km = None;
     let (mut ants_reached, mut ants_walked) = (0, 0);
+    let mut no_path_proved = false;
     let (nodes, best_per_iteration_km) = match algorithm {
         Algorithm::Optimal => {
             let answer = optimal::shortest_path_with(world, budget);
             optimum_unknown = answer.found().is_none();
             match answer {
                 optimal::Answer::Found(o) => (o.nodes, Vec::new()),
-                _ => (Vec::new(), Vec::new()),
+                optimal::Answer::NoPath => {
+                    no_path_proved = true;
+                    (Vec::new(), Vec::new())
+                }
+                optimal::Answer::Unknown { .. } => (Vec::new(), Vec::new()),
             }
+        }
+        Algorithm::Colony(_) if !world.goal_reachable() => {
+            // What the run would give, without walking a single ant.
+            params.validate()?;
+            no_path_proved = true;
+            ants_walked = u64::from(params.iterations) * u64::from(params.ants);
+            (Vec::new(), vec![None; params.iterations as usize])
         }
         Algorithm::Colony(variant) => {
             let mut colony = match heuristic {
@@ -138,6 +154,7 @@ pub fn plan_with(
         ants_walked,
         elapsed_s,
         optimum_unknown,
+        no_path_proved,
     })
 }
 

@@ -190,9 +190,12 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Every rule of the schema plus the world checks (start and goal not blocked).
+    /// Every rule of the schema plus the world checks (start and goal not blocked), at
+    /// the cost of two nodes ([`World::check_endpoints`], which fails exactly when
+    /// [`World::new`] would): loading a scenario does not build its world.
     pub fn validate_all(&self) -> Result<(), Invalid> {
-        self.world().map(|_| ())
+        self.validate()?;
+        World::check_endpoints(self)
     }
 
     /// Validate everything and build the [`World`] (one pass: the world is the last check).

@@ -237,8 +237,11 @@ pub fn monte_carlo(
 ) -> Result<Vec<PlanOutcome>, PlanError> {
     params.validate()?;
     let heuristic = match algorithm {
-        Algorithm::Colony(v) => Some(Arc::new(Colony::build_heuristic(world, v, params))),
-        Algorithm::Optimal => None,
+        // No ant walks where the goal is unreachable ([`World::goal_reachable`]).
+        Algorithm::Colony(v) if world.goal_reachable() => {
+            Some(Arc::new(Colony::build_heuristic(world, v, params)))
+        }
+        Algorithm::Colony(_) | Algorithm::Optimal => None,
     };
     (0..runs)
         .into_par_iter()

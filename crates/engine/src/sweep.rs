@@ -35,6 +35,7 @@ use thiserror::Error;
 use crate::colony::{Colony, Heuristic, Variant};
 use crate::error::{Invalid, PlanError};
 use crate::keys::{Affects, Key, UnknownKey};
+use crate::memory::{self, MemoryEstimate};
 use crate::optimal::Budget;
 use crate::params::ColonyParams;
 use crate::plan::{Algorithm, plan_with};
@@ -273,17 +274,22 @@ struct Point {
     set: Vec<(Key, f64)>,
     /// The colony parameters at this point.
     params: ColonyParams,
-    /// Index into [`Prepared::worlds`].
+    /// Index into [`Prepared`]'s distinct worlds.
     world: usize,
 }
 
-/// An experiment whose every point is validated and whose worlds are built.
+/// An experiment whose every point is validated. Its distinct worlds are built
+/// when [`Prepared::run`] needs them, a batch of [`Prepared::worlds_at_once`] at a
+/// time, and freed as soon as the batch's runs are done.
 #[derive(Debug)]
 pub struct Prepared {
     experiment: Experiment,
     /// Every point of the grid (the shard's are run).
     points: Vec<Point>,
-    worlds: Vec<Arc<World>>,
+    /// The scenario of each distinct world (by the world keys' values).
+    worlds: Vec<Scenario>,
+    /// Worlds alive at once while running (at least 1).
+    worlds_at_once: usize,
 }
 
 /// The grid of all combinations, the first key outermost.
@@ -339,7 +345,9 @@ impl Experiment {
     }
 
     /// Validate every point of the grid (all shards', so every shard refuses the same
-    /// grid) and build one world per distinct value of the world keys.
+    /// grid), one world per distinct value of the world keys; the worlds themselves are
+    /// built by [`Prepared::run`] ([`World::check_endpoints`] refuses here exactly what
+    /// [`World::new`] would).
     pub fn prepare(&self) -> Result<Prepared, SweepError> {
         if self.algorithms.is_empty() {
             return Err(SweepError::Experiment("no algorithm to run".into()));
@@ -364,7 +372,7 @@ impl Experiment {
                 SweepError::Experiment(format!("the grid has more than {MAX_POINTS} points"))
             })?;
         let mut points = Vec::with_capacity(total);
-        let mut worlds: Vec<Arc<World>> = Vec::new();
+        let mut worlds: Vec<Scenario> = Vec::new();
         let mut world_of: HashMap<Vec<u64>, usize> = HashMap::new();
         for (index, set) in grid(&self.vary).into_iter().enumerate() {
             let at = |invalid| SweepError::Point {
@@ -380,7 +388,8 @@ impl Experiment {
             let world = match world_of.get(&signature) {
                 Some(&w) => w,
                 None => {
-                    worlds.push(Arc::new(World::new(&s).map_err(at)?));
+                    World::check_endpoints(&s).map_err(at)?;
+                    worlds.push(s.clone());
                     world_of.insert(signature, worlds.len() - 1);
                     worlds.len() - 1
                 }
@@ -396,8 +405,19 @@ impl Experiment {
             experiment: self.clone(),
             points,
             worlds,
+            worlds_at_once: rayon::current_num_threads().max(1),
         })
     }
+}
+
+/// What an η table depends on besides the world and variant.
+fn heuristic_key(p: &ColonyParams) -> [u64; 4] {
+    [
+        p.w.to_bits(),
+        p.beta.to_bits(),
+        p.plus_heuristic_floor.to_bits(),
+        p.plus_safety_km.to_bits(),
+    ]
 }
 
 /// One unit of work.
@@ -441,9 +461,52 @@ impl Prepared {
             * u64::from(self.experiment.runs)
     }
 
-    /// Distinct worlds built.
+    /// Distinct worlds (one per distinct value of the world keys).
     pub fn world_count(&self) -> usize {
         self.worlds.len()
+    }
+
+    /// Worlds alive at once while running: by default the thread count of the rayon
+    /// pool [`Experiment::prepare`] ran in.
+    pub fn worlds_at_once(&self) -> usize {
+        self.worlds_at_once
+    }
+
+    /// Keep at most `worlds` worlds alive at once (at least 1); the results do not
+    /// depend on it.
+    pub fn set_worlds_at_once(&mut self, worlds: usize) {
+        self.worlds_at_once = worlds.max(1);
+    }
+
+    /// The memory [`Prepared::run`] needs ([`crate::memory`]): its largest batch of
+    /// worlds with their η tables shared, and the largest run of any point's
+    /// algorithms per thread.
+    pub fn memory_estimate(&self) -> MemoryEstimate {
+        let selected = self.selected();
+        let mut per_world = vec![0u64; self.worlds.len()];
+        let mut tables: Vec<(usize, Variant, [u64; 4])> = Vec::new();
+        let mut per_run = 0;
+        for p in &selected {
+            let n = memory::nodes(&self.worlds[p.world]);
+            per_world[p.world] = memory::world_bytes(&self.worlds[p.world]);
+            for &a in &self.experiment.algorithms {
+                per_run = per_run.max(memory::run_bytes(n, a));
+                if let Algorithm::Colony(v) = a {
+                    let k = (p.world, v, heuristic_key(&p.params));
+                    if !tables.contains(&k) {
+                        tables.push(k);
+                        per_world[p.world] +=
+                            memory::heuristic_bytes(&self.worlds[p.world], v, &p.params);
+                    }
+                }
+            }
+        }
+        per_world.sort_unstable_by(|a, b| b.cmp(a));
+        MemoryEstimate {
+            shared_bytes: per_world.iter().take(self.worlds_at_once).sum(),
+            per_run_bytes: per_run,
+            alone_bytes: 0,
+        }
     }
 
     /// Run the shard's points; `progress(n)` is called as `n` runs finish. When
@@ -459,35 +522,8 @@ impl Prepared {
         let runs = exp.runs;
 
         // η tables: one per world, variant, w and β.
-        type HKey = (usize, Variant, u64, u64, u64, u64);
-        let hkey = |p: &Point, v: Variant| {
-            (
-                p.world,
-                v,
-                p.params.w.to_bits(),
-                p.params.beta.to_bits(),
-                p.params.plus_heuristic_floor.to_bits(),
-                p.params.plus_safety_km.to_bits(),
-            )
-        };
-        let mut wanted: Vec<(HKey, &Point, Variant)> = Vec::new();
-        for p in &selected {
-            for alg in &exp.algorithms {
-                if let Algorithm::Colony(v) = *alg {
-                    let k = hkey(p, v);
-                    if !wanted.iter().any(|(w, _, _)| *w == k) {
-                        wanted.push((k, p, v));
-                    }
-                }
-            }
-        }
-        let heuristics: HashMap<HKey, Arc<Heuristic>> = wanted
-            .par_iter()
-            .map(|&(k, p, v)| {
-                let h = Colony::build_heuristic(&self.worlds[p.world], v, &p.params);
-                (k, Arc::new(h))
-            })
-            .collect();
+        type HKey = (usize, Variant, [u64; 4]);
+        let hkey = |p: &Point, v: Variant| (p.world, v, heuristic_key(&p.params));
 
         // Optimal searches: one per world that a selected point uses, weighted by its points.
         let has_optimal = exp.algorithms.contains(&Algorithm::Optimal);
@@ -510,47 +546,100 @@ impl Prepared {
             }
         }
 
-        let outcomes: Vec<Option<Result<RunSummary, PlanError>>> = jobs
-            .par_iter()
-            .map(|job| {
-                if stop.load(Ordering::Relaxed) {
-                    return None;
+        // The worlds in batches, each freed once its runs are done: a job's result does
+        // not depend on which batch it ran in.
+        let world_of_job = |job: &Job| match *job {
+            Job::Optimal { world } => world,
+            Job::Colony { point, .. } => selected[point].world,
+        };
+        let mut used: Vec<usize> = jobs.iter().map(world_of_job).collect();
+        used.sort_unstable();
+        used.dedup();
+        let run_job = |job: &Job,
+                       worlds: &HashMap<usize, Arc<World>>,
+                       heuristics: &HashMap<HKey, Arc<Heuristic>>|
+         -> Option<Result<RunSummary, PlanError>> {
+            if stop.load(Ordering::Relaxed) {
+                return None;
+            }
+            let r = match *job {
+                Job::Optimal { world } => {
+                    let r = plan_with(
+                        &worlds[&world],
+                        Algorithm::Optimal,
+                        &exp.scenario.colony,
+                        exp.seed,
+                        None,
+                        &exp.budget,
+                    );
+                    progress(optimal_weight.get(&world).copied().unwrap_or(0));
+                    r
                 }
-                let r = match *job {
-                    Job::Optimal { world } => {
-                        let r = plan_with(
-                            &self.worlds[world],
-                            Algorithm::Optimal,
-                            &exp.scenario.colony,
-                            exp.seed,
-                            None,
-                            &exp.budget,
-                        );
-                        progress(optimal_weight.get(&world).copied().unwrap_or(0));
-                        r
+                Job::Colony { point, alg, run } => {
+                    let p = selected[point];
+                    let a = exp.algorithms[alg];
+                    let h = match a {
+                        Algorithm::Colony(v) => heuristics.get(&hkey(p, v)),
+                        Algorithm::Optimal => None,
+                    };
+                    let r = plan_with(
+                        &worlds[&p.world],
+                        a,
+                        &p.params,
+                        exp.seed.wrapping_add(u64::from(run)),
+                        h,
+                        &exp.budget,
+                    );
+                    progress(1);
+                    r
+                }
+            };
+            Some(r.map(|o| RunSummary::of(&o)))
+        };
+        let mut outcomes: Vec<Option<Result<RunSummary, PlanError>>> = vec![None; jobs.len()];
+        for batch in used.chunks(self.worlds_at_once) {
+            if stop.load(Ordering::Relaxed) {
+                break;
+            }
+            let built: Vec<Arc<World>> = batch
+                .par_iter()
+                .map(|&w| World::new(&self.worlds[w]).map(Arc::new))
+                .collect::<Result<_, _>>()
+                .map_err(PlanError::from)?;
+            let worlds: HashMap<usize, Arc<World>> = batch.iter().copied().zip(built).collect();
+            let mut wanted: Vec<(HKey, &Point, Variant)> = Vec::new();
+            for p in selected.iter().filter(|p| worlds.contains_key(&p.world)) {
+                if !worlds[&p.world].goal_reachable() {
+                    // No ant walks there: no table is needed.
+                    continue;
+                }
+                for alg in &exp.algorithms {
+                    if let Algorithm::Colony(v) = *alg {
+                        let k = hkey(p, v);
+                        if !wanted.iter().any(|(w, _, _)| *w == k) {
+                            wanted.push((k, p, v));
+                        }
                     }
-                    Job::Colony { point, alg, run } => {
-                        let p = selected[point];
-                        let a = exp.algorithms[alg];
-                        let h = match a {
-                            Algorithm::Colony(v) => heuristics.get(&hkey(p, v)),
-                            Algorithm::Optimal => None,
-                        };
-                        let r = plan_with(
-                            &self.worlds[p.world],
-                            a,
-                            &p.params,
-                            exp.seed.wrapping_add(u64::from(run)),
-                            h,
-                            &exp.budget,
-                        );
-                        progress(1);
-                        r
-                    }
-                };
-                Some(r.map(|o| RunSummary::of(&o)))
-            })
-            .collect();
+                }
+            }
+            let heuristics: HashMap<HKey, Arc<Heuristic>> = wanted
+                .par_iter()
+                .map(|&(k, p, v)| {
+                    let h = Colony::build_heuristic(&worlds[&p.world], v, &p.params);
+                    (k, Arc::new(h))
+                })
+                .collect();
+            let in_batch: Vec<usize> = (0..jobs.len())
+                .filter(|&j| worlds.contains_key(&world_of_job(&jobs[j])))
+                .collect();
+            let done: Vec<(usize, Option<Result<RunSummary, PlanError>>)> = in_batch
+                .par_iter()
+                .map(|&j| (j, run_job(&jobs[j], &worlds, &heuristics)))
+                .collect();
+            for (j, r) in done {
+                outcomes[j] = r;
+            }
+        }
 
         let mut done: Vec<Option<RunSummary>> = Vec::with_capacity(outcomes.len());
         for o in outcomes {

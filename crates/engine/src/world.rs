@@ -124,6 +124,8 @@ pub struct World {
     goal_pos_km: [f64; 2],
     start: NodeId,
     goal: NodeId,
+    /// [`World::goal_reachable`], computed on first use.
+    reachable: std::sync::OnceLock<bool>,
 }
 
 impl World {
@@ -299,6 +301,7 @@ impl World {
             goal_pos_km,
             start,
             goal,
+            reachable: std::sync::OnceLock::new(),
             scenario: s,
         };
         let m = &world.scenario.mission;
@@ -323,6 +326,15 @@ impl World {
             });
         }
         Ok(world)
+    }
+
+    /// Whether some walk of feasible legs within the turn limits leads from the start
+    /// to the goal ([`crate::reach::goal_reachable`], computed once per world): `false`
+    /// proves that no planner finds a path, so none needs to run.
+    pub fn goal_reachable(&self) -> bool {
+        *self
+            .reachable
+            .get_or_init(|| crate::reach::goal_reachable(self))
     }
 
     /// The scenario this world was built from.

@@ -7,23 +7,35 @@
 //! power τ^α and the epoch (global update count) at which they were current,
 //! and is brought up to date only when an ant reads it or a deposit lands on it.
 //! Per-iteration work is then proportional to the tours, not to the grid.
+//!
+//! A node no ant has touched is all zero bits and stands for τ0 at epoch 0, so the
+//! grid's cells are allocated zeroed: a run neither writes the whole grid when it
+//! starts nor makes resident the pages of nodes its ants never reach.
 
 /// One node's pheromone state. An ant reads all three at once, so they are kept
 /// together: one cache line per candidate instead of three.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, bytemuck::Zeroable)]
 struct Cell {
-    /// τ_j as of `epoch`.
+    /// τ_j as of the epoch `stamp − 1`.
     tau: f64,
-    /// τ_j^α as of `epoch`.
+    /// τ_j^α as of the same epoch.
     tau_pow: f64,
-    /// The global update count at which `tau` and `tau_pow` were current.
-    epoch: u32,
+    /// 1 + the global update count at which `tau` and `tau_pow` were current;
+    /// 0 for a node never touched, whose values are [`Pheromone`]'s `tau0` and
+    /// `tau0_pow` as of epoch 0.
+    stamp: u32,
 }
+
+/// Bytes of pheromone state per node (for memory estimates).
+pub const BYTES_PER_NODE: usize = std::mem::size_of::<Cell>();
 
 /// Pheromone of every node, kept lazily (see the module docs).
 #[derive(Debug, Clone)]
 pub struct Pheromone {
     cells: Vec<Cell>,
+    /// τ and τ^α of a node never touched, as of epoch 0.
+    tau0: f64,
+    tau0_pow: f64,
     now: u32,
     /// `(1−ρ)^k` for k = 0..=now.
     decay: Vec<f64>,
@@ -49,18 +61,19 @@ impl Pheromone {
         alpha: f64,
         rho: f64,
     ) -> Self {
-        let cell = |tau: f64| Cell {
-            tau,
-            tau_pow: tau.powf(alpha),
-            epoch: 0,
-        };
-        // One powf for the whole grid, not one per node.
-        let mut cells = vec![cell(tau0); nodes];
+        // One powf for the whole grid, not one per node; zeroed cells are τ0.
+        let mut cells: Vec<Cell> = bytemuck::allocation::zeroed_vec(nodes);
         if let Some(g) = cells.get_mut(goal) {
-            *g = cell(tau_goal);
+            *g = Cell {
+                tau: tau_goal,
+                tau_pow: tau_goal.powf(alpha),
+                stamp: 1,
+            };
         }
         Self {
             cells,
+            tau0,
+            tau0_pow: tau0.powf(alpha),
             now: 0,
             decay: vec![1.0],
             decay_pow: vec![1.0],
@@ -78,17 +91,25 @@ impl Pheromone {
     fn refresh(&mut self, j: usize) -> &mut Cell {
         let now = self.now;
         let c = &mut self.cells[j];
-        let k = (now - c.epoch) as usize;
-        if k != 0 {
-            let t = c.tau * self.decay[k];
-            if t <= self.tau_min {
-                c.tau = self.tau_min;
-                c.tau_pow = self.tau_min_pow;
+        if c.stamp != now + 1 {
+            let k = if c.stamp == 0 {
+                c.tau = self.tau0;
+                c.tau_pow = self.tau0_pow;
+                now as usize
             } else {
-                c.tau = t;
-                c.tau_pow *= self.decay_pow[k];
+                (now + 1 - c.stamp) as usize
+            };
+            if k != 0 {
+                let t = c.tau * self.decay[k];
+                if t <= self.tau_min {
+                    c.tau = self.tau_min;
+                    c.tau_pow = self.tau_min_pow;
+                } else {
+                    c.tau = t;
+                    c.tau_pow *= self.decay_pow[k];
+                }
             }
-            c.epoch = now;
+            c.stamp = now + 1;
         }
         c
     }
@@ -102,8 +123,18 @@ impl Pheromone {
     /// τ_j, up to date, without changing anything.
     pub fn value(&self, j: usize) -> f64 {
         let c = &self.cells[j];
-        let k = (self.now - c.epoch) as usize;
-        (c.tau * self.decay[k]).max(self.tau_min)
+        let (tau, k) = self.as_of(c);
+        (tau * self.decay[k]).max(self.tau_min)
+    }
+
+    /// A cell's stored τ and the iterations since it was current.
+    #[inline]
+    fn as_of(&self, c: &Cell) -> (f64, usize) {
+        if c.stamp == 0 {
+            (self.tau0, self.now as usize)
+        } else {
+            (c.tau, (self.now + 1 - c.stamp) as usize)
+        }
     }
 
     /// Every node's τ (O(area); for display and tests).
@@ -155,7 +186,7 @@ impl Pheromone {
                 .push((1.0 - self.rho).powf(self.alpha * k as f64));
         }
         for &j in touched {
-            self.cells[j as usize].epoch = self.now;
+            self.cells[j as usize].stamp = self.now + 1;
         }
     }
 
@@ -172,17 +203,27 @@ impl Pheromone {
         // Most nodes share a handful of values (untouched ones evaporate alike), so a
         // small cache of v → v^α saves most of the grid's powf; the results are the same.
         let mut memo = [(u64::MAX, 0.0f64); 64];
-        for c in &mut self.cells {
-            let k = (now - c.epoch) as usize;
-            let v = (c.tau * decay[k]).max(old_min).clamp(bounds[0], bounds[1]);
+        let mut pow = |v: f64| {
             let bits = v.to_bits();
             let slot = &mut memo[((bits ^ bits >> 23 ^ bits >> 41) & 63) as usize];
             if slot.0 != bits {
                 *slot = (bits, v.powf(alpha));
             }
+            slot.1
+        };
+        let updated =
+            |tau: f64, k: usize| (tau * decay[k]).max(old_min).clamp(bounds[0], bounds[1]);
+        // Untouched nodes stay untouched: their common value becomes the new τ0.
+        self.tau0 = updated(self.tau0, now as usize);
+        self.tau0_pow = pow(self.tau0);
+        for c in &mut self.cells {
+            if c.stamp == 0 {
+                continue;
+            }
+            let v = updated(c.tau, (now + 1 - c.stamp) as usize);
             c.tau = v;
-            c.tau_pow = slot.1;
-            c.epoch = 0;
+            c.tau_pow = pow(v);
+            c.stamp = 1;
         }
         self.now = 0;
         self.decay = vec![1.0];
@@ -195,7 +236,7 @@ impl Pheromone {
             let v = v.clamp(self.tau_min, self.tau_max);
             c.tau = v;
             c.tau_pow = v.powf(self.alpha);
-            c.epoch = self.now;
+            c.stamp = self.now + 1;
         }
     }
 }

@@ -73,7 +73,9 @@ fn dir_of(di: i64, dj: i64) -> u8 {
 /// Reusable buffers of the local search (one per colony).
 #[derive(Debug, Clone)]
 pub struct LocalSearch {
-    /// Position of each node on the current path, [`NONE`] off it.
+    /// Position + 1 of each node on the current path, 0 off it (so that the
+    /// buffer is allocated zeroed and only the pages a path touches become
+    /// resident); read through [`LocalSearch::pos_of`].
     pos: Vec<u32>,
     cum: Vec<f64>,
     heading: Vec<u8>,
@@ -87,7 +89,7 @@ impl LocalSearch {
     /// Buffers for a world of `nodes` nodes.
     pub fn new(nodes: usize) -> Self {
         Self {
-            pos: vec![NONE; nodes],
+            pos: vec![0; nodes],
             cum: Vec::new(),
             heading: Vec::new(),
             stack: Vec::new(),
@@ -142,9 +144,15 @@ impl LocalSearch {
             }
         }
         for &n in path.iter() {
-            self.pos[n as usize] = NONE;
+            self.pos[n as usize] = 0;
         }
         changed
+    }
+
+    /// Position of `node` on the current path, [`NONE`] off it.
+    #[inline]
+    fn pos_of(&self, node: NodeId) -> u32 {
+        self.pos[node as usize].wrapping_sub(1)
     }
 
     /// Positions, cumulative lengths and headings of `path` (clears the old positions first).
@@ -153,7 +161,7 @@ impl LocalSearch {
         self.heading.clear();
         let mut len = 0.0;
         for (k, &n) in path.iter().enumerate() {
-            self.pos[n as usize] = k as u32;
+            self.pos[n as usize] = k as u32 + 1;
             let h = if k == 0 {
                 NO_HEADING
             } else {
@@ -169,7 +177,7 @@ impl LocalSearch {
     /// Replace `path[s+1..e]` by `seq` and re-index.
     fn splice(&mut self, world: &World, path: &mut Vec<NodeId>, s: usize, e: usize) {
         for &n in path.iter() {
-            self.pos[n as usize] = NONE;
+            self.pos[n as usize] = 0;
         }
         path.splice(s + 1..e, self.best_seq.iter().copied());
         self.index(world, path);
@@ -260,7 +268,7 @@ impl LocalSearch {
                     break;
                 };
                 if k < major {
-                    let p = self.pos[next as usize];
+                    let p = self.pos_of(next);
                     if p != NONE && (p as usize <= s || p as usize >= e) {
                         ok = false;
                         break;
@@ -347,7 +355,7 @@ impl LocalSearch {
                 continue;
             };
             let l = len + world.leg_len_km(d);
-            let p = self.pos[next as usize];
+            let p = self.pos_of(next);
             if p != NONE {
                 let p = p as usize;
                 if p <= s {
