@@ -94,7 +94,9 @@ fn no_path_is_not_an_error() {
         .args(["plan", &scenario("infeasible"), "-a", "optimal"])
         .assert()
         .success()
-        .stdout(predicate::str::contains("none found"));
+        .stdout(predicate::str::contains(
+            "path       none exists: proved by the exact search",
+        ));
 }
 
 #[test]

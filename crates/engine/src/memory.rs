@@ -76,12 +76,11 @@ pub fn nodes(scenario: &Scenario) -> u64 {
     u64::from(scenario.space.grid[0]) * u64::from(scenario.space.grid[1])
 }
 
-/// A world's bytes: what it keeps and, while it is built, its per-axis tables of
-/// eq. (1) (one `−dx²` per column and peak, for nodes and for cell centres).
+/// A world's bytes: what it keeps, and while it is built, each row's list of the
+/// peaks that reach it (16 bytes a peak, one list per worker thread; counted twice).
 pub fn world_bytes(scenario: &Scenario) -> u64 {
     let n = nodes(scenario);
-    let axis = u64::from(scenario.space.grid[0]) * scenario.peaks.len() as u64 * 16;
-    n * (WORLD_BYTES_PER_NODE + WORLD_BUILD_BYTES_PER_NODE) + axis
+    n * (WORLD_BYTES_PER_NODE + WORLD_BUILD_BYTES_PER_NODE) + scenario.peaks.len() as u64 * 32
 }
 
 /// The η table of a variant on a scenario's grid while it is built, bytes

@@ -9,6 +9,19 @@ use crate::scenario::{Peak, Scenario, WindShear};
 /// decides (squares and `hypot` differ by a few ulps, far less than this).
 pub(crate) const SQ_MARGIN: f64 = 1e-9;
 
+/// Eq. (1)'s terms are left out where they are below `TERRAIN_TOL_KM / peaks` (see
+/// [`Terrain::altitude_km`]), so that the terms left out at any point add up to less
+/// than this, km: a grid's cost grows with the area each peak reaches, not with nodes
+/// × peaks.
+pub const TERRAIN_TOL_KM: f64 = 1e-12;
+
+/// The exponent `q = dx² + dy²` beyond which the term `h · e^(−q)` of a peak of
+/// height `h` is below `TERRAIN_TOL_KM / peaks`: `ln(h · peaks / TERRAIN_TOL_KM)`
+/// (−∞ for a peak of height 0, whose term is 0 everywhere).
+pub(crate) fn cutoff_q(height_km: f64, peaks: usize) -> f64 {
+    (height_km * peaks as f64 / TERRAIN_TOL_KM).ln()
+}
+
 /// Terrain altitude z1(x, y) of eq. (1) and the threats above it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
@@ -30,7 +43,12 @@ impl Terrain {
         }
     }
 
-    /// Eq. (1): z1(x, y) = z0 + Σ h_m exp(−((x−x_m)/x_sm)² − ((y−y_m)/y_sm)²).
+    /// Eq. (1): z1(x, y) = z0 + Σ h_m exp(−((x−x_m)/x_sm)² − ((y−y_m)/y_sm)²), the
+    /// peaks summed in order, leaving out each term whose exponent's magnitude
+    /// `q = dx² + dy²` is above [`cutoff_q`]: every term left out is below
+    /// [`TERRAIN_TOL_KM`] / peaks, so z1 is within [`TERRAIN_TOL_KM`] (10⁻¹² km) of the
+    /// full sum (plus the rounding of the terms kept). The world's grid evaluates the
+    /// same sum, bit for bit, visiting only the nodes each peak reaches.
     ///
     /// ```
     /// # let s = iaca::Scenario::paper();
@@ -40,14 +58,16 @@ impl Terrain {
     /// assert!(z >= s.space.base_altitude_km + p.height_km);
     /// ```
     pub fn altitude_km(&self, x_km: f64, y_km: f64) -> f64 {
+        let n = self.peaks.len();
         self.base_altitude_km
             + self
                 .peaks
                 .iter()
-                .map(|p| {
+                .filter_map(|p| {
                     let dx = (x_km - p.center_km[0]) / p.spread_km[0];
                     let dy = (y_km - p.center_km[1]) / p.spread_km[1];
-                    p.height_km * (-(dx * dx) - dy * dy).exp()
+                    let (a, b) = (dx * dx, dy * dy);
+                    (a + b <= cutoff_q(p.height_km, n)).then(|| p.height_km * (-a - b).exp())
                 })
                 .sum::<f64>()
     }
@@ -152,6 +172,51 @@ mod tests {
         let expected = 0.1 + 2.0 * (-0.5f64).exp() + (-17.8f64).exp();
         assert!((z - expected).abs() < 1e-12, "{z} vs {expected}");
         assert!((z - 1.313_061_3).abs() < 1e-6);
+    }
+
+    /// The terms left out add up to less than `TERRAIN_TOL_KM`: against the full sum
+    /// of eq. (1), at points near and far from thousands of peaks.
+    #[test]
+    fn the_cut_off_stays_within_its_bound() {
+        let mut t = terrain();
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        t.peaks = (0..3000)
+            .map(|_| Peak {
+                center_km: [100.0 * next(), 100.0 * next()],
+                height_km: 0.01 + 2.0 * next(),
+                spread_km: [0.2 + 3.0 * next(), 0.2 + 3.0 * next()],
+            })
+            .collect();
+        let full = |x: f64, y: f64| {
+            t.base_altitude_km
+                + t.peaks
+                    .iter()
+                    .map(|p| {
+                        let dx = (x - p.center_km[0]) / p.spread_km[0];
+                        let dy = (y - p.center_km[1]) / p.spread_km[1];
+                        p.height_km * (-(dx * dx) - dy * dy).exp()
+                    })
+                    .sum::<f64>()
+        };
+        let mut differ = 0;
+        for k in 0..2000 {
+            let (x, y) = (100.0 * next(), 100.0 * next());
+            let (culled, exact) = (t.altitude_km(x, y), full(x, y));
+            // The bound, plus the rounding of summing 3000 terms of up to `exact` each.
+            let rounding = 3000.0 * f64::EPSILON * exact.abs();
+            assert!(
+                (culled - exact).abs() <= TERRAIN_TOL_KM + rounding,
+                "point {k} ({x}, {y}): {culled} vs {exact}"
+            );
+            differ += usize::from(culled != exact);
+        }
+        assert!(differ > 0, "some terms were left out");
     }
 
     #[test]

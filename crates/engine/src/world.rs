@@ -157,18 +157,10 @@ impl World {
         };
 
         // Every node is evaluated on its own, row by row over the cores: the result
-        // does not depend on the thread count.
-        // Eq. (1)'s terms split by axis: along a row y is fixed, along a column x is.
-        let peaks = PeakTerms { terrain: &terrain };
-        let np = terrain.peaks.len();
-        let x_km = |i: f64| i * pitch_km[0];
+        // does not depend on the thread count. Eq. (1) a row at a time, each peak over
+        // the columns its term reaches (`PeakRows`), the same sum as `Terrain::altitude_km`.
+        let peaks = PeakRows::new(&terrain);
         let y_km = |j: f64| j * pitch_km[1];
-        let node_dx2: Vec<f64> = (0..nxu)
-            .flat_map(|i| peaks.neg_dx2(x_km(i as f64)))
-            .collect();
-        let cell_dx2: Vec<f64> = (0..nxu - 1)
-            .flat_map(|i| peaks.neg_dx2((i as f64 + 0.5) * pitch_km[0]))
-            .collect();
         let mut terrain_km = vec![0.0; n];
         let mut block_code = vec![0u16; n];
         terrain_km
@@ -176,10 +168,12 @@ impl World {
             .zip(block_code.par_chunks_mut(nxu))
             .enumerate()
             .for_each(|(j, (z_row, code_row))| {
-                let dy2 = peaks.dy2(y_km(j as f64));
+                let active = peaks.active(y_km(j as f64));
+                peaks.row_sums(&active, pitch_km[0], 0.0, z_row);
                 for (i, (z, code)) in z_row.iter_mut().zip(code_row).enumerate() {
                     let [x, y] = pos(j * nxu + i);
-                    *z = peaks.altitude_km(&node_dx2[i * np..(i + 1) * np], &dy2);
+                    // z0 + Σ (addition commutes bit for bit).
+                    *z += terrain.base_altitude_km;
                     *code = block_code_at(&terrain, ceiling_km, x, y, *z + clearance);
                 }
             });
@@ -197,7 +191,15 @@ impl World {
             .enumerate()
             .for_each(|(cj, row)| {
                 let y = (cj as f64 + 0.5) * pitch_km[1];
-                let dy2 = peaks.dy2(y);
+                // The row's centre sums, computed when the first centre needs its own.
+                let mut sums: Option<Vec<f64>> = None;
+                let mut centre_sum = |ci: usize| {
+                    sums.get_or_insert_with(|| {
+                        let mut row = vec![0.0; cells_x];
+                        peaks.row_sums(&peaks.active(y), pitch_km[0], 0.5, &mut row);
+                        row
+                    })[ci]
+                };
                 for (ci, blocked) in row.iter_mut().enumerate() {
                     // Read only for a diagonal into a free node: a cell whose four
                     // corners are all blocked is never read, so its centre is not computed.
@@ -220,7 +222,7 @@ impl World {
                         *blocked = b;
                         continue;
                     }
-                    let z = peaks.altitude_km(&cell_dx2[ci * np..(ci + 1) * np], &dy2) + clearance;
+                    let z = terrain.base_altitude_km + centre_sum(ci) + clearance;
                     *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
                 }
             });
@@ -619,43 +621,69 @@ pub fn climb_angle_deg(from_km: f64, to_km: f64, len_km: f64) -> f64 {
     ((to_km - from_km) / len_km).atan().to_degrees()
 }
 
-/// [`Terrain::altitude_km`] from per-axis parts, bit for bit the same: eq. (1)'s term
-/// of peak m is `h_m · exp(−dx² − dy²)` with `dx = (x − x_m)/x_sm`, `dy = (y − y_m)/y_sm`,
-/// so a grid needs the divisions and squares once per column and once per row.
-struct PeakTerms<'a> {
-    terrain: &'a Terrain,
+/// [`Terrain::altitude_km`]'s sum of eq. (1)'s kept terms, bit for bit the same, a row
+/// at a time: a peak whose `dy²` is already beyond its cut-off is left out of the whole
+/// row, and the others visit only the columns they can reach.
+struct PeakRows<'a> {
+    peaks: &'a [crate::scenario::Peak],
+    /// Each peak's [`cutoff_q`](crate::terrain::cutoff_q).
+    cut_q: Vec<f64>,
 }
 
-impl PeakTerms<'_> {
-    /// `−dx²` of every peak at `x`.
-    fn neg_dx2(&self, x_km: f64) -> impl Iterator<Item = f64> + '_ {
-        self.terrain.peaks.iter().map(move |p| {
-            let dx = (x_km - p.center_km[0]) / p.spread_km[0];
-            -(dx * dx)
-        })
+impl<'a> PeakRows<'a> {
+    fn new(terrain: &'a Terrain) -> Self {
+        let n = terrain.peaks.len();
+        Self {
+            peaks: &terrain.peaks,
+            cut_q: terrain
+                .peaks
+                .iter()
+                .map(|p| crate::terrain::cutoff_q(p.height_km, n))
+                .collect(),
+        }
     }
-    /// `dy²` of every peak at `y`.
-    fn dy2(&self, y_km: f64) -> Vec<f64> {
-        self.terrain
-            .peaks
+
+    /// The peaks whose term reaches the row at `y`, in order, with their `dy²`.
+    fn active(&self, y_km: f64) -> Vec<(usize, f64)> {
+        self.peaks
             .iter()
-            .map(|p| {
+            .enumerate()
+            .filter_map(|(m, p)| {
                 let dy = (y_km - p.center_km[1]) / p.spread_km[1];
-                dy * dy
+                let b = dy * dy;
+                (b <= self.cut_q[m]).then_some((m, b))
             })
             .collect()
     }
-    /// z1 from one point's `−dx²` and `dy²` per peak.
+
+    /// Peak `m`'s kept term at `x`, given its `dy²`.
     #[inline]
-    fn altitude_km(&self, neg_dx2: &[f64], dy2: &[f64]) -> f64 {
-        self.terrain.base_altitude_km
-            + self
-                .terrain
-                .peaks
-                .iter()
-                .zip(neg_dx2.iter().zip(dy2))
-                .map(|(p, (a, b))| p.height_km * (a - b).exp())
-                .sum::<f64>()
+    fn term(&self, m: usize, b: f64, x_km: f64) -> Option<f64> {
+        let p = &self.peaks[m];
+        let dx = (x_km - p.center_km[0]) / p.spread_km[0];
+        let a = dx * dx;
+        (a + b <= self.cut_q[m]).then(|| p.height_km * (-a - b).exp())
+    }
+
+    /// The sum at every point `x = (i + offset) · pitch` of a row, into `out`: each
+    /// active peak adds its terms, in peak order, over the columns it reaches (one
+    /// more on each side than its cut-off's width; each is still tested exactly).
+    fn row_sums(&self, active: &[(usize, f64)], pitch_x_km: f64, offset: f64, out: &mut [f64]) {
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        out.fill(zero);
+        let nx = out.len();
+        for &(m, b) in active {
+            let p = &self.peaks[m];
+            let half_km = p.spread_km[0] * (self.cut_q[m] - b).max(0.0).sqrt();
+            let column = |x_km: f64| x_km / pitch_x_km - offset;
+            let lo = ((column(p.center_km[0] - half_km)).floor() - 1.0).max(0.0) as usize;
+            let hi = (((column(p.center_km[0] + half_km)).ceil() + 2.0).max(0.0) as usize).min(nx);
+            for (i, z) in out.iter_mut().enumerate().take(hi).skip(lo) {
+                if let Some(t) = self.term(m, b, (i as f64 + offset) * pitch_x_km) {
+                    *z += t;
+                }
+            }
+        }
     }
 }
 
@@ -792,6 +820,7 @@ fn turn_angle_rad(pitch_km: [f64; 2], a: usize, b: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::Peak;
 
     /// The corner shortcut for cell centres never disagrees with the centre's own
     /// eq. (1), on random steep and gentle terrains at coarse and fine pitches.
@@ -882,6 +911,93 @@ mod tests {
                 (w.terrain().altitude_km(x, y) + s.aircraft.clearance_km).to_bits()
             );
         }
+    }
+
+    /// Many narrow peaks, some off the map, some of height 0: most terms are left out
+    /// at most nodes, and the grid's row-at-a-time sums are still bit for bit the
+    /// point-wise eq. (1), at the nodes and at the cell centres (the blocked diagonals
+    /// equal a direct test of each centre).
+    #[test]
+    fn culled_terrain_is_the_same_on_the_grid_and_point_wise() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut s = Scenario::paper();
+        s.space.grid = [131, 89];
+        s.space.ceiling_km = 1.2;
+        s.aircraft.clearance_km = 0.05;
+        s.mission.start_km = [0.0, 0.0];
+        s.peaks = (0..400)
+            .map(|k| Peak {
+                center_km: [
+                    rng.random_range(-20.0..120.0),
+                    rng.random_range(-20.0..120.0),
+                ],
+                height_km: if k % 50 == 0 {
+                    0.0
+                } else {
+                    rng.random_range(0.05..1.5)
+                },
+                spread_km: [rng.random_range(0.2..4.0), rng.random_range(0.2..4.0)],
+            })
+            .collect();
+        s.peaks.push(Peak {
+            center_km: [0.0, 0.0],
+            height_km: 0.0,
+            spread_km: [1.0, 1.0],
+        });
+        let Ok(w) = World::new(&s) else {
+            panic!("the start or goal is blocked: pick another seed")
+        };
+        let t = w.terrain();
+        let cut = crate::terrain::cutoff_q(1.0, s.peaks.len());
+        let mut left_out = 0usize;
+        for node in 0..w.node_count() as NodeId {
+            let [x, y] = w.node_pos_km(node);
+            assert_eq!(w.terrain_km(node).to_bits(), t.altitude_km(x, y).to_bits());
+            left_out += s
+                .peaks
+                .iter()
+                .filter(|p| {
+                    let q = ((x - p.center_km[0]) / p.spread_km[0]).powi(2)
+                        + ((y - p.center_km[1]) / p.spread_km[1]).powi(2);
+                    q > cut
+                })
+                .count();
+        }
+        assert!(
+            left_out > w.node_count() * 300,
+            "the cut-off is exercised: {left_out}"
+        );
+        let pitch = w.pitch_km();
+        let mut diagonals = [0usize; 2];
+        for node in 0..w.node_count() as NodeId {
+            let (i, j) = w.node_ij(node);
+            if i + 1 >= w.nx() || j + 1 >= w.ny() || w.is_blocked(node) {
+                continue;
+            }
+            let ne = w.node_at(i + 1, j + 1).unwrap();
+            if w.is_blocked(ne) {
+                continue;
+            }
+            let (x, y) = (
+                (f64::from(i) + 0.5) * pitch[0],
+                (f64::from(j) + 0.5) * pitch[1],
+            );
+            let z = t.altitude_km(x, y) + s.aircraft.clearance_km;
+            let centre_blocked = block_code_at(t, s.space.ceiling_km, x, y, z) != 0;
+            let (from, to) = (w.altitude_km(node), w.altitude_km(ne));
+            let climb_ok = tolerance::climb_ok(
+                climb_angle_deg(from, to, w.leg_len_km(1)),
+                s.aircraft.max_climb_deg,
+                s.aircraft.max_dive_deg,
+            );
+            if climb_ok {
+                let legal = w.legal_mask(node) >> 1 & 1 == 1;
+                assert_eq!(legal, !centre_blocked, "the diagonal from ({i}, {j})");
+                diagonals[usize::from(centre_blocked)] += 1;
+            }
+        }
+        assert!(diagonals[0] > 100 && diagonals[1] > 10, "{diagonals:?}");
     }
 
     #[test]
