@@ -16,13 +16,13 @@
 /// together: one cache line per candidate instead of three.
 #[derive(Debug, Clone, Copy, bytemuck::Zeroable)]
 struct Cell {
-    /// τ_j as of the epoch `stamp − 1`.
+    /// τ_j as of the epoch `stamp`.
     tau: f64,
     /// τ_j^α as of the same epoch.
     tau_pow: f64,
-    /// 1 + the global update count at which `tau` and `tau_pow` were current;
-    /// 0 for a node never touched, whose values are [`Pheromone`]'s `tau0` and
-    /// `tau0_pow` as of epoch 0.
+    /// The epoch (1 + the global update count) at which `tau` and `tau_pow` were
+    /// current; 0 for a node never touched, whose values are [`Pheromone`]'s `tau0`
+    /// and `tau0_pow` as of epoch 1.
     stamp: u32,
 }
 
@@ -33,11 +33,12 @@ pub const BYTES_PER_NODE: usize = std::mem::size_of::<Cell>();
 #[derive(Debug, Clone)]
 pub struct Pheromone {
     cells: Vec<Cell>,
-    /// τ and τ^α of a node never touched, as of epoch 0.
+    /// τ and τ^α of a node never touched, as of epoch 1.
     tau0: f64,
     tau0_pow: f64,
+    /// The current epoch: 1 + the global updates so far.
     now: u32,
-    /// `(1−ρ)^k` for k = 0..=now.
+    /// `(1−ρ)^k` for k = 0..now.
     decay: Vec<f64>,
     /// `(1−ρ)^(αk)`.
     decay_pow: Vec<f64>,
@@ -74,7 +75,7 @@ impl Pheromone {
             cells,
             tau0,
             tau0_pow: tau0.powf(alpha),
-            now: 0,
+            now: 1,
             decay: vec![1.0],
             decay_pow: vec![1.0],
             alpha,
@@ -91,25 +92,25 @@ impl Pheromone {
     fn refresh(&mut self, j: usize) -> &mut Cell {
         let now = self.now;
         let c = &mut self.cells[j];
-        if c.stamp != now + 1 {
-            let k = if c.stamp == 0 {
+        if c.stamp != now {
+            if c.stamp == 0 {
                 c.tau = self.tau0;
                 c.tau_pow = self.tau0_pow;
-                now as usize
-            } else {
-                (now + 1 - c.stamp) as usize
-            };
-            if k != 0 {
-                let t = c.tau * self.decay[k];
-                if t <= self.tau_min {
-                    c.tau = self.tau_min;
-                    c.tau_pow = self.tau_min_pow;
-                } else {
-                    c.tau = t;
-                    c.tau_pow *= self.decay_pow[k];
+                c.stamp = 1;
+                if now == 1 {
+                    return c;
                 }
             }
-            c.stamp = now + 1;
+            let k = (now - c.stamp) as usize;
+            let t = c.tau * self.decay[k];
+            if t <= self.tau_min {
+                c.tau = self.tau_min;
+                c.tau_pow = self.tau_min_pow;
+            } else {
+                c.tau = t;
+                c.tau_pow *= self.decay_pow[k];
+            }
+            c.stamp = now;
         }
         c
     }
@@ -131,9 +132,9 @@ impl Pheromone {
     #[inline]
     fn as_of(&self, c: &Cell) -> (f64, usize) {
         if c.stamp == 0 {
-            (self.tau0, self.now as usize)
+            (self.tau0, self.now as usize - 1)
         } else {
-            (c.tau, (self.now + 1 - c.stamp) as usize)
+            (c.tau, (self.now - c.stamp) as usize)
         }
     }
 
@@ -179,14 +180,14 @@ impl Pheromone {
             };
         }
         self.now += 1;
-        let k = self.now as usize;
+        let k = self.now as usize - 1;
         if self.decay.len() <= k {
             self.decay.push((1.0 - self.rho).powi(k as i32));
             self.decay_pow
                 .push((1.0 - self.rho).powf(self.alpha * k as f64));
         }
         for &j in touched {
-            self.cells[j as usize].stamp = self.now + 1;
+            self.cells[j as usize].stamp = self.now;
         }
     }
 
@@ -214,18 +215,18 @@ impl Pheromone {
         let updated =
             |tau: f64, k: usize| (tau * decay[k]).max(old_min).clamp(bounds[0], bounds[1]);
         // Untouched nodes stay untouched: their common value becomes the new τ0.
-        self.tau0 = updated(self.tau0, now as usize);
+        self.tau0 = updated(self.tau0, now as usize - 1);
         self.tau0_pow = pow(self.tau0);
         for c in &mut self.cells {
             if c.stamp == 0 {
                 continue;
             }
-            let v = updated(c.tau, (now + 1 - c.stamp) as usize);
+            let v = updated(c.tau, (now - c.stamp) as usize);
             c.tau = v;
             c.tau_pow = pow(v);
             c.stamp = 1;
         }
-        self.now = 0;
+        self.now = 1;
         self.decay = vec![1.0];
         self.decay_pow = vec![1.0];
     }
@@ -236,7 +237,7 @@ impl Pheromone {
             let v = v.clamp(self.tau_min, self.tau_max);
             c.tau = v;
             c.tau_pow = v.powf(self.alpha);
-            c.stamp = self.now + 1;
+            c.stamp = self.now;
         }
     }
 }
