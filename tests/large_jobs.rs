@@ -54,6 +54,7 @@ fn a_job_that_cannot_fit_is_refused_before_it_starts() {
             "--algorithms",
             "iaca",
         ],
+        vec!["check", big.as_str()],
     ] {
         let out = iaca()
             .args(&cmd)

@@ -24,10 +24,19 @@ pub struct CheckArgs {
     plan: Option<PathBuf>,
     #[command(flatten)]
     budget: ExactBudget,
+    #[command(flatten)]
+    memory: crate::memory::MemoryArgs,
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let s = load_scenario(&args.scenario)?;
+    // The world and the exact optimum (or the plan's check), on this thread.
+    crate::memory::fit_threads(
+        &iaca::memory::compare_estimate(&s, &[iaca::Algorithm::Optimal]),
+        1,
+        args.memory.limit()?.as_ref(),
+        &super::compare::job_name(&s, &[iaca::Algorithm::Optimal]),
+    )?;
     let world = World::new(&s)?;
     if let Some(plan) = &args.plan {
         return check_plan(&world, &args.scenario, plan, &args.budget.budget());

@@ -13,7 +13,7 @@ pub const PER_THREAD_BYTES: u64 = 8 << 20;
 /// allocator arena (64 MiB on 64-bit glibc), bytes.
 pub const PER_THREAD_ADDRESS_BYTES: u64 = PER_THREAD_BYTES + (64 << 20);
 
-/// The memory option of `plan`, `compare` and `sweep`.
+/// The memory option of `check`, `plan`, `compare` and `sweep`.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct MemoryArgs {
     /// Memory the command may use, MB (default: what the machine has free: its
