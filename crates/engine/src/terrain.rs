@@ -18,7 +18,7 @@ pub const TERRAIN_TOL_KM: f64 = 1e-12;
 /// The exponent `q = dx² + dy²` beyond which the term `h · e^(−q)` of a peak of
 /// height `h` is below `TERRAIN_TOL_KM / peaks`: `ln(h · peaks / TERRAIN_TOL_KM)`
 /// (−∞ for a peak of height 0, whose term is 0 everywhere).
-pub(crate) fn cutoff_q(height_km: f64, peaks: usize) -> f64 {
+pub fn cutoff_q(height_km: f64, peaks: usize) -> f64 {
     (height_km * peaks as f64 / TERRAIN_TOL_KM).ln()
 }
 
