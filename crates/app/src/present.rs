@@ -1,6 +1,9 @@
 //! Presentation mode (F11): full screen, every panel hidden, the 3D view filling the
-//! window with a small overlay (Play/Pause, Step, iteration, best length and gap,
-//! auto-orbit). Esc or F11 again leaves. Not persisted: the app never starts in it.
+//! window without the editor's handles, selection and hover readouts, and a small
+//! overlay (iteration, best length and gap, the algorithm with its key parameters and
+//! the playback speed, a replay slider over the iterations, the last message,
+//! Play/Pause, Step, auto-orbit). Esc or F11 again leaves. Not persisted: the app never
+//! starts in it.
 
 use crate::command::{PresentCommand, RunCommand};
 use egui::{Color32, RichText, Ui};
@@ -110,6 +113,27 @@ pub fn best_text(app: &IacaApp) -> String {
     }
 }
 
+/// "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4 it/s": what
+/// runs, with the parameters the paper varies and the playback speed.
+pub fn run_text(app: &IacaApp) -> String {
+    let p = app.engine_params();
+    let speed = if app.state.max_speed {
+        "full speed".to_owned()
+    } else {
+        format!("{} it/s", app.state.speed_ips)
+    };
+    format!(
+        "{} · α {} · β {} · ρ {} · ξ {} · q0 {} · {} ants · {speed}",
+        app.state.algorithm.label(),
+        p.alpha,
+        p.beta,
+        p.rho,
+        p.xi,
+        p.q0,
+        p.ants,
+    )
+}
+
 fn overlay_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     egui::Area::new(egui::Id::unique("presentation overlay"))
         .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(16.0, -16.0))
@@ -134,6 +158,11 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         RichText::new(best_text(app))
             .size(16.0)
             .color(crate::widgets::palette::BEST),
+    );
+    ui.label(
+        RichText::new(run_text(app))
+            .size(14.0)
+            .color(Color32::from_gray(215)),
     );
     // Side by side: the rival's result under the colony's.
     if let Some(text) = app
@@ -176,6 +205,27 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             sink.push(AppCommand::Present(PresentCommand::SetOn(false)));
         }
     });
+    // The timeline: any iteration of the run so far, as the bottom bar's slider.
+    let last = app.run.history().len().saturating_sub(1);
+    let mut k = app.run.shown.unwrap_or(last);
+    ui.horizontal(|ui| {
+        let label = ui.label(RichText::new("Replay").color(Color32::WHITE));
+        ui.spacing_mut().slider_width = 260.0;
+        let r = ui
+            .add_enabled(
+                last > 0,
+                egui::Slider::new(&mut k, 0..=last.max(1)).prefix("iteration "),
+            )
+            .labelled_by(label.id);
+        if r.changed() {
+            sink.push(AppCommand::Run(RunCommand::ShowIteration(
+                (k < last).then_some(k),
+            )));
+        }
+    });
+    if let Some((kind, text)) = app.message() {
+        ui.label(RichText::new(text).size(13.0).color(kind.color()));
+    }
     if ui.input(|i| i.key_pressed(egui::Key::Space)) && !ui.ctx().egui_wants_keyboard_input() {
         sink.push(if app.run.playing {
             AppCommand::Run(RunCommand::Pause)

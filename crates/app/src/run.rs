@@ -26,6 +26,10 @@ pub struct RunState {
     pub(super) playing: bool,
     /// The run has done all its iterations.
     pub(super) finished: bool,
+    /// A finished run was restarted and played: until the worker publishes the new run
+    /// (a new run id), the old run's state is not copied back (it would say "finished"
+    /// beside "a new run started").
+    restart_pending: Option<u64>,
     /// Parameters in force in the worker.
     pub(super) engine_params: ColonyParams,
     /// The outcome of the last parameter change.
@@ -68,6 +72,7 @@ impl RunState {
             run_id: u64::MAX,
             playing: false,
             finished: false,
+            restart_pending: None,
             engine_params,
             last_change: ParamChange::Unchanged,
             shown: None,
@@ -80,6 +85,11 @@ impl RunState {
     /// Copy what the worker published since the last call.
     pub fn pull(&mut self) {
         let sh = self.engine.shared();
+        if self.restart_pending == Some(sh.run_id) {
+            // The worker has not reset yet: the run is what was asked of it.
+            return;
+        }
+        self.restart_pending = None;
         if sh.run_id != self.run_id {
             self.run_id = sh.run_id;
             self.history.clear();
@@ -115,6 +125,13 @@ impl RunState {
         });
         self.shown = None;
         self.engine.send(EngineCommand::Play);
+        if restarted.is_some() {
+            // Until the worker has reset, the run is what was just asked of it: a
+            // frame in between must not say "finished" beside "a new run started".
+            self.restart_pending = Some(self.run_id);
+            self.finished = false;
+            self.playing = true;
+        }
         restarted
     }
 

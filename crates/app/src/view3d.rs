@@ -66,7 +66,10 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
     }
     // A press on a grab handle, or on the selected peak's body (its slopes included),
     // moves that object instead of orbiting.
-    if resp.drag_started_by(PointerButton::Primary)
+    // Presentation mode shows the run, not the editor: no grabbing, handles or readouts.
+    let presenting = app.present.on;
+    if !presenting
+        && resp.drag_started_by(PointerButton::Primary)
         && edit.drag.is_none()
         && let Some(press) = ui.input(|i| i.pointer.press_origin())
     {
@@ -100,15 +103,16 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         Some(z) => on_plane(p, z),
         None => terrain_at(p),
     };
-    let edited = interact::edit_input(
-        app,
-        &mut edit,
-        sink,
-        ui,
-        &resp,
-        &ground_at,
-        10.0 * km_per_px,
-    );
+    let edited = !presenting
+        && interact::edit_input(
+            app,
+            &mut edit,
+            sink,
+            ui,
+            &resp,
+            &ground_at,
+            10.0 * km_per_px,
+        );
     let delta = resp.drag_delta();
     if resp.dragged_by(PointerButton::Primary) && !edited && edit.drag.is_none() {
         cam.orbit(delta.x, delta.y);
@@ -165,18 +169,21 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
             Color32::GRAY,
         );
     }
-    handles_ui(app, edit.selection, ui, rect, &cam);
-    if let Some(sel) = edit.selection {
-        highlight_ui(app, ui, rect, &cam, sel);
+    if !presenting {
+        handles_ui(app, edit.selection, ui, rect, &cam);
+        if let Some(sel) = edit.selection {
+            highlight_ui(app, ui, rect, &cam, sel);
+        }
     }
     legend_ui(app, ui, rect);
     // Fit, over the view's top-right corner, beside Top-down and Reset view in the panel.
     let fit_rect = Rect::from_min_size(rect.right_top() + vec2(-62.0, 10.0), vec2(50.0, 24.0));
     let mut bar = ui.new_child(egui::UiBuilder::new().max_rect(fit_rect));
-    if bar
-        .add_sized(fit_rect.size(), egui::Button::new("Fit"))
-        .on_hover_text("Frame the whole map, looking the same way")
-        .clicked()
+    if !presenting
+        && bar
+            .add_sized(fit_rect.size(), egui::Button::new("Fit"))
+            .on_hover_text("Frame the whole map, looking the same way")
+            .clicked()
     {
         cam = fitted_clear_of_legend(app, rect, cam);
         sink.push(AppCommand::View(ViewCommand::SetCamera(Some(cam))));
@@ -196,7 +203,8 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         p.rect_filled(bg, 8.0, Color32::from_black_alpha(170));
         p.galley(bg.min + vec2(12.0, 6.0), galley, Color32::WHITE);
     }
-    if resp.hovered()
+    if !presenting
+        && resp.hovered()
         && !resp.dragged()
         && let Some(pos) = resp.hover_pos()
         && let Some(g) = ground_at(pos)
@@ -211,7 +219,7 @@ pub fn default_camera(app: &IacaApp, rect: Rect) -> render::OrbitCamera {
     let key = super::view_cache::CameraKey {
         generation: app.doc.generation,
         pane: rect,
-        legend: legend_rect(app, rect),
+        legend: legend_fit_rect(app, rect),
         exaggeration: app.state.exaggeration,
     };
     if let Some((k, cam)) = app.view.default_camera.get()
@@ -235,7 +243,7 @@ pub fn fitted_clear_of_legend(
 ) -> render::OrbitCamera {
     let world = &app.doc.world;
     let vp = [rect.width(), rect.height()];
-    let legend = legend_rect(app, rect).translate(-rect.min.to_vec2());
+    let legend = legend_fit_rect(app, rect).translate(-rect.min.to_vec2());
     let right = [legend.right() + 8.0, 0.0, vp[0], vp[1]];
     let below = [0.0, legend.bottom() + 8.0, vp[0], vp[1]];
     let exag = app.state.exaggeration;
@@ -447,6 +455,19 @@ pub fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
     Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
 }
 
+/// Keys the legend may hold besides the rival's and the ghost's (start, goal, best,
+/// optimum, ant tours, dead ants, selection, wind shear, blocked).
+const LEGEND_FIT_ROWS: usize = 9;
+
+/// The legend's room as the camera fits clear of it: as many rows as it may hold, so
+/// that selecting an object or toggling a layer, which adds or removes a key, does not
+/// move the camera.
+fn legend_fit_rect(app: &IacaApp, rect: Rect) -> Rect {
+    let drawn = legend_rect(app, rect);
+    let extra = LEGEND_FIT_ROWS.saturating_sub(legend_keys(app).len()) as f32;
+    Rect::from_min_size(drawn.min, drawn.size() + vec2(0.0, extra * 18.0))
+}
+
 /// A colour bar and marker keys in the view's top-left corner.
 fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
     let p = ui.painter_at(rect);
@@ -605,22 +626,33 @@ fn legend_keys(app: &IacaApp) -> Vec<(Option<Color32>, String, Key)> {
             Key::Line(2.0),
         ));
     }
-    keys.extend([
-        (Some(palette::OPTIMUM), "Optimum".into(), Key::Dashed),
-        (Some(palette::TOUR), "Ant tours".into(), Key::Line(1.5)),
-        (Some(palette::DEAD_ANT), "Dead ants".into(), Key::Line(1.5)),
-        (Some(palette::SELECTION), "Selection".into(), Key::Ring),
-        (
+    // Only what the view draws now: a key for a hidden layer or an absent object
+    // explains nothing.
+    let l = &app.state.layers;
+    if l.optimum && app.doc.optimum().is_some() {
+        keys.push((Some(palette::OPTIMUM), "Optimum".into(), Key::Dashed));
+    }
+    if l.tours {
+        keys.push((Some(palette::TOUR), "Ant tours".into(), Key::Line(1.5)));
+        keys.push((Some(palette::DEAD_ANT), "Dead ants".into(), Key::Line(1.5)));
+    }
+    if !app.present.on && app.edit.selection.is_some() {
+        keys.push((Some(palette::SELECTION), "Selection".into(), Key::Ring));
+    }
+    if l.cylinders && !app.doc.scenario.wind_shears.is_empty() {
+        keys.push((
             Some(Color32::from_rgba_unmultiplied(130, 160, 255, 170)),
             "Wind-shear area".into(),
             Key::Swatch,
-        ),
-        (
+        ));
+    }
+    if l.blocked && app.doc.world.blocked_count() > 0 {
+        keys.push((
             Some(Color32::from_rgb(205, 30, 25)),
             "Blocked / above ceiling".into(),
             Key::Swatch,
-        ),
-    ]);
+        ));
+    }
     keys
 }
 

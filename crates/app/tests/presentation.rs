@@ -187,3 +187,112 @@ fn the_presentation_overlay_tells_computing_from_unknown() {
         "No path yet · optimum unknown"
     );
 }
+
+/// Presentation mode shows the run, not the editor: with a peak selected and the
+/// pointer over the 3D view, no hover readout, no grab handle's height, no selection
+/// key and no key for an overlay that is not drawn (the optimum is off by default, no
+/// ghost before a second run); the windowed view keeps the selection key.
+#[test]
+fn presentation_hides_the_editor_and_unused_legend_keys() {
+    use iaca_app::edit::Selection;
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(iaca_app::EditCommand::Select(
+            Some(Selection::Peak(0)),
+        )));
+    h.run_steps(2);
+    assert!(h.query_by_label("Selection").is_some(), "windowed: the key");
+    assert!(h.query_by_label("Optimum").is_none(), "optimum layer off");
+    assert!(
+        h.query_by_label("Ghost: previous best").is_none(),
+        "no ghost yet"
+    );
+    h.key_press(egui::Key::F11);
+    h.run_steps(3);
+    let (rect, _) = view3d(&h);
+    h.hover_at(rect.center());
+    h.run_steps(2);
+    let texts: Vec<String> = painted_texts(&h).into_iter().map(|(_, t)| t).collect();
+    assert!(
+        !texts.iter().any(|t| t.contains("flight altitude")),
+        "no hover readout: {texts:?}"
+    );
+    assert!(
+        !texts.iter().any(|t| t.ends_with(" km") && t.len() < 10),
+        "no handle height label: {texts:?}"
+    );
+    assert!(h.query_by_label("Selection").is_none(), "no selection key");
+    assert!(h.query_by_label("Start").is_some(), "the start key stays");
+    assert!(h.query_by_label("Fit").is_none(), "no Fit button");
+}
+
+/// The overlay names what runs: the algorithm with its key parameters and the speed,
+/// and has a replay slider over the iterations.
+#[test]
+fn the_presentation_overlay_names_the_run_and_replays_it() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.key_press(egui::Key::F11);
+    h.run_steps(3);
+    assert!(
+        h.query_by_label(
+            "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4 it/s"
+        )
+        .is_some(),
+        "algorithm, parameters and speed"
+    );
+    assert!(
+        h.query_by_role_and_label(Role::Slider, "Replay").is_some(),
+        "the replay slider"
+    );
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    assert!(h.query_by_label("Iteration 3 / 50").is_some());
+    // One step back on the replay slider (keyboard): iteration 2 is shown.
+    h.get_by_role_and_label(Role::Slider, "Replay").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowLeft);
+    h.run_steps(3);
+    assert_eq!(
+        h.state().shown_snapshot().map(|s| s.iteration),
+        Some(2),
+        "the replay slider shows an earlier iteration"
+    );
+}
+
+/// Play after a finished run starts a new one and says so once: the frame after the
+/// click does not also say "Run finished — Play starts a new run", windowed or in
+/// presentation mode (where the message shows in the overlay).
+#[test]
+fn play_after_a_finished_run_says_so_once() {
+    for presenting in [false, true] {
+        let mut h = harness();
+        h.run_steps(2);
+        run_to_end(&mut h);
+        settle(&mut h);
+        if presenting {
+            h.key_press(egui::Key::F11);
+            h.run_steps(3);
+        } else {
+            assert!(
+                h.query_all_by_label_contains("Run finished — Play starts a new run")
+                    .next()
+                    .is_some(),
+                "the hint before Play"
+            );
+        }
+        h.get_by_label("Play").click();
+        h.run_steps(2);
+        let restarted = h
+            .query_all_by_label_contains("The run had finished: a new run started")
+            .count();
+        let hint = h
+            .query_all_by_label_contains("Run finished — Play starts a new run")
+            .count();
+        assert_eq!((restarted, hint), (1, 0), "presenting: {presenting}");
+    }
+}

@@ -127,27 +127,49 @@ fn double_click_on_a_peak_resets_the_view_and_selects_nothing() {
 }
 
 /// Guards the 3D view's legend: it names every overlay both views draw (best path,
-/// optimum, ant tours, dead ants, the selection) besides start, goal and threats.
+/// optimum, ant tours, dead ants, the selection) besides start, goal and threats, and
+/// only while it is drawn: the optimum with its layer on, the selection while there
+/// is one, the ants with theirs.
 #[test]
-fn the_legend_lists_every_overlay() {
+fn the_legend_lists_every_overlay_it_draws() {
     let mut h = harness();
     h.run_steps(3);
+    let has = |h: &egui_kittest::Harness<'static, iaca_app::IacaApp>, label: &str| {
+        h.query_all_by_label(label).next().is_some()
+    };
     for label in [
         "Start",
         "Goal",
         "Best path",
-        "Optimum",
         "Ant tours",
         "Dead ants",
-        "Selection",
         "Wind-shear area",
         "Blocked / above ceiling",
     ] {
-        assert!(
-            h.query_all_by_label(label).next().is_some(),
-            "the legend has an entry {label:?}"
-        );
+        assert!(has(&h, label), "the legend has an entry {label:?}");
     }
+    assert!(!has(&h, "Optimum"), "the optimum layer is off by default");
+    assert!(!has(&h, "Selection"), "nothing is selected");
+    let mut layers = h.state().state.layers;
+    layers.optimum = true;
+    h.state_mut().push(iaca_app::AppCommand::View(
+        iaca_app::ViewCommand::SetLayers(layers),
+    ));
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(iaca_app::EditCommand::Select(
+            Some(iaca_app::edit::Selection::Peak(1)),
+        )));
+    settle(&mut h);
+    assert!(h.state().state.layers.optimum, "the layer is on");
+    assert!(h.state().doc.optimum().is_some(), "the optimum is known");
+    assert!(has(&h, "Optimum"), "the optimum layer on");
+    assert!(has(&h, "Selection"), "a peak selected");
+    layers.tours = false;
+    h.state_mut().push(iaca_app::AppCommand::View(
+        iaca_app::ViewCommand::SetLayers(layers),
+    ));
+    settle(&mut h);
+    assert!(!has(&h, "Dead ants"), "the ants' layer off");
 }
 
 /// Guards the top bar: the 3D / Split / Top switch shows in the Colony workspace only

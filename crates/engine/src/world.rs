@@ -126,6 +126,8 @@ pub struct World {
     goal: NodeId,
     /// [`World::goal_reachable`], computed on first use.
     reachable: std::sync::OnceLock<bool>,
+    /// Nodes whose block code is not 0.
+    blocked_count: usize,
 }
 
 impl World {
@@ -288,6 +290,7 @@ impl World {
         let start = snap(s.mission.start_km);
         let goal = snap(s.mission.goal_km);
         let goal_pos_km = pos(goal as usize);
+        let blocked_count = block_code.par_iter().filter(|&&c| c != 0).count();
 
         let world = Self {
             terrain,
@@ -304,6 +307,7 @@ impl World {
             start,
             goal,
             reachable: std::sync::OnceLock::new(),
+            blocked_count,
             scenario: s,
         };
         let m = &world.scenario.mission;
@@ -415,7 +419,7 @@ impl World {
     }
     /// Number of blocked nodes.
     pub fn blocked_count(&self) -> usize {
-        self.block_code.iter().filter(|&&c| c != 0).count()
+        self.blocked_count
     }
     /// Node offset of each direction: the leg from `n` in direction d, when legal
     /// (it then stays inside the grid), ends at `n + offset[d]`.
