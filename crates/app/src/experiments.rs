@@ -12,7 +12,10 @@
 //!   `iaca sweep`), with its progress counter and stop flag.
 //!
 //! Nothing here blocks a frame: the frame step [`poll`] drains the channels. A running
-//! experiment is cancelled when the scenario (or its colony parameters) changes.
+//! experiment is cancelled when the document's scenario changes in something it reads
+//! ([`reads_change`]): the world, or a colony key that one of its algorithms reads and
+//! the sweep does not vary. View, layer, camera, playback and live-colony changes, and
+//! keys that none of its algorithms reads, leave it running.
 //! Panels read [`Experiments`] through `&IacaApp` and push [`ExperimentCommand`]s;
 //! [`apply`] is their handler.
 
@@ -32,7 +35,7 @@ use iaca::sweep::{Experiment, PointRecord, SweepResult};
 use iaca::{Algorithm, PlanOutcome, Scenario, World, plan};
 use rayon::prelude::*;
 
-pub use export::export_text;
+pub use export::{export_text, table_exportable};
 pub use setup::{
     ExperimentCommand, Format, HeatView, Metric, SweepSetup, Tab, TableSetup, What, Workspace,
 };
@@ -42,7 +45,57 @@ use super::edit::Edit;
 use super::{AppCommand, IacaApp, Message, MessageKind, files};
 
 /// The message when a scenario change cancelled an experiment.
-pub const CANCELLED_BY_CHANGE: &str = "Experiment cancelled: the scenario changed";
+pub const CANCELLED_BY_CHANGE: &str =
+    "Experiment cancelled: the scenario or a parameter it uses changed";
+
+/// Whether `a` and `b` build the same world: everything but the colony parameters, the
+/// name and the geo reference (which only the exports read). Every field is named, so
+/// that a new field of [`Scenario`] has to be sorted here.
+pub fn same_world(a: &Scenario, b: &Scenario) -> bool {
+    let Scenario {
+        name: _,
+        geo: _,
+        space,
+        mission,
+        aircraft,
+        peaks,
+        wind_shears,
+        colony: _,
+    } = a;
+    *space == b.space
+        && *mission == b.mission
+        && *aircraft == b.aircraft
+        && *peaks == b.peaks
+        && *wind_shears == b.wind_shears
+}
+
+/// Whether an experiment of `algorithms` that varies `varied` reads the colony key
+/// `key`: the sweep sets a varied key itself, `optimal` reads no colony key, and a
+/// colony variant reads every key it does not ignore ([`iaca::Variant::ignored_key`]).
+pub fn reads_key(algorithms: &[Algorithm], varied: &[Key], key: Key) -> bool {
+    !varied.contains(&key)
+        && algorithms.iter().any(|a| match a {
+            Algorithm::Colony(v) => v.ignored_key(key).is_none(),
+            Algorithm::Optimal => false,
+        })
+}
+
+/// Whether the change from `started` (the scenario an experiment of `algorithms`,
+/// varying `varied`, started from) to `now` changes what it reads: the world
+/// ([`same_world`]) or a colony key it reads ([`reads_key`]).
+pub fn reads_change(
+    started: &Scenario,
+    now: &Scenario,
+    algorithms: &[Algorithm],
+    varied: &[Key],
+) -> bool {
+    !same_world(started, now)
+        || (started.colony != now.colony
+            && Key::in_section(Section::Colony).any(|k| {
+                k.get_colony(&started.colony) != k.get_colony(&now.colony)
+                    && reads_key(algorithms, varied, k)
+            }))
+}
 
 /// Where a job stands.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -108,7 +161,8 @@ pub struct Row {
 pub struct TableRun {
     /// What it runs.
     pub setup: TableSetup,
-    /// The scenario it runs on (a change cancels it).
+    /// The scenario it runs on, as it was at the start (a change of what the
+    /// experiment reads cancels it, see [`reads_change`]).
     pub scenario: Scenario,
     /// The exact optimum of that scenario, once known.
     pub optimum_km: Option<f64>,
@@ -488,22 +542,28 @@ fn start_sweep(
 }
 
 /// The frame step: take what the experiment threads sent, keep Table 1's optimum up
-/// to date, and cancel a running experiment whose scenario is no longer the document's.
+/// to date, and cancel a running experiment when the document's scenario changed in
+/// something it reads ([`reads_change`]).
 pub fn poll(app: &mut IacaApp) {
     let ex = &mut app.experiments;
+    let now = &app.doc.scenario;
     let mut changed = false;
     if let Some(t) = &mut ex.table {
         t.drain();
-        if t.scenario == app.doc.scenario {
+        if same_world(&t.scenario, now) {
             t.optimum_km = app.doc.optimum_km();
-        } else if t.state == JobState::Running {
+        }
+        if t.state == JobState::Running && reads_change(&t.scenario, now, &t.setup.algorithms, &[])
+        {
             t.cancel(CANCELLED_BY_CHANGE);
             changed = true;
         }
     }
     if let Some(s) = &mut ex.sweep {
         s.drain();
-        if s.experiment.scenario != app.doc.scenario && s.state == JobState::Running {
+        let e = &s.experiment;
+        let varied: Vec<Key> = e.vary.iter().map(|v| v.key).collect();
+        if s.state == JobState::Running && reads_change(&e.scenario, now, &e.algorithms, &varied) {
             s.cancel(CANCELLED_BY_CHANGE);
             changed = true;
         }
@@ -605,7 +665,19 @@ pub fn apply(app: &mut IacaApp, cmd: ExperimentCommand, ctx: &egui::Context) {
                 app.message = error(e);
                 return;
             }
-            let name = format!("{}-{}.{}", app.doc.scenario.name, what.name(), format.ext());
+            let partial = what == What::Table
+                && app
+                    .experiments
+                    .table
+                    .as_ref()
+                    .is_some_and(|t| t.state != JobState::Finished);
+            let name = format!(
+                "{}-{}{}.{}",
+                app.doc.scenario.name,
+                what.name(),
+                if partial { "-partial" } else { "" },
+                format.ext()
+            );
             match files::pick_save_file(
                 app.no_dialog.as_deref(),
                 &format!("Export {}", what.title()),
@@ -679,11 +751,7 @@ fn load_point(app: &mut IacaApp, i: usize) {
         return;
     };
     let set = point_set(p);
-    let text = set
-        .iter()
-        .map(|(k, v)| format!("{k} = {v}"))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let text = view::set_text(p);
     // Checked against the document as it is now (it may have changed since the sweep).
     let point = match iaca::sweep::point_scenario(&app.doc.scenario, &set) {
         Ok(s) => s,

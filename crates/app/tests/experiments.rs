@@ -1,9 +1,13 @@
 //! The Experiments workspace: results equal the library's (and so the CLI's), runs stay
-//! off the UI thread, Cancel and scenario changes stop them, a click loads a point.
+//! off the UI thread, Cancel and changes of what an experiment reads stop them (and
+//! nothing else does), a cancelled Table 1 exports what finished, a click loads a
+//! point, the plots label their axes and keep every line in sight, and the workspace
+//! names algorithms and keys as the rest of the app does.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use iaca::stats::{self, AlgorithmStats, Statistic};
@@ -14,7 +18,7 @@ use iaca_app::experiments::{
     CANCELLED_BY_CHANGE, ExperimentCommand as E, Format, JobState, SweepSetup, Tab, TableSetup,
     What, Workspace, export_text, poll,
 };
-use iaca_app::{AppCommand, EditCommand, IacaApp, MessageKind, RunCommand};
+use iaca_app::{AppCommand, EditCommand, IacaApp, MessageKind, RunCommand, ViewCommand};
 
 const IACA: Algorithm = Algorithm::Colony(Variant::Iaca);
 const ACA: Algorithm = Algorithm::Colony(Variant::Aca);
@@ -414,13 +418,16 @@ fn a_click_on_a_sweep_point_loads_it_into_the_live_colony() {
     let (k, pos) = drawn[1];
     assert_eq!(result.points[k].set.get("colony.alpha"), Some(&3.0));
     assert_eq!(h.state().engine_params().alpha, 2.5);
-    // Hovering shows the point's numbers.
-    assert!(h.query_by_label_contains("colony.alpha = 3\n").is_none());
+    // Hovering shows the point's numbers, keys and algorithms named as the colony panel names them.
+    assert!(
+        h.query_by_label_contains("α  pheromone weight = 3\n")
+            .is_none()
+    );
     h.event(egui::Event::PointerMoved(pos));
     h.run_steps(2);
     let iaca = &result.points[k].results[0];
     let numbers = format!(
-        "colony.alpha = 3\niaca: {}/3 found, mean {:.2}",
+        "α  pheromone weight = 3\nIACA: {}/3 found, mean {:.2}",
         iaca.found,
         iaca.mean_km.expect("a mean")
     );
@@ -440,7 +447,7 @@ fn a_click_on_a_sweep_point_loads_it_into_the_live_colony() {
     assert!(
         h.state()
             .message()
-            .is_some_and(|m| m.1.contains("colony.alpha = 3"))
+            .is_some_and(|m| m.1.contains("α  pheromone weight = 3"))
     );
 }
 
@@ -486,7 +493,7 @@ fn a_click_on_a_heatmap_cell_loads_world_keys_as_one_undoable_edit() {
     h.event(egui::Event::PointerMoved(pos));
     h.run_steps(2);
     assert!(
-        h.query_by_label_contains("aircraft.max_turn_deg = 90, colony.alpha = 1\niaca:")
+        h.query_by_label_contains("Max turn (°) = 90°, α  pheromone weight = 1\nIACA:")
             .is_some(),
         "hovering a cell shows its numbers"
     );
@@ -500,4 +507,336 @@ fn a_click_on_a_heatmap_cell_loads_world_keys_as_one_undoable_edit() {
     h.state_mut().push(AppCommand::Edit(EditCommand::Undo));
     h.run_steps(2);
     assert_eq!(h.state().doc.scenario, before);
+}
+
+/// Start Table 1 of ACA with 2000 runs (far more than a test waits for).
+fn start_long_table(app: &mut IacaApp, ctx: &egui::Context) {
+    let setup = TableSetup {
+        algorithms: vec![ACA],
+        runs: 2000,
+        seed: 1,
+        statistic: Statistic::Best,
+    };
+    apply(app, ctx, [E::SetTable(setup), E::RunTable]);
+    poll(app);
+    assert!(app.experiments.running());
+}
+
+/// Set the colony parameters as the left panel's sliders do, then poll.
+fn set_params(app: &mut IacaApp, ctx: &egui::Context, edit: impl FnOnce(&mut iaca::ColonyParams)) {
+    let mut p = app.doc.scenario.colony.clone();
+    edit(&mut p);
+    app.push(AppCommand::Run(RunCommand::SetParams(Box::new(p))));
+    app.apply(ctx);
+    poll(app);
+}
+
+#[test]
+fn only_a_change_of_what_an_experiment_reads_cancels_it() {
+    let (mut app, ctx) = IacaApp::headless();
+    start_long_table(&mut app, &ctx);
+    let started = app.doc.scenario.clone();
+    // ACA ignores q0 and has no plus_* switches: the table stays valid.
+    set_params(&mut app, &ctx, |p| p.q0 = 0.5);
+    set_params(&mut app, &ctx, |p| p.plus_backtrack += 1);
+    // Views, layers, the live colony's algorithm, seed and playback are not the table's.
+    let mut layers = app.state.layers;
+    layers.heatmap = !layers.heatmap;
+    for c in [
+        AppCommand::View(ViewCommand::SetLayers(layers)),
+        AppCommand::View(ViewCommand::SetExaggeration(3.0)),
+        AppCommand::View(ViewCommand::CameraTopDown),
+        AppCommand::Run(RunCommand::SetAlgorithm(Variant::IacaPlus)),
+        AppCommand::Run(RunCommand::SetSeed(7)),
+        AppCommand::Run(RunCommand::Step),
+    ] {
+        app.push(c);
+    }
+    app.apply(&ctx);
+    poll(&mut app);
+    let t = app.experiments.table.as_ref().expect("the table");
+    assert_eq!(t.state, JobState::Running, "nothing it reads changed");
+    assert_eq!(t.scenario, started, "it keeps the scenario it started from");
+    assert!(app.message().is_none_or(|m| m.0 != MessageKind::Warning));
+    // α is read by ACA: the table is stale.
+    set_params(&mut app, &ctx, |p| p.alpha = 1.5);
+    let t = app.experiments.table.as_ref().expect("the table");
+    assert_eq!(t.state, JobState::Cancelled(CANCELLED_BY_CHANGE.into()));
+    wait_headless(&mut app, table_ended);
+    // A sweep of α: the left panel's α is not the sweep's, nor is an ignored plus_* key.
+    let mut sweep = small_sweep();
+    sweep.ranges[0] = "0.5:5:10".into();
+    sweep.runs = 200;
+    sweep.algorithms = vec![IACA];
+    apply(&mut app, &ctx, [E::SetSweep(sweep), E::RunSweep]);
+    poll(&mut app);
+    set_params(&mut app, &ctx, |p| p.alpha = 4.0);
+    set_params(&mut app, &ctx, |p| p.plus_shortcut_legs += 1);
+    let s = app.experiments.sweep.as_ref().expect("the sweep");
+    assert_eq!(
+        s.state,
+        JobState::Running,
+        "α is varied, plus_* ignored by IACA"
+    );
+    // β is held at the document's value: a change makes the sweep stale.
+    set_params(&mut app, &ctx, |p| p.beta = 2.0);
+    let s = app.experiments.sweep.as_ref().expect("the sweep");
+    assert_eq!(s.state, JobState::Cancelled(CANCELLED_BY_CHANGE.into()));
+    assert_eq!(
+        app.message(),
+        Some((MessageKind::Warning, CANCELLED_BY_CHANGE))
+    );
+    wait_headless(&mut app, sweep_ended);
+}
+
+#[test]
+fn a_cancelled_table1_exports_its_finished_runs_marked_partial() {
+    let (mut app, ctx) = IacaApp::headless();
+    start_long_table(&mut app, &ctx);
+    wait_headless(&mut app, |a| {
+        a.experiments.table.as_ref().is_some_and(|t| t.done >= 2)
+    });
+    apply(&mut app, &ctx, [E::Cancel]);
+    wait_headless(&mut app, table_ended);
+    let t = app.experiments.table.as_ref().expect("the table");
+    assert_eq!(t.state, JobState::Cancelled("Cancelled".into()));
+    let done = t.done;
+    assert!((2..2000).contains(&done), "{done} runs finished");
+    let row = stats::ResultRecord::new(&t.stats(0).expect("stats of the finished runs"));
+    let dir = tempfile::tempdir().expect("a temp dir");
+    let (json, csv) = (dir.path().join("t.json"), dir.path().join("t.csv"));
+    apply(
+        &mut app,
+        &ctx,
+        [
+            E::ExportTo(What::Table, Format::Json, json.clone()),
+            E::ExportTo(What::Table, Format::Csv, csv.clone()),
+        ],
+    );
+    assert_eq!(app.message().map(|m| m.0), Some(MessageKind::Info));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("json written")).expect("JSON");
+    assert_eq!(v["complete"], false, "marked partial");
+    assert_eq!(v["runs"], 2000, "the runs asked for");
+    assert_eq!(
+        v["runs_finished"],
+        serde_json::json!([{"algorithm": "aca", "runs": done}])
+    );
+    let rows: Vec<stats::ResultRecord> =
+        serde_json::from_value(v["results"].clone()).expect("compare's rows");
+    assert_eq!(rows, vec![row.clone()]);
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct"
+    );
+    assert!(
+        lines[1].starts_with(&format!("aca,{},{done},", row.found)),
+        "the runs column holds the finished runs: {}",
+        lines[1]
+    );
+    // The proposed file name says it is partial.
+    app.set_file_dialog_blocker(Some("no dialog in this test".into()));
+    apply(&mut app, &ctx, [E::Export(What::Table, Format::Json)]);
+    let prompt = app
+        .experiments
+        .export_prompt
+        .as_ref()
+        .expect("a path field");
+    assert_eq!(prompt.text, "paper-table1-partial.json");
+}
+
+/// The texts painted in `rect` (the galleys of text shapes).
+fn painted_texts(h: &Harness<'static, IacaApp>, rect: egui::Rect) -> Vec<String> {
+    h.output()
+        .shapes
+        .iter()
+        .filter_map(|c| match &c.shape {
+            egui::Shape::Text(t) if rect.contains(t.pos) => Some(t.galley.text().to_owned()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Run a sweep of `setup` in the harness's Sweep tab until it ends.
+fn run_sweep_ui(h: &mut Harness<'static, IacaApp>, setup: SweepSetup) {
+    h.run_steps(1);
+    for c in [
+        E::SetWorkspace(Workspace::Experiments),
+        E::SetTab(Tab::Sweep),
+        E::SetSweep(setup),
+        E::RunSweep,
+    ] {
+        h.state_mut().push(AppCommand::Experiment(c));
+    }
+    h.run_steps(1);
+    wait_sweep(h);
+}
+
+#[test]
+fn a_one_key_sweep_plot_labels_its_x_axis_with_the_values_and_the_unit() {
+    let mut h = harness();
+    run_sweep_ui(
+        &mut h,
+        SweepSetup {
+            keys: [Some(Key::MaxTurnDeg), None],
+            ranges: ["47,53,83".into(), String::new()],
+            algorithms: vec![IACA],
+            runs: 1,
+            seed: 1,
+            statistic: Statistic::Best,
+        },
+    );
+    // The plot lies between the export buttons and the point's numbers.
+    let top = h.get_by_label("Export CSV…").rect().bottom();
+    let bottom = h.get_by_label_contains("Hover a point").rect().top();
+    let below = egui::Rect::from_min_max(egui::pos2(0.0, top), egui::pos2(1500.0, bottom));
+    let texts = painted_texts(&h, below);
+    for value in ["47", "53", "83"] {
+        assert!(
+            texts.iter().any(|t| t == value),
+            "the x-axis shows {value}: {texts:?}"
+        );
+    }
+    assert!(
+        texts.iter().any(|t| t == "Max turn (°)"),
+        "the x-axis names the key with its unit: {texts:?}"
+    );
+}
+
+#[test]
+fn experiments_name_algorithms_and_keys_as_the_colony_panel_does() {
+    let mut h = harness();
+    run_sweep_ui(&mut h, small_sweep());
+    let everything = painted_texts(&h, egui::Rect::EVERYTHING);
+    for a in Algorithm::ALL {
+        assert!(
+            h.query_all_by_role_and_label(Role::CheckBox, a.label())
+                .next()
+                .is_some(),
+            "a checkbox named {}",
+            a.label()
+        );
+        assert!(
+            !everything.iter().any(|t| t == a.name()),
+            "`{}` is a command-line name",
+            a.name()
+        );
+    }
+    assert!(
+        everything.iter().any(|t| t == Key::Alpha.label()),
+        "the key picker and the axis say {}",
+        Key::Alpha.label()
+    );
+    assert!(
+        !everything.iter().any(|t| t.contains("colony.alpha")),
+        "no command-line key path on screen: {everything:?}"
+    );
+    assert!(everything.iter().any(|t| t == "IACA mean (band: min–max)"));
+    // Table 1: rows by the table's labels, the plots' legends by its short labels.
+    h.state_mut()
+        .push(AppCommand::Experiment(E::SetTable(TableSetup {
+            algorithms: vec![Algorithm::Colony(Variant::FormerIaca), ACA],
+            runs: 1,
+            seed: 1,
+            statistic: Statistic::Best,
+        })));
+    h.state_mut()
+        .push(AppCommand::Experiment(E::SetTab(Tab::Table)));
+    h.state_mut().push(AppCommand::Experiment(E::RunTable));
+    h.run_steps(1);
+    let t0 = Instant::now();
+    while !table_ended(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the table did not end"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+    // The central area only: the left panel's own menus name algorithms too.
+    let central = egui::Rect::from_min_max(
+        egui::pos2(h.get_by_label("Sweep").rect().left() - 80.0, 0.0),
+        egui::pos2(1500.0, 920.0),
+    );
+    let everything = painted_texts(&h, central);
+    for want in ["Conventional ACA", "ACA", "Former IACA"] {
+        assert!(
+            everything.iter().any(|t| t == want),
+            "Table 1 shows {want}: {everything:?}"
+        );
+    }
+    for name in ["aca", "former-iaca"] {
+        assert!(!everything.iter().any(|t| t == name), "`{name}` on screen");
+    }
+}
+
+#[test]
+fn a_success_rate_line_under_another_stays_visible() {
+    let mut h = harness();
+    h.run_steps(1);
+    // Former IACA is drawn first; IACA+ finds a path as often, so their lines overlap.
+    let former = Algorithm::Colony(Variant::FormerIaca);
+    let plus = Algorithm::Colony(Variant::IacaPlus);
+    for c in [
+        E::SetWorkspace(Workspace::Experiments),
+        E::SetTable(TableSetup {
+            algorithms: vec![former, plus],
+            runs: 4,
+            seed: 1,
+            statistic: Statistic::Best,
+        }),
+        E::RunTable,
+    ] {
+        h.state_mut().push(AppCommand::Experiment(c));
+    }
+    h.run_steps(1);
+    let t0 = Instant::now();
+    while !table_ended(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the table did not end"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+        h.run_steps(1);
+    }
+    h.run_steps(3);
+    let t = h.state().experiments.table.as_ref().expect("the table");
+    let (a, b) = (&t.rows[0].success, &t.rows[1].success);
+    let same = a.iter().zip(b).filter(|(x, y)| x == y).count();
+    assert!(
+        same * 2 > a.len(),
+        "the rates agree on most iterations: {a:?} {b:?}"
+    );
+    // The plot: below its title, the legend row excluded.
+    let title = h
+        .get_by_label("Success rate per iteration (best path found so far)")
+        .rect();
+    let plot = egui::Rect::from_min_max(
+        title.left_bottom() + egui::vec2(0.0, 40.0),
+        egui::pos2(1500.0, title.bottom() + 250.0),
+    );
+    let img = h.render().expect("render");
+    let ppp = img.width() as f32 / 1500.0;
+    let count = |a: Algorithm| {
+        let [r, g, b] = a.color_srgb();
+        let mut n = 0;
+        for y in (plot.top() * ppp) as u32..((plot.bottom() * ppp) as u32).min(img.height()) {
+            for x in (plot.left() * ppp) as u32..((plot.right() * ppp) as u32).min(img.width()) {
+                let p = img.get_pixel(x, y).0;
+                if p[0].abs_diff(r) < 16 && p[1].abs_diff(g) < 16 && p[2].abs_diff(b) < 16 {
+                    n += 1;
+                }
+            }
+        }
+        n
+    };
+    let (under, over) = (count(former), count(plus));
+    assert!(over > 200, "IACA+'s line is drawn ({over} pixels)");
+    assert!(
+        under * 2 > over,
+        "Former IACA's line shows beside IACA+'s: {under} against {over} pixels"
+    );
 }

@@ -5,7 +5,9 @@
 
 use egui::{Color32, RichText, Ui};
 use iaca::Algorithm;
+use iaca::keys::Key;
 use iaca::stats::{Statistic, percent_longer};
+use iaca::sweep::PointRecord;
 
 use super::{ExperimentCommand as E, JobState, Tab, Workspace};
 use crate::{AppCommand, CommandSink, IacaApp, files};
@@ -24,6 +26,55 @@ fn push(sink: &mut CommandSink, c: E) {
 pub fn color_of(a: Algorithm) -> Color32 {
     let [r, g, b] = a.color_srgb();
     Color32::from_rgb(r, g, b)
+}
+
+/// An algorithm named as a file names it (`aca`), by its legend label (`ACA`), or as
+/// written when no algorithm has that name.
+pub fn algorithm_label_of(name: &str) -> String {
+    name.parse::<Algorithm>()
+        .map_or_else(|_| name.to_owned(), |a| a.short_label().to_owned())
+}
+
+/// A key as the colony panel names it, with its unit: `α  pheromone weight`,
+/// `Max turn (°)`.
+pub fn key_title(k: Key) -> String {
+    match k.unit() {
+        "" => k.label().to_owned(),
+        unit => format!("{} ({unit})", k.label()),
+    }
+}
+
+/// A key named as a file names it (`colony.alpha`), as [`key_title`] does, or as
+/// written when no key has that path.
+pub fn key_title_of(path: &str) -> String {
+    path.parse::<Key>()
+        .map_or_else(|_| path.to_owned(), key_title)
+}
+
+/// A number as the experiments write it: ten significant digits at most, so that
+/// a value of a `START:STOP:COUNT` range shows as `0.3`, not `0.30000000000000004`.
+pub fn number_text(v: f64) -> String {
+    let rounded: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+    format!("{rounded}")
+}
+
+/// The keys and values of a point as the colony panel names them:
+/// `α  pheromone weight = 3, Max turn (°) = 90°`.
+pub fn set_text(p: &PointRecord) -> String {
+    p.set
+        .iter()
+        .map(|(k, v)| format!("{} = {}", key_title_of(k), value_text(k, *v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A value of the key at `path` with its unit: `90°`, `0.5 km`, `3`.
+pub fn value_text(path: &str, v: f64) -> String {
+    match path.parse::<Key>().map(Key::unit) {
+        Ok("°") => format!("{}°", number_text(v)),
+        Ok("") | Err(_) => number_text(v),
+        Ok(unit) => format!("{} {unit}", number_text(v)),
+    }
 }
 
 fn km(v: Option<f64>) -> String {
@@ -100,7 +151,11 @@ fn setup_row_ui(
         ui.label("Algorithms");
         for a in Algorithm::ALL {
             let mut on = algorithms.contains(&a);
-            if ui.checkbox(&mut on, a.name()).changed() {
+            if ui
+                .checkbox(&mut on, a.label())
+                .on_hover_text(a.description())
+                .changed()
+            {
                 if on {
                     algorithms.push(a);
                     algorithms.sort_by_key(|x| Algorithm::ALL.iter().position(|y| y == x));

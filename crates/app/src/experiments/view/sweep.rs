@@ -2,20 +2,25 @@
 //! heatmap for two, and the point under the pointer.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{FilledArea, HLine, Line, LineStyle, Plot, PlotPoint, PlotPoints, Points};
+use egui_plot::{
+    FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoint, PlotPoints, Points,
+};
 use iaca::Algorithm;
 use iaca::keys::{Affects, Key};
 use iaca::stats::percent_longer;
 use iaca::sweep::{PointRecord, SweepResult};
 
-use super::{color_of, gap, km, push, run_row_ui, setup_row_ui};
+use super::{
+    algorithm_label_of, color_of, gap, key_title, key_title_of, km, number_text, push, run_row_ui,
+    set_text, setup_row_ui, value_text,
+};
 use crate::experiments::{ExperimentCommand as E, Format, HeatView, Metric, SweepSetup, What};
 use crate::widgets::{legend_row_ui, nice_steps};
 use crate::{CommandSink, IacaApp};
 
 /// The key picker of one sweep parameter.
 pub(super) fn key_picker_ui(ui: &mut Ui, id: usize, key: &mut Option<Key>, optional: bool) {
-    let text = key.map_or_else(|| "none".to_owned(), |k| format!("{k} — {}", k.label()));
+    let text = key.map_or_else(|| "none".to_owned(), key_title);
     egui::ComboBox::from_id_salt(("sweep-key", id))
         .selected_text(text)
         .width(300.0)
@@ -24,7 +29,8 @@ pub(super) fn key_picker_ui(ui: &mut Ui, id: usize, key: &mut Option<Key>, optio
                 ui.selectable_value(key, None, "none");
             }
             for &k in Key::ALL {
-                ui.selectable_value(key, Some(k), format!("{k} — {}", k.label()));
+                ui.selectable_value(key, Some(k), key_title(k))
+                    .on_hover_text(format!("{}: `{k}` in a scenario file", k.help()));
             }
         });
 }
@@ -128,9 +134,10 @@ pub(super) fn sweep_ui(
         .vary
         .iter()
         .any(|v| v.key.affects() == Affects::World);
-    let doc_opt = (!world_varies && s.experiment.scenario == app.doc.scenario)
-        .then(|| app.doc.optimum_km())
-        .flatten();
+    let doc_opt = (!world_varies
+        && crate::experiments::same_world(&s.experiment.scenario, &app.doc.scenario))
+    .then(|| app.doc.optimum_km())
+    .flatten();
     match result.vary.len() {
         1 => line_plot_ui(ui, sink, result, doc_opt),
         _ => heatmap_ui(ui, sink, result, ex.heat, doc_opt),
@@ -148,17 +155,12 @@ fn optimum_at(p: &PointRecord, doc_opt: Option<f64>) -> Option<f64> {
 
 /// The numbers of a point, one line per algorithm.
 fn point_text(result: &SweepResult, p: &PointRecord, doc_opt: Option<f64>) -> String {
-    let mut s = p
-        .set
-        .iter()
-        .map(|(k, v)| format!("{k} = {v}"))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let mut s = set_text(p);
     let opt = optimum_at(p, doc_opt);
     for r in &p.results {
         s.push_str(&format!(
             "\n{}: {}/{} found, mean {}, max {}, min {} km, {} vs opt.",
-            r.algorithm,
+            algorithm_label_of(&r.algorithm),
             r.found,
             result.runs,
             km(r.mean_km),
@@ -168,6 +170,62 @@ fn point_text(result: &SweepResult, p: &PointRecord, doc_opt: Option<f64>) -> St
         ));
     }
     s
+}
+
+/// The plots' finest grid spacing, px (egui_plot's default, named so that
+/// [`value_marks`] can turn its grid input back into pixels).
+const GRID_MIN_PX: f32 = 8.0;
+/// The plots' coarsest grid spacing, px (egui_plot's default).
+const GRID_MAX_PX: f32 = 300.0;
+/// The least room between two labelled values on the x-axis, px.
+const LABEL_GAP_PX: f64 = 64.0;
+/// The spacing a labelled mark claims, px: above egui_plot's x-axis label spacing
+/// (60–80 px), so that its label is painted at full strength.
+const LABELLED_MARK_PX: f64 = 100.0;
+/// The spacing an unlabelled mark claims, px: below that label spacing, so that it
+/// draws a grid line without a label.
+const UNLABELLED_MARK_PX: f64 = 30.0;
+
+/// The x-axis marks of a one-key sweep: a grid line at each swept value in view, every
+/// k-th labelled so that labels stay at least [`LABEL_GAP_PX`] apart (the first value
+/// always), whatever the plot's width and the values' spacing.
+fn value_marks(values: Vec<f64>) -> impl Fn(GridInput) -> Vec<GridMark> {
+    let mut values: Vec<f64> = values.into_iter().filter(|v| v.is_finite()).collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    move |input: GridInput| {
+        if input.base_step_size <= 0.0 || !input.base_step_size.is_finite() {
+            return Vec::new();
+        }
+        let px_per_unit = f64::from(GRID_MIN_PX) / input.base_step_size;
+        let (lo, hi) = input.bounds;
+        let shown: Vec<f64> = values
+            .iter()
+            .copied()
+            .filter(|v| (lo..=hi).contains(v))
+            .collect();
+        let min_gap_px = shown
+            .windows(2)
+            .map(|w| (w[1] - w[0]) * px_per_unit)
+            .fold(f64::INFINITY, f64::min);
+        let every = if min_gap_px.is_finite() && min_gap_px > 0.0 {
+            ((LABEL_GAP_PX / min_gap_px).ceil() as usize).max(1)
+        } else {
+            1
+        };
+        shown
+            .iter()
+            .enumerate()
+            .map(|(i, &value)| GridMark {
+                value,
+                step_size: if i % every == 0 {
+                    LABELLED_MARK_PX
+                } else {
+                    UNLABELLED_MARK_PX
+                } / px_per_unit,
+            })
+            .collect()
+    }
 }
 
 pub(super) fn line_plot_ui(
@@ -182,14 +240,17 @@ pub(super) fn line_plot_ui(
         .iter()
         .map(|r| r.algorithm.clone())
         .collect();
+    let title = key_title_of(&key);
     ui.label(
         RichText::new(format!(
-            "Path length over {key}: mean per algorithm, min–max band, exact optimum dashed"
+            "Path length over {title}: mean per algorithm, min–max band, exact optimum dashed"
         ))
         .strong(),
     );
     let x_of = |p: &PointRecord| p.set.get(&key).copied().unwrap_or(f64::NAN);
-    let label_key = key.clone();
+    let hover_key = key.clone();
+    let hover_title = title.clone();
+    let values = result.vary[0].values.clone();
     // The legend above the plot, clear of the data.
     let names: Vec<(String, Color32)> = algs
         .iter()
@@ -199,7 +260,10 @@ pub(super) fn line_plot_ui(
             if alg == Some(Algorithm::Optimal) {
                 ("exact optimum".to_owned(), c)
             } else {
-                (format!("{name} mean (band: min–max)"), c)
+                (
+                    format!("{} mean (band: min–max)", algorithm_label_of(name)),
+                    c,
+                )
             }
         })
         .chain(
@@ -211,9 +275,11 @@ pub(super) fn line_plot_ui(
     legend_row_ui(ui, &entries);
     let response = Plot::new("sweep-line")
         .height(360.0)
-        .x_axis_label(key.clone())
+        .x_axis_label(title)
         .y_axis_label("km")
-        .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+        .grid_spacing(egui::Rangef::new(GRID_MIN_PX, GRID_MAX_PX))
+        .x_grid_spacer(value_marks(values))
+        .x_axis_formatter(|mark, _| number_text(mark.value))
         .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .allow_scroll(false)
         .allow_drag(false)
@@ -226,8 +292,9 @@ pub(super) fn line_plot_ui(
                 position,
                 ..
             } => Some(format!(
-                "{plot_name}\n{label_key} = {}: {:.2} km",
-                position.x, position.y
+                "{plot_name}\n{hover_title} = {}: {:.2} km",
+                value_text(&hover_key, position.x),
+                position.y
             )),
             egui_plot::HoverPosition::Elsewhere { .. } => None,
         })
@@ -272,13 +339,14 @@ pub(super) fn line_plot_ui(
                     .iter()
                     .filter_map(|(x, r)| r.mean_km.map(|m| [*x, m]))
                     .collect();
+                let label = format!("{} mean", algorithm_label_of(name));
                 p.line(
-                    Line::new(format!("{name} mean"), PlotPoints::from(mean.clone()))
+                    Line::new(label.clone(), PlotPoints::from(mean.clone()))
                         .color(c)
                         .width(2.0),
                 );
                 p.points(
-                    Points::new(format!("{name} mean"), PlotPoints::from(mean))
+                    Points::new(label, PlotPoints::from(mean))
                         .color(c)
                         .radius(3.0),
                 );
@@ -385,7 +453,7 @@ pub(super) fn heatmap_ui(
     let algs: Vec<String> = result.points[0]
         .results
         .iter()
-        .map(|r| r.algorithm.clone())
+        .map(|r| algorithm_label_of(&r.algorithm))
         .collect();
     let mut h = heat;
     h.algorithm = h.algorithm.min(algs.len().saturating_sub(1));
@@ -440,8 +508,8 @@ pub(super) fn heatmap_ui(
             "{} of {} over {} (x) and {} (y)",
             h.metric.label(),
             algs[h.algorithm],
-            kx.key,
-            ky.key
+            key_title_of(&kx.key),
+            key_title_of(&ky.key)
         ))
         .strong(),
     );
@@ -496,7 +564,7 @@ pub(super) fn heatmap_ui(
         painter.text(
             egui::pos2(cell_rect(i, 0).center().x, plot.bottom() + 4.0),
             egui::Align2::CENTER_TOP,
-            format!("{v}"),
+            value_text(&kx.key, *v),
             font.clone(),
             text_color,
         );
@@ -504,7 +572,7 @@ pub(super) fn heatmap_ui(
     painter.text(
         egui::pos2(plot.center().x, plot.bottom() + 22.0),
         egui::Align2::CENTER_TOP,
-        &kx.key,
+        key_title_of(&kx.key),
         font.clone(),
         text_color,
     );
@@ -517,7 +585,7 @@ pub(super) fn heatmap_ui(
         painter.text(
             egui::pos2(plot.left() - 4.0, cell_rect(0, j).center().y),
             egui::Align2::RIGHT_CENTER,
-            format!("{v}"),
+            value_text(&ky.key, *v),
             font.clone(),
             text_color,
         );
@@ -525,7 +593,7 @@ pub(super) fn heatmap_ui(
     painter.text(
         egui::pos2(rect.left(), plot.top() - 2.0),
         egui::Align2::LEFT_BOTTOM,
-        &ky.key,
+        key_title_of(&ky.key),
         font.clone(),
         text_color,
     );

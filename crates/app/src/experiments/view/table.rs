@@ -7,7 +7,9 @@ use iaca::Algorithm;
 use iaca::stats::Statistic;
 
 use super::{color_of, gap, km, push, run_row_ui, setup_row_ui};
-use crate::experiments::{ExperimentCommand as E, Format, JobState, TableSetup, What};
+use crate::experiments::{
+    ExperimentCommand as E, Format, JobState, TableSetup, What, table_exportable,
+};
 use crate::widgets::{legend_row_ui, nice_steps};
 use crate::{CommandSink, IacaApp};
 
@@ -88,7 +90,8 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             }
             ui.end_row();
             for (i, a) in t.setup.algorithms.iter().enumerate() {
-                ui.label(RichText::new(a.name()).color(color_of(*a)));
+                ui.label(RichText::new(a.label()).color(color_of(*a)))
+                    .on_hover_text(a.description());
                 match &t.rows[i].stats {
                     Some(s) => {
                         let finished = t.rows[i].finished;
@@ -114,7 +117,7 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 ui.end_row();
             }
         });
-    if t.state == JobState::Finished {
+    if table_exportable(t) {
         ui.horizontal(|ui| {
             if ui.button("Export JSON…").clicked() {
                 push(sink, E::Export(What::Table, Format::Json));
@@ -122,10 +125,16 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             if ui.button("Export CSV…").clicked() {
                 push(sink, E::Export(What::Table, Format::Csv));
             }
-            ui.label(
-                RichText::new("`iaca compare --json`'s schema; CSV as `iaca sweep --csv`'s rows")
-                    .weak(),
-            );
+            let note = if t.state == JobState::Finished {
+                "`iaca compare --json`'s schema; CSV as `iaca sweep --csv`'s rows".to_owned()
+            } else {
+                format!(
+                    "Partial: {} of {} runs finished; the files hold the finished runs \
+                     per algorithm (\"complete\": false)",
+                    t.done, t.total
+                )
+            };
+            ui.label(RichText::new(note).weak());
         });
     }
     ui.add_space(8.0);
@@ -144,7 +153,7 @@ fn quantile(v: &[f64], q: f64) -> f64 {
 
 pub(super) fn lengths_plot_ui(t: &crate::experiments::TableRun, opt: Option<f64>, ui: &mut Ui) {
     ui.label(RichText::new("Path lengths per algorithm").strong());
-    let names: Vec<&'static str> = t.setup.algorithms.iter().map(|a| a.name()).collect();
+    let names: Vec<&'static str> = t.setup.algorithms.iter().map(|a| a.short_label()).collect();
     let n = t.setup.algorithms.len();
     let mut plot = Plot::new("table1-lengths")
         .height(260.0)
@@ -184,10 +193,10 @@ pub(super) fn lengths_plot_ui(t: &crate::experiments::TableRun, opt: Option<f64>
             let c = color_of(*a);
             p.box_plot(
                 BoxPlot::new(
-                    a.name(),
+                    a.short_label(),
                     vec![
                         BoxElem::new(i as f64, spread)
-                            .name(a.name())
+                            .name(a.short_label())
                             .box_width(0.5)
                             .fill(c.linear_multiply(0.25))
                             .stroke(egui::Stroke::new(1.5, c)),
@@ -206,24 +215,49 @@ pub(super) fn lengths_plot_ui(t: &crate::experiments::TableRun, opt: Option<f64>
     });
 }
 
+/// The width of the success-rate line drawn `k`-th of `n`, px: the first drawn is the
+/// widest and each later one narrower, so that a line under another (two algorithms
+/// with the same rates) shows as a border around it.
+pub fn success_line_width(k: usize, n: usize) -> f32 {
+    const NARROWEST_PX: f32 = 2.0;
+    const STEP_PX: f32 = 3.0;
+    NARROWEST_PX + STEP_PX * n.saturating_sub(k + 1) as f32
+}
+
+/// Room below 0 and above 1 in the success-rate plot, so that the frame does not cut a
+/// line at either (every run finding a path is the common case).
+const RATE_MARGIN: f64 = 0.05;
+
 pub(super) fn success_plot_ui(t: &crate::experiments::TableRun, ui: &mut Ui) {
     ui.label(RichText::new("Success rate per iteration (best path found so far)").strong());
-    let entries: Vec<(&str, Color32)> = t
+    let colonies: Vec<(usize, Algorithm)> = t
         .setup
         .algorithms
         .iter()
-        .filter(|a| **a != Algorithm::Optimal)
-        .map(|a| (a.name(), color_of(*a)))
+        .copied()
+        .enumerate()
+        .filter(|(_, a)| *a != Algorithm::Optimal)
+        .collect();
+    let entries: Vec<(&str, Color32)> = colonies
+        .iter()
+        .map(|(_, a)| (a.short_label(), color_of(*a)))
         .collect();
     legend_row_ui(ui, &entries);
+    if colonies.len() > 1 {
+        ui.label(
+            RichText::new("Wider lines lie under narrower ones: equal rates show as a border.")
+                .small()
+                .weak(),
+        );
+    }
     Plot::new("table1-success")
-        .height(260.0 - 18.0)
+        .height(260.0 - 36.0)
         .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
         .x_axis_label("iteration")
         .y_axis_label("runs with a path")
-        .include_y(0.0)
-        .include_y(1.0)
+        .include_y(-RATE_MARGIN)
+        .include_y(1.0 + RATE_MARGIN)
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
@@ -239,13 +273,14 @@ pub(super) fn success_plot_ui(t: &crate::experiments::TableRun, ui: &mut Ui) {
             Some(format!("{name}iteration {:.0}: {:.0} %", p.x, p.y * 100.0))
         })
         .show(ui, |p| {
-            for (i, a) in t.setup.algorithms.iter().enumerate() {
-                let pts = t.rows[i].success.clone();
+            let n = colonies.len();
+            for (k, (i, a)) in colonies.iter().enumerate() {
+                let pts = t.rows[*i].success.clone();
                 if !pts.is_empty() {
                     p.line(
-                        Line::new(a.name(), PlotPoints::from(pts))
+                        Line::new(a.short_label(), PlotPoints::from(pts))
                             .color(color_of(*a))
-                            .width(2.0),
+                            .width(success_line_width(k, n)),
                     );
                 }
             }
