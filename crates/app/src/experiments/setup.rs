@@ -182,7 +182,7 @@ pub enum Format {
 /// What is exported.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum What {
-    /// The finished Table 1 (`iaca compare --json`).
+    /// Table 1 (`iaca compare --json`): finished, or cancelled (partial).
     Table,
     /// The sweep's result (`iaca sweep --json` / `--csv`).
     Sweep,
