@@ -8,10 +8,9 @@ use iaca::{NodeId, World};
 use super::edit::Selection;
 use super::hover::{hover_box_ui, tooltip_painter};
 use super::state::Layers;
-use super::widgets::inferno;
 use super::worker::IterSnapshot;
 use super::{CommandSink, IacaApp, interact};
-use iaca_render::normalized_pheromone;
+use iaca_render::heat;
 use iaca_render::palette;
 use iaca_render::{GOAL_COLOR, START_COLOR};
 
@@ -106,7 +105,7 @@ pub fn node_image(
     let (nx, ny) = (world.nx() as usize, world.ny() as usize);
     let tau = snap
         .filter(|_| layers.heatmap)
-        .map(|s| normalized_pheromone(&s.pheromone.values(), world.goal()).0);
+        .map(|s| s.heat_scale.intensities(&s.pheromone.values()));
     let mut pixels = Vec::with_capacity(nx * ny);
     for r in 0..ny {
         let j = ny - 1 - r;
@@ -114,8 +113,7 @@ pub fn node_image(
             let node = (j * nx + i) as NodeId;
             let mut c = terrain_color(world, node);
             if let Some(t) = tau.as_ref().and_then(|t| t.get(node as usize)) {
-                let heat = inferno(0.1 + 0.9 * t);
-                let wgt = (t / 0.5).clamp(0.0, 1.0) * 0.9;
+                let (heat, wgt) = (heat::color(*t), heat::weight(*t));
                 c = [heat.r(), heat.g(), heat.b()]
                     .map(f32::from)
                     .map(|v| v / 255.0)

@@ -6,13 +6,12 @@
 //! [`ViewCommand::SetCamera`] when it moved.
 
 use crate::command::{EditCommand, ViewCommand};
-use crate::widgets::inferno;
 use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
 
 use super::edit::Selection;
 use super::{AppCommand, CommandSink, IacaApp, interact};
-use iaca_render::palette;
 use iaca_render::{self as render, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
+use iaca_render::{heat, palette};
 
 /// Draw the 3D view into `rect` and handle orbit, pan and zoom.
 pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) {
@@ -439,6 +438,20 @@ fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, s
     }
 }
 
+/// Width of the legend's heat colour bar, points.
+const LEGEND_BAR_W: f32 = 180.0;
+
+/// A τ for the legend: two significant digits or more.
+fn tau_label(tau: f32) -> String {
+    if tau >= 10.0 {
+        format!("{tau:.0}")
+    } else if tau >= 1.0 {
+        format!("{tau:.1}")
+    } else {
+        format!("{tau:.2}")
+    }
+}
+
 /// Where the legend sits in the 3D view `rect` (its top-left corner).
 pub fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
     let origin = rect.left_top() + vec2(12.0, 12.0);
@@ -456,59 +469,60 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
     let mut y = panel.top() + 10.0;
     let x = panel.left() + 10.0;
     if app.state.layers.heatmap {
+        let scale = app.shown_snapshot().map(|snap| snap.heat_scale);
         p.text(
             pos2(x, y),
             Align2::LEFT_TOP,
-            "Pheromone τ",
+            "Pheromone τ (log scale)",
             font.clone(),
             Color32::WHITE,
         );
         y += 18.0;
-        let bar = Rect::from_min_size(pos2(x, y), vec2(150.0, 10.0));
-        let n = 32;
+        // The bar shows the heat as the map does: blended over a mid-grey ground with
+        // its opacity, so that its transparent start (τ0) reads as bare terrain.
+        let bar = Rect::from_min_size(pos2(x, y), vec2(LEGEND_BAR_W, 10.0));
+        let ground = [120.0f32, 118.0, 110.0];
+        let n = 48;
         for k in 0..n {
-            let t0 = k as f32 / n as f32;
+            let v = (k as f32 + 0.5) / n as f32;
+            let (c, w) = (heat::color(v), heat::weight(v));
+            let mix = |h: u8, g: f32| (g + (f32::from(h) - g) * w).round() as u8;
             let seg = Rect::from_min_max(
-                pos2(bar.left() + bar.width() * t0, bar.top()),
+                pos2(bar.left() + bar.width() * k as f32 / n as f32, bar.top()),
                 pos2(
                     bar.left() + bar.width() * (k + 1) as f32 / n as f32,
                     bar.bottom(),
                 ),
             );
-            p.rect_filled(seg, 0.0, inferno(0.1 + 0.9 * t0));
+            p.rect_filled(
+                seg,
+                0.0,
+                Color32::from_rgb(
+                    mix(c.r(), ground[0]),
+                    mix(c.g(), ground[1]),
+                    mix(c.b(), ground[2]),
+                ),
+            );
         }
-        let range = app
-            .shown_snapshot()
-            .map(|snap| {
-                render::normalized_pheromone(&snap.pheromone.values(), app.doc.world.goal()).1
-            })
-            .unwrap_or([0.0, 1.0]);
-        let small = FontId::proportional(11.0);
-        let below = pos2(bar.left(), bar.bottom() + 2.0);
-        if range[1] > range[0] {
-            p.text(
-                below,
-                Align2::LEFT_TOP,
-                format!("{:.2}", range[0]),
-                small.clone(),
-                Color32::GRAY,
-            );
-            let right = pos2(bar.right(), bar.bottom() + 2.0);
-            p.text(
-                right,
-                Align2::RIGHT_TOP,
-                format!("{:.2}", range[1]),
-                small,
-                Color32::GRAY,
-            );
-        } else {
-            p.text(
-                below,
-                Align2::LEFT_TOP,
-                format!("uniform, τ = {:.2}", range[0]),
-                small,
-                Color32::GRAY,
-            );
+        if let Some(scale) = scale {
+            let small = FontId::proportional(11.0);
+            let ticks = [
+                (
+                    0.0,
+                    Align2::LEFT_TOP,
+                    format!("{} = τ0", tau_label(scale.tau_lo)),
+                ),
+                (0.5, Align2::CENTER_TOP, tau_label(scale.tau_at(0.5))),
+                (1.0, Align2::RIGHT_TOP, tau_label(scale.tau_hi)),
+            ];
+            for (v, align, text) in ticks {
+                let at = pos2(bar.left() + bar.width() * v, bar.bottom() + 2.0);
+                p.line_segment(
+                    [pos2(at.x, bar.top()), pos2(at.x, bar.bottom() + 1.0)],
+                    Stroke::new(1.0, Color32::from_white_alpha(90)),
+                );
+                p.text(at, align, text, small.clone(), Color32::GRAY);
+            }
         }
         y += 28.0;
     }

@@ -12,7 +12,7 @@ use super::run::RunState;
 use super::state::{AppState, Layers};
 use super::topview::{self, TopTransform};
 use super::worker::IterSnapshot;
-use iaca_render::{self as render, Overlays, normalized_pheromone};
+use iaca_render::{self as render, Overlays};
 
 /// What the overlays were built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -204,7 +204,7 @@ pub(crate) fn snapshot_overlays(
     Overlays {
         pheromone: l
             .heatmap
-            .then(|| normalized_pheromone(&snap.pheromone.values(), world.goal()).0),
+            .then(|| snap.heat_scale.intensities(&snap.pheromone.values())),
         tours: tours(true),
         dead_tours: tours(false),
         best: l

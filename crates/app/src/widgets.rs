@@ -99,22 +99,3 @@ pub fn parse_number(text: &str) -> Option<f64> {
         .collect();
     t.parse().ok()
 }
-
-/// The inferno colour map (the same polynomial as the terrain shader), t in 0..1.
-pub fn inferno(t: f32) -> Color32 {
-    let t = t.clamp(0.0, 1.0);
-    let c = [
-        [0.000_218_94, 0.001_651, -0.019_480_9],
-        [0.106_513_42, 0.563_956_4, 3.932_712_4],
-        [11.602_493, -3.972_854, -15.942_394],
-        [-41.703_996, 17.436_4, 44.354_145],
-        [77.162_94, -33.402_36, -81.807_31],
-        [-71.319_43, 32.626_064, 73.209_52],
-        [25.131_126, -12.242_669, -23.070_325],
-    ];
-    let ch = |i: usize| {
-        let v = c.iter().rev().fold(0.0f32, |acc, k| acc * t + k[i]);
-        (v.clamp(0.0, 1.0) * 255.0).round() as u8
-    };
-    Color32::from_rgb(ch(0), ch(1), ch(2))
-}

@@ -11,6 +11,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use iaca::{BestPath, Colony, ColonyParams, IterationReport, NodeId, ParamChange, Variant, World};
+use iaca_render::HeatScale;
 
 /// Everything that defines a run.
 #[derive(Clone)]
@@ -148,6 +149,9 @@ pub struct IterSnapshot {
     pub report: Option<IterationReport>,
     /// τ per node.
     pub pheromone: PheromoneFrame,
+    /// The heatmap's colour scale of the run (its world, variant and parameters in
+    /// force): fixed, so that a colour means the same τ in every iteration.
+    pub heat_scale: HeatScale,
     /// The iteration's tours.
     pub tours: Vec<Tour>,
     /// Best so far.
@@ -164,6 +168,7 @@ impl IterSnapshot {
                 prev.map(|p| &p.pheromone),
                 colony.pheromone().into_iter().map(|v| v as f32).collect(),
             ),
+            heat_scale: HeatScale::of(colony),
             tours: if colony.iteration() == 0 {
                 Vec::new()
             } else {

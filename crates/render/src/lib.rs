@@ -14,6 +14,7 @@ mod camera;
 mod egui_view;
 pub mod gif;
 mod headless;
+pub mod heat;
 mod mesh;
 mod scene;
 #[cfg(test)]
@@ -27,6 +28,7 @@ pub use headless::{
     HeadlessGpu, commit_png, headless_device, render_image, render_image_on, render_scene_on,
     save_png, shared_headless_device,
 };
+pub use heat::HeatScale;
 pub use mesh::marker_head_km;
 pub use scene::SceneRenderer;
 
@@ -82,7 +84,8 @@ pub const START_COLOR: [u8; 3] = [40, 230, 110];
 /// What changes per iteration; every position in km (x, y, z = flight altitude).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Overlays {
-    /// Per node (`j·nx + i`, length nx·ny), normalised to 0..=1; `None` = heatmap off.
+    /// Per node (`j·nx + i`, length nx·ny), the heat intensity 0..=1 of its τ on the
+    /// run's [`HeatScale`]; `None` = heatmap off.
     pub pheromone: Option<Vec<f32>>,
     /// This iteration's tours of the ants that reached the goal (thin translucent
     /// lines, [`palette::TOUR`]).
@@ -135,42 +138,15 @@ pub fn path_polyline(world: &World, nodes: &[NodeId]) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// τ → 0..1 for the heatmap, over the snapshot's own range [min τ, max τ] outside the
-/// goal node (whose τ_goal would swamp the scale), shared by the app and `iaca render`. A uniform field
-/// (iteration 0) maps to 0: plain terrain. Returns the values and `[lo, hi]` for the legend.
-pub fn normalized_pheromone(tau: &[f32], goal: NodeId) -> (Vec<f32>, [f32; 2]) {
-    let others = tau
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| *j != goal as usize)
-        .map(|(_, t)| *t);
-    let (lo, hi) = others.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| {
-        (lo.min(t), hi.max(t))
-    });
-    let spread = hi - lo;
-    if spread.is_nan() || spread <= 1e-6 * hi.abs().max(1.0) {
-        let lo = if lo.is_finite() { lo } else { 0.0 };
-        return (vec![0.0; tau.len()], [lo, lo]);
-    }
-    (
-        tau.iter()
-            .map(|t| ((t - lo) / (hi - lo)).clamp(0.0, 1.0))
-            .collect(),
-        [lo, hi],
-    )
-}
-
-/// Overlays of a colony's current state: τ normalised by [`normalized_pheromone`]
-/// (the goal, above the range, clamps to 1), this iteration's tours (split by whether
-/// they reached the goal), the best path and
-/// optionally the exact optimum.
+/// Overlays of a colony's current state: τ as intensities on the run's fixed
+/// [`HeatScale`], this iteration's tours (split by whether they reached the goal), the
+/// best path and optionally the exact optimum.
 /// `ants` and `dead_ants` stay empty (the app animates them along the tours).
 pub fn overlays_from_colony(colony: &Colony, optimal: Option<&[NodeId]>) -> Overlays {
     let world = colony.world();
     let tau: Vec<f32> = colony.pheromone().into_iter().map(|t| t as f32).collect();
-    let (pheromone, _) = normalized_pheromone(&tau, world.goal());
     Overlays {
-        pheromone: Some(pheromone),
+        pheromone: Some(HeatScale::of(colony).intensities(&tau)),
         tours: colony
             .tours()
             .filter(|t| t.reached && t.nodes.len() >= 2)

@@ -94,6 +94,11 @@ fn inferno(t_in: f32) -> vec3<f32> {
     return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
+// Opacity of the heat colour at intensity v over the terrain (iaca_render::heat::weight).
+fn heat_weight(v: f32) -> f32 {
+    return clamp(v / 0.5, 0.0, 1.0) * 0.9;
+}
+
 // 1 on a line of the family value = k·period, anti-aliased by the screen derivative.
 fn iso_line(value: f32, period: f32, width_px: f32) -> f32 {
     let v = value / period;
@@ -133,18 +138,25 @@ fn fs_terrain(in: TerrainOut) -> @location(0) vec4<f32> {
         // A soft glow: a binomial (1 2 1)² blur of the bilinearly sampled τ, one texel apart.
         // Both it and the node's own τ peak on the node, so their maximum has a single peak
         // (a max over offset samples drew a ring, i.e. double lines along a strong trail).
+        // The glow, raised 1.6× so that a thin trail reads, never exceeds the richest
+        // sample around: a uniform field keeps its own colour.
         let texel = 1.0 / g.grid.xy;
         var glow = 0.0;
+        var richest = 0.0;
         for (var dy = -1; dy <= 1; dy = dy + 1) {
             for (var dx = -1; dx <= 1; dx = dx + 1) {
                 let w = f32((2 - abs(dx)) * (2 - abs(dy))) / 16.0;
                 let o = vec2<f32>(f32(dx), f32(dy)) * texel;
-                glow = glow + w * textureSampleLevel(node_tex, node_sampler, uv + o, 0.0).r;
+                let s = textureSampleLevel(node_tex, node_sampler, uv + o, 0.0).r;
+                glow = glow + w * s;
+                richest = max(richest, s);
             }
         }
-        let tau = min(max(node.r, 1.6 * glow), 1.0);
-        let wgt = smoothstep(0.02, 0.5, tau) * 0.9;
-        let heat = linear_from_gamma(inferno(0.1 + 0.9 * tau));
+        // The texel holds the node's heat intensity on the run's fixed log scale of τ;
+        // colour and opacity as in iaca_render::heat.
+        let v = min(max(node.r, min(1.6 * glow, richest)), 1.0);
+        let wgt = heat_weight(v);
+        let heat = linear_from_gamma(inferno(0.1 + 0.9 * v));
         c = mix(c, heat * (0.55 + 0.6 * diffuse), wgt);
     }
 

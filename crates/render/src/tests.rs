@@ -318,13 +318,22 @@ fn heatmap_follows_the_pheromone() {
     let size = [400, 400];
     let before = render(gpu, &world, &o0, &cam, size);
     let after = render(gpu, &world, &o10, &cam, size);
-    let tau = o10.pheromone.as_ref().expect("pheromone");
+    let (heat0, heat10) = (
+        o0.pheromone.as_ref().expect("pheromone"),
+        o10.pheromone.as_ref().expect("pheromone"),
+    );
+    // The nodes whose heat intensity changed most (the untouched ones evaporated from
+    // τ0 to the floor τ_min): their colour follows.
     let rich: Vec<u32> = (0..world.node_count() as u32)
-        .filter(|&n| tau[n as usize] > 0.8 && n != world.goal() && !world.is_blocked(n))
+        .filter(|&n| {
+            (heat10[n as usize] - heat0[n as usize]).abs() > 0.2
+                && n != world.goal()
+                && !world.is_blocked(n)
+        })
         .collect();
     assert!(
         rich.len() >= 10,
-        "10 iterations leave a trail ({} rich nodes)",
+        "10 iterations change the pheromone ({} nodes changed)",
         rich.len()
     );
     let vp = [size[0] as f32, size[1] as f32];
@@ -503,13 +512,21 @@ fn snapshot_paper_after_ten_iterations() {
 }
 
 #[test]
-fn pheromone_normalisation_spans_the_bounds() {
+fn pheromone_intensities_lie_on_the_run_scale() {
     let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
-    let o = overlays_from_colony(&colony_after(&world, 5, 3), None);
+    let colony = colony_after(&world, 5, 3);
+    let o = overlays_from_colony(&colony, None);
     let tau = o.pheromone.expect("pheromone");
     assert_eq!(tau.len(), world.node_count());
+    let scale = HeatScale::of(&colony);
+    for (v, t) in tau.iter().zip(colony.pheromone()) {
+        assert_eq!(*v, scale.intensity(t as f32));
+    }
     assert!(tau.iter().all(|t| (0.0..=1.0).contains(t)));
-    assert!(tau.iter().any(|&t| t > 0.9), "some node near τ_max");
+    assert!(
+        tau.contains(&0.0),
+        "nodes evaporated to τ_min are transparent"
+    );
     assert!(o.best.is_some());
     assert_eq!(
         o.tours.len() + o.dead_tours.len(),
@@ -964,4 +981,126 @@ fn the_rival_path_and_the_ghost_are_drawn() {
         changed * 10 >= n * 7,
         "the ghost changes the pixels at {changed} of its {n} nodes (need 70 %)"
     );
+}
+
+/// τ of every node of the paper world: `base`, and `tau` on the 5×5 block around `node`.
+fn field_with_block(world: &World, node: NodeId, base: f64, tau: f64) -> Vec<f64> {
+    let (ci, cj) = (node % world.nx(), node / world.nx());
+    (0..world.node_count() as u32)
+        .map(|n| {
+            let (i, j) = (n % world.nx(), n / world.nx());
+            if i.abs_diff(ci) <= 2 && j.abs_diff(cj) <= 2 {
+                tau
+            } else {
+                base
+            }
+        })
+        .collect()
+}
+
+/// A node at a given τ gets the same heat colour whatever the rest of the field holds:
+/// two pheromone fields (two iterations) share a node's neighbourhood at τ = 2 but
+/// differ elsewhere (one all at τ_min with a rich trail at τ_max, one near τ0), and
+/// the node's heat intensity and its rendered colour are the same in both.
+#[test]
+fn heat_colour_of_a_tau_is_the_same_in_every_iteration() {
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let p = ColonyParams::paper_defaults();
+    let (nx, ny) = (world.nx(), world.ny());
+    let node = world.node_at(nx / 2, ny / 2).expect("node");
+    let mut early = field_with_block(&world, node, 0.9, 2.0);
+    early[world.node_at(3, 3).expect("node") as usize] = 1.2;
+    let mut late = field_with_block(&world, node, p.tau_min, 2.0);
+    for i in 0..nx {
+        late[world.node_at(i, 2).expect("node") as usize] = p.tau_max;
+    }
+    let overlays = |tau: &[f64]| {
+        let mut c = Colony::new(world.clone(), Variant::Iaca, p.clone(), 1).expect("colony");
+        c.set_pheromone(tau);
+        Overlays {
+            pheromone: overlays_from_colony(&c, None).pheromone,
+            ..Overlays::default()
+        }
+    };
+    let (a, b) = (overlays(&early), overlays(&late));
+    let (va, vb) = (
+        a.pheromone.as_ref().expect("heat")[node as usize],
+        b.pheromone.as_ref().expect("heat")[node as usize],
+    );
+    assert!(
+        (va - vb).abs() < 1e-6,
+        "τ = 2 maps to {va} in one field and {vb} in the other"
+    );
+    assert!(va > 0.1, "τ = 2 shows on the heatmap ({va})");
+    let Some(gpu) = gpu() else { return };
+    let cam = OrbitCamera::top_down(&world);
+    let size = [400, 400];
+    let vp = [size[0] as f32, size[1] as f32];
+    let [x, y] = world.node_pos_km(node);
+    let at = cam
+        .project_km([x, y, world.terrain_km(node)], vp, 8.0)
+        .expect("visible");
+    let (pa, pb) = (
+        pixel_at(&render(gpu, &world, &a, &cam, size), at),
+        pixel_at(&render(gpu, &world, &b, &cam, size), at),
+    );
+    assert!(close(pa, pb, 2), "the node's colour {pa:?} vs {pb:?}");
+}
+
+/// At iteration 1 of the default paper run the heatmap does not wash the map: the
+/// nodes no ant touched (τ evaporated from τ0 to (1 − ρ)·τ0) sit in the scale's lower
+/// quarter, drawn well under half opaque, whatever the iteration's own range.
+#[test]
+fn heatmap_at_iteration_one_does_not_wash_the_map() {
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let c = colony_after(&world, 1, 1);
+    let heat = overlays_from_colony(&c, None).pheromone.expect("heat");
+    let open: Vec<usize> = (0..world.node_count())
+        .filter(|&n| n != world.goal() as usize)
+        .collect();
+    let low = open.iter().filter(|&&n| heat[n] < 0.25).count();
+    assert!(
+        low as f64 >= 0.9 * open.len() as f64,
+        "only {low} of {} nodes map to the lower quarter of the scale at iteration 1",
+        open.len()
+    );
+    let faint = open
+        .iter()
+        .filter(|&&n| heat::weight(heat[n]) < 0.45)
+        .count();
+    assert!(
+        faint as f64 >= 0.9 * open.len() as f64,
+        "only {faint} of {} nodes are drawn faint at iteration 1",
+        open.len()
+    );
+}
+
+#[test]
+fn heat_scale_is_fixed_by_the_colony_parameters() {
+    let world = World::new(&Scenario::paper()).expect("world");
+    let p = ColonyParams::paper_defaults();
+    let s = HeatScale::for_colony(&world, Variant::Iaca, &p);
+    assert_eq!(
+        s.intensity(p.tau_min as f32),
+        0.0,
+        "the floor τ_min is transparent"
+    );
+    let v0 = s.intensity(p.tau0 as f32);
+    assert!(v0 > 0.0 && v0 < 0.5, "τ0 is in the lower half ({v0})");
+    assert!((s.intensity(p.tau_max as f32) - 1.0).abs() < 1e-6);
+    assert!((s.tau_at(0.5) - s.tau_lo * (s.tau_hi / s.tau_lo).sqrt()).abs() < 1e-4);
+    assert!((s.intensity(s.tau_at(0.3)) - 0.3).abs() < 1e-5);
+    // The unbounded Ant System: the fixed point of its update on the straight line.
+    let aca = HeatScale::for_colony(&world, Variant::Aca, &p);
+    let d = world.goal_dist_km(world.start());
+    let want = f64::from(p.ants) * p.q / (p.rho * d);
+    assert!(
+        (f64::from(aca.tau_hi) - want).abs() < 1e-3 * want,
+        "{aca:?} vs {want}"
+    );
+    // MAX–MIN bounds reach up to (N + 2)·Q / d_SG.
+    let plus = HeatScale::for_colony(&world, Variant::IacaPlus, &p);
+    assert!(plus.tau_hi >= s.tau_hi);
+    assert_eq!(heat::weight(0.0), 0.0);
+    assert!((heat::weight(1.0) - heat::MAX_WEIGHT).abs() < 1e-6);
 }
