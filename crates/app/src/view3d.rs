@@ -507,11 +507,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         if let Some(scale) = scale {
             let small = FontId::proportional(11.0);
             let ticks = [
-                (
-                    0.0,
-                    Align2::LEFT_TOP,
-                    format!("{} = τ0", tau_label(scale.tau_lo)),
-                ),
+                (0.0, Align2::LEFT_TOP, tau_label(scale.tau_lo)),
                 (0.5, Align2::CENTER_TOP, tau_label(scale.tau_at(0.5))),
                 (1.0, Align2::RIGHT_TOP, tau_label(scale.tau_hi)),
             ];

@@ -397,6 +397,9 @@ fn record_gif_of_a_side_by_side_run_draws_the_rival() {
             .is_some_and(|s| s.best.is_some()),
         "the rival found a path"
     );
+    // The heatmap's orange (its upper middle) would count as the rival's colour.
+    h.get_by_label("Pheromone heatmap").click();
+    h.run_steps(2);
     let rival_pixels = |h: &mut Harness<'static, IacaApp>, name: &str| -> Option<usize> {
         let path = dir.path().join(name);
         h.state_mut()

@@ -1,10 +1,11 @@
 //! The pheromone heatmap's colour scale, fixed for a run so that a colour means the same
 //! τ in every iteration (the 3D view, the top view, the legend, `iaca render` and its GIF).
 //!
-//! τ maps to an intensity 0..=1 on a log scale from τ0 (the level every node starts at:
-//! intensity 0, drawn transparent) up to the highest τ the colony can reach
-//! ([`HeatScale::for_colony`]): intensity 1, the brightest colour. Below τ0 (pheromone
-//! that evaporated from unvisited nodes) a node shows the bare terrain. The intensity
+//! τ maps to an intensity 0..=1 on a log scale from the colony's floor (τ_min; τ0 for
+//! the unbounded `aca`: intensity 0, drawn transparent) up to the highest τ the colony
+//! can reach ([`HeatScale::for_colony`]): intensity 1, the brightest colour. A node at
+//! the floor (pheromone evaporated from a node no ant crossed) shows the bare terrain;
+//! τ0 sits in the lower part of the scale, a faint tint that fades as it evaporates. The intensity
 //! picks both the colour ([`color`], the inferno map) and how opaque it is over the
 //! terrain ([`weight`]); the terrain shader applies the same two functions.
 
@@ -19,7 +20,7 @@ const MIN_SPAN_RATIO: f32 = 2.0;
 /// A fixed τ → intensity map: `ln(τ/τ_lo) / ln(τ_hi/τ_lo)`, clamped to 0..=1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeatScale {
-    /// τ at intensity 0 (transparent): the colony's τ0.
+    /// τ at intensity 0 (transparent): the colony's floor τ_min (τ0 when unbounded).
     pub tau_lo: f32,
     /// τ at intensity 1 (the brightest colour): the highest τ the colony can reach.
     pub tau_hi: f32,
@@ -46,7 +47,8 @@ impl HeatScale {
         }
     }
 
-    /// The scale of a run of `variant` with `params` on `world`: from τ0 to
+    /// The scale of a run of `variant` with `params` on `world`: from τ_min (τ0 for
+    /// the unbounded `aca`, whose τ decays towards 0) to
     /// * τ_max for the bounded variants (`iaca`, `former-iaca`, and `iaca-plus` with
     ///   `plus_p_best` = 0): τ never exceeds it;
     /// * for `iaca-plus` with MAX–MIN bounds, the larger of τ_max and the highest bound
