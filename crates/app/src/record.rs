@@ -18,6 +18,7 @@ use super::files::{self, Picked};
 use super::worker::IterSnapshot;
 use super::{AppCommand, CommandSink, IacaApp, Message, MessageKind};
 use crate::command::RecordCommand;
+use iaca_render::annotate::{Annotation, Layout};
 use iaca_render::{self as render, OrbitCamera, Overlays, ViewSettings};
 
 /// Size of the recorded GIF frames, px.
@@ -86,11 +87,45 @@ fn file_name(app: &IacaApp, ext: &str) -> String {
     super::files::file_name_for(&app.doc.scenario.name, "iaca", ext)
 }
 
-/// The camera of the picture: the app's, or the default fitted to `size`.
-fn camera_for(app: &IacaApp, size: [u32; 2]) -> OrbitCamera {
-    app.state.camera.unwrap_or_else(|| {
-        OrbitCamera::default_fitted(&app.doc.world, [size[0] as f32, size[1] as f32])
-    })
+/// What a picture carries besides the scene: the legend of what is drawn and the
+/// caption (scenario, algorithm, iteration, best length and gap).
+pub fn annotation_for(app: &IacaApp) -> Annotation {
+    Annotation {
+        legend: super::view3d::picture_legend(app),
+        caption: caption_for(app, app.shown_snapshot().map(|s| &**s)),
+    }
+}
+
+/// The caption of the picture of `snap` (the run's latest state when `None`).
+fn caption_for(app: &IacaApp, snap: Option<&IterSnapshot>) -> String {
+    let total = app.engine_params().iterations;
+    let iteration = snap.map_or(app.iterations_done(), |s| s.iteration);
+    let best = snap.and_then(|s| s.best.as_ref()).map(|b| b.length_km);
+    let result = match (best, app.doc.optimum_km()) {
+        (Some(b), Some(o)) => format!("best {b:.2} km · gap {:+.1} %", (b - o) / o * 100.0),
+        (Some(b), None) => format!("best {b:.2} km"),
+        (None, _) => "no path yet".to_owned(),
+    };
+    format!(
+        "{} · {} · seed {} · iteration {iteration} / {total} · {result}",
+        app.doc.scenario.name,
+        app.state.algorithm.label(),
+        app.state.seed,
+    )
+}
+
+/// The camera of a picture of `size`: looking the way the 3D view looks (the default
+/// 3/4 view when it has not moved), framed to fill the picture clear of its legend and
+/// caption ([`Layout::scene_region_px`]), whatever the pane's own size.
+pub fn camera_for(app: &IacaApp, size: [u32; 2], annotation: &Annotation) -> OrbitCamera {
+    let vp = [size[0] as f32, size[1] as f32];
+    let mut cam = app
+        .state
+        .camera
+        .unwrap_or_else(|| OrbitCamera::default_fitted(&app.doc.world, vp));
+    let region = Layout::of(annotation, size).scene_region_px(size);
+    cam.fit_in(&app.doc.world, vp, region, app.state.exaggeration);
+    cam
 }
 
 fn settings_of(app: &IacaApp) -> ViewSettings {
@@ -230,7 +265,17 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
         .ghost
         .filter(|_| layers.ghost)
         .map(|(_, nodes)| render::path_polyline(&world, &nodes));
-    let camera = camera_for(app, GIF_SIZE);
+    let legend = super::view3d::picture_legend(app);
+    let captions: Vec<String> = snaps.iter().map(|s| caption_for(app, Some(s))).collect();
+    // One camera for every frame, framed clear of the legend and the longest caption.
+    let camera = camera_for(
+        app,
+        GIF_SIZE,
+        &Annotation {
+            legend: legend.clone(),
+            caption: captions.last().cloned().unwrap_or_default(),
+        },
+    );
     let settings = settings_of(app);
     let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
     let done = Arc::new(AtomicU32::new(0));
@@ -242,7 +287,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
             let mut gif = render::gif::GifWriter::create(&p, GIF_SIZE, GIF_FRAME_MS)?;
             let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
-            for (snap, rival_best) in snaps.iter().zip(rival_bests) {
+            for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
                 if c.load(Ordering::Relaxed) {
                     break;
                 }
@@ -250,9 +295,16 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
                     crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
                 overlays.rival_best = rival_best;
                 overlays.ghost.clone_from(&ghost);
-                let image = render::render_scene_on(
+                let mut image = render::render_scene_on(
                     &device, &queue, &mut scene, &overlays, &camera, &settings, GIF_SIZE,
                 )?;
+                render::annotate::annotate(
+                    &mut image,
+                    &Annotation {
+                        legend: legend.clone(),
+                        caption,
+                    },
+                );
                 gif.push(&image)?;
                 d.fetch_add(1, Ordering::Relaxed);
             }
@@ -273,7 +325,8 @@ fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
         ants: Vec::new(),
         ..(*app.view.overlays).clone()
     };
-    let camera = camera_for(app, size);
+    let annotation = annotation_for(app);
+    let camera = camera_for(app, size, &annotation);
     let settings = settings_of(app);
     let done = Arc::new(AtomicU32::new(0));
     let cancel = Arc::new(AtomicBool::new(false));
@@ -281,7 +334,8 @@ fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
     let handle = std::thread::Builder::new()
         .name("iaca export".into())
         .spawn(move || {
-            let image = render::render_image(&world, &overlays, &camera, &settings, size)?;
+            let mut image = render::render_image(&world, &overlays, &camera, &settings, size)?;
+            render::annotate::annotate(&mut image, &annotation);
             render::save_png(&image, &p)?;
             d.store(1, Ordering::Relaxed);
             Ok(1)

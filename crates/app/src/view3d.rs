@@ -525,7 +525,20 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
                 ),
             );
         }
-        if let Some(scale) = scale {
+        let uniform = app
+            .shown_snapshot()
+            .map(|snap| snap.pheromone.values())
+            .filter(|tau| heat::is_uniform(tau))
+            .and_then(|tau| tau.first().copied());
+        if let Some(tau) = uniform {
+            p.text(
+                pos2(bar.left(), bar.bottom() + 2.0),
+                Align2::LEFT_TOP,
+                format!("uniform, τ = {}: not drawn", tau_label(tau)),
+                FontId::proportional(11.0),
+                Color32::GRAY,
+            );
+        } else if let Some(scale) = scale {
             let small = FontId::proportional(11.0);
             let ticks = [
                 (0.0, Align2::LEFT_TOP, tau_label(scale.tau_lo)),
@@ -595,6 +608,24 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         });
         key(y + 18.0 * k as f32, color, &label, kind);
     }
+}
+
+/// The legend as an exported picture carries it: the keys of what is drawn (without
+/// the selection, which a picture does not show), in the view's colours.
+pub fn picture_legend(app: &IacaApp) -> Vec<render::annotate::LegendKey> {
+    legend_keys(app)
+        .into_iter()
+        .filter(|(_, label, _)| label != "Selection")
+        .map(|(color, label, kind)| {
+            let rgb = match color {
+                Some(c) => [c.r(), c.g(), c.b()],
+                None if label == "Start" => START_COLOR,
+                None => GOAL_COLOR,
+            };
+            let line = matches!(kind, Key::Line(_) | Key::Dashed);
+            render::annotate::LegendKey { label, rgb, line }
+        })
+        .collect()
 }
 
 /// How a legend key is drawn.

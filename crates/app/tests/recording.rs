@@ -145,3 +145,121 @@ fn record_gif_from_the_file_menu_through_the_path_field_shows_progress() {
     }
     assert_eq!(frames, 3, "iterations 0..=2");
 }
+
+/// The map's screen bounding box, for a camera and a picture size (the terrain sampled
+/// on a 41 × 41 grid, as the 3D view's framing tests sample it).
+fn map_bbox_in(
+    h: &egui_kittest::Harness<'static, iaca_app::IacaApp>,
+    cam: &iaca_render::OrbitCamera,
+    size: [u32; 2],
+) -> egui::Rect {
+    let app = h.state();
+    let [ex, ey] = app.doc.scenario.space.extent_km;
+    let mut bb = egui::Rect::NOTHING;
+    for a in 0..=40 {
+        for b in 0..=40 {
+            let p = [ex * f64::from(a) / 40.0, ey * f64::from(b) / 40.0];
+            let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
+            let q = cam
+                .project_km(
+                    [p[0], p[1], z],
+                    [size[0] as f32, size[1] as f32],
+                    app.state.exaggeration,
+                )
+                .expect("in front of the camera");
+            bb.extend_with(egui::pos2(q[0], q[1]));
+        }
+    }
+    bb
+}
+
+/// Export image at 1920 × 1080 frames the map for the picture, not for the pane: the
+/// map fills at least 80 % of the picture's width or height, and lies clear of the
+/// legend and the caption, which are inside the picture; the same after the view was
+/// zoomed far out and orbited in its small pane.
+#[test]
+fn an_exported_picture_is_framed_for_its_own_size() {
+    use iaca_render::annotate::Layout;
+    let mut h = harness();
+    h.run_steps(3);
+    let size = [1920, 1080];
+    for moved in [false, true] {
+        if moved {
+            let (rect, mut cam) = view3d(&h);
+            cam.orbit(120.0, 30.0);
+            for _ in 0..6 {
+                cam.zoom(-1.0);
+            }
+            let _ = rect;
+            h.state_mut().push(iaca_app::AppCommand::View(
+                iaca_app::ViewCommand::SetCamera(Some(cam)),
+            ));
+            h.run_steps(2);
+        }
+        let annotation = iaca_app::probe::annotation_for(h.state());
+        assert!(
+            annotation.legend.iter().any(|k| k.label == "Start")
+                && annotation
+                    .caption
+                    .starts_with("paper · IACA (paper) · seed 1 · iteration 0 / 50"),
+            "{annotation:?}"
+        );
+        let cam = iaca_app::probe::camera_for(h.state(), size, &annotation);
+        let bb = map_bbox_in(&h, &cam, size);
+        let (w, hgt) = (size[0] as f32, size[1] as f32);
+        // The default view fills 80 % of one side; orbited to a steep pitch, the framed
+        // task-space box (up to the ceiling, 8× exaggerated) is taller than the map, which
+        // still fills over 70 % (the zoomed-out pane's camera gave it a fraction).
+        let least = if moved { 0.7 } else { 0.8 };
+        assert!(
+            bb.width() >= least * w || bb.height() >= least * hgt,
+            "moved {moved}: the map spans {bb:?} of {w} × {hgt}"
+        );
+        let layout = Layout::of(&annotation, size);
+        let region = layout.scene_region_px(size);
+        let region = egui::Rect::from_min_max(
+            egui::pos2(region[0], region[1]),
+            egui::pos2(region[2], region[3]),
+        );
+        assert!(
+            region.expand(1.0).contains_rect(bb),
+            "moved {moved}: the map {bb:?} clear of legend and caption, in {region:?}"
+        );
+        let legend = layout.legend_px;
+        assert!(legend[0] >= 0.0 && legend[2] < w && legend[3] < layout.caption_px[1]);
+    }
+}
+
+/// The exported PNG carries the legend and the caption: dark panels with white text in
+/// the top-left corner and along the bottom.
+#[test]
+fn an_exported_picture_carries_its_legend_and_caption() {
+    use iaca_app::RecordCommand;
+    use iaca_render::annotate::Layout;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("view.png");
+    let mut h = harness();
+    h.run_steps(2);
+    let size = [960, 540];
+    h.state_mut()
+        .push(iaca_app::AppCommand::Record(RecordCommand::ExportTo(
+            path.clone(),
+            size,
+        )));
+    h.run_steps(1);
+    finish_recording(&mut h);
+    if recorded_message(&h).is_none() {
+        return;
+    }
+    let img = image::open(&path).expect("a PNG").to_rgba8();
+    let layout = Layout::of(&iaca_app::probe::annotation_for(h.state()), size);
+    let white_in = |r: [f32; 4]| {
+        (r[1] as u32..r[3] as u32)
+            .flat_map(|y| (r[0] as u32..r[2] as u32).map(move |x| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0[..3].iter().all(|&c| c > 150))
+            .count()
+    };
+    // Before the caption: none of the 3D view's own pixels is near white there.
+    assert!(white_in(layout.legend_px) > 60, "the legend's text");
+    assert!(white_in(layout.caption_px) > 60, "the caption's text");
+}

@@ -108,9 +108,28 @@ impl HeatScale {
     }
 
     /// [`HeatScale::intensity`] of every node: the heatmap input of [`crate::Overlays`].
+    /// A uniform field (every node at one τ but at most one, the goal's τ_goal: a run's
+    /// start) says nothing about where ants went, so it is drawn as bare terrain (all
+    /// 0); the legend names its value.
     pub fn intensities(&self, tau: &[f32]) -> Vec<f32> {
+        if is_uniform(tau) {
+            return vec![0.0; tau.len()];
+        }
         tau.iter().map(|&t| self.intensity(t)).collect()
     }
+}
+
+/// Whether every value but at most one is the same.
+pub fn is_uniform(tau: &[f32]) -> bool {
+    let Some(&common) = (match tau {
+        [a, b, c, ..] if a != b && a != c => Some(b),
+        [a, ..] => Some(a),
+        [] => None,
+    }) else {
+        return true;
+    };
+    // Stops at the second value that differs: a field of a running colony is told at once.
+    tau.iter().filter(|&&t| t != common).nth(1).is_none()
 }
 
 /// The heat colour of intensity `v` (0..=1): the inferno map from its dark purple

@@ -10,6 +10,7 @@
 //! Colours are gamma-encoded bytes (egui's convention). Coordinates are km: x east,
 //! y north, z up; the vertical exaggeration only scales z when drawing.
 
+pub mod annotate;
 mod camera;
 mod egui_view;
 pub mod gif;
