@@ -40,6 +40,15 @@ pub fn orbit_step(cam: &mut OrbitCamera, dt_s: f32) {
     cam.yaw_rad = a;
 }
 
+/// One auto-orbit step of `cam` in the 3D pane `rect`, refitted at its new heading
+/// (looking the same way, clear of the legend) so that the whole map and both
+/// pillars stay in the frame all the way round.
+pub fn orbit_framed(app: &IacaApp, rect: egui::Rect, cam: OrbitCamera, dt_s: f32) -> OrbitCamera {
+    let mut cam = cam;
+    orbit_step(&mut cam, dt_s);
+    view3d::fitted_clear_of_legend(app, rect, cam)
+}
+
 /// F11 toggles presentation mode; Esc leaves it (and is consumed then).
 pub fn shortcuts(present: &Presentation, sink: &mut CommandSink, ctx: &egui::Context) {
     use egui::{Key, Modifiers};
@@ -65,11 +74,10 @@ pub fn set(app: &mut IacaApp, ctx: &egui::Context, on: bool) {
 pub fn advance_orbit(app: &mut IacaApp, ctx: &egui::Context) {
     if app.present.auto_orbit {
         let rect = app.view.view3d_rect.unwrap_or_else(|| ctx.content_rect());
-        let mut cam = app.state.camera.unwrap_or_else(|| {
+        let cam = app.state.camera.unwrap_or_else(|| {
             OrbitCamera::default_fitted(&app.doc.world, [rect.width(), rect.height()])
         });
-        orbit_step(&mut cam, ctx.input(|i| i.stable_dt));
-        app.state.camera = Some(cam);
+        app.state.camera = Some(orbit_framed(app, rect, cam, ctx.input(|i| i.stable_dt)));
         ctx.request_repaint();
     }
 }

@@ -21,7 +21,24 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         .state
         .camera
         .unwrap_or_else(|| default_camera(app, rect));
-    let before = cam;
+    // The pane changed size (presentation mode, the 3D / Split switch, the window): a
+    // camera the user placed keeps its framing relative to the pane's fit, so a map
+    // that filled the small pane fills the large one and the other way round.
+    let pane_id = egui::Id::new("iaca 3d view pane");
+    let last_pane: Option<Rect> = ui.data(|d| d.get_temp(pane_id));
+    ui.data_mut(|d| d.insert_temp(pane_id, rect));
+    let mut refitted = false;
+    if let (Some(old), Some(_)) = (last_pane, app.state.camera)
+        && (old.size() - rect.size()).length() > 0.5
+    {
+        cam = refit_to_pane(app, cam, old, rect);
+        refitted = true;
+    }
+    let before = if refitted {
+        app.state.camera.unwrap_or(cam)
+    } else {
+        cam
+    };
     let viewport = [rect.width(), rect.height()];
     // Editing first: a press on an object drags it, anywhere else orbits.
     let world = app.doc.world.clone();
@@ -210,6 +227,30 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
     {
         crate::hover::hover_box_ui(app, &crate::hover::tooltip_painter(ui), pos, g);
     }
+}
+
+/// `cam`, placed by the user in a pane `old`, moved to the pane `new`: its distance and
+/// target change as the fit's do between the two panes (looking the same way), so it
+/// frames the same part of the scene relative to the pane.
+pub fn refit_to_pane(
+    app: &IacaApp,
+    cam: render::OrbitCamera,
+    old: Rect,
+    new: Rect,
+) -> render::OrbitCamera {
+    let (a, b) = (
+        fitted_clear_of_legend(app, old, cam),
+        fitted_clear_of_legend(app, new, cam),
+    );
+    if !(a.distance_km > 0.0 && b.distance_km.is_finite()) {
+        return cam;
+    }
+    let mut out = cam;
+    out.distance_km = cam.distance_km * b.distance_km / a.distance_km;
+    for k in 0..3 {
+        out.target_km[k] = cam.target_km[k] + (b.target_km[k] - a.target_km[k]);
+    }
+    out
 }
 
 /// The default 3/4 view, fitted to this view's size and clear of the legend: the scene

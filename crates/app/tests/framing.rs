@@ -151,3 +151,51 @@ fn the_default_camera_memo_follows_the_pane() {
     assert_ne!(cam_a, cam_b, "a narrower pane frames from further away");
     assert_eq!(iaca_app::probe::default_camera(app, a), cam_a);
 }
+
+/// The map bounding box's share of the 3D pane: (width share, height share).
+fn fill_share(h: &egui_kittest::Harness<'static, IacaApp>) -> (f32, f32) {
+    let (rect, _) = view3d(h);
+    let bb = map_bbox_3d(h);
+    (bb.width() / rect.width(), bb.height() / rect.height())
+}
+
+/// A camera the user placed keeps its framing when the pane changes size: after Fit in
+/// the split layout, presentation mode (the 3D view over the whole window), leaving it,
+/// and the 3D-only layout each show the whole map, filling the pane about as well.
+#[test]
+fn a_placed_camera_follows_the_pane_through_presentation_and_layouts() {
+    let mut h = harness();
+    h.run_steps(3);
+    // Turn the view a little and Fit it: a camera of the user's, framed in the split pane.
+    let (rect, _) = view3d(&h);
+    drag(
+        &mut h,
+        rect.lerp_inside(egui::vec2(0.5, 0.5)),
+        rect.lerp_inside(egui::vec2(0.55, 0.45)),
+    );
+    h.get_by_label("Fit").click();
+    h.run_steps(2);
+    assert!(h.state().state.camera.is_some());
+    assert_map_framed(&h, "Fit in the split layout");
+    let split = fill_share(&h);
+    h.key_press(egui::Key::F11);
+    h.run_steps(4);
+    assert_map_framed(&h, "presentation mode");
+    let full = fill_share(&h);
+    // Fitted to its pane, the map fills at least 70 % of one side of it (as Reset view's
+    // framing does); the split pane's camera alone would leave it under half the
+    // width of the full-screen pane.
+    assert!(
+        split.0.max(split.1) >= 0.7 && full.0.max(full.1) >= 0.7,
+        "the map fills the full-screen pane as it filled the split one: {full:?} vs {split:?}"
+    );
+    h.key_press(egui::Key::Escape);
+    h.run_steps(4);
+    assert_map_framed(&h, "after presentation mode");
+    h.get_by_label("3D").click();
+    h.run_steps(4);
+    assert_map_framed(&h, "the 3D-only layout");
+    h.get_by_label("Split").click();
+    h.run_steps(4);
+    assert_map_framed(&h, "back to the split layout");
+}

@@ -296,3 +296,38 @@ fn play_after_a_finished_run_says_so_once() {
         assert_eq!((restarted, hint), (1, 0), "presenting: {presenting}");
     }
 }
+
+/// Auto-orbit keeps the whole map and the start's pillar in the frame all the way
+/// round: 240 steps of the longest frame (1.5° each, 360° in all) from the default
+/// view, every map corner and the start inside the 3D pane at each.
+#[test]
+fn auto_orbit_keeps_the_map_in_the_frame_all_the_way_round() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.key_press(egui::Key::F11);
+    h.run_steps(4);
+    let (rect, mut cam) = view3d(&h);
+    let app = h.state();
+    let s = &app.doc.scenario;
+    let [ex, ey] = s.space.extent_km;
+    let start_head = iaca_render::marker_head_km(&app.doc.world, app.doc.world.start());
+    for step in 0..240 {
+        cam = iaca_app::probe::orbit_framed(app, rect, cam, 0.25);
+        let mut points: Vec<[f64; 3]> = [[0.0, 0.0], [ex, 0.0], [0.0, ey], [ex, ey]]
+            .iter()
+            .map(|p| [p[0], p[1], app.doc.world.terrain().altitude_km(p[0], p[1])])
+            .collect();
+        points.push(start_head);
+        for p in points {
+            let q = cam
+                .project_km(p, [rect.width(), rect.height()], app.state.exaggeration)
+                .expect("in front of the camera");
+            let at = egui::pos2(rect.left() + q[0], rect.top() + q[1]);
+            assert!(
+                rect.contains(at),
+                "step {step} (yaw {:.0}°): {p:?} at {at:?} outside {rect:?}",
+                cam.yaw_rad.to_degrees()
+            );
+        }
+    }
+}
