@@ -24,7 +24,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
     // The pane changed size (presentation mode, the 3D / Split switch, the window): a
     // camera the user placed keeps its framing relative to the pane's fit, so a map
     // that filled the small pane fills the large one and the other way round.
-    let pane_id = egui::Id::new("iaca 3d view pane");
+    let pane_id = egui::Id::unique("iaca 3d view pane");
     let last_pane: Option<Rect> = ui.data(|d| d.get_temp(pane_id));
     ui.data_mut(|d| d.insert_temp(pane_id, rect));
     let mut refitted = false;
