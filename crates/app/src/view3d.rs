@@ -130,11 +130,14 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
             10.0 * km_per_px,
         );
     let delta = resp.drag_delta();
+    let extent = app.doc.scenario.space.extent_km.map(|e| e as f32);
     if resp.dragged_by(PointerButton::Primary) && !edited && edit.drag.is_none() {
-        cam.orbit(delta.x, delta.y);
+        // About the map's centre: the framing's offset (clear of the legend) turns with it.
+        cam.orbit_about(delta.x, delta.y, [0.5 * extent[0], 0.5 * extent[1]]);
     }
     if resp.dragged_by(PointerButton::Secondary) || resp.dragged_by(PointerButton::Middle) {
         cam.pan(delta.x, delta.y, viewport);
+        cam.clamp_target(extent);
     }
     if resp.hovered() && !edited {
         let (notches, _) = interact::wheel_notches(ui);

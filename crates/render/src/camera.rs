@@ -228,6 +228,30 @@ impl OrbitCamera {
             (self.pitch_rad + dy_px * ORBIT_RAD_PER_PX).clamp(MIN_PITCH_RAD, MAX_PITCH_RAD);
     }
 
+    /// [`OrbitCamera::orbit`] about a point `pivot_km` (z not exaggerated) instead of the
+    /// target: the target's horizontal offset from the pivot turns with the yaw, so a
+    /// view framed off-centre (clear of a legend) keeps the pivot where it shows on
+    /// screen instead of swinging it sideways.
+    pub fn orbit_about(&mut self, dx_px: f32, dy_px: f32, pivot_km: [f32; 2]) {
+        let before = self.yaw_rad;
+        self.orbit(dx_px, dy_px);
+        let (s, c) = (self.yaw_rad - before).sin_cos();
+        let [ox, oy] = [
+            self.target_km[0] - pivot_km[0],
+            self.target_km[1] - pivot_km[1],
+        ];
+        self.target_km[0] = pivot_km[0] + c * ox - s * oy;
+        self.target_km[1] = pivot_km[1] + s * ox + c * oy;
+    }
+
+    /// Keep the target over the area `[0, X] × [0, Y]` widened by half its size on each
+    /// side: a pan can take the view past the map's edge, not away from it.
+    pub fn clamp_target(&mut self, extent_km: [f32; 2]) {
+        for (t, e) in self.target_km.iter_mut().zip(extent_km) {
+            *t = t.clamp(-0.5 * e, 1.5 * e);
+        }
+    }
+
     /// Zoom by a scroll amount (egui points; positive = scroll up = closer).
     pub fn zoom(&mut self, wheel_delta: f32) {
         self.distance_km = (self.distance_km * (-wheel_delta * ZOOM_PER_UNIT).exp())
@@ -262,7 +286,9 @@ impl OrbitCamera {
         let (sy, cy) = self.yaw_rad.sin_cos();
         let right = [-sy, cy];
         let forward = [-cy, -sy];
-        let fy = km_per_px / self.pitch_rad.sin().max(0.3);
+        // A pixel's ground depth grows as 1/sin(pitch); capped at twice the across-screen
+        // rate so that a drag near the horizon does not throw the target far away.
+        let fy = km_per_px / self.pitch_rad.sin().max(0.5);
         self.target_km[0] += -right[0] * dx_px * km_per_px + forward[0] * dy_px * fy;
         self.target_km[1] += -right[1] * dx_px * km_per_px + forward[1] * dy_px * fy;
     }

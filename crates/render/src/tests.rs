@@ -1104,3 +1104,63 @@ fn heat_scale_is_fixed_by_the_colony_parameters() {
     assert_eq!(heat::weight(0.0), 0.0);
     assert!((heat::weight(1.0) - heat::MAX_WEIGHT).abs() < 1e-6);
 }
+
+/// Orbiting about the map's centre keeps that centre where it shows, even when the
+/// view is framed off-centre (its target panned clear of a legend); orbiting about the
+/// target swings it sideways.
+#[test]
+fn orbit_about_the_map_centre_keeps_it_in_place() {
+    let world = World::new(&Scenario::paper()).expect("world");
+    let vp = [700.0, 600.0];
+    let mut cam = OrbitCamera::default_fitted_in(&world, vp, [230.0, 0.0, 700.0, 600.0], 8.0);
+    let centre = [50.0f64, 50.0, 0.0];
+    let at = |c: &OrbitCamera| c.project_km(centre, vp, 8.0).expect("in front");
+    let before = at(&cam);
+    let mut plain = cam;
+    plain.orbit(300.0, 0.0);
+    cam.orbit_about(300.0, 0.0, [50.0, 50.0]);
+    let moved = |p: [f32; 2]| (p[0] - before[0]).hypot(p[1] - before[1]);
+    assert!(
+        moved(at(&cam)) < 1.0,
+        "about the centre: {:?} → {:?}",
+        before,
+        at(&cam)
+    );
+    assert!(
+        moved(at(&plain)) > 20.0,
+        "about the target it swings: {:?}",
+        at(&plain)
+    );
+}
+
+/// A pan near the horizon cannot throw the target far away: one drag across the view
+/// at a 10° pitch moves it at most twice as far along the view as across it, and the
+/// target stays over the map widened by half its size.
+#[test]
+fn a_pan_near_the_horizon_stays_near_the_map() {
+    let world = World::new(&Scenario::paper()).expect("world");
+    let vp = [800.0, 600.0];
+    let mut cam = OrbitCamera::default_fitted(&world, vp);
+    cam.pitch_rad = 10f32.to_radians();
+    let t0 = cam.target_km;
+    let mut across = cam;
+    across.pan(100.0, 0.0, vp);
+    let mut along = cam;
+    along.pan(0.0, 100.0, vp);
+    let d = |c: &OrbitCamera| (c.target_km[0] - t0[0]).hypot(c.target_km[1] - t0[1]);
+    assert!(
+        d(&along) <= 2.0 * d(&across) + 1e-3,
+        "{} vs {}",
+        d(&along),
+        d(&across)
+    );
+    for _ in 0..50 {
+        cam.pan(0.0, 600.0, vp);
+        cam.clamp_target([100.0, 100.0]);
+    }
+    let [x, y, _] = cam.target_km;
+    assert!(
+        (-50.0..=150.0).contains(&x) && (-50.0..=150.0).contains(&y),
+        "{x}, {y}"
+    );
+}
