@@ -14,6 +14,10 @@ use iaca::geo::GeoRef;
 use super::files::{self, Picked};
 use super::{AppCommand, CommandSink, IacaApp, Message, MessageKind};
 use crate::command::{ExportCommand, GeoFields};
+use crate::widgets;
+
+/// The widest text a geo reference field is sized for: a longitude to the micro-degree.
+const WIDEST_GEO_TEXT: &str = "-179.999999";
 
 impl GeoFields {
     /// The fields showing `geo` (empty without one).
@@ -219,7 +223,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
                     ("Altitude AMSL (m)", &mut f.amsl),
                 ] {
                     let l = ui.label(label);
-                    ui.add(egui::TextEdit::singleline(value).desired_width(120.0))
+                    ui.add(widgets::sized_field(ui, value, WIDEST_GEO_TEXT, 120.0))
                         .labelled_by(l.id);
                     ui.end_row();
                 }

@@ -4,7 +4,7 @@
 use egui::{Color32, FontId, Pos2, Rect, Ui, vec2};
 use iaca::NodeId;
 
-use crate::IacaApp;
+use crate::{IacaApp, format};
 
 /// A painter above the panels, so that a readout is never cut by its view.
 pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
@@ -31,9 +31,10 @@ pub fn hover_box_ui(
     }
     let node = world.node_at(i as u32, j as u32)?;
     let mut text = format!(
-        "({x:.1}, {y:.1}) km · node ({i}, {j})\nterrain {:.3} km · flight altitude {:.3} km",
-        world.terrain_km(node),
-        world.altitude_km(node)
+        "{} · node ({i}, {j})\nterrain {} · flight altitude {}",
+        format::km_point([x, y]),
+        format::km(world.terrain_km(node)),
+        format::km(world.altitude_km(node))
     );
     match world.block_reason(node) {
         Some(r) => text.push_str(&format!("\nBLOCKED: {r}")),
@@ -42,7 +43,7 @@ pub fn hover_box_ui(
     if let Some(s) = app.shown_snapshot()
         && let Some(t) = s.pheromone.get(node as usize)
     {
-        text.push_str(&format!(" · τ = {t:.3}"));
+        text.push_str(&format!(" · τ = {}", format::number(f64::from(t))));
     }
     let galley = painter.layout(text, FontId::proportional(12.5), Color32::WHITE, 420.0);
     let at = pos + vec2(16.0, 16.0);

@@ -469,7 +469,7 @@ pub fn edit_input(
         let Some(p) = context_km.map(|g| [tidy(g[0]), tidy(g[1])]) else {
             return;
         };
-        ui.label(format!("({:.1}, {:.1}) km", p[0], p[1]));
+        ui.label(crate::format::km_point(p));
         if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection
             && ui.button(format!("Delete {}", sel.name())).clicked()
         {

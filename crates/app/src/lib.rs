@@ -16,6 +16,7 @@ mod edit_state;
 pub mod experiments;
 mod export;
 mod files;
+pub mod format;
 pub mod frame_bench;
 mod handlers;
 mod hover;

@@ -9,6 +9,7 @@ use crate::command::{PresentCommand, RunCommand};
 use egui::{Color32, RichText, Ui};
 
 use super::{AppCommand, CommandSink, IacaApp, view3d};
+use crate::format::number;
 use iaca_render::OrbitCamera;
 
 /// Auto-orbit speed: degrees of yaw per second.
@@ -98,14 +99,21 @@ pub fn best_text(app: &IacaApp) -> String {
         .map(|b| b.length_km);
     let computing = app.doc.optimum_computing();
     match (best, app.doc.optimum_km()) {
-        (Some(b), Some(o)) => format!("Best {b:.2} km · gap {:+.1} %", (b - o) / o * 100.0),
-        (Some(b), None) if computing => format!("Best {b:.2} km · optimum: computing…"),
+        (Some(b), Some(o)) => format!(
+            "Best {b_km} · gap {:+.1} %",
+            (b - o) / o * 100.0,
+            b_km = crate::format::km(b)
+        ),
+        (Some(b), None) if computing => format!(
+            "Best {b_km} · optimum: computing…",
+            b_km = crate::format::km(b)
+        ),
         (None, None) if computing => "No path yet · optimum: computing…".to_owned(),
         (Some(b), None) if app.doc.optimum_found().is_none() => {
-            format!("Best {b:.2} km · optimum unknown")
+            format!("Best {b_km} · optimum unknown", b_km = crate::format::km(b))
         }
-        (Some(b), None) => format!("Best {b:.2} km"),
-        (None, Some(o)) => format!("No path yet · optimum {o:.2} km"),
+        (Some(b), None) => format!("Best {b_km}", b_km = crate::format::km(b)),
+        (None, Some(o)) => format!("No path yet · optimum {o_km}", o_km = crate::format::km(o)),
         (None, None) if app.doc.optimum_found().is_none() => {
             "No path yet · optimum unknown".to_owned()
         }
@@ -125,11 +133,11 @@ pub fn run_text(app: &IacaApp) -> String {
     format!(
         "{} · α {} · β {} · ρ {} · ξ {} · q0 {} · {} ants · {speed}",
         app.state.algorithm.label(),
-        p.alpha,
-        p.beta,
-        p.rho,
-        p.xi,
-        p.q0,
+        number(p.alpha),
+        number(p.beta),
+        number(p.rho),
+        number(p.xi),
+        number(p.q0),
         p.ants,
     )
 }

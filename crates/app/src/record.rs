@@ -18,6 +18,7 @@ use super::files::{self, Picked};
 use super::worker::IterSnapshot;
 use super::{AppCommand, CommandSink, IacaApp, Message, MessageKind};
 use crate::command::RecordCommand;
+use crate::widgets;
 use iaca_render::{self as render, OrbitCamera, Overlays, ViewSettings};
 
 /// Size of the recorded GIF frames, px.
@@ -435,12 +436,22 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
                 ui.label("A PNG of the 3D view, as it is now.");
                 egui::Grid::new("export size").show(ui, |ui| {
                     let l = ui.label("Width");
-                    ui.add(egui::TextEdit::singleline(&mut width).desired_width(80.0))
-                        .labelled_by(l.id);
+                    ui.add(widgets::sized_field(
+                        ui,
+                        &mut width,
+                        &MAX_SIDE.to_string(),
+                        60.0,
+                    ))
+                    .labelled_by(l.id);
                     ui.end_row();
                     let l = ui.label("Height");
-                    ui.add(egui::TextEdit::singleline(&mut height).desired_width(80.0))
-                        .labelled_by(l.id);
+                    ui.add(widgets::sized_field(
+                        ui,
+                        &mut height,
+                        &MAX_SIDE.to_string(),
+                        60.0,
+                    ))
+                    .labelled_by(l.id);
                     ui.end_row();
                 });
                 let size = parse_size(&width, &height);

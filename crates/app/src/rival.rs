@@ -23,6 +23,8 @@ use super::state::AlgorithmChoice;
 use super::worker::{IterSnapshot, RunSpec};
 use iaca_render::palette;
 
+use crate::format::number;
+
 /// What the rival runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RivalChoice {
@@ -74,11 +76,11 @@ impl Pinned {
         format!(
             "{} · α {} β {} ρ {} ξ {} q0 {} · {} ants × {}",
             short_label(self.algorithm),
-            p.alpha,
-            p.beta,
-            p.rho,
-            p.xi,
-            p.q0,
+            number(p.alpha),
+            number(p.beta),
+            number(p.rho),
+            number(p.xi),
+            number(p.q0),
             p.ants,
             p.iterations
         )
@@ -286,8 +288,12 @@ pub fn rival_text(app: &IacaApp, snap: &IterSnapshot) -> Option<String> {
         .and_then(|s| s.best.as_ref())
         .map(|b| b.length_km);
     Some(match (theirs, mine) {
-        (Some(t), Some(m)) => format!("{other} best {t:.2} km ({:+.1} %)", (t - m) / m * 100.0),
-        (Some(t), None) => format!("{other} best {t:.2} km"),
+        (Some(t), Some(m)) => format!(
+            "{other} best {t_km} ({:+.1} %)",
+            (t - m) / m * 100.0,
+            t_km = crate::format::km(t)
+        ),
+        (Some(t), None) => format!("{other} best {t_km}", t_km = crate::format::km(t)),
         (None, _) => format!("{other}: no path yet"),
     })
 }
@@ -304,7 +310,7 @@ pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::Rich
         .shown_snapshot(Some(snap.iteration))
         .and_then(|s| s.best.as_ref());
     let mut parts = vec![match mine {
-        Some(b) => RichText::new(format!("{main} best {b:.2} km"))
+        Some(b) => RichText::new(format!("{main} best {b_km}", b_km = crate::format::km(b)))
             .strong()
             .color(palette::BEST),
         None => RichText::new(format!("{main}: no path yet")).color(palette::BEST),
@@ -318,7 +324,10 @@ pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::Rich
     if app.doc.optimum_computing() {
         parts.push(RichText::new("optimum: computing…"));
     } else if let Some(o) = app.doc.optimum_km() {
-        parts.push(RichText::new(format!("optimum {o:.2} km")));
+        parts.push(RichText::new(format!(
+            "optimum {o_km}",
+            o_km = crate::format::km(o)
+        )));
     }
     Some(parts)
 }

@@ -206,7 +206,7 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
         painter.text(
             c + vec2(8.0, -2.0),
             Align2::LEFT_CENTER,
-            format!("{:.1} km", p.height_km),
+            crate::format::km(p.height_km),
             FontId::proportional(11.0),
             Color32::from_white_alpha(200),
         );

@@ -353,7 +353,7 @@ fn handles_ui(
         p.text(
             h.pos + vec2(7.0, 0.0),
             Align2::LEFT_CENTER,
-            format!("{:.1} km", h.height_km),
+            crate::format::km(h.height_km),
             font.clone(),
             Color32::WHITE,
         );
@@ -510,7 +510,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
             p.text(
                 below,
                 Align2::LEFT_TOP,
-                format!("{:.2}", range[0]),
+                crate::format::number(f64::from(range[0])),
                 small.clone(),
                 Color32::GRAY,
             );
@@ -518,7 +518,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
             p.text(
                 right,
                 Align2::RIGHT_TOP,
-                format!("{:.2}", range[1]),
+                crate::format::number(f64::from(range[1])),
                 small,
                 Color32::GRAY,
             );
@@ -526,7 +526,10 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
             p.text(
                 below,
                 Align2::LEFT_TOP,
-                format!("uniform, τ = {:.2}", range[0]),
+                format!(
+                    "uniform, τ = {}",
+                    crate::format::number(f64::from(range[0]))
+                ),
                 small,
                 Color32::GRAY,
             );

@@ -1,5 +1,5 @@
 //! The app's look and its small shared widgets: the palette, the global style, text
-//! widths, headings, the plots' 1-2-5 grid and their legend row. It depends on egui and
+//! widths, text fields sized to their content, headings, the plots' 1-2-5 grid and their legend row. It depends on egui and
 //! the renderer's palette only, nothing of the app, so that every panel and view can use it.
 
 use egui::{Color32, RichText, Ui};
@@ -46,6 +46,37 @@ pub fn value_width(ui: &Ui, text: &str) -> f32 {
     button_width(ui, text, &ui.style().drag_value_text_style).max(ui.spacing().interact_size.x)
 }
 
+/// The inner margin of a one-line text field, set on each so that [`field_width`] knows it.
+pub const FIELD_MARGIN: egui::Margin = egui::Margin::symmetric(4, 2);
+
+/// Width of a one-line text field (margin [`FIELD_MARGIN`]) that shows the widest of
+/// `texts` whole, with room for the cursor; at least `min_width`.
+pub fn field_width(ui: &Ui, texts: &[&str], min_width: f32) -> f32 {
+    let widest = texts
+        .iter()
+        .map(|t| text_width(ui, t, &egui::TextStyle::Body))
+        .fold(0.0, f32::max);
+    let margin = f32::from(FIELD_MARGIN.left) + f32::from(FIELD_MARGIN.right);
+    // The cursor and the frame's stroke.
+    let slack = 4.0;
+    (widest + margin + slack).max(min_width)
+}
+
+/// A one-line text field as wide as [`field_width`] of `widest` and its own text.
+pub fn sized_field<'t>(
+    ui: &Ui,
+    text: &'t mut String,
+    widest: &str,
+    min_width: f32,
+) -> egui::TextEdit<'t> {
+    let w = field_width(ui, &[widest, text.as_str()], min_width);
+    egui::TextEdit::singleline(text)
+        .margin(FIELD_MARGIN)
+        .desired_width(w)
+        .min_size(egui::vec2(w, 0.0))
+}
+
+/// A heading: strong, in the accent colour.
 pub fn heading_ui(ui: &mut Ui, text: &str) {
     ui.add_space(4.0);
     ui.label(RichText::new(text).strong().color(palette::ACCENT));

@@ -101,7 +101,7 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         _ if !solo => {}
         (best, _) if app.doc.optimum_computing() => {
             parts.push(match best {
-                Some(b) => RichText::new(format!("Best {:.2} km", b.length_km))
+                Some(b) => RichText::new(format!("Best {}", crate::format::km(b.length_km)))
                     .strong()
                     .color(palette::BEST),
                 None => RichText::new("No path yet"),
@@ -110,24 +110,28 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         }
         (Some(b), Some(o)) => {
             parts.push(
-                RichText::new(format!("Best {:.2} km", b.length_km))
+                RichText::new(format!("Best {}", crate::format::km(b.length_km)))
                     .strong()
                     .color(palette::BEST),
             );
             parts.push(RichText::new(format!(
-                "optimum {o:.2} km (gap {:+.1} %)",
-                (b.length_km - o) / o * 100.0
+                "optimum {o_km} (gap {:+.1} %)",
+                (b.length_km - o) / o * 100.0,
+                o_km = crate::format::km(o)
             )));
         }
         (Some(b), None) => {
-            parts.push(RichText::new(format!("Best {:.2} km", b.length_km)).strong());
+            parts.push(RichText::new(format!("Best {}", crate::format::km(b.length_km))).strong());
             if app.doc.optimum_found().is_none() {
                 parts.push(RichText::new(
                     "optimum unknown (exact search budget ran out)",
                 ));
             }
         }
-        (None, Some(o)) => parts.push(RichText::new(format!("No path yet · optimum {o:.2} km"))),
+        (None, Some(o)) => parts.push(RichText::new(format!(
+            "No path yet · optimum {o_km}",
+            o_km = crate::format::km(o)
+        ))),
         (None, None) if app.doc.optimum_found().is_none() => parts.push(RichText::new(
             "No path yet · optimum unknown (exact search budget ran out)",
         )),

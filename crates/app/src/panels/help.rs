@@ -21,10 +21,10 @@ pub(super) fn help_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 p.0
             ));
             ui.label(format!(
-                "Among those it takes the best τ^α·η^β with probability q0 = {:.2}, otherwise it draws one \
+                "Among those it takes the best τ^α·η^β with probability q0 = {}, otherwise it draws one \
                  in proportion. η prefers nodes far from every threat and near the goal, which is why \
                  paths bend around peaks and cylinders.",
-                p.1
+                crate::format::number(p.1)
             ));
             ui.label(
                 "Entering a node lowers its pheromone a little (ξ), so later ants spread out. After the \

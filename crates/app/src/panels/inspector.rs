@@ -5,9 +5,9 @@ use egui::{RichText, Ui};
 
 use crate::command::{EditCommand, ViewCommand};
 use crate::edit::{Edit, Selection};
-use crate::interact;
 use crate::widgets::parse_number;
 use crate::{AppCommand, CommandSink, IacaApp, Message, Topic};
+use crate::{format, interact};
 
 /// What the inspector's number fields did this frame.
 #[derive(Default)]
@@ -28,7 +28,7 @@ impl FieldEvents {
             .add(
                 egui::DragValue::new(v)
                     .speed(speed)
-                    .max_decimals(3)
+                    .custom_formatter(|v, _| format::km_field(v))
                     .suffix(" km")
                     .custom_parser(|t| {
                         let n = parse_number(t);
@@ -118,8 +118,8 @@ pub(super) fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         let (i, j) = app.doc.world.node_ij(node);
         ui.label(
             RichText::new(format!(
-                "nearest node ({i}, {j}), terrain {:.3} km",
-                app.doc.world.terrain_km(node)
+                "nearest node ({i}, {j}), terrain {}",
+                format::km(app.doc.world.terrain_km(node))
             ))
             .weak()
             .small(),

@@ -35,7 +35,11 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         let label = ui.label("Vertical exaggeration");
         let mut x = app.state.exaggeration;
         if ui
-            .add(egui::Slider::new(&mut x, 1.0..=20.0).suffix("×"))
+            .add(
+                egui::Slider::new(&mut x, 1.0..=20.0)
+                    .custom_formatter(|v, _| crate::format::factor_value(v))
+                    .suffix("×"),
+            )
             .labelled_by(label.id)
             .changed()
         {

@@ -6,6 +6,7 @@ use iaca::keys::{Key, Scale, Section};
 use iaca::{ColonyParams, ParamChange};
 
 use crate::command::{RunCommand, ViewCommand};
+use crate::format;
 use crate::widgets::{button_width, heading_ui, palette, parse_number, value_width};
 use crate::{AlgorithmChoice, AppCommand, CommandSink, IacaApp, Message, MessageKind};
 
@@ -25,10 +26,12 @@ enum RowChange {
 /// and scale, whole numbers for integer keys), the paper's value (our default where the
 /// paper gives none) and a reset button; disabled when `ignored` says why the algorithm
 /// ignores it. Text typed in the value box that is not a number, or a number outside the
-/// key's allowed range, is refused with a message naming the parameter.
+/// key's allowed range, is refused with a message naming the parameter. The box shows
+/// the document's true value and takes any value of the key's allowed range, also
+/// outside the slider's range (the slider then stays pinned at its end).
 fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&str>) -> RowChange {
     let reference = key.paper_value().unwrap_or(key.default_value());
-    let shown = |v: f64| format!("{v}");
+    let shown = format::number;
     let Some(mut v) = key.get_colony(p) else {
         return RowChange::Unchanged;
     };
@@ -40,9 +43,9 @@ fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&st
         None => format!("default {}", shown(reference)),
     };
     ui.horizontal(|ui| {
-        // Value (three decimals at most) and reset button keep their room; the slider gets the rest.
+        // Value and reset button keep their room; the slider gets the rest.
         let gap = ui.spacing().item_spacing.x;
-        let widest = format!("{:.3}", key.slider_range().end().max(v.abs()));
+        let widest = widest_text(key, v);
         let room = value_width(ui, &widest)
             + button_width(ui, &reset_text, &egui::TextStyle::Small)
             + 2.0 * gap
@@ -51,7 +54,10 @@ fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&st
         let bad = std::cell::RefCell::new(None::<String>);
         let mut slider = egui::Slider::new(&mut v, key.slider_range())
             .logarithmic(key.scale() == Scale::Log)
-            .max_decimals(3)
+            // The slider's range is for exploring; the box takes the key's whole range,
+            // checked below like the file.
+            .clamping(egui::SliderClamping::Never)
+            .custom_formatter(|v, _| format::number(v))
             .custom_parser(|t| {
                 let n = parse_number(t);
                 if n.is_none() {
@@ -102,6 +108,18 @@ fn param_row_ui(ui: &mut Ui, p: &mut ColonyParams, key: Key, ignored: Option<&st
         change = RowChange::Refused(e.to_string());
     }
     change
+}
+
+/// The widest text the value box of `key` shows now: its current value, or the slider's
+/// ends, or a value with all the decimals of [`format::number`].
+fn widest_text(key: Key, v: f64) -> String {
+    let (lo, hi) = (*key.slider_range().start(), *key.slider_range().end());
+    let decimals = if key.is_integer() { 0.0 } else { 0.888 };
+    [v, lo, hi, hi.trunc() + decimals]
+        .into_iter()
+        .map(format::number)
+        .max_by_key(String::len)
+        .unwrap_or_default()
 }
 
 pub(super) fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {

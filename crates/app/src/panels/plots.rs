@@ -4,8 +4,8 @@
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 
-use crate::IacaApp;
 use crate::widgets::{heading_ui, legend_row_ui, nice_steps, palette};
+use crate::{IacaApp, format};
 
 /// X axis hints: the 1-2-5 labels may sit closer than egui_plot's default 60 px.
 fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
@@ -28,9 +28,8 @@ pub(super) fn placeholder_ui(ui: &mut Ui, height: f32, text: &str) {
 /// Hover text of a plot: the nearest point's series and values, else the pointer's.
 fn hover_label<'a>(
     x_name: &'a str,
-    x_decimals: usize,
-    unit: &'a str,
-    y_decimals: usize,
+    x_text: fn(f64) -> String,
+    y_text: fn(f64) -> String,
 ) -> impl Fn(&egui_plot::HoverPosition<'_>) -> Option<String> + 'a {
     move |pos| match pos {
         egui_plot::HoverPosition::NearDataPoint {
@@ -38,14 +37,21 @@ fn hover_label<'a>(
             position,
             ..
         } => Some(format!(
-            "{plot_name}\n{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
-            position.x, position.y
+            "{plot_name}\n{x_name} {}: {}",
+            x_text(position.x),
+            y_text(position.y)
         )),
         egui_plot::HoverPosition::Elsewhere { position } => Some(format!(
-            "{x_name} {:.x_decimals$}: {:.y_decimals$} {unit}",
-            position.x, position.y
+            "{x_name} {}: {}",
+            x_text(position.x),
+            y_text(position.y)
         )),
     }
+}
+
+/// An iteration number as the lengths plot's hover names it.
+fn iteration_text(x: f64) -> String {
+    format!("{x:.0}")
 }
 
 /// Right panel: length per iteration, successes per iteration, altitude profile.
@@ -87,7 +93,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .y_axis_label("km")
                     .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
-                    .label_formatter(hover_label("iteration", 0, "km", 2))
+                    .label_formatter(hover_label("iteration", iteration_text, format::km))
                     .include_x(0.0)
                     .include_x(total)
                     .allow_scroll(false);
@@ -133,7 +139,9 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .custom_x_axes(vec![x_axis("iteration")])
                     .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
-                    .label_formatter(hover_label("iteration", 0, "ants", 0))
+                    .label_formatter(hover_label("iteration", iteration_text, |y| {
+                        format!("{y:.0} ants")
+                    }))
                     .include_x(0.0)
                     .include_x(total)
                     .include_y(0.0)
@@ -172,7 +180,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 .y_axis_label("km")
                 .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
                 .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
-                .label_formatter(hover_label("distance (km)", 1, "km", 2))
+                .label_formatter(hover_label("distance (km)", format::km_value, format::km))
                 .include_y(0.0)
                 .include_y(app.doc.scenario.space.ceiling_km)
                 .allow_scroll(false)

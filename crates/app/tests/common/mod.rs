@@ -527,7 +527,7 @@ pub fn assert_clear_of_legend(h: &Harness<'static, IacaApp>, what: &str) {
     );
 }
 
-/// The height labels painted in the 3D view ("1.5 km" next to a handle).
+/// The height labels painted in the 3D view ("1.50 km" next to a handle).
 pub fn height_labels_3d(h: &Harness<'static, IacaApp>) -> Vec<String> {
     let (rect, _) = view3d(h);
     let s = &h.state().doc.scenario;
@@ -536,7 +536,7 @@ pub fn height_labels_3d(h: &Harness<'static, IacaApp>) -> Vec<String> {
         .iter()
         .map(|p| p.height_km)
         .chain(s.wind_shears.iter().map(|w| w.height_km))
-        .map(|z| format!("{z:.1} km"))
+        .map(iaca_app::format::km)
         .collect();
     painted_texts(h)
         .into_iter()
