@@ -537,7 +537,7 @@ fn only_the_selected_or_hovered_handle_shows_its_height_in_3d() {
             Selection::Peak(0),
         ))));
     h.run_steps(2);
-    let p0 = format!("{:.1} km", h.state().doc.scenario.peaks[0].height_km);
+    let p0 = iaca_app::format::km(h.state().doc.scenario.peaks[0].height_km);
     assert_eq!(
         height_labels_3d(&h),
         vec![p0.clone()],
@@ -552,7 +552,7 @@ fn only_the_selected_or_hovered_handle_shows_its_height_in_3d() {
     h.run_steps(2);
     let labels = height_labels_3d(&h);
     assert_eq!(labels.len(), 2, "selected and hovered: {labels:?}");
-    assert!(labels.contains(&format!("{:.1} km", other.height_km)));
+    assert!(labels.contains(&iaca_app::format::km(other.height_km)));
 }
 
 /// Guards: an edit of a large grid (400 × 400 nodes) shows at once in the scenario, while
