@@ -396,7 +396,7 @@ fn handles_ui(
         p.text(
             h.pos + vec2(7.0, 0.0),
             Align2::LEFT_CENTER,
-            format!("{:.1} km", h.height_km),
+            crate::format::km(h.height_km),
             font.clone(),
             Color32::WHITE,
         );
@@ -493,15 +493,9 @@ fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, s
 /// Width of the legend's heat colour bar, points.
 const LEGEND_BAR_W: f32 = 180.0;
 
-/// A τ for the legend: two significant digits or more.
+/// A τ for the legend, in the app's format of dimensionless numbers.
 fn tau_label(tau: f32) -> String {
-    if tau >= 10.0 {
-        format!("{tau:.0}")
-    } else if tau >= 1.0 {
-        format!("{tau:.1}")
-    } else {
-        format!("{tau:.2}")
-    }
+    crate::format::number(f64::from(tau))
 }
 
 /// Where the legend sits in the 3D view `rect` (its top-left corner).

@@ -311,7 +311,8 @@ fn heatmap_follows_the_pheromone() {
         pheromone: overlays_from_colony(c, None).pheromone,
         ..Overlays::default()
     };
-    let c0 = colony_after(&world, 0, 1);
+    // From iteration 1 (iteration 0's uniform field is not drawn at all).
+    let c0 = colony_after(&world, 1, 1);
     let c10 = colony_after(&world, 10, 1);
     let (o0, o10) = (heat_only(&c0), heat_only(&c10));
     let cam = OrbitCamera::top_down(&world);
@@ -323,10 +324,10 @@ fn heatmap_follows_the_pheromone() {
         o10.pheromone.as_ref().expect("pheromone"),
     );
     // The nodes whose heat intensity changed most (the untouched ones evaporated from
-    // τ0 to the floor τ_min): their colour follows.
+    // (1 − ρ)·τ0 to the floor τ_min): their colour follows.
     let rich: Vec<u32> = (0..world.node_count() as u32)
         .filter(|&n| {
-            (heat10[n as usize] - heat0[n as usize]).abs() > 0.2
+            (heat10[n as usize] - heat0[n as usize]).abs() > 0.15
                 && n != world.goal()
                 && !world.is_blocked(n)
         })
@@ -890,7 +891,7 @@ fn unchanged_pheromone_is_not_uploaded_again() {
     let a = render_kept(
         gpu,
         &mut scene,
-        &heat_only(&colony_after(&world, 0, 1)),
+        &heat_only(&colony_after(&world, 1, 1)),
         &cam,
         size,
     );
@@ -1163,4 +1164,22 @@ fn a_pan_near_the_horizon_stays_near_the_map() {
         (-50.0..=150.0).contains(&x) && (-50.0..=150.0).contains(&y),
         "{x}, {y}"
     );
+}
+
+/// A run's start (every node at τ0, the goal at τ_goal) says nothing about the ants:
+/// its heat is 0 everywhere, not a tint over the whole map; one iteration later the
+/// field is drawn.
+#[test]
+fn the_uniform_start_field_is_not_drawn() {
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let heat = |it| {
+        overlays_from_colony(&colony_after(&world, it, 1), None)
+            .pheromone
+            .expect("pheromone")
+    };
+    assert!(heat(0).iter().all(|&v| v == 0.0), "iteration 0");
+    assert!(heat(1).iter().any(|&v| v > 0.0), "iteration 1");
+    assert!(heat::is_uniform(&[1.0, 1.0, 6.0, 1.0]));
+    assert!(!heat::is_uniform(&[1.0, 0.7, 6.0, 1.0]));
+    assert!(heat::is_uniform(&[6.0, 1.0, 1.0]), "the goal first");
 }
