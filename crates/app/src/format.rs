@@ -85,6 +85,18 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// The colony parameters the paper varies: `α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8`.
+pub fn key_params(p: &iaca::ColonyParams) -> String {
+    format!(
+        "α {} · β {} · ρ {} · ξ {} · q0 {}",
+        number(p.alpha),
+        number(p.beta),
+        number(p.rho),
+        number(p.xi),
+        number(p.q0)
+    )
+}
+
 /// A factor's number without its sign: `8.0`.
 pub fn factor_value(x: f64) -> String {
     format!("{x:.FACTOR_DECIMALS$}")

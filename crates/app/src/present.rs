@@ -9,7 +9,6 @@ use crate::command::{PresentCommand, RunCommand};
 use egui::{Color32, RichText, Ui};
 
 use super::{AppCommand, CommandSink, IacaApp, view3d};
-use crate::format::number;
 use iaca_render::OrbitCamera;
 
 /// Auto-orbit speed: degrees of yaw per second.
@@ -139,13 +138,9 @@ pub fn run_text(app: &IacaApp) -> String {
         format!("{} it/s", app.state.speed_ips)
     };
     format!(
-        "{} · α {} · β {} · ρ {} · ξ {} · q0 {} · {} ants · {speed}",
+        "{} · {} · {} ants · {speed}",
         app.state.algorithm.label(),
-        number(p.alpha),
-        number(p.beta),
-        number(p.rho),
-        number(p.xi),
-        number(p.q0),
+        crate::format::key_params(p),
         p.ants,
     )
 }
@@ -222,22 +217,10 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         }
     });
     // The timeline: any iteration of the run so far, as the bottom bar's slider.
-    let last = app.run.history().len().saturating_sub(1);
-    let mut k = app.run.shown.unwrap_or(last);
     ui.horizontal(|ui| {
         let label = ui.label(RichText::new("Replay").color(Color32::WHITE));
         ui.spacing_mut().slider_width = 260.0;
-        let r = ui
-            .add_enabled(
-                last > 0,
-                egui::Slider::new(&mut k, 0..=last.max(1)).prefix("iteration "),
-            )
-            .labelled_by(label.id);
-        if r.changed() {
-            sink.push(AppCommand::Run(RunCommand::ShowIteration(
-                (k < last).then_some(k),
-            )));
-        }
+        crate::widgets::timeline_slider(app, sink, ui, label.id);
     });
     if let Some((kind, text)) = app.message() {
         ui.label(RichText::new(text).size(13.0).color(kind.color()));

@@ -23,8 +23,6 @@ use super::state::AlgorithmChoice;
 use super::worker::{IterSnapshot, RunSpec};
 use iaca_render::palette;
 
-use crate::format::number;
-
 /// What the rival runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RivalChoice {
@@ -74,13 +72,9 @@ impl Pinned {
     pub fn summary(&self) -> String {
         let p = &self.params;
         format!(
-            "{} · α {} β {} ρ {} ξ {} q0 {} · {} ants × {}",
+            "{} · {} · {} ants × {}",
             short_label(self.algorithm),
-            number(p.alpha),
-            number(p.beta),
-            number(p.rho),
-            number(p.xi),
-            number(p.q0),
+            crate::format::key_params(p),
             p.ants,
             p.iterations
         )

@@ -201,13 +201,19 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
             Color32::from_rgb(235, 225, 210),
             Stroke::new(1.0, Color32::BLACK),
         ));
-        painter.text(
-            c + vec2(8.0, -2.0),
-            Align2::LEFT_CENTER,
-            crate::format::km(p.height_km),
-            FontId::proportional(11.0),
-            Color32::from_white_alpha(200),
-        );
+        // Right of the marker, or left of it where the pane's edge would cut the text.
+        let text = crate::format::km(p.height_km);
+        let font = FontId::proportional(11.0);
+        let width = painter
+            .layout_no_wrap(text.clone(), font.clone(), Color32::WHITE)
+            .size()
+            .x;
+        let (at, align) = if c.x + 8.0 + width > painter.clip_rect().right() {
+            (c + vec2(-8.0, -2.0), Align2::RIGHT_CENTER)
+        } else {
+            (c + vec2(8.0, -2.0), Align2::LEFT_CENTER)
+        };
+        painter.text(at, align, text, font, Color32::from_white_alpha(200));
     }
 
     if let Some(sel) = edit.selection {

@@ -130,3 +130,27 @@ pub fn parse_number(text: &str) -> Option<f64> {
         .collect();
     t.parse().ok()
 }
+
+/// The run's timeline as a slider over the iterations so far (the bottom bar's
+/// *Timeline* and the presentation overlay's *Replay*), labelled by `label`: moving it
+/// shows an earlier iteration, its right end the latest.
+pub fn timeline_slider(
+    app: &crate::IacaApp,
+    sink: &mut crate::CommandSink,
+    ui: &mut egui::Ui,
+    label: egui::Id,
+) {
+    let last = app.run.history().len().saturating_sub(1);
+    let mut k = app.run.shown.unwrap_or(last);
+    let r = ui
+        .add_enabled(
+            last > 0,
+            egui::Slider::new(&mut k, 0..=last.max(1)).prefix("iteration "),
+        )
+        .labelled_by(label);
+    if r.changed() {
+        sink.push(crate::AppCommand::Run(
+            crate::command::RunCommand::ShowIteration((k < last).then_some(k)),
+        ));
+    }
+}

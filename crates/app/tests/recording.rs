@@ -146,33 +146,6 @@ fn record_gif_from_the_file_menu_through_the_path_field_shows_progress() {
     assert_eq!(frames, 3, "iterations 0..=2");
 }
 
-/// The map's screen bounding box, for a camera and a picture size (the terrain sampled
-/// on a 41 × 41 grid, as the 3D view's framing tests sample it).
-fn map_bbox_in(
-    h: &egui_kittest::Harness<'static, iaca_app::IacaApp>,
-    cam: &iaca_render::OrbitCamera,
-    size: [u32; 2],
-) -> egui::Rect {
-    let app = h.state();
-    let [ex, ey] = app.doc.scenario.space.extent_km;
-    let mut bb = egui::Rect::NOTHING;
-    for a in 0..=40 {
-        for b in 0..=40 {
-            let p = [ex * f64::from(a) / 40.0, ey * f64::from(b) / 40.0];
-            let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
-            let q = cam
-                .project_km(
-                    [p[0], p[1], z],
-                    [size[0] as f32, size[1] as f32],
-                    app.state.exaggeration,
-                )
-                .expect("in front of the camera");
-            bb.extend_with(egui::pos2(q[0], q[1]));
-        }
-    }
-    bb
-}
-
 /// Export image at 1920 × 1080 frames the map for the picture, not for the pane: the
 /// map fills at least 80 % of the picture's width or height, and lies clear of the
 /// legend and the caption, which are inside the picture; the same after the view was
@@ -205,7 +178,7 @@ fn an_exported_picture_is_framed_for_its_own_size() {
             "{annotation:?}"
         );
         let cam = iaca_app::probe::camera_for(h.state(), size, &annotation);
-        let bb = map_bbox_in(&h, &cam, size);
+        let bb = map_bbox_in(&h, &cam, [size[0] as f32, size[1] as f32]);
         let (w, hgt) = (size[0] as f32, size[1] as f32);
         // The default view fills 80 % of one side; orbited to a steep pitch, the framed
         // task-space box (up to the ceiling, 8× exaggerated) is taller than the map, which

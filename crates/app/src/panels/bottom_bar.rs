@@ -14,7 +14,6 @@ pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         ui.horizontal(|ui| {
             let label = ui.label("Timeline");
             let last = app.run.history.len().saturating_sub(1);
-            let mut k = app.run.shown.unwrap_or(last);
             // The slider takes what is left once its value and "Latest" have their room.
             let gap = ui.spacing().item_spacing.x;
             let value = value_width(ui, &format!("iteration {}", last.max(1)));
@@ -25,17 +24,7 @@ pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             };
             let w = (ui.available_width() - value - latest - gap - 4.0).max(60.0);
             ui.spacing_mut().slider_width = w;
-            let r = ui
-                .add_enabled(
-                    last > 0,
-                    egui::Slider::new(&mut k, 0..=last.max(1)).prefix("iteration "),
-                )
-                .labelled_by(label.id);
-            if r.changed() {
-                sink.push(AppCommand::Run(RunCommand::ShowIteration(
-                    (k < last).then_some(k),
-                )));
-            }
+            crate::widgets::timeline_slider(app, sink, ui, label.id);
             if app.run.shown.is_some() && ui.button("Latest").clicked() {
                 sink.push(AppCommand::Run(RunCommand::ShowIteration(None)));
             }

@@ -445,6 +445,15 @@ pub fn recorded_message(h: &Harness<'static, IacaApp>) -> Option<String> {
 /// The screen bounding box of the map (the terrain surface sampled on a 41 × 41 grid) in the 3D view.
 pub fn map_bbox_3d(h: &Harness<'static, IacaApp>) -> egui::Rect {
     let (rect, cam) = view3d(h);
+    map_bbox_in(h, &cam, [rect.width(), rect.height()]).translate(rect.min.to_vec2())
+}
+
+/// The map's bounding box on a picture of `size_px` seen by `cam` (picture coordinates).
+pub fn map_bbox_in(
+    h: &Harness<'static, IacaApp>,
+    cam: &iaca_render::OrbitCamera,
+    size_px: [f32; 2],
+) -> egui::Rect {
     let app = h.state();
     let [ex, ey] = app.doc.scenario.space.extent_km;
     let mut bb = egui::Rect::NOTHING;
@@ -453,13 +462,9 @@ pub fn map_bbox_3d(h: &Harness<'static, IacaApp>) -> egui::Rect {
             let p = [ex * f64::from(a) / 40.0, ey * f64::from(b) / 40.0];
             let z = app.doc.world.terrain().altitude_km(p[0], p[1]);
             let q = cam
-                .project_km(
-                    [p[0], p[1], z],
-                    [rect.width(), rect.height()],
-                    app.state.exaggeration,
-                )
+                .project_km([p[0], p[1], z], size_px, app.state.exaggeration)
                 .expect("in front of the camera");
-            bb.extend_with(egui::pos2(rect.left() + q[0], rect.top() + q[1]));
+            bb.extend_with(egui::pos2(q[0], q[1]));
         }
     }
     bb
