@@ -28,7 +28,7 @@ pub struct HeatScale {
 
 impl HeatScale {
     /// The scale from `tau_lo` to `tau_hi`, widened to span at least a factor
-    /// [`MIN_SPAN_RATIO`] above `tau_lo`; a non-positive or non-finite `tau_lo` becomes
+    /// `MIN_SPAN_RATIO` above `tau_lo`; a non-positive or non-finite `tau_lo` becomes
     /// `tau_hi / 100` (the log scale needs a positive start).
     pub fn new(tau_lo: f32, tau_hi: f32) -> Self {
         let hi = if tau_hi.is_finite() && tau_hi > 0.0 {
