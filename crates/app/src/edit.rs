@@ -19,13 +19,14 @@ pub enum Selection {
 }
 
 impl Selection {
-    /// Human name, as in the file (`peak[2]`).
+    /// Human name, counted from 1 as a reader counts the file's `[[peak]]` entries
+    /// (`Peak 3` is the third).
     pub fn name(self) -> String {
         match self {
-            Self::Peak(i) => format!("peak[{i}]"),
-            Self::WindShear(i) => format!("wind_shear[{i}]"),
-            Self::Start => "start".into(),
-            Self::Goal => "goal".into(),
+            Self::Peak(i) => format!("Peak {}", i + 1),
+            Self::WindShear(i) => format!("Wind-shear area {}", i + 1),
+            Self::Start => "Start".into(),
+            Self::Goal => "Goal".into(),
         }
     }
 }
@@ -248,6 +249,13 @@ pub struct Drag {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn selections_are_named_from_one() {
+        assert_eq!(Selection::Peak(0).name(), "Peak 1");
+        assert_eq!(Selection::WindShear(7).name(), "Wind-shear area 8");
+        assert_eq!(Selection::Goal.name(), "Goal");
+    }
     use proptest::prelude::*;
 
     fn edit_strategy() -> impl Strategy<Value = Edit> {
