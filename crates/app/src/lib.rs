@@ -532,7 +532,9 @@ impl IacaApp {
         {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
         }
-        if !typing && ctx.input(|i| i.key_pressed(Key::Escape)) {
+        // Esc closes an open menu or popup first (egui does that); only with none open
+        // does it cancel the tool and the selection.
+        if !typing && !egui::Popup::is_any_open(ctx) && ctx.input(|i| i.key_pressed(Key::Escape)) {
             sink.push(AppCommand::Edit(EditCommand::CancelTool));
         }
     }

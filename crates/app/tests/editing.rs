@@ -647,3 +647,34 @@ fn an_edit_of_a_large_grid_builds_its_world_off_the_ui_thread() {
         h.state().message()
     );
 }
+
+/// Esc that closes a menu leaves the selection as it was; with no menu open, Esc
+/// clears it.
+#[test]
+fn esc_closes_a_menu_before_it_clears_the_selection() {
+    use egui::accesskit::Role;
+    use iaca_app::edit::Selection;
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(EditCommand::Select(Some(
+            Selection::Peak(2),
+        ))));
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "View").click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Presentation mode (F11)").is_some(),
+        "the View menu is open"
+    );
+    h.key_press(egui::Key::Escape);
+    h.run_steps(3);
+    assert!(
+        h.query_by_label("Presentation mode (F11)").is_none(),
+        "Esc closed the menu"
+    );
+    assert_eq!(h.state().edit.selection, Some(Selection::Peak(2)), "kept");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert_eq!(h.state().edit.selection, None, "the second Esc clears it");
+}
