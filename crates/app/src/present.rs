@@ -100,10 +100,16 @@ pub fn presentation_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> eg
 
 /// "Best … km · gap …" as the status line says it (or why there is none).
 pub fn best_text(app: &IacaApp) -> String {
-    let best = app
-        .shown_snapshot()
-        .and_then(|s| s.best.as_ref())
-        .map(|b| b.length_km);
+    best_text_of(
+        app,
+        app.shown_snapshot()
+            .and_then(|s| s.best.as_ref())
+            .map(|b| b.length_km),
+    )
+}
+
+/// [`best_text`] of a best length `best` (an iteration's, e.g. a GIF frame's).
+pub fn best_text_of(app: &IacaApp, best: Option<f64>) -> String {
     let computing = app.doc.optimum_computing();
     match (best, app.doc.optimum_km()) {
         (Some(b), Some(o)) => format!(

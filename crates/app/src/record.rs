@@ -102,16 +102,12 @@ fn caption_for(app: &IacaApp, snap: Option<&IterSnapshot>) -> String {
     let total = app.engine_params().iterations;
     let iteration = snap.map_or(app.iterations_done(), |s| s.iteration);
     let best = snap.and_then(|s| s.best.as_ref()).map(|b| b.length_km);
-    let result = match (best, app.doc.optimum_km()) {
-        (Some(b), Some(o)) => format!("best {b:.2} km · gap {:+.1} %", (b - o) / o * 100.0),
-        (Some(b), None) => format!("best {b:.2} km"),
-        (None, _) => "no path yet".to_owned(),
-    };
     format!(
-        "{} · {} · seed {} · iteration {iteration} / {total} · {result}",
+        "{} · {} · seed {} · iteration {iteration} / {total} · {}",
         app.doc.scenario.name,
         app.state.algorithm.label(),
         app.state.seed,
+        super::present::best_text_of(app, best),
     )
 }
 

@@ -21,24 +21,18 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         .state
         .camera
         .unwrap_or_else(|| default_camera(app, rect));
+    let before = cam;
     // The pane changed size (presentation mode, the 3D / Split switch, the window): a
     // camera the user placed keeps its framing relative to the pane's fit, so a map
     // that filled the small pane fills the large one and the other way round.
     let pane_id = egui::Id::unique("iaca 3d view pane");
     let last_pane: Option<Rect> = ui.data(|d| d.get_temp(pane_id));
     ui.data_mut(|d| d.insert_temp(pane_id, rect));
-    let mut refitted = false;
     if let (Some(old), Some(_)) = (last_pane, app.state.camera)
         && (old.size() - rect.size()).length() > 0.5
     {
         cam = refit_to_pane(app, cam, old, rect);
-        refitted = true;
     }
-    let before = if refitted {
-        app.state.camera.unwrap_or(cam)
-    } else {
-        cam
-    };
     let viewport = [rect.width(), rect.height()];
     // Editing first: a press on an object drags it, anywhere else orbits.
     let world = app.doc.world.clone();
@@ -635,15 +629,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         )
         .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label));
     };
-    let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
     for (k, (color, label, kind)) in legend_keys(app).into_iter().enumerate() {
-        let color = color.unwrap_or_else(|| {
-            if label == "Start" {
-                rgb(START_COLOR)
-            } else {
-                rgb(GOAL_COLOR)
-            }
-        });
         key(y + 18.0 * k as f32, color, &label, kind);
     }
 }
@@ -654,14 +640,10 @@ pub fn picture_legend(app: &IacaApp) -> Vec<render::annotate::LegendKey> {
     legend_keys(app)
         .into_iter()
         .filter(|(_, label, _)| label != "Selection")
-        .map(|(color, label, kind)| {
-            let rgb = match color {
-                Some(c) => [c.r(), c.g(), c.b()],
-                None if label == "Start" => START_COLOR,
-                None => GOAL_COLOR,
-            };
-            let line = matches!(kind, Key::Line(_) | Key::Dashed);
-            render::annotate::LegendKey { label, rgb, line }
+        .map(|(c, label, kind)| render::annotate::LegendKey {
+            label,
+            rgb: [c.r(), c.g(), c.b()],
+            line: matches!(kind, Key::Line(_) | Key::Dashed),
         })
         .collect()
 }
@@ -679,28 +661,28 @@ enum Key {
     Ring,
 }
 
-/// The legend's keys, top to bottom: colour (`None`: the start or goal pillar's), label,
-/// look. Side by side adds the rival's best path (and names the colony's), the ghost
-/// layer its path when one is drawn.
-fn legend_keys(app: &IacaApp) -> Vec<(Option<Color32>, String, Key)> {
-    let mut keys: Vec<(Option<Color32>, String, Key)> = vec![
-        (None, "Start".into(), Key::Swatch),
-        (None, "Goal".into(), Key::Swatch),
+/// The legend's keys, top to bottom: colour, label, look. Side by side adds the rival's
+/// best path (and names the colony's), the ghost layer its path when one is drawn.
+fn legend_keys(app: &IacaApp) -> Vec<(Color32, String, Key)> {
+    let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
+    let mut keys: Vec<(Color32, String, Key)> = vec![
+        (rgb(START_COLOR), "Start".into(), Key::Swatch),
+        (rgb(GOAL_COLOR), "Goal".into(), Key::Swatch),
     ];
     match super::rival::rival_label(app) {
         Some(rival) => {
             keys.push((
-                Some(palette::BEST),
+                palette::BEST,
                 super::rival::main_best_label(app),
                 Key::Line(4.0),
             ));
-            keys.push((Some(palette::RIVAL), rival, Key::Line(4.0)));
+            keys.push((palette::RIVAL, rival, Key::Line(4.0)));
         }
-        None => keys.push((Some(palette::BEST), "Best path".into(), Key::Line(4.0))),
+        None => keys.push((palette::BEST, "Best path".into(), Key::Line(4.0))),
     }
     if super::rival::shown_ghost(app).is_some() {
         keys.push((
-            Some(palette::GHOST),
+            palette::GHOST,
             super::rival::GHOST_LABEL.into(),
             Key::Line(2.0),
         ));
@@ -709,25 +691,25 @@ fn legend_keys(app: &IacaApp) -> Vec<(Option<Color32>, String, Key)> {
     // explains nothing.
     let l = &app.state.layers;
     if l.optimum && app.doc.optimum().is_some() {
-        keys.push((Some(palette::OPTIMUM), "Optimum".into(), Key::Dashed));
+        keys.push((palette::OPTIMUM, "Optimum".into(), Key::Dashed));
     }
     if l.tours {
-        keys.push((Some(palette::TOUR), "Ant tours".into(), Key::Line(1.5)));
-        keys.push((Some(palette::DEAD_ANT), "Dead ants".into(), Key::Line(1.5)));
+        keys.push((palette::TOUR, "Ant tours".into(), Key::Line(1.5)));
+        keys.push((palette::DEAD_ANT, "Dead ants".into(), Key::Line(1.5)));
     }
     if !app.present.on && app.edit.selection.is_some() {
-        keys.push((Some(palette::SELECTION), "Selection".into(), Key::Ring));
+        keys.push((palette::SELECTION, "Selection".into(), Key::Ring));
     }
     if l.cylinders && !app.doc.scenario.wind_shears.is_empty() {
         keys.push((
-            Some(Color32::from_rgba_unmultiplied(130, 160, 255, 170)),
+            Color32::from_rgba_unmultiplied(130, 160, 255, 170),
             "Wind-shear area".into(),
             Key::Swatch,
         ));
     }
     if l.blocked && app.doc.world.blocked_count() > 0 {
         keys.push((
-            Some(Color32::from_rgb(205, 30, 25)),
+            Color32::from_rgb(205, 30, 25),
             "Blocked / above ceiling".into(),
             Key::Swatch,
         ));

@@ -26,7 +26,7 @@ pub struct LegendKey {
 pub struct Annotation {
     /// The keys, top to bottom.
     pub legend: Vec<LegendKey>,
-    /// The caption line ("paper · IACA (paper) · iteration 50 / 50 · best 126.91 km · gap +14.6 %").
+    /// The caption line ("paper · IACA (paper) · seed 1 · iteration 50 / 50 · Best 126.91 km · gap +14.6 %").
     pub caption: String,
 }
 
