@@ -31,12 +31,8 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> Result<ExitCode> {
     let s = load_scenario(&args.scenario)?;
     // The world and the exact optimum (or the plan's check), on this thread.
-    crate::memory::fit_threads(
-        &iaca::memory::compare_estimate(&s, &[iaca::Algorithm::Optimal]),
-        1,
-        args.memory.limit()?.as_ref(),
-        &super::compare::job_name(&s, &[iaca::Algorithm::Optimal]),
-    )?;
+    args.memory
+        .fit_one_world(&s, &[iaca::Algorithm::Optimal], 1)?;
     let world = World::new(&s)?;
     if let Some(plan) = &args.plan {
         return check_plan(&world, &args.scenario, plan, &args.budget.budget());

@@ -78,11 +78,10 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     args.params.note_unused_plus(&args.algorithms);
     scenario.colony = params.clone();
     // Checked before the world is built: a job that cannot fit is refused at once.
-    let threads = crate::memory::fit_threads(
-        &iaca::memory::compare_estimate(&scenario, &args.algorithms),
+    let threads = args.memory.fit_one_world(
+        &scenario,
+        &args.algorithms,
         crate::memory::wanted_threads(args.threads),
-        args.memory.limit()?.as_ref(),
-        &job_name(&scenario, &args.algorithms),
     )?;
     let world = Arc::new(
         scenario
@@ -163,13 +162,6 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// "4000 × 4000 nodes with iaca-plus, optimal", for the memory messages.
-pub fn job_name(scenario: &iaca::Scenario, algorithms: &[Algorithm]) -> String {
-    let [nx, ny] = scenario.space.grid;
-    let names: Vec<&str> = algorithms.iter().map(|a| a.name()).collect();
-    format!("{nx} × {ny} nodes with {}", names.join(", "))
 }
 
 fn km(v: Option<f64>) -> String {

@@ -51,6 +51,29 @@ impl MemoryArgs {
         }
         Ok(machine_limit())
     }
+
+    /// [`fit_threads`] for a job on one world (`check`, `plan`, `compare`): `algorithms`
+    /// run one after another on `scenario` (its colony parameters as they will run).
+    pub fn fit_one_world(
+        &self,
+        scenario: &iaca::Scenario,
+        algorithms: &[iaca::Algorithm],
+        wanted: usize,
+    ) -> Result<usize> {
+        fit_threads(
+            &iaca::memory::compare_estimate(scenario, algorithms),
+            wanted,
+            self.limit()?.as_ref(),
+            &job_name(scenario, algorithms),
+        )
+    }
+}
+
+/// "4000 × 4000 nodes with iaca-plus, optimal", for the memory messages.
+pub fn job_name(scenario: &iaca::Scenario, algorithms: &[iaca::Algorithm]) -> String {
+    let [nx, ny] = scenario.space.grid;
+    let names: Vec<&str> = algorithms.iter().map(|a| a.name()).collect();
+    format!("{nx} × {ny} nodes with {}", names.join(", "))
 }
 
 /// The tightest of the machine's available memory, the control group's free memory

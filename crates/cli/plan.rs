@@ -81,12 +81,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     };
     let mut planned = scenario.clone();
     planned.colony = params.clone();
-    crate::memory::fit_threads(
-        &iaca::memory::compare_estimate(&planned, &[args.algorithm]),
-        1,
-        args.memory.limit()?.as_ref(),
-        &super::compare::job_name(&scenario, &[args.algorithm]),
-    )?;
+    args.memory.fit_one_world(&planned, &[args.algorithm], 1)?;
     let world = Arc::new(World::new(&scenario)?);
     let budget = args.budget.budget();
     let out = plan_with(&world, args.algorithm, &params, args.seed, None, &budget)?;

@@ -112,7 +112,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         &prepared.memory_estimate(),
         wanted,
         limit.as_ref(),
-        &super::compare::job_name(&experiment.scenario, &args.algorithms),
+        &crate::memory::job_name(&experiment.scenario, &args.algorithms),
     )?;
     // Every output is opened now: one that cannot be written fails before the runs.
     let [json_out, csv_out] = Output::open_all([args.json.as_deref(), args.csv.as_deref()])?;
