@@ -22,7 +22,7 @@
 //! assert_eq!(result.points.len(), 2);
 //! ```
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt::{self, Write as _};
 use std::str::FromStr;
 use std::sync::Arc;
@@ -484,20 +484,18 @@ impl Prepared {
     pub fn memory_estimate(&self) -> MemoryEstimate {
         let selected = self.selected();
         let mut per_world = vec![0u64; self.worlds.len()];
-        let mut tables: Vec<(usize, Variant, [u64; 4])> = Vec::new();
+        let mut tables: HashSet<(usize, Variant, [u64; 4])> = HashSet::new();
         let mut per_run = 0;
         for p in &selected {
             let n = memory::nodes(&self.worlds[p.world]);
             per_world[p.world] = memory::world_bytes(&self.worlds[p.world]);
             for &a in &self.experiment.algorithms {
                 per_run = per_run.max(memory::run_bytes(n, a));
-                if let Algorithm::Colony(v) = a {
-                    let k = (p.world, v, heuristic_key(&p.params));
-                    if !tables.contains(&k) {
-                        tables.push(k);
-                        per_world[p.world] +=
-                            memory::heuristic_bytes(&self.worlds[p.world], v, &p.params);
-                    }
+                if let Algorithm::Colony(v) = a
+                    && tables.insert((p.world, v, heuristic_key(&p.params)))
+                {
+                    per_world[p.world] +=
+                        memory::heuristic_bytes(&self.worlds[p.world], v, &p.params);
                 }
             }
         }
@@ -548,13 +546,15 @@ impl Prepared {
 
         // The worlds in batches, each freed once its runs are done: a job's result does
         // not depend on which batch it ran in.
-        let world_of_job = |job: &Job| match *job {
-            Job::Optimal { world } => world,
-            Job::Colony { point, .. } => selected[point].world,
-        };
-        let mut used: Vec<usize> = jobs.iter().map(world_of_job).collect();
-        used.sort_unstable();
-        used.dedup();
+        let mut jobs_of_world: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for (j, job) in jobs.iter().enumerate() {
+            let world = match *job {
+                Job::Optimal { world } => world,
+                Job::Colony { point, .. } => selected[point].world,
+            };
+            jobs_of_world.entry(world).or_default().push(j);
+        }
+        let used: Vec<usize> = jobs_of_world.keys().copied().collect();
         let run_job = |job: &Job,
                        worlds: &HashMap<usize, Arc<World>>,
                        heuristics: &HashMap<HKey, Arc<Heuristic>>|
@@ -608,6 +608,7 @@ impl Prepared {
                 .map_err(PlanError::from)?;
             let worlds: HashMap<usize, Arc<World>> = batch.iter().copied().zip(built).collect();
             let mut wanted: Vec<(HKey, &Point, Variant)> = Vec::new();
+            let mut seen: HashSet<HKey> = HashSet::new();
             for p in selected.iter().filter(|p| worlds.contains_key(&p.world)) {
                 if !worlds[&p.world].goal_reachable() {
                     // No ant walks there: no table is needed.
@@ -616,7 +617,7 @@ impl Prepared {
                 for alg in &exp.algorithms {
                     if let Algorithm::Colony(v) = *alg {
                         let k = hkey(p, v);
-                        if !wanted.iter().any(|(w, _, _)| *w == k) {
+                        if seen.insert(k) {
                             wanted.push((k, p, v));
                         }
                     }
@@ -629,8 +630,9 @@ impl Prepared {
                     (k, Arc::new(h))
                 })
                 .collect();
-            let in_batch: Vec<usize> = (0..jobs.len())
-                .filter(|&j| worlds.contains_key(&world_of_job(&jobs[j])))
+            let in_batch: Vec<usize> = batch
+                .iter()
+                .flat_map(|w| jobs_of_world[w].iter().copied())
                 .collect();
             let done: Vec<(usize, Option<Result<RunSummary, PlanError>>)> = in_batch
                 .par_iter()
