@@ -22,6 +22,14 @@ pub fn cutoff_q(height_km: f64, peaks: usize) -> f64 {
     (height_km * peaks as f64 / TERRAIN_TOL_KM).ln()
 }
 
+/// Peak `p`'s term of eq. (1), `h · e^(−a − b)`, from its squared offsets `a = dx²`,
+/// `b = dy²`, or `None` where it is left out (`a + b` beyond its `cut_q`): the one
+/// rule [`Terrain::altitude_km`] and the world's row sums both apply.
+#[inline]
+pub(crate) fn kept_term(p: &Peak, a: f64, b: f64, cut_q: f64) -> Option<f64> {
+    (a + b <= cut_q).then(|| p.height_km * (-a - b).exp())
+}
+
 /// Terrain altitude z1(x, y) of eq. (1) and the threats above it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Terrain {
@@ -66,8 +74,7 @@ impl Terrain {
                 .filter_map(|p| {
                     let dx = (x_km - p.center_km[0]) / p.spread_km[0];
                     let dy = (y_km - p.center_km[1]) / p.spread_km[1];
-                    let (a, b) = (dx * dx, dy * dy);
-                    (a + b <= cutoff_q(p.height_km, n)).then(|| p.height_km * (-a - b).exp())
+                    kept_term(p, dx * dx, dy * dy, cutoff_q(p.height_km, n))
                 })
                 .sum::<f64>()
     }

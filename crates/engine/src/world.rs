@@ -665,8 +665,7 @@ impl<'a> PeakRows<'a> {
     fn term(&self, m: usize, b: f64, x_km: f64) -> Option<f64> {
         let p = &self.peaks[m];
         let dx = (x_km - p.center_km[0]) / p.spread_km[0];
-        let a = dx * dx;
-        (a + b <= self.cut_q[m]).then(|| p.height_km * (-a - b).exp())
+        crate::terrain::kept_term(p, dx * dx, b, self.cut_q[m])
     }
 
     /// The sum at every point `x = (i + offset) · pitch` of a row, into `out`: each
