@@ -557,11 +557,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
                 ),
             );
         }
-        let uniform = app
-            .shown_snapshot()
-            .map(|snap| snap.pheromone.values())
-            .filter(|tau| heat::is_uniform(tau))
-            .and_then(|tau| tau.first().copied());
+        let uniform = app.shown_snapshot().and_then(|snap| snap.uniform_tau);
         if let Some(tau) = uniform {
             p.text(
                 pos2(bar.left(), bar.bottom() + 2.0),

@@ -149,6 +149,9 @@ pub struct IterSnapshot {
     pub report: Option<IterationReport>,
     /// τ per node.
     pub pheromone: PheromoneFrame,
+    /// The τ every node but the goal holds, when the field is uniform (a run's start):
+    /// the heatmap draws nothing then, and the legend says so.
+    pub uniform_tau: Option<f32>,
     /// The heatmap's colour scale of the run (its world, variant and parameters in
     /// force): fixed, so that a colour means the same τ in every iteration.
     pub heat_scale: HeatScale,
@@ -161,13 +164,12 @@ pub struct IterSnapshot {
 impl IterSnapshot {
     /// The colony's state now; `prev` (the snapshot before) lends its keyframe.
     fn of(colony: &Colony, prev: Option<&Self>) -> Self {
+        let tau: Vec<f32> = colony.pheromone().into_iter().map(|v| v as f32).collect();
         Self {
             iteration: colony.iteration(),
             report: colony.reports().last().cloned(),
-            pheromone: PheromoneFrame::new(
-                prev.map(|p| &p.pheromone),
-                colony.pheromone().into_iter().map(|v| v as f32).collect(),
-            ),
+            uniform_tau: iaca_render::heat::uniform_value(&tau),
+            pheromone: PheromoneFrame::new(prev.map(|p| &p.pheromone), tau),
             heat_scale: HeatScale::of(colony),
             tours: if colony.iteration() == 0 {
                 Vec::new()

@@ -121,15 +121,22 @@ impl HeatScale {
 
 /// Whether every value but at most one is the same.
 pub fn is_uniform(tau: &[f32]) -> bool {
-    let Some(&common) = (match tau {
-        [a, b, c, ..] if a != b && a != c => Some(b),
-        [a, ..] => Some(a),
-        [] => None,
-    }) else {
-        return true;
+    tau.is_empty() || uniform_value(tau).is_some()
+}
+
+/// The value every node but at most one (the goal's τ_goal) holds, if there is one.
+pub fn uniform_value(tau: &[f32]) -> Option<f32> {
+    let &common = match tau {
+        [a, b, c, ..] if a != b && a != c => b,
+        [a, ..] => a,
+        [] => return None,
     };
     // Stops at the second value that differs: a field of a running colony is told at once.
-    tau.iter().filter(|&&t| t != common).nth(1).is_none()
+    tau.iter()
+        .filter(|&&t| t != common)
+        .nth(1)
+        .is_none()
+        .then_some(common)
 }
 
 /// The heat colour of intensity `v` (0..=1): the inferno map from its dark purple
