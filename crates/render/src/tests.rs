@@ -1182,5 +1182,9 @@ fn the_uniform_start_field_is_not_drawn() {
     assert!(heat::is_uniform(&[1.0, 1.0, 6.0, 1.0]));
     assert!(!heat::is_uniform(&[1.0, 0.7, 6.0, 1.0]));
     assert!(heat::is_uniform(&[6.0, 1.0, 1.0]), "the goal first");
-    assert_eq!(heat::uniform_value(&[6.0, 1.0, 1.0]), Some(1.0), "its common value");
+    assert_eq!(
+        heat::uniform_value(&[6.0, 1.0, 1.0]),
+        Some(1.0),
+        "its common value"
+    );
 }
