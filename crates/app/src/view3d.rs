@@ -159,6 +159,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
             ui,
             rect,
             FrameInput {
+                pane: 0,
                 world: app.doc.world.clone(),
                 world_generation: app.doc.generation,
                 overlays: app.view.overlays.clone(),

@@ -3,6 +3,12 @@
 //!
 //! Works in eframe (any `depth_buffer`) and in egui_kittest, whose pass has no depth.
 //! The blit pipeline assumes egui's pass is single-sampled (eframe's default `multisampling`).
+//!
+//! Several views can be on screen at once (two panes side by side): each is a *pane*,
+//! named by [`FrameInput::pane`], with its own scene renderer (overlays, camera, target)
+//! and blit bind group; the blit pipeline is shared. A pane's renderer is made the first
+//! time the pane is painted and kept (its world and overlays re-uploaded only when their
+//! generation changes), so two panes over one world never fight over one target.
 
 use std::sync::Arc;
 
@@ -14,9 +20,11 @@ use super::scene::SceneRenderer;
 use super::{Overlays, ViewSettings};
 
 /// What one frame of the view needs. Generations say when world/overlays changed:
-/// they are re-uploaded only when their generation differs from the last frame's.
+/// they are re-uploaded only when their generation differs from the pane's last frame.
 #[derive(Clone, Debug)]
 pub struct FrameInput {
+    /// Which pane this is (0 for the main view, 1 for the second of two side by side).
+    pub pane: u32,
     /// The world shown.
     pub world: Arc<World>,
     /// Bump after every change of `world`.
@@ -37,16 +45,33 @@ struct Blit {
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     params: wgpu::Buffer,
-    /// The bind group and the scene target generation it samples.
+}
+
+/// One pane's renderer and what it last uploaded.
+struct Pane {
+    scene: SceneRenderer,
+    /// The blit's bind group and the scene target generation it samples.
     bind_group: Option<(wgpu::BindGroup, u64)>,
+    world_generation: Option<u64>,
+    overlays_generation: Option<u64>,
 }
 
 /// Everything the callback keeps in egui's `callback_resources`.
 struct ViewResources {
-    scene: SceneRenderer,
+    /// The panes by [`FrameInput::pane`]; pane 0 is made at [`install`].
+    panes: std::collections::BTreeMap<u32, Pane>,
     blit: Blit,
-    world_generation: Option<u64>,
-    overlays_generation: Option<u64>,
+}
+
+impl Pane {
+    fn new(scene: SceneRenderer) -> Self {
+        Self {
+            scene,
+            bind_group: None,
+            world_generation: None,
+            overlays_generation: None,
+        }
+    }
 }
 
 /// Put the renderer (scene + blit) into egui's callback resources; call once at start-up,
@@ -60,10 +85,8 @@ pub fn install(render_state: &egui_wgpu::RenderState, world: &World) {
         .write()
         .callback_resources
         .insert(ViewResources {
-            scene,
+            panes: [(0, Pane::new(scene))].into_iter().collect(),
             blit,
-            world_generation: None,
-            overlays_generation: None,
         });
 }
 
@@ -99,16 +122,20 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
             return Vec::new();
         };
         let input = &self.input;
-        if res.world_generation != Some(input.world_generation) {
-            res.scene.set_world(device, queue, &input.world);
-            res.world_generation = Some(input.world_generation);
-            res.overlays_generation = None;
+        let pane = res
+            .panes
+            .entry(input.pane)
+            .or_insert_with(|| Pane::new(SceneRenderer::new(device, queue, &input.world)));
+        if pane.world_generation != Some(input.world_generation) {
+            pane.scene.set_world(device, queue, &input.world);
+            pane.world_generation = Some(input.world_generation);
+            pane.overlays_generation = None;
         }
-        if res.overlays_generation != Some(input.overlays_generation) {
-            res.scene.set_overlays(device, queue, &input.overlays);
-            res.overlays_generation = Some(input.overlays_generation);
+        if pane.overlays_generation != Some(input.overlays_generation) {
+            pane.scene.set_overlays(device, queue, &input.overlays);
+            pane.overlays_generation = Some(input.overlays_generation);
         }
-        res.scene.render(
+        pane.scene.render(
             device,
             queue,
             egui_encoder,
@@ -116,10 +143,10 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
             &input.camera,
             &input.settings,
         );
-        let generation = res.scene.target_generation();
-        if res.blit.bind_group.as_ref().map(|b| b.1) != Some(generation) {
-            let bg = res.blit.bind_group_for(device, res.scene.target_view());
-            res.blit.bind_group = Some((bg, generation));
+        let generation = pane.scene.target_generation();
+        if pane.bind_group.as_ref().map(|b| b.1) != Some(generation) {
+            let bg = res.blit.bind_group_for(device, pane.scene.target_view());
+            pane.bind_group = Some((bg, generation));
         }
         Vec::new()
     }
@@ -133,7 +160,11 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         let Some(res) = resources.get::<ViewResources>() else {
             return;
         };
-        let Some((bg, _)) = &res.blit.bind_group else {
+        let Some((bg, _)) = res
+            .panes
+            .get(&self.input.pane)
+            .and_then(|p| p.bind_group.as_ref())
+        else {
             return;
         };
         pass.set_pipeline(&res.blit.pipeline);
@@ -229,7 +260,6 @@ impl Blit {
             layout,
             sampler,
             params,
-            bind_group: None,
         }
     }
 
