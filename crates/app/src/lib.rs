@@ -24,6 +24,7 @@ mod interact;
 mod loader;
 mod message;
 mod panels;
+pub(crate) mod panes;
 mod present;
 pub mod probe;
 mod record;
@@ -54,9 +55,9 @@ pub use message::{Message, MessageKind, Topic};
 pub use rival::{Ghost, Rival, RivalChoice};
 pub use run::RunState;
 pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
-pub use view_cache::ViewCache;
 pub(crate) use view_cache::snapshot_overlays;
 use view_cache::speed_of;
+pub use view_cache::{Pane, ViewCache};
 use worker::{IterSnapshot, RunSpec};
 
 use iaca_render as render;
@@ -414,13 +415,27 @@ impl IacaApp {
         self.rival.spec(&self.spec(), self.state.algorithm)
     }
 
-    /// The rival's and the ghost's paths for the overlays and the top view.
+    /// The ghost's path for the main pane's overlays (the rival has its own pane).
     fn extras(&self) -> rival::Extras {
-        // The same iteration as the colony (a faster rival waits for it), or the rival's
-        // latest once the colony's run has finished.
-        let shown =
-            (self.run.shown.is_some() || !self.run.finished).then(|| self.iteration_shown());
-        rival::extras(&self.rival, shown, self.ghost.as_ref(), self.doc.generation)
+        rival::Extras {
+            rival: None,
+            ..rival::extras(&self.rival, None, self.ghost.as_ref(), self.doc.generation)
+        }
+    }
+
+    /// The iteration the rival shows beside the colony's: the same one (a faster rival
+    /// waits for it), or the rival's latest once the colony's run has finished.
+    fn rival_iteration(&self) -> Option<u32> {
+        (self.run.shown.is_some() || !self.run.finished).then(|| self.iteration_shown())
+    }
+
+    /// The snapshot a pane shows: the colony's, or the side-by-side rival's for the same
+    /// iteration.
+    pub fn pane_snapshot(&self, pane: Pane) -> Option<&std::sync::Arc<IterSnapshot>> {
+        match pane {
+            Pane::Main => self.shown_snapshot(),
+            Pane::Rival => self.rival.shown_snapshot(self.rival_iteration()),
+        }
     }
 
     /// The iteration on screen (0 before the first).
@@ -539,6 +554,31 @@ impl IacaApp {
         }
     }
 
+    /// Side by side: rebuild the rival pane's overlays (its ants as far along as the
+    /// colony's) and top texture; with side by side off, drop them.
+    fn refresh_rival_pane(&mut self, ctx: &egui::Context) {
+        let fraction = self.run.animation_fraction(speed_of(&self.state));
+        let shown = self
+            .rival
+            .run()
+            .map(|r| r.run_id)
+            .zip(self.pane_snapshot(Pane::Rival).cloned());
+        self.view.refresh_rival_overlays(
+            &self.doc,
+            shown.as_ref().map(|(id, s)| (*id, s)),
+            &self.state,
+            fraction,
+        );
+        if shown.is_some() && self.state.view_mode != ViewMode::ThreeD {
+            self.view.refresh_rival_top_texture(
+                ctx,
+                &self.doc,
+                shown.as_ref().map(|(_, s)| s),
+                self.state.layers,
+            );
+        }
+    }
+
     /// Draw the panels and views: they read `self` and push into the queue, moved out
     /// of `self` while they run (so that a view's `push_first` still goes before the
     /// shortcuts' commands of this frame).
@@ -574,6 +614,7 @@ impl IacaApp {
         let extras = self.extras();
         self.view
             .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
+        self.refresh_rival_pane(&ctx);
         if self.state.view_mode != ViewMode::ThreeD {
             self.view
                 .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);
@@ -583,19 +624,7 @@ impl IacaApp {
             .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
-                match app.state.view_mode {
-                    ViewMode::ThreeD => {
-                        view3d::view3d_ui(app, &mut sink, ui, rect);
-                        (Some(rect), None)
-                    }
-                    ViewMode::Top => (None, Some(topview::top_view_ui(app, &mut sink, ui, rect))),
-                    ViewMode::Split => {
-                        let (left, right) = rect.split_left_right_at_fraction(0.58);
-                        view3d::view3d_ui(app, &mut sink, ui, left);
-                        let tf = topview::top_view_ui(app, &mut sink, ui, right.shrink(4.0));
-                        (Some(left), Some(tf))
-                    }
-                }
+                panes::central_ui(app, &mut sink, ui, rect)
             })
             .inner;
         if rect3d.is_some() {

@@ -90,7 +90,7 @@ pub fn presentation_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> eg
         .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
         .show(ui, |ui| {
             let rect = ui.available_rect_before_wrap();
-            view3d::view3d_ui(app, sink, ui, rect);
+            view3d::view3d_ui(app, sink, ui, rect, crate::Pane::Main);
             rect
         })
         .inner;

@@ -6,9 +6,11 @@
 
 pub use crate::files::{dialog_blocker, dialog_blocker_in};
 pub use crate::interact::{handle_km, hit_test, tidy};
+pub use crate::panels::{profile_series, success_series, viewed_iteration_marked};
+pub use crate::panes::layout as pane_layout;
 pub use crate::present::{best_text, orbit_framed, orbit_step};
 pub use crate::record::{GIF_SIZE, annotation_for, camera_for, parse_size};
-pub use crate::rival::{GHOST_LABEL, length_curves};
+pub use crate::rival::{GHOST_LABEL, length_curves, pane_titles};
 pub use crate::view3d::{
     GrabHandle, HANDLE_LIFT_PX, default_camera, fitted_clear_of_legend, grab_handles, legend_rect,
     pick_ground,

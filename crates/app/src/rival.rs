@@ -326,6 +326,64 @@ pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::Rich
     Some(parts)
 }
 
+/// The two panes' titles side by side, each naming what differs between them: the
+/// algorithms when they differ, then every colony parameter whose value differs
+/// (`["IACA · β 1.5", "IACA · β 4"]`, `["IACA", "iaca-plus"]`); the same run on both
+/// sides says so (`["IACA", "IACA (same parameters)"]`).
+pub fn pane_titles(app: &IacaApp) -> [String; 2] {
+    let main_alg = app.state.algorithm;
+    let rival_alg = app.rival.algorithm(main_alg);
+    let main = &app.doc.scenario.colony;
+    let rival = match (app.rival.choice, &app.rival.pinned) {
+        (RivalChoice::Pinned, Some(p)) => &p.params,
+        _ => main,
+    };
+    titles_of(main_alg, main, rival_alg, rival)
+}
+
+/// A colony parameter a pane title may name: its symbol and how to read it.
+type Field = (&'static str, fn(&ColonyParams) -> f64);
+
+/// [`pane_titles`] of two runs.
+pub fn titles_of(
+    a_alg: AlgorithmChoice,
+    a: &ColonyParams,
+    b_alg: AlgorithmChoice,
+    b: &ColonyParams,
+) -> [String; 2] {
+    use crate::format::number;
+    let fields: [Field; 14] = [
+        ("α", |p| p.alpha),
+        ("β", |p| p.beta),
+        ("ρ", |p| p.rho),
+        ("ξ", |p| p.xi),
+        ("q0", |p| p.q0),
+        ("Q", |p| p.q),
+        ("w", |p| p.w),
+        ("τ0", |p| p.tau0),
+        ("τ goal", |p| p.tau_goal),
+        ("τ min", |p| p.tau_min),
+        ("τ max", |p| p.tau_max),
+        ("ants", |p| f64::from(p.ants)),
+        ("iterations", |p| f64::from(p.iterations)),
+        ("backtracks", |p| f64::from(p.plus_backtrack)),
+    ];
+    let mut out = [short_label(a_alg).to_owned(), short_label(b_alg).to_owned()];
+    let mut differs = a_alg != b_alg;
+    for (name, get) in fields {
+        let (x, y) = (get(a), get(b));
+        if x != y {
+            differs = true;
+            out[0].push_str(&format!(" · {name} {}", number(x)));
+            out[1].push_str(&format!(" · {name} {}", number(y)));
+        }
+    }
+    if !differs {
+        out[1].push_str(" (same parameters)");
+    }
+    out
+}
+
 /// The legend's name of the previous run's best path.
 pub const GHOST_LABEL: &str = "Ghost: previous best";
 
@@ -373,6 +431,28 @@ mod tests {
         assert!(Arc::ptr_eq(&s.world, &main.world));
         assert!(r.follows_parameters());
         assert_eq!(r.label(AlgorithmChoice::Iaca), "ACA");
+    }
+
+    #[test]
+    fn pane_titles_name_what_differs() {
+        let p = Scenario::paper().colony;
+        let mut q = p.clone();
+        q.beta = 4.0;
+        assert_eq!(
+            titles_of(AlgorithmChoice::Iaca, &p, AlgorithmChoice::Iaca, &q),
+            [
+                format!("IACA · β {}", crate::format::number(p.beta)),
+                "IACA · β 4".to_owned()
+            ]
+        );
+        let [a, b] = titles_of(AlgorithmChoice::Iaca, &p, AlgorithmChoice::Aca, &p);
+        assert_eq!((a.as_str(), b.as_str()), ("IACA", "ACA"));
+        let [_, b] = titles_of(AlgorithmChoice::Iaca, &p, AlgorithmChoice::Iaca, &p);
+        assert_eq!(b, "IACA (same parameters)");
+        q.ants = 40;
+        let [a, b] = titles_of(AlgorithmChoice::Aca, &p, AlgorithmChoice::Iaca, &q);
+        assert!(a.starts_with("ACA · β") && a.ends_with(&format!("ants {}", p.ants)));
+        assert!(b.starts_with("IACA · β 4") && b.ends_with("ants 40"), "{b}");
     }
 
     #[test]

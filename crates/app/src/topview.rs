@@ -8,6 +8,7 @@ use iaca::{NodeId, World};
 use super::edit::Selection;
 use super::hover::{hover_box_ui, tooltip_painter};
 use super::state::Layers;
+use super::view_cache::Pane;
 use super::worker::IterSnapshot;
 use super::{CommandSink, IacaApp, interact};
 use iaca_render::heat;
@@ -138,12 +139,22 @@ pub fn node_image(
     ColorImage::new([nx, ny], pixels)
 }
 
-/// Draw the top view into `rect` and turn its pointer input into commands; returns
-/// where the area was drawn.
-pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) -> TopTransform {
+/// Draw the top view of `pane` (the colony's, or the side-by-side rival's) into `rect`
+/// and turn its pointer input into commands; returns where the area was drawn.
+pub fn top_view_ui(
+    app: &IacaApp,
+    sink: &mut CommandSink,
+    ui: &mut Ui,
+    rect: Rect,
+    pane: Pane,
+) -> TopTransform {
     let world = app.doc.world.clone();
     let tf = TopTransform::fit(&world, rect);
-    let resp = ui.interact(rect, ui.scope_id().with("topview"), Sense::click_and_drag());
+    let resp = ui.interact(
+        rect,
+        ui.scope_id().with(("topview", pane)),
+        Sense::click_and_drag(),
+    );
     let km_per_px = f64::from(tf.extent_km[0] / tf.area.width().max(1.0));
     let mut edit = interact::PointerEdit::of(&app.edit);
     interact::edit_input(
@@ -165,7 +176,7 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
         tf.screen_from_km([-px / 2.0, world.ny() as f64 * py - py / 2.0]),
         tf.screen_from_km([world.nx() as f64 * px - px / 2.0, -py / 2.0]),
     );
-    if let Some((_, tex)) = &app.view.top_texture {
+    if let Some(tex) = app.view.top_texture(pane) {
         painter.image(
             tex.id(),
             img_rect,
@@ -221,7 +232,7 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
     }
 
     // Paths.
-    let snap = app.shown_snapshot().cloned();
+    let snap = app.pane_snapshot(pane).cloned();
     let line = |nodes: &[NodeId]| {
         nodes
             .iter()
@@ -249,17 +260,19 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
                 4.0,
             ));
         }
-        // The ghost (faint) and the side-by-side rival's best path, under the colony's.
-        if let Some(g) = super::rival::shown_ghost(app) {
+        // The ghost (faint) under the colony's best path; the rival's pane draws its
+        // best path in its own colour.
+        if pane == Pane::Main
+            && let Some(g) = super::rival::shown_ghost(app)
+        {
             painter.add(Shape::line(
                 line(&g.nodes),
                 Stroke::new(2.0, palette::GHOST.gamma_multiply(0.6)),
             ));
         }
-        if let Some(b) = app
-            .rival
-            .shown_snapshot(Some(snap.iteration))
-            .and_then(|s| s.best.as_ref())
+        if pane == Pane::Rival
+            && app.state.layers.best
+            && let Some(b) = &snap.best
         {
             let pts = line(&b.nodes);
             painter.add(Shape::line(
@@ -268,7 +281,8 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
             ));
             painter.add(Shape::line(pts, Stroke::new(3.0, palette::RIVAL)));
         }
-        if app.state.layers.best
+        if pane == Pane::Main
+            && app.state.layers.best
             && let Some(b) = &snap.best
         {
             let pts = line(&b.nodes);
@@ -279,9 +293,10 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
             painter.add(Shape::line(pts, Stroke::new(3.0, palette::BEST)));
         }
     }
+    let (overlays, _) = app.view.pane_overlays(pane);
     for (ants, color) in [
-        (&app.view.overlays.ants, palette::ANT),
-        (&app.view.overlays.dead_ants, palette::DEAD_ANT),
+        (&overlays.ants, palette::ANT),
+        (&overlays.dead_ants, palette::DEAD_ANT),
     ] {
         for ant in ants {
             painter.circle_filled(
@@ -298,23 +313,39 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
     ] {
         let c = tf.screen_from_km(world.node_pos_km(node));
         painter.circle(c, 7.0, color, Stroke::new(2.0, Color32::BLACK));
-        painter.text(
-            c + vec2(10.0, 0.0),
-            Align2::LEFT_CENTER,
-            label,
-            FontId::proportional(13.0),
-            Color32::WHITE,
-        );
+        // Right of the marker, or left of it where the pane's edge would cut the name.
+        let font = FontId::proportional(13.0);
+        let width = painter
+            .layout_no_wrap(label.to_owned(), font.clone(), Color32::WHITE)
+            .size()
+            .x;
+        let (at, align) = if c.x + 10.0 + width > painter.clip_rect().right() {
+            (c + vec2(-10.0, 0.0), Align2::RIGHT_CENTER)
+        } else {
+            (c + vec2(10.0, 0.0), Align2::LEFT_CENTER)
+        };
+        painter.text(at, align, label, font, Color32::WHITE);
     }
+    let title = if app.rival.on() {
+        let titles = super::rival::pane_titles(app);
+        let t = if pane == Pane::Main {
+            &titles[0]
+        } else {
+            &titles[1]
+        };
+        format!("Top view · {t}")
+    } else {
+        "Top view".to_owned()
+    };
     painter.text(
         rect.left_top() + vec2(10.0, 8.0),
         Align2::LEFT_TOP,
-        "Top view",
+        title,
         FontId::proportional(13.0),
         Color32::from_white_alpha(160),
     );
 
-    legend_ui(app, ui, &painter, rect);
+    legend_ui(app, ui, &painter, rect, pane);
 
     if let Some(pos) = resp.hover_pos() {
         hover_readout_ui(app, ui, &painter, &tf, pos);
@@ -324,13 +355,15 @@ pub fn top_view_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rec
 
 /// The top view's legend of the compared paths (side by side, the ghost), under its
 /// title; nothing when neither shows.
-fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect) {
+fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect, pane: Pane) {
     let mut keys: Vec<(Color32, String, f32)> = Vec::new();
     if let Some(rival) = super::rival::rival_label(app) {
-        keys.push((palette::BEST, super::rival::main_best_label(app), 3.0));
-        keys.push((palette::RIVAL, rival, 3.0));
+        keys.push(match pane {
+            Pane::Main => (palette::BEST, super::rival::main_best_label(app), 3.0),
+            Pane::Rival => (palette::RIVAL, rival, 3.0),
+        });
     }
-    if super::rival::shown_ghost(app).is_some() {
+    if pane == Pane::Main && super::rival::shown_ghost(app).is_some() {
         keys.push((
             palette::GHOST.gamma_multiply(0.6),
             super::rival::GHOST_LABEL.to_owned(),
@@ -359,8 +392,12 @@ fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect) {
             Color32::WHITE,
         );
         let row = Rect::from_min_size(pos2(x, y), vec2(panel.width() - 12.0, 14.0));
-        ui.interact(row, ui.scope_id().with(("top legend", k)), Sense::hover())
-            .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label.as_str()));
+        ui.interact(
+            row,
+            ui.scope_id().with(("top legend", k, pane)),
+            Sense::hover(),
+        )
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label.as_str()));
     }
 }
 

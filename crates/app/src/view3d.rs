@@ -9,13 +9,19 @@ use crate::command::{EditCommand, ViewCommand};
 use egui::{Align2, Color32, FontId, PointerButton, Rect, Sense, Stroke, Ui, pos2, vec2};
 
 use super::edit::Selection;
+use super::view_cache::Pane;
 use super::{AppCommand, CommandSink, IacaApp, interact};
 use iaca_render::{self as render, FrameInput, GOAL_COLOR, START_COLOR, ViewSettings};
 use iaca_render::{heat, palette};
 
-/// Draw the 3D view into `rect` and handle orbit, pan and zoom.
-pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect) {
-    let resp = ui.interact(rect, ui.scope_id().with("view3d"), Sense::click_and_drag());
+/// Draw the 3D view of `pane` (the colony's, or the side-by-side rival's, which shares
+/// the camera) into `rect` and handle orbit, pan and zoom.
+pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect, pane: Pane) {
+    let resp = ui.interact(
+        rect,
+        ui.scope_id().with(("view3d", pane)),
+        Sense::click_and_drag(),
+    );
     let mut edit = interact::PointerEdit::of(&app.edit);
     let mut cam = app
         .state
@@ -25,7 +31,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
     // The pane changed size (presentation mode, the 3D / Split switch, the window): a
     // camera the user placed keeps its framing relative to the pane's fit, so a map
     // that filled the small pane fills the large one and the other way round.
-    let pane_id = egui::Id::unique("iaca 3d view pane");
+    let pane_id = egui::Id::unique("iaca 3d view pane").with(pane);
     let last_pane: Option<Rect> = ui.data(|d| d.get_temp(pane_id));
     ui.data_mut(|d| d.insert_temp(pane_id, rect));
     if let (Some(old), Some(_)) = (last_pane, app.state.camera)
@@ -155,15 +161,16 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         sink.push(AppCommand::View(ViewCommand::SetCamera(Some(cam))));
     }
     if app.has_wgpu {
+        let (overlays, overlays_generation) = app.view.pane_overlays(pane);
         render::paint_view(
             ui,
             rect,
             FrameInput {
-                pane: 0,
+                pane: pane.index(),
                 world: app.doc.world.clone(),
                 world_generation: app.doc.generation,
-                overlays: app.view.overlays.clone(),
-                overlays_generation: app.view.overlays_generation,
+                overlays: overlays.clone(),
+                overlays_generation,
                 camera: cam,
                 settings: ViewSettings {
                     vertical_exaggeration: app.state.exaggeration,
@@ -189,7 +196,10 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
             highlight_ui(app, ui, rect, &cam, sel);
         }
     }
-    legend_ui(app, ui, rect);
+    legend_ui(app, ui, rect, pane);
+    if app.rival.on() {
+        pane_title_ui(app, ui, rect, pane);
+    }
     // Fit, over the view's top-right corner, beside Top-down and Reset view in the panel.
     let fit_rect = Rect::from_min_size(rect.right_top() + vec2(-62.0, 10.0), vec2(50.0, 24.0));
     let mut bar = ui.new_child(egui::UiBuilder::new().max_rect(fit_rect));
@@ -202,7 +212,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect)
         cam = fitted_clear_of_legend(app, rect, cam);
         sink.push(AppCommand::View(ViewCommand::SetCamera(Some(cam))));
     }
-    if app.iterations_done() == 0 && !app.run.playing {
+    if pane == Pane::Main && app.iterations_done() == 0 && !app.run.playing {
         let p = ui.painter_at(rect);
         let at = rect.center_bottom() - vec2(0.0, 40.0);
         let text = "Press Play (Space) to start the colony";
@@ -493,11 +503,12 @@ fn tau_label(tau: f32) -> String {
     crate::format::number(f64::from(tau))
 }
 
-/// Where the legend sits in the 3D view `rect` (its top-left corner).
-pub fn legend_rect(app: &IacaApp, rect: Rect) -> Rect {
-    let origin = rect.left_top() + vec2(12.0, 12.0);
+/// Where the legend sits in the 3D view `rect` of `pane` (its top-left corner, under
+/// the pane's title side by side).
+pub fn legend_rect(app: &IacaApp, rect: Rect, pane: Pane) -> Rect {
+    let origin = rect.left_top() + vec2(12.0, 12.0 + pane_title_height(app));
     let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
-    let rows = legend_keys(app).len() as f32;
+    let rows = legend_keys(app, Some(pane)).len() as f32;
     Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
 }
 
@@ -508,22 +519,69 @@ const LEGEND_FIT_ROWS: usize = 9;
 /// The legend's room as the camera fits clear of it: as many rows as it may hold, so
 /// that selecting an object or toggling a layer, which adds or removes a key, does not
 /// move the camera.
+/// Both panes side by side fit clear of the main pane's legend, so that they share one
+/// camera.
 fn legend_fit_rect(app: &IacaApp, rect: Rect) -> Rect {
-    let drawn = legend_rect(app, rect);
-    let extra = LEGEND_FIT_ROWS.saturating_sub(legend_keys(app).len()) as f32;
+    let drawn = legend_rect(app, rect, Pane::Main);
+    let extra = LEGEND_FIT_ROWS.saturating_sub(legend_keys(app, Some(Pane::Main)).len()) as f32;
     Rect::from_min_size(drawn.min, drawn.size() + vec2(0.0, extra * 18.0))
 }
 
-/// A colour bar and marker keys in the view's top-left corner.
-fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
+/// Height of a pane's title side by side (0 with one pane), points.
+fn pane_title_height(app: &IacaApp) -> f32 {
+    if app.rival.on() { 30.0 } else { 0.0 }
+}
+
+/// A pane's title side by side: what its colony runs (what differs from the other
+/// pane), in the colour of its best path, with its best so far.
+fn pane_title_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
+    let titles = super::rival::pane_titles(app);
+    let (title, color) = match pane {
+        Pane::Main => (&titles[0], palette::BEST),
+        Pane::Rival => (&titles[1], palette::RIVAL),
+    };
+    let best = app
+        .pane_snapshot(pane)
+        .and_then(|s| s.best.as_ref())
+        .map_or_else(
+            || "no path yet".to_owned(),
+            |b| format!("best {}", crate::format::km(b.length_km)),
+        );
     let p = ui.painter_at(rect);
-    let panel = legend_rect(app, rect);
+    let galley = p.layout_no_wrap(
+        format!("{title}   {best}"),
+        FontId::proportional(16.0),
+        Color32::WHITE,
+    );
+    let bg = Rect::from_min_size(
+        rect.left_top() + vec2(12.0, 8.0),
+        galley.size() + vec2(20.0, 8.0),
+    );
+    p.rect_filled(bg, 6.0, Color32::from_black_alpha(170));
+    p.rect_filled(
+        Rect::from_min_size(bg.min, vec2(5.0, bg.height())),
+        2.0,
+        color,
+    );
+    p.galley(bg.min + vec2(12.0, 4.0), galley, Color32::WHITE);
+    ui.interact(
+        bg,
+        ui.scope_id().with(("pane title", pane)),
+        egui::Sense::hover(),
+    )
+    .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, title.as_str()));
+}
+
+/// A colour bar and marker keys in the view's top-left corner.
+fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
+    let p = ui.painter_at(rect);
+    let panel = legend_rect(app, rect, pane);
     p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
     let font = FontId::proportional(13.0);
     let mut y = panel.top() + 10.0;
     let x = panel.left() + 10.0;
     if app.state.layers.heatmap {
-        let scale = app.shown_snapshot().map(|snap| snap.heat_scale);
+        let scale = app.pane_snapshot(pane).map(|snap| snap.heat_scale);
         p.text(
             pos2(x, y),
             Align2::LEFT_TOP,
@@ -558,7 +616,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
                 ),
             );
         }
-        let uniform = app.shown_snapshot().and_then(|snap| snap.uniform_tau);
+        let uniform = app.pane_snapshot(pane).and_then(|snap| snap.uniform_tau);
         if let Some(tau) = uniform {
             p.text(
                 pos2(bar.left(), bar.bottom() + 2.0),
@@ -621,12 +679,12 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
         let row = Rect::from_min_size(pos2(x, y), vec2(panel.width() - 20.0, 16.0));
         ui.interact(
             row,
-            ui.scope_id().with(("legend", label)),
+            ui.scope_id().with(("legend", label, pane)),
             egui::Sense::hover(),
         )
         .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, label));
     };
-    for (k, (color, label, kind)) in legend_keys(app).into_iter().enumerate() {
+    for (k, (color, label, kind)) in legend_keys(app, Some(pane)).into_iter().enumerate() {
         key(y + 18.0 * k as f32, color, &label, kind);
     }
 }
@@ -634,7 +692,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect) {
 /// The legend as an exported picture carries it: the keys of what is drawn (without
 /// the selection, which a picture does not show), in the view's colours.
 pub fn picture_legend(app: &IacaApp) -> Vec<render::annotate::LegendKey> {
-    legend_keys(app)
+    legend_keys(app, None)
         .into_iter()
         .filter(|(_, label, _)| label != "Selection")
         .map(|(c, label, kind)| render::annotate::LegendKey {
@@ -658,9 +716,11 @@ enum Key {
     Ring,
 }
 
-/// The legend's keys, top to bottom: colour, label, look. Side by side adds the rival's
-/// best path (and names the colony's), the ghost layer its path when one is drawn.
-fn legend_keys(app: &IacaApp) -> Vec<(Color32, String, Key)> {
+/// The legend's keys, top to bottom: colour, label, look, of a pane (`None`: of an
+/// exported picture, which draws the rival's best path over the colony's). Side by side
+/// names each pane's best path (both in a picture), the ghost layer its path when one is
+/// drawn (in the main pane).
+fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)> {
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
     let mut keys: Vec<(Color32, String, Key)> = vec![
         (rgb(START_COLOR), "Start".into(), Key::Swatch),
@@ -668,16 +728,20 @@ fn legend_keys(app: &IacaApp) -> Vec<(Color32, String, Key)> {
     ];
     match super::rival::rival_label(app) {
         Some(rival) => {
-            keys.push((
-                palette::BEST,
-                super::rival::main_best_label(app),
-                Key::Line(4.0),
-            ));
-            keys.push((palette::RIVAL, rival, Key::Line(4.0)));
+            if pane != Some(Pane::Rival) {
+                keys.push((
+                    palette::BEST,
+                    super::rival::main_best_label(app),
+                    Key::Line(4.0),
+                ));
+            }
+            if pane != Some(Pane::Main) {
+                keys.push((palette::RIVAL, rival, Key::Line(4.0)));
+            }
         }
         None => keys.push((palette::BEST, "Best path".into(), Key::Line(4.0))),
     }
-    if super::rival::shown_ghost(app).is_some() {
+    if pane != Some(Pane::Rival) && super::rival::shown_ghost(app).is_some() {
         keys.push((
             palette::GHOST,
             super::rival::GHOST_LABEL.into(),

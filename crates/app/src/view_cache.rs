@@ -47,6 +47,41 @@ pub struct ViewCache {
     /// projects the map's corners for several distances, and the pane keeps its size
     /// for most frames). Interior mutability, since views read the app by `&`.
     pub(super) default_camera: std::cell::Cell<Option<(CameraKey, iaca_render::OrbitCamera)>>,
+    /// The second pane's overlays and top texture while side by side is on: the rival
+    /// colony's heatmap, tours, ants and best path.
+    pub(super) rival: PaneOverlays,
+}
+
+/// A pane's overlays beside the main one's: what the rival's pane draws.
+#[derive(Default)]
+pub struct PaneOverlays {
+    /// Heatmap, tours, ants and the best path (as `rival_best`, in the rival's colour).
+    pub(super) overlays: Arc<Overlays>,
+    /// Increases whenever `overlays` is rebuilt.
+    pub(super) generation: u64,
+    /// What `overlays` shows.
+    pub(super) key: Option<OverlayKey>,
+    /// The pane's top view texture and the key it was made for.
+    pub(super) top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
+}
+
+/// Which of the two panes side by side (the main colony's, or the rival's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Pane {
+    /// The colony of the controls (the only pane unless side by side is on).
+    Main,
+    /// The side-by-side rival.
+    Rival,
+}
+
+impl Pane {
+    /// The renderer's pane number.
+    pub fn index(self) -> u32 {
+        match self {
+            Self::Main => 0,
+            Self::Rival => 1,
+        }
+    }
 }
 
 /// What the 3D view's default camera depends on: the world, the pane, the exaggeration
@@ -71,6 +106,7 @@ impl Default for ViewCache {
             lengths_plot_rect: None,
             lengths_plot_transform: None,
             default_camera: std::cell::Cell::new(None),
+            rival: PaneOverlays::default(),
         }
     }
 }
@@ -79,6 +115,23 @@ impl ViewCache {
     /// What the views draw over the terrain, as last built.
     pub fn overlays(&self) -> &Arc<Overlays> {
         &self.overlays
+    }
+
+    /// What a pane's views draw over the terrain, as last built, and its generation.
+    pub fn pane_overlays(&self, pane: Pane) -> (&Arc<Overlays>, u64) {
+        match pane {
+            Pane::Main => (&self.overlays, self.overlays_generation),
+            Pane::Rival => (&self.rival.overlays, self.rival.generation),
+        }
+    }
+
+    /// A pane's top view texture, as last made.
+    pub fn top_texture(&self, pane: Pane) -> Option<&egui::TextureHandle> {
+        match pane {
+            Pane::Main => self.top_texture.as_ref(),
+            Pane::Rival => self.rival.top_texture.as_ref(),
+        }
+        .map(|(_, t)| t)
     }
 
     /// Where the 3D view was last drawn.
@@ -100,6 +153,57 @@ impl ViewCache {
     pub fn invalidate(&mut self) {
         self.overlays_key = None;
         self.top_texture = None;
+        self.rival.key = None;
+        self.rival.top_texture = None;
+    }
+
+    /// Rebuild the rival pane's overlays (side by side) from the rival's `snap`, its
+    /// ants `fraction` of the way along their tours as the main pane's are (so both panes
+    /// move together); `None` clears them.
+    pub fn refresh_rival_overlays(
+        &mut self,
+        doc: &Document,
+        shown: Option<(u64, &Arc<IterSnapshot>)>,
+        state: &AppState,
+        fraction: f32,
+    ) {
+        let Some((run_id, snap)) = shown else {
+            if self.rival.key.is_some() {
+                self.rival = PaneOverlays::default();
+            }
+            return;
+        };
+        let l = state.layers;
+        let key = OverlayKey {
+            run_id,
+            iteration: snap.iteration as usize,
+            layers: l,
+            world_generation: doc.generation,
+            extras: (None, None),
+        };
+        let animating = l.animate_ants && l.tours && snap.iteration > 0;
+        if self.rival.key == Some(key) && !animating {
+            return;
+        }
+        let (ants, dead_ants) = if animating {
+            ant_positions(&doc.world, snap, fraction)
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        if self.rival.key == Some(key)
+            && ants == self.rival.overlays.ants
+            && dead_ants == self.rival.overlays.dead_ants
+        {
+            return;
+        }
+        let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
+        // The rival's best path keeps the rival's colour, as in the plots.
+        overlays.rival_best = overlays.best.take();
+        overlays.ants = ants;
+        overlays.dead_ants = dead_ants;
+        self.rival.overlays = Arc::new(overlays);
+        self.rival.generation += 1;
+        self.rival.key = Some(key);
     }
 
     /// Rebuild the renderer's overlays when what they show changed (or the ants moved),
@@ -169,6 +273,27 @@ impl ViewCache {
             let image = topview::node_image(&doc.world, run.shown_snapshot(), layers);
             let tex = ctx.load_texture("top-view", image, egui::TextureOptions::NEAREST);
             self.top_texture = Some((key, tex));
+        }
+    }
+
+    /// Remake the rival pane's top view texture from `snap` when its overlays moved on.
+    pub fn refresh_rival_top_texture(
+        &mut self,
+        ctx: &egui::Context,
+        doc: &Document,
+        snap: Option<&Arc<IterSnapshot>>,
+        layers: Layers,
+    ) {
+        let key = self.rival.key;
+        if self
+            .rival
+            .top_texture
+            .as_ref()
+            .is_none_or(|(k, _)| *k != key)
+        {
+            let image = topview::node_image(&doc.world, snap, layers);
+            let tex = ctx.load_texture("top-view rival", image, egui::TextureOptions::NEAREST);
+            self.rival.top_texture = Some((key, tex));
         }
     }
 }

@@ -105,15 +105,19 @@ pub fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     [first, second, next(second)]
 }
 
+/// The colour of a plot legend's names: near-white, readable on the dark panel.
+pub const LEGEND_TEXT: Color32 = Color32::from_gray(225);
+
 /// A plot's legend, drawn above it so that it never covers the data.
 pub fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         for (name, color) in entries {
-            let (r, _) = ui.allocate_exact_size(egui::vec2(16.0, 10.0), egui::Sense::hover());
+            let (r, _) = ui.allocate_exact_size(egui::vec2(18.0, 12.0), egui::Sense::hover());
             ui.painter()
-                .hline(r.x_range(), r.center().y, egui::Stroke::new(2.5, *color));
-            ui.label(RichText::new(*name).small());
+                .hline(r.x_range(), r.center().y, egui::Stroke::new(3.0, *color));
+            // Legible beside the plot: body size, near-white.
+            ui.label(RichText::new(*name).size(12.5).color(LEGEND_TEXT));
             ui.add_space(6.0);
         }
     });

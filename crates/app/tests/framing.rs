@@ -57,7 +57,7 @@ fn reset_view_fills_the_3d_pane_clear_of_the_legend() {
         h.run_steps(3);
         let (rect, _) = view3d(&h);
         let bb = map_bbox_3d(&h);
-        let legend = iaca_app::probe::legend_rect(h.state(), rect);
+        let legend = iaca_app::probe::legend_rect(h.state(), rect, iaca_app::Pane::Main);
         let fill = (bb.width() / rect.width()).max(bb.height() / rect.height());
         assert!(
             fill >= 0.7,

@@ -119,11 +119,62 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
         );
     }
     let app = h.state();
-    // The overlays: the rival's best path, and legend entries for both.
+    // Two panes: the rival's draws its own colony (its best path in its colour, its
+    // pheromone), the colony's pane only the colony's.
+    let (rival_pane, _) = app.view.pane_overlays(iaca_app::Pane::Rival);
     assert_eq!(
-        app.view.overlays().rival_best,
+        rival_pane.rival_best,
         Some(iaca_render::path_polyline(&app.doc.world, &theirs.nodes))
     );
+    assert_eq!(rival_pane.best, None);
+    assert_eq!(app.view.overlays().rival_best, None);
+    assert_eq!(
+        app.view.overlays().best,
+        Some(iaca_render::path_polyline(&app.doc.world, &mine.nodes))
+    );
+    let heat = |o: &iaca_render::Overlays| o.pheromone.clone().expect("a heatmap");
+    assert_ne!(
+        heat(rival_pane),
+        heat(app.view.overlays()),
+        "each pane shows its colony's pheromone"
+    );
+    assert_eq!(
+        iaca_app::probe::pane_titles(app),
+        ["IACA".to_owned(), "ACA".to_owned()]
+    );
+    for title in ["IACA", "ACA"] {
+        assert!(
+            h.query_all_by_role_and_label(Role::Label, title)
+                .next()
+                .is_some(),
+            "a pane is titled {title:?}"
+        );
+    }
+    // The successes and altitude plots show both colonies, each in its colour.
+    let bars = iaca_app::probe::success_series(app);
+    let names: Vec<&str> = bars.iter().map(|(n, _, _)| n.as_str()).collect();
+    assert_eq!(names, ["IACA reached the goal", "ACA reached the goal"]);
+    let counts = |r: &iaca_app::RunState| -> Vec<[f64; 2]> {
+        r.history()
+            .iter()
+            .filter_map(|s| s.report.as_ref())
+            .map(|r| [f64::from(r.iteration), f64::from(r.succeeded)])
+            .collect()
+    };
+    assert_eq!(bars[0].2, counts(&app.run));
+    assert_eq!(bars[1].2, counts(app.rival.run().expect("the rival runs")));
+    assert_eq!(bars[1].1, iaca_render::palette::RIVAL);
+    let profiles = iaca_app::probe::profile_series(app);
+    assert_eq!(profiles.len(), 2, "both best paths' altitude profiles");
+    for ((name, _, points), best) in profiles.iter().zip([&mine, &theirs]) {
+        let end = points.last().expect("points")[0];
+        assert!(
+            (end - best.length_km).abs() < 1e-6 * best.length_km,
+            "{name} runs the length of its path: {end} km against {} km",
+            best.length_km
+        );
+        assert_eq!(points.len(), best.nodes.len());
+    }
     for label in ["IACA best", "ACA best"] {
         assert!(
             h.query_all_by_label(label).next().is_some(),
@@ -152,11 +203,29 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
     let k = app.iteration_shown();
     let shown = app.rival.shown_snapshot(Some(k)).map(|s| s.iteration);
     assert_eq!((k, shown), (10, Some(10)));
+    assert_eq!(
+        iaca_app::probe::viewed_iteration_marked(app),
+        Some(10),
+        "the plots mark the iteration viewed"
+    );
+    let rival_snap = app
+        .pane_snapshot(iaca_app::Pane::Rival)
+        .map(|s| s.iteration);
+    assert_eq!(rival_snap, Some(10), "the rival's pane shows iteration 10");
     // Off: the rival and its path go.
     h.get_by_label("Side by side").click();
     h.run_steps(3);
     assert!(!h.state().rival.on());
     assert_eq!(h.state().view.overlays().rival_best, None);
+    assert_eq!(
+        h.state()
+            .view
+            .pane_overlays(iaca_app::Pane::Rival)
+            .0
+            .rival_best,
+        None,
+        "the second pane is gone"
+    );
 }
 
 /// Guards the pinned set: pinned, the rival keeps its parameters when a slider moves

@@ -10,6 +10,7 @@ use iaca::Scenario;
 use iaca_app::IacaApp;
 
 use common::*;
+use iaca_app::FileCommand;
 
 #[test]
 fn the_app_draws_its_3d_view_through_wgpu() {
@@ -216,6 +217,61 @@ fn empty_plots_show_a_placeholder() {
     h.run_steps(1);
     settle(&mut h);
     assert_eq!(h.query_all_by_label("No iterations yet").count(), 0);
+}
+
+/// Guards: where no ant reaches the goal (the bundled infeasible scenario) the tour-length
+/// plot says so instead of drawing empty axes.
+#[test]
+fn a_run_without_tours_says_so_in_the_length_plot() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(iaca_app::AppCommand::File(FileCommand::OpenBundled(
+            "infeasible",
+        )));
+    settle(&mut h);
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    assert!(h.state().iterations_done() >= 1, "iterations ran");
+    assert!(
+        h.query_by_label_contains("No ant has reached the goal in")
+            .is_some(),
+        "the plot names why it is empty"
+    );
+    assert_eq!(
+        h.state().view.lengths_plot_rect(),
+        None,
+        "no empty axes are drawn"
+    );
+}
+
+/// Guards: the exact optimum's line keeps room below it in the tour-length plot, never
+/// on its bottom edge.
+#[test]
+fn the_optimum_line_is_clear_of_the_plots_edge() {
+    let mut h = harness();
+    h.run_steps(2);
+    let mut layers = h.state().state.layers;
+    layers.optimum = true;
+    h.state_mut().push(iaca_app::AppCommand::View(
+        iaca_app::ViewCommand::SetLayers(layers),
+    ));
+    run_to_end(&mut h);
+    settle(&mut h);
+    let o = h.state().doc.optimum_km().expect("the optimum is known");
+    let tf = h
+        .state()
+        .view
+        .lengths_plot_transform()
+        .expect("the plot is drawn");
+    let (bottom, top) = (tf.bounds().min()[1], tf.bounds().max()[1]);
+    assert!(
+        o - bottom >= 0.09 * (top - bottom),
+        "the plot's bottom {bottom} km sits under the optimum {o} km with room (top {top} km)"
+    );
 }
 
 /// Guards: the tour-length plot's legend sits outside the plot, never over the data.

@@ -54,8 +54,119 @@ fn iteration_text(x: f64) -> String {
     format!("{x:.0}")
 }
 
-/// Right panel: length per iteration, successes per iteration, altitude profile.
-/// Returns where the tour-length plot was drawn and its transform, when it was.
+/// A colony the plots show: its name, colour, run and shown snapshot (the colony's,
+/// and side by side the rival's).
+struct Colony<'a> {
+    name: String,
+    color: Color32,
+    run: &'a crate::RunState,
+    snap: Option<&'a std::sync::Arc<crate::worker::IterSnapshot>>,
+}
+
+/// The colonies on screen, the main one first.
+fn colonies(app: &IacaApp) -> Vec<Colony<'_>> {
+    let mut out = vec![Colony {
+        name: crate::rival::short_label(app.state.algorithm).to_owned(),
+        color: palette::BEST,
+        run: &app.run,
+        snap: app.pane_snapshot(crate::Pane::Main),
+    }];
+    if let Some(r) = app.rival.run() {
+        out.push(Colony {
+            name: app.rival.label(app.state.algorithm),
+            color: iaca_render::palette::RIVAL,
+            run: r,
+            snap: app.pane_snapshot(crate::Pane::Rival),
+        });
+    }
+    out
+}
+
+/// The successes plot's series: per colony on screen, its name, colour and
+/// `[iteration, ants that reached the goal]`.
+pub fn success_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
+    let colonies = colonies(app);
+    let solo = colonies.len() == 1;
+    colonies
+        .iter()
+        .map(|c| {
+            let counts = c
+                .run
+                .history
+                .iter()
+                .filter_map(|s| s.report.as_ref())
+                .map(|r| [f64::from(r.iteration), f64::from(r.succeeded)])
+                .collect();
+            if solo {
+                ("reached the goal".to_owned(), palette::OPTIMUM, counts)
+            } else {
+                (format!("{} reached the goal", c.name), c.color, counts)
+            }
+        })
+        .collect()
+}
+
+/// The altitude plot's flight-altitude series: per colony on screen that has a best
+/// path, its name, colour and `[distance along the path km, altitude km]` at its nodes.
+pub fn profile_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
+    let colonies = colonies(app);
+    let solo = colonies.len() == 1;
+    let world = &app.doc.world;
+    colonies
+        .iter()
+        .filter_map(|c| {
+            let b = c.snap?.best.as_ref()?;
+            let mut d = 0.0;
+            let points = b
+                .nodes
+                .iter()
+                .enumerate()
+                .map(|(i, &n)| {
+                    if i > 0 {
+                        d += world.path_length_km(&b.nodes[i - 1..=i]);
+                    }
+                    [d, world.altitude_km(n)]
+                })
+                .collect();
+            let name = if solo {
+                "flight altitude".to_owned()
+            } else {
+                format!("{} flight altitude", c.name)
+            };
+            Some((name, c.color, points))
+        })
+        .collect()
+}
+
+/// The iteration the plots mark as viewed (while scrubbing the timeline; `None`: the
+/// latest is on screen and nothing is marked).
+pub fn viewed_iteration_marked(app: &IacaApp) -> Option<u32> {
+    app.run.shown.is_some().then(|| app.iteration_shown())
+}
+
+/// The marker of the iteration viewed while scrubbing the timeline (`None`: the latest
+/// is on screen).
+fn viewed_iteration(app: &IacaApp) -> Option<egui_plot::VLine> {
+    viewed_iteration_marked(app).map(|k| {
+        egui_plot::VLine::new("viewed iteration", f64::from(k))
+            .color(VIEWED)
+            .width(1.5)
+    })
+}
+
+/// The viewed iteration's marker colour.
+const VIEWED: Color32 = Color32::from_rgba_premultiplied(200, 200, 200, 200);
+
+/// Terrain under a path in the altitude profile.
+const TERRAIN: Color32 = Color32::from_rgb(160, 130, 90);
+
+/// The room kept below an optimum line so that it never sits on the plot's edge: this
+/// fraction of the span from the optimum to the highest value plotted.
+const OPTIMUM_MARGIN: f64 = 0.1;
+
+/// Right panel: length per iteration, successes per iteration, altitude profile; side
+/// by side, each for both colonies. Returns where the tour-length plot was drawn and
+/// its transform, when it was.
 pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::PlotTransform)> {
     let mut lengths_rect = None;
     egui::Panel::right("plots")
@@ -68,13 +179,17 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 .iter()
                 .filter_map(|s| s.report.clone())
                 .collect();
-            let shown = app.shown_snapshot().map_or(0, |s| s.iteration);
+            let colonies = colonies(app);
             let total = f64::from(app.engine_params().iterations.max(1));
             heading_ui(ui, "Tour length per iteration");
             // Side by side: both colonies' best so far (the mean, near the rival's
             // colour, is left out).
             let curves = crate::rival::length_curves(app);
             let solo = curves.len() == 1;
+            let mean: Vec<[f64; 2]> = reports
+                .iter()
+                .filter_map(|r| r.mean_km.map(|m| [f64::from(r.iteration), m]))
+                .collect();
             let mut entries: Vec<(&str, Color32)> =
                 curves.iter().map(|(n, c, _)| (n.as_str(), *c)).collect();
             if solo {
@@ -84,8 +199,19 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 entries.push(("exact optimum", palette::OPTIMUM));
             }
             legend_row_ui(ui, &entries);
+            let no_tour = curves.iter().all(|(_, _, p)| p.is_empty()) && mean.is_empty();
             if reports.is_empty() {
                 placeholder_ui(ui, h, "No iterations yet");
+            } else if no_tour {
+                placeholder_ui(
+                    ui,
+                    h,
+                    &format!(
+                        "No ant has reached the goal in {} iteration{}",
+                        reports.len(),
+                        if reports.len() == 1 { "" } else { "s" }
+                    ),
+                );
             } else {
                 let mut plot = Plot::new("lengths")
                     .height(h)
@@ -98,13 +224,16 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .include_x(total)
                     .allow_scroll(false);
                 if let Some(o) = app.doc.optimum_km() {
-                    plot = plot.include_y(o);
+                    let top = curves
+                        .iter()
+                        .flat_map(|(_, _, p)| p.iter())
+                        .chain(mean.iter())
+                        .map(|p| p[1])
+                        .fold(o, f64::max);
+                    let room = (OPTIMUM_MARGIN * (top - o)).max(0.01 * o);
+                    plot = plot.include_y(o).include_y(o - room);
                 }
                 let shown_plot = plot.show(ui, |p| {
-                    let mean: Vec<[f64; 2]> = reports
-                        .iter()
-                        .filter_map(|r| r.mean_km.map(|m| [f64::from(r.iteration), m]))
-                        .collect();
                     if solo {
                         p.line(
                             Line::new("mean of iteration", PlotPoints::from(mean))
@@ -121,19 +250,28 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     if let Some(o) = app.doc.optimum_km() {
                         p.hline(HLine::new("exact optimum", o).color(palette::OPTIMUM));
                     }
-                    if app.run.shown.is_some() {
-                        p.vline(
-                            egui_plot::VLine::new("shown iteration", f64::from(shown))
-                                .color(Color32::from_white_alpha(60)),
-                        );
+                    if let Some(v) = viewed_iteration(app) {
+                        p.vline(v);
                     }
                 });
                 lengths_rect = Some((shown_plot.response.rect, shown_plot.transform));
             }
             heading_ui(ui, "Ants reaching the goal");
+            if colonies.len() > 1 {
+                let names: Vec<(&str, Color32)> = colonies
+                    .iter()
+                    .map(|c| (c.name.as_str(), c.color))
+                    .collect();
+                legend_row_ui(ui, &names);
+            }
             if reports.is_empty() {
                 placeholder_ui(ui, h * 0.8, "No iterations yet");
             } else {
+                let ants = colonies
+                    .iter()
+                    .map(|c| c.run.engine_params().ants)
+                    .max()
+                    .unwrap_or(1);
                 Plot::new("successes")
                     .height(h * 0.8)
                     .custom_x_axes(vec![x_axis("iteration")])
@@ -145,35 +283,53 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .include_x(0.0)
                     .include_x(total)
                     .include_y(0.0)
-                    .include_y(f64::from(app.engine_params().ants))
+                    .include_y(f64::from(ants))
                     .allow_scroll(false)
                     .show(ui, |p| {
-                        let bars = reports
-                            .iter()
-                            .map(|r| {
-                                Bar::new(f64::from(r.iteration), f64::from(r.succeeded)).width(0.8)
-                            })
-                            .collect();
-                        p.bar_chart(
-                            BarChart::new("reached the goal", bars).color(palette::OPTIMUM),
-                        );
+                        let series = success_series(app);
+                        let width = 0.8 / series.len().max(1) as f64;
+                        for (k, (name, color, counts)) in series.into_iter().enumerate() {
+                            // Side by side, each iteration's bars stand next to each other.
+                            let offset = (k as f64 - 0.5 * (colonies.len() - 1) as f64) * width;
+                            let bars = counts
+                                .iter()
+                                .map(|&[x, y]| Bar::new(x + offset, y).width(width))
+                                .collect();
+                            p.bar_chart(BarChart::new(name, bars).color(color));
+                        }
+                        if let Some(v) = viewed_iteration(app) {
+                            p.vline(v);
+                        }
                     });
             }
             heading_ui(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
-            let best = app.shown_snapshot().and_then(|s| s.best.clone());
-            legend_row_ui(
-                ui,
-                &[
-                    ("flight altitude", palette::BEST),
-                    ("terrain", Color32::from_rgb(160, 130, 90)),
-                    ("ceiling", Color32::LIGHT_RED),
-                ],
-            );
-            let Some(b) = best else {
+            let profiles: Vec<(&Colony<'_>, iaca::BestPath)> = colonies
+                .iter()
+                .filter_map(|c| c.snap.and_then(|s| s.best.clone()).map(|b| (c, b)))
+                .collect();
+            let flight_names: Vec<String> = colonies
+                .iter()
+                .map(|c| {
+                    if colonies.len() == 1 {
+                        "flight altitude".to_owned()
+                    } else {
+                        format!("{} flight altitude", c.name)
+                    }
+                })
+                .collect();
+            let mut entries: Vec<(&str, Color32)> = colonies
+                .iter()
+                .zip(&flight_names)
+                .map(|(c, n)| (n.as_str(), c.color))
+                .collect();
+            entries.push(("terrain", TERRAIN));
+            entries.push(("ceiling", Color32::LIGHT_RED));
+            legend_row_ui(ui, &entries);
+            if profiles.is_empty() {
                 placeholder_ui(ui, h, "No path yet");
                 return;
-            };
+            }
             Plot::new("profile")
                 .height(h)
                 .custom_x_axes(vec![x_axis("distance along path (km)")])
@@ -189,25 +345,38 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                         HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
                             .color(Color32::LIGHT_RED),
                     );
-                    let (mut ground, mut flight) = (Vec::new(), Vec::new());
-                    let mut d = 0.0;
-                    for (k, &n) in b.nodes.iter().enumerate() {
-                        if k > 0 {
-                            d += world.path_length_km(&b.nodes[k - 1..=k]);
+                    for (k, (c, b)) in profiles.iter().enumerate() {
+                        let mut ground = Vec::new();
+                        let mut d = 0.0;
+                        for (i, &n) in b.nodes.iter().enumerate() {
+                            if i > 0 {
+                                d += world.path_length_km(&b.nodes[i - 1..=i]);
+                            }
+                            ground.push([d, world.terrain_km(n)]);
                         }
-                        ground.push([d, world.terrain_km(n)]);
-                        flight.push([d, world.altitude_km(n)]);
+                        // The first path's terrain filled, the second's as a dashed line.
+                        let terrain = Line::new(
+                            if profiles.len() == 1 {
+                                "terrain".to_owned()
+                            } else {
+                                format!("terrain under {}", c.name)
+                            },
+                            PlotPoints::from(ground),
+                        )
+                        .color(TERRAIN);
+                        p.line(if k == 0 {
+                            terrain.fill(0.0)
+                        } else {
+                            terrain.style(egui_plot::LineStyle::dashed_loose())
+                        });
                     }
-                    p.line(
-                        Line::new("terrain", PlotPoints::from(ground))
-                            .color(Color32::from_rgb(160, 130, 90))
-                            .fill(0.0),
-                    );
-                    p.line(
-                        Line::new("flight altitude", PlotPoints::from(flight))
-                            .color(palette::BEST)
-                            .width(2.0),
-                    );
+                    for (name, color, flight) in profile_series(app) {
+                        p.line(
+                            Line::new(name, PlotPoints::from(flight))
+                                .color(color)
+                                .width(2.0),
+                        );
+                    }
                 });
         });
     lengths_rect

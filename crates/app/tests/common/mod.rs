@@ -521,7 +521,7 @@ pub fn run_both_to_end(h: &mut Harness<'static, IacaApp>) {
 pub fn assert_clear_of_legend(h: &Harness<'static, IacaApp>, what: &str) {
     let (rect, _) = view3d(h);
     let bb = map_bbox_3d(h);
-    let legend = iaca_app::probe::legend_rect(h.state(), rect);
+    let legend = iaca_app::probe::legend_rect(h.state(), rect, iaca_app::Pane::Main);
     assert!(
         rect.contains_rect(bb),
         "{what}: the map {bb:?} is cut by {rect:?}"
