@@ -103,6 +103,10 @@ pub enum ViewCommand {
     CameraTopDown,
     /// 3D camera back to the default.
     CameraReset,
+    /// 3D camera from a side, or from the start towards the goal.
+    CameraPreset(crate::camera_presets::CameraPreset),
+    /// The 3D camera follows the best path (`true`), or stops where it is.
+    FollowPath(bool),
     /// Show a message (a panel found something to say, e.g. an invalid field).
     Tell(Message),
 }

@@ -296,10 +296,13 @@ impl IacaApp {
             }
             ViewCommand::SetCamera(cam) => {
                 self.stale(Stale::Keeps);
+                // The user moved the camera: it stops following the path.
+                self.follow = None;
                 self.state.camera = cam;
             }
             ViewCommand::CameraTopDown => {
                 self.stale(Stale::Keeps);
+                self.follow = None;
                 // Fitted to the 3D pane's own size, so a narrow pane shows the whole map.
                 let vp = self
                     .view
@@ -316,7 +319,30 @@ impl IacaApp {
             }
             ViewCommand::CameraReset => {
                 self.stale(Stale::Keeps);
+                self.follow = None;
                 self.state.camera = None;
+            }
+            ViewCommand::CameraPreset(preset) => {
+                self.stale(Stale::Keeps);
+                self.follow = None;
+                self.present.auto_orbit = false;
+                let rect = self.view.view3d_rect.unwrap_or_else(|| {
+                    egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1500.0, 1000.0))
+                });
+                self.state.camera = Some(super::camera_presets::preset_camera(self, rect, preset));
+            }
+            ViewCommand::FollowPath(on) => {
+                self.stale(Stale::Keeps);
+                if !on {
+                    self.follow = None;
+                } else if super::camera_presets::start_follow(self) {
+                    self.present.auto_orbit = false;
+                } else {
+                    self.message = Some(Message::new(
+                        MessageKind::Warning,
+                        "No best path to follow yet: run the colony first",
+                    ));
+                }
             }
             ViewCommand::Tell(m) => {
                 self.stale(Stale::Keeps);
@@ -335,6 +361,9 @@ impl IacaApp {
             PresentCommand::SetAutoOrbit(on) => {
                 self.stale(Stale::Keeps);
                 self.present.auto_orbit = on && self.present.on;
+                if self.present.auto_orbit {
+                    self.follow = None;
+                }
             }
         }
     }

@@ -9,6 +9,7 @@
 //! rebuilding the view cache) are the only code that changes the app (see
 //! ARCHITECTURE.md).
 
+mod camera_presets;
 mod command;
 mod document;
 pub mod edit;
@@ -44,6 +45,7 @@ use iaca::{ColonyParams, Scenario};
 pub use loader::OptimumState;
 use loader::{LoadJobs, OptimumJobs, WorldJobs};
 
+pub use camera_presets::CameraPreset;
 pub use command::{
     AppCommand, CommandSink, EditCommand, ExportCommand, FileCommand, GeoFields, Pheromone,
     PresentCommand, RecordCommand, RunCommand, Shown, Speed, UnsavedChoice, ViewCommand,
@@ -140,6 +142,8 @@ pub struct IacaApp {
     allow_close: bool,
     /// Presentation mode (not persisted).
     present: present::Presentation,
+    /// The chase camera along the best path, while it follows it.
+    follow: Option<camera_presets::Follow>,
     /// GIF recording / image export under way.
     record: record::Recorder,
     /// File → Export path… and Scenario properties….
@@ -273,6 +277,7 @@ impl IacaApp {
             title: String::new(),
             allow_close: false,
             present: present::Presentation::default(),
+            follow: None,
             record: record::Recorder::default(),
             export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
@@ -507,6 +512,11 @@ impl IacaApp {
         self.record.export_open()
     }
 
+    /// Whether the 3D camera follows the best path.
+    pub fn following_path(&self) -> bool {
+        self.follow.is_some()
+    }
+
     /// Whether the Scenario properties window is open.
     pub fn properties_open(&self) -> bool {
         self.export.properties_open()
@@ -589,7 +599,9 @@ impl IacaApp {
             let extras = self.extras();
             self.view
                 .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
+            self.refresh_rival_pane(&ctx);
             present::advance_orbit(self, &ctx);
+            camera_presets::advance_follow(self, &ctx);
             let rect = present::presentation_ui(self, &mut sink, ui);
             self.view.view3d_rect = Some(rect);
             panels::windows_ui(self, &mut sink, &ctx);
@@ -615,6 +627,7 @@ impl IacaApp {
         self.view
             .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
         self.refresh_rival_pane(&ctx);
+        camera_presets::advance_follow(self, &ctx);
         if self.state.view_mode != ViewMode::ThreeD {
             self.view
                 .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);

@@ -82,16 +82,26 @@ pub fn advance_orbit(app: &mut IacaApp, ctx: &egui::Context) {
     }
 }
 
-/// The whole window in presentation mode: the 3D view and the overlay; returns where
-/// the 3D view was drawn.
+/// The whole window in presentation mode: the 3D view (side by side, both panes) and
+/// the overlay; returns where the colony's 3D view was drawn.
 pub fn presentation_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> egui::Rect {
     let ctx = ui.ctx().clone();
     let rect = egui::CentralPanel::default()
         .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
         .show(ui, |ui| {
             let rect = ui.available_rect_before_wrap();
-            view3d::view3d_ui(app, sink, ui, rect, crate::Pane::Main);
-            rect
+            // Side by side: both colonies' 3D views, one camera.
+            let panes = crate::panes::layout(rect, crate::ViewMode::ThreeD, app.rival.on());
+            let mut main = rect;
+            for (pane, r3, _) in panes {
+                if let Some(r) = r3 {
+                    view3d::view3d_ui(app, sink, ui, r, pane);
+                    if pane == crate::Pane::Main {
+                        main = r;
+                    }
+                }
+            }
+            main
         })
         .inner;
     overlay_ui(app, sink, &ctx);

@@ -199,3 +199,94 @@ fn a_placed_camera_follows_the_pane_through_presentation_and_layouts() {
     h.run_steps(4);
     assert_map_framed(&h, "back to the split layout");
 }
+
+/// Guards the camera presets: each side view and the view from the start towards the
+/// goal looks from its direction and frames the whole map in the pane.
+#[test]
+fn camera_presets_look_from_their_side_and_frame_the_map() {
+    let mut h = harness();
+    h.run_steps(3);
+    for preset in iaca_app::CameraPreset::ALL {
+        h.get_by_label("More views").click();
+        h.run_steps(2);
+        h.get_by_label(preset.label()).click();
+        h.run_steps(3);
+        let cam = h.state().state.camera.expect("the preset set a camera");
+        let (yaw, pitch) = preset.yaw_pitch_rad(&h.state().doc.world);
+        assert!(
+            (cam.yaw_rad - yaw).abs() < 1e-5 && (cam.pitch_rad - pitch).abs() < 1e-5,
+            "{}: yaw {} pitch {}",
+            preset.label(),
+            cam.yaw_rad,
+            cam.pitch_rad
+        );
+        assert_map_framed(&h, preset.label());
+    }
+}
+
+/// Guards *Follow the best path*: the camera's target moves forward along the best path
+/// frame after frame, looking along it, and stops when the user moves the view.
+#[test]
+fn the_chase_camera_follows_the_best_path_until_the_view_is_moved() {
+    let mut h = harness();
+    h.run_steps(2);
+    run_to_end(&mut h);
+    settle(&mut h);
+    h.get_by_label("More views").click();
+    h.run_steps(2);
+    h.get_by_label("Follow the best path").click();
+    h.run_steps(2);
+    assert!(h.state().following_path(), "following");
+    let app = h.state();
+    let best = app
+        .shown_snapshot()
+        .and_then(|s| s.best.clone())
+        .expect("a best path");
+    let world = app.doc.world.clone();
+    let pts: Vec<[f64; 2]> = best.nodes.iter().map(|&n| world.node_pos_km(n)).collect();
+    // Horizontal distance of `p` along the path, if it lies on it.
+    let along = |p: [f32; 3]| -> Option<f64> {
+        let p = [f64::from(p[0]), f64::from(p[1])];
+        let mut d = 0.0;
+        for w in pts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let t = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / len.powi(2);
+            let q = [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+            if (-1e-6..=1.0 + 1e-6).contains(&t) && (q[0] - p[0]).hypot(q[1] - p[1]) < 1e-3 {
+                return Some(d + t * len);
+            }
+            d += len;
+        }
+        None
+    };
+    let mut last = -1.0;
+    for _ in 0..5 {
+        h.run_steps(6);
+        let cam = h.state().state.camera.expect("the chase camera");
+        let d = along(cam.target_km).unwrap_or_else(|| {
+            panic!("the camera looks at {:?}, off the best path", cam.target_km)
+        });
+        assert!(
+            d > last,
+            "the camera moves forward along the path: {d} km after {last} km"
+        );
+        last = d;
+    }
+    // Dragging in the 3D view moves the camera: following stops there.
+    let (rect, _) = view3d(&h);
+    drag(
+        &mut h,
+        rect.lerp_inside(egui::vec2(0.6, 0.6)),
+        rect.lerp_inside(egui::vec2(0.7, 0.6)),
+    );
+    h.run_steps(2);
+    assert!(!h.state().following_path(), "a drag stops the chase camera");
+    let cam = h.state().state.camera;
+    h.run_steps(6);
+    assert_eq!(
+        h.state().state.camera,
+        cam,
+        "the camera stays where it was left"
+    );
+}

@@ -190,6 +190,20 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
         h.query_by_label_contains(&rival_text).is_some(),
         "the presentation overlay says {rival_text:?}"
     );
+    for title in ["IACA", "ACA"] {
+        assert!(
+            h.query_all_by_role_and_label(Role::Label, title)
+                .next()
+                .is_some(),
+            "presentation mode shows the pane titled {title:?}"
+        );
+    }
+    let main_rect = h.state().view.view3d_rect().expect("the 3D view");
+    let full = h.ctx.content_rect();
+    assert!(
+        main_rect.width() < 0.55 * full.width(),
+        "the colony's pane is one of two: {main_rect:?} in {full:?}"
+    );
     h.state_mut()
         .push(iaca_app::AppCommand::Present(PresentCommand::SetOn(false)));
     h.run_steps(3);

@@ -53,6 +53,26 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         if ui.button("Reset view").clicked() {
             sink.push(AppCommand::View(ViewCommand::CameraReset));
         }
+        ui.menu_button("More views", |ui| {
+            for preset in crate::camera_presets::CameraPreset::ALL {
+                if ui.button(preset.label()).clicked() {
+                    sink.push(AppCommand::View(ViewCommand::CameraPreset(preset)));
+                    ui.close();
+                }
+            }
+            ui.separator();
+            let mut follow = app.following_path();
+            if ui
+                .checkbox(&mut follow, "Follow the best path")
+                .on_hover_text(
+                    "A chase camera flies along the best path, start to goal, until you move the view",
+                )
+                .changed()
+            {
+                sink.push(AppCommand::View(ViewCommand::FollowPath(follow)));
+                ui.close();
+            }
+        });
     });
     ui.label(
         RichText::new("3D: drag to orbit, right/middle drag to pan, wheel to zoom.")
