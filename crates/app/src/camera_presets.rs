@@ -77,13 +77,18 @@ pub const SIDE_PITCH_RAD: f32 = 12.0 * PI / 180.0;
 pub const ALONG_PITCH_RAD: f32 = 22.0 * PI / 180.0;
 
 /// Elevation of the chase camera that follows the best path.
-pub const FOLLOW_PITCH_RAD: f32 = 24.0 * PI / 180.0;
+pub const FOLLOW_PITCH_RAD: f32 = 45.0 * PI / 180.0;
 
 /// The chase camera covers the best path in this many seconds, whatever its length.
 pub const FOLLOW_PASS_S: f32 = 24.0;
 
-/// The chase camera's distance from its target, as a fraction of the map's larger side.
-const FOLLOW_DISTANCE_FRACTION: f32 = 0.35;
+/// The chase camera's least distance from its target, as a fraction of the map's larger
+/// side.
+const FOLLOW_DISTANCE_FRACTION: f32 = 0.7;
+
+/// The chase camera's eye stays at least this many times the (exaggerated) ceiling above
+/// its target, so that it looks over the relief rather than into it.
+const FOLLOW_CLEARANCE_CEILINGS: f32 = 1.2;
 
 /// The chase camera looks along the path's direction over this many km either side of
 /// its target, so that it turns smoothly at the path's kinks.
@@ -129,10 +134,15 @@ pub fn horizontal_length_km(points: &[[f64; 3]]) -> f64 {
         .sum()
 }
 
-/// The chase camera `along_km` along the path `points` (km, altitude in z) over `world`:
-/// looking at that point of the path from behind it (its direction over a few km either
-/// side), from above.
-pub fn follow_camera(world: &World, points: &[[f64; 3]], along_km: f64) -> Option<OrbitCamera> {
+/// The chase camera `along_km` along the path `points` (km, altitude in z) over `world`
+/// drawn with the vertical `exaggeration`: looking at that point of the path from behind
+/// it (its direction over a few km either side), from above the relief.
+pub fn follow_camera(
+    world: &World,
+    points: &[[f64; 3]],
+    along_km: f64,
+    exaggeration: f32,
+) -> Option<OrbitCamera> {
     let at = point_along(points, along_km)?;
     let behind = point_along(points, along_km - FOLLOW_HEADING_SPAN_KM)?;
     let ahead = point_along(points, along_km + FOLLOW_HEADING_SPAN_KM)?;
@@ -148,7 +158,10 @@ pub fn follow_camera(world: &World, points: &[[f64; 3]], along_km: f64) -> Optio
             (-dy as f32).atan2(-dx as f32)
         },
         pitch_rad: FOLLOW_PITCH_RAD,
-        distance_km: FOLLOW_DISTANCE_FRACTION * side,
+        distance_km: (FOLLOW_DISTANCE_FRACTION * side).max(
+            FOLLOW_CLEARANCE_CEILINGS * s.space.ceiling_km as f32 * exaggeration
+                / FOLLOW_PITCH_RAD.sin(),
+        ),
     })
 }
 
@@ -180,7 +193,8 @@ pub fn start_follow(app: &mut IacaApp) -> bool {
         return false;
     };
     app.follow = Some(Follow { along_km: 0.0 });
-    app.state.camera = follow_camera(&app.doc.world, &points, 0.0).or(app.state.camera);
+    app.state.camera =
+        follow_camera(&app.doc.world, &points, 0.0, app.state.exaggeration).or(app.state.camera);
     true
 }
 
@@ -202,7 +216,7 @@ pub fn advance_follow(app: &mut IacaApp, ctx: &egui::Context) {
         along = 0.0;
     }
     app.follow = Some(Follow { along_km: along });
-    if let Some(cam) = follow_camera(&app.doc.world, &points, along) {
+    if let Some(cam) = follow_camera(&app.doc.world, &points, along, app.state.exaggeration) {
         app.state.camera = Some(cam);
     }
     ctx.request_repaint();
@@ -229,12 +243,12 @@ mod tests {
         let world = World::new(&iaca::Scenario::paper()).expect("the paper's world");
         // Flying east: the eye is west of the target (yaw π).
         let east = [[10.0, 50.0, 1.0], [60.0, 50.0, 1.0]];
-        let cam = follow_camera(&world, &east, 20.0).expect("a camera");
+        let cam = follow_camera(&world, &east, 20.0, 8.0).expect("a camera");
         assert_eq!(cam.target_km, [30.0, 50.0, 1.0]);
         assert!((cam.yaw_rad.abs() - PI).abs() < 1e-5, "{}", cam.yaw_rad);
         // Flying north: the eye is south (yaw −π/2).
         let north = [[50.0, 10.0, 1.0], [50.0, 60.0, 1.0]];
-        let cam = follow_camera(&world, &north, 20.0).expect("a camera");
+        let cam = follow_camera(&world, &north, 20.0, 8.0).expect("a camera");
         assert!((cam.yaw_rad + FRAC_PI_2).abs() < 1e-5, "{}", cam.yaw_rad);
         assert!(cam.pitch_rad > 0.0 && cam.distance_km > 0.0);
     }
