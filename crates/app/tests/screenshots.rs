@@ -1,0 +1,72 @@
+//! The README's and the guide's screenshots, made by the app itself: the real app
+//! driven headless at 1500 × 920 (the paper scenario, Run to end) and drawn by its own
+//! wgpu renderer, 3D views included, into `assets/`. Ignored (it writes files):
+//! `WGPU_BACKEND=vulkan cargo test -p iaca-app --test screenshots -- --ignored`.
+
+mod common;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use iaca::Scenario;
+use iaca_app::{AppCommand, IacaApp, PresentCommand, RunCommand};
+
+use common::*;
+
+/// Where the pictures go: the workspace's `assets/`.
+fn asset(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets")
+        .join(name)
+}
+
+/// Draw the whole window and write it to `assets/NAME`.
+fn save(h: &mut Harness<'static, IacaApp>, name: &str) {
+    // The pointer rests on the status line's empty end, where it shows nothing.
+    h.hover_at(egui::pos2(1440.0, 912.0));
+    h.run_steps(4);
+    let img = h.render().expect("render the whole app");
+    assert_eq!(img.width(), 1500, "{name}: one pixel per point");
+    img.save(asset(name))
+        .unwrap_or_else(|e| panic!("write {name}: {e}"));
+    eprintln!("wrote assets/{name}");
+}
+
+#[test]
+#[ignore = "writes the README's screenshots into assets/"]
+fn readme_screenshots() {
+    if let Err(e) = iaca_render::shared_headless_device() {
+        panic!("{e}\nthe screenshots need a wgpu adapter: `mesa-vulkan-drivers libvulkan1`");
+    }
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1500.0, 920.0))
+        .wgpu()
+        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None).with_blocking_background());
+    h.run_steps(4);
+    run_to_end(&mut h);
+    settle(&mut h);
+    save(&mut h, "screenshot_app.png");
+
+    // The paper's IACA against iaca-plus, in two 3D panes.
+    h.state_mut()
+        .push(AppCommand::View(iaca_app::ViewCommand::SetViewMode(
+            iaca_app::ViewMode::ThreeD,
+        )));
+    h.state_mut()
+        .push(AppCommand::Run(RunCommand::SetRival(
+            iaca_app::RivalChoice::Algorithm(iaca_app::AlgorithmChoice::IacaPlus),
+        )));
+    h.run_steps(2);
+    side_by_side_on(&mut h);
+    run_both_to_end(&mut h);
+    settle(&mut h);
+    assert!(
+        h.query_all_by_label_contains("IACA+ best").next().is_some(),
+        "the rival's result shows"
+    );
+    save(&mut h, "screenshot_side_by_side.png");
+
+    h.state_mut()
+        .push(AppCommand::Present(PresentCommand::SetOn(true)));
+    h.run_steps(4);
+    save(&mut h, "screenshot_presentation.png");
+}
