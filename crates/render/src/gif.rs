@@ -1,6 +1,7 @@
 //! Animated GIFs of a colony run: one frame of the 3D view per iteration (frame 0 = the
 //! initial pheromone), rendered headless with the same [`SceneRenderer`] as the PNG and
-//! the app, quantised by the `gif` crate itself.
+//! the app, quantised to 256 colours by NeuQuant with the overlay colours held exactly
+//! ([`KEPT_RGB`]), so the start pillar stays green and the paths keep their hues.
 
 use std::io::Write;
 use std::path::Path;
@@ -13,12 +14,64 @@ use iaca::{Colony, NodeId};
 use super::camera::OrbitCamera;
 use super::headless::render_scene_on;
 use super::scene::SceneRenderer;
-use super::{ViewSettings, overlays_from_colony};
+use super::{GOAL_COLOR, START_COLOR, ViewSettings, overlays_from_colony, palette};
 
 /// Default delay between frames, ms.
 pub const DEFAULT_FRAME_MS: u32 = 150;
-/// NeuQuant speed handed to [`::gif::Frame::from_rgba_speed`] (1 best … 30 fastest).
+/// NeuQuant's sampling factor (1 best … 30 fastest).
 const QUANT_SPEED: i32 = 15;
+/// Colours every frame's palette holds exactly, beside NeuQuant's: the pillars and the
+/// keys of the legend. NeuQuant spends its entries on large areas, so a small pillar's
+/// green would otherwise take the nearest terrain colour (teal).
+pub const KEPT_RGB: [[u8; 3]; 12] = [
+    START_COLOR,
+    GOAL_COLOR,
+    palette::rgb(palette::BEST),
+    palette::rgb(palette::OPTIMUM),
+    palette::rgb(palette::TOUR),
+    palette::rgb(palette::DEAD_ANT),
+    palette::rgb(palette::ANT),
+    palette::rgb(palette::SELECTION),
+    palette::rgb(palette::HALO),
+    palette::rgb(palette::RIVAL),
+    palette::rgb(palette::GHOST),
+    [255, 255, 255],
+];
+
+/// Squared RGB distance.
+fn distance2(a: &[u8], b: &[u8]) -> u32 {
+    a.iter()
+        .zip(b)
+        .take(3)
+        .map(|(&x, &y)| u32::from(x.abs_diff(y)).pow(2))
+        .sum()
+}
+
+/// `rgba` (opaque pixels) as palette indices and an RGB palette of at most 256 colours:
+/// NeuQuant's colours, then [`KEPT_RGB`]; each pixel takes the nearest of both.
+pub fn quantise(rgba: &[u8]) -> (Vec<u8>, Vec<u8>) {
+    let nq = color_quant::NeuQuant::new(QUANT_SPEED, 256 - KEPT_RGB.len(), rgba);
+    let mut palette = nq.color_map_rgb();
+    let kept_from = palette.len() / 3;
+    for c in KEPT_RGB {
+        palette.extend_from_slice(&c);
+    }
+    let indices = rgba
+        .chunks_exact(4)
+        .map(|px| {
+            let i = nq.index_of(px);
+            let mut best = (distance2(&palette[3 * i..3 * i + 3], px), i);
+            for (k, c) in KEPT_RGB.iter().enumerate() {
+                let d = distance2(c, px);
+                if d < best.0 {
+                    best = (d, kept_from + k);
+                }
+            }
+            best.1 as u8
+        })
+        .collect();
+    (indices, palette)
+}
 
 /// An animated GIF being written: fixed size, one delay, loops forever.
 pub struct GifWriter<W: Write> {
@@ -75,8 +128,8 @@ impl<W: Write> GifWriter<W> {
                 image.height()
             );
         }
-        let mut pixels = image.as_raw().clone();
-        let mut frame = ::gif::Frame::from_rgba_speed(w, h, &mut pixels, QUANT_SPEED);
+        let (indices, palette) = quantise(image.as_raw());
+        let mut frame = ::gif::Frame::from_palette_pixels(w, h, indices, palette, None);
         frame.delay = self.delay_cs;
         self.encoder.write_frame(&frame)?;
         self.frames += 1;
@@ -145,4 +198,74 @@ pub fn record_colony<W: Write>(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use iaca::{Colony, ColonyParams, Scenario, Variant, World};
+
+    use super::*;
+    use crate::{marker_head_km, render_image_on};
+
+    /// The first frame of `gif`, decoded to RGBA.
+    fn first_frame(gif: &[u8]) -> image::RgbaImage {
+        let mut options = ::gif::DecodeOptions::new();
+        options.set_color_output(::gif::ColorOutput::RGBA);
+        let mut decoder = options.read_info(gif).expect("a GIF");
+        let (w, h) = (u32::from(decoder.width()), u32::from(decoder.height()));
+        let frame = decoder
+            .read_next_frame()
+            .expect("decodes")
+            .expect("a frame");
+        image::RgbaImage::from_raw(w, h, frame.buffer.to_vec()).expect("the frame's pixels")
+    }
+
+    /// The paper scene at the app's recording size: the pixels of the start and goal
+    /// pillars' heads in the decoded GIF are within a few levels of their colours.
+    #[test]
+    fn the_pillars_keep_their_colours_in_a_gif() {
+        let Some(gpu) = crate::tests::gpu() else {
+            return;
+        };
+        let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+        let colony = Colony::new(
+            world.clone(),
+            Variant::Iaca,
+            ColonyParams::paper_defaults(),
+            1,
+        )
+        .expect("colony");
+        let overlays = overlays_from_colony(&colony, None);
+        let size = [800, 500];
+        let vp = [size[0] as f32, size[1] as f32];
+        let cam = OrbitCamera::default_fitted(&world, vp);
+        let settings = ViewSettings::default();
+        let image = render_image_on(&gpu.0, &gpu.1, &world, &overlays, &cam, &settings, size)
+            .expect("render");
+        let mut gif = GifWriter::new(Vec::new(), size, DEFAULT_FRAME_MS).expect("writer");
+        gif.push(&image).expect("a frame");
+        let decoded = first_frame(&gif.finish().expect("the GIF"));
+        for (node, color) in [(world.start(), START_COLOR), (world.goal(), GOAL_COLOR)] {
+            let p = cam
+                .project_km(
+                    marker_head_km(&world, node),
+                    vp,
+                    settings.vertical_exaggeration,
+                )
+                .expect("the pillar in front of the camera");
+            let (x, y) = (p[0] as u32, p[1] as u32);
+            let rendered = image.get_pixel(x, y).0;
+            assert!(
+                distance2(&rendered, &color) <= 3 * 4,
+                "the rendered head at {p:?} is {rendered:?}, not {color:?}"
+            );
+            let got = decoded.get_pixel(x, y).0;
+            assert!(
+                distance2(&got, &color) <= 3 * 6 * 6,
+                "the head at {p:?} is {got:?} in the GIF, expected {color:?}"
+            );
+        }
+    }
 }

@@ -512,21 +512,26 @@ impl SceneRenderer {
                 },
             );
         }
+        // Ants: a square in the ant's colour on a dark outline, large enough to read in a
+        // 500-pixel-high recording over the bright tours and heatmap.
         for (ants, color) in [
             (&overlays.ants, palette::ANT),
             (&overlays.dead_ants, palette::DEAD_ANT),
         ] {
             for a in ants {
-                mesh::push_point(
-                    &mut over,
-                    *a,
-                    LineStyle {
-                        width_px: 7.0,
-                        color: palette::rgba(color, 1.0),
-                        dash_km: 0.0,
-                        lift_km: 0.15,
-                    },
-                );
+                for (width_px, color, lift_km) in [(19.0, palette::HALO, 0.15), (11.0, color, 0.16)]
+                {
+                    mesh::push_point(
+                        &mut over,
+                        *a,
+                        LineStyle {
+                            width_px,
+                            color: palette::rgba(color, 1.0),
+                            dash_km: 0.0,
+                            lift_km,
+                        },
+                    );
+                }
             }
         }
         self.buffers_created += self.lines_under.set(device, queue, &under);

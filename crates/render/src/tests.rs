@@ -763,6 +763,46 @@ fn moving_ants_reuse_the_overlay_buffers() {
     );
 }
 
+/// An ant in a 800 × 500 recording over the heatmap-free terrain is a readable marker:
+/// at least 6 × 6 pixels of its colour, ringed by a dark outline on every side.
+#[test]
+fn an_ant_marker_reads_in_a_recording() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let cam = OrbitCamera::top_down(&world);
+    let size = [800, 500];
+    let vp = [size[0] as f32, size[1] as f32];
+    let node = world.node_count() as u32 / 2 + 5;
+    let at = path_polyline(&world, &[node])[0];
+    let overlays = Overlays {
+        ants: vec![at],
+        ..Overlays::default()
+    };
+    let img = render(gpu, &world, &overlays, &cam, size);
+    let centre = cam
+        .project_km([at[0], at[1], at[2] + 0.16].map(f64::from), vp, 8.0)
+        .expect("the ant in view");
+    let ant = palette::rgb(palette::ANT);
+    let (cx, cy) = (centre[0] as i64, centre[1] as i64);
+    let near: Vec<(i64, i64)> = (-12..=12)
+        .flat_map(|dy| (-12..=12).map(move |dx| (dx, dy)))
+        .collect();
+    let pixel = |dx: i64, dy: i64| pixel_at(&img, [(cx + dx) as f32, (cy + dy) as f32]);
+    let coloured = near
+        .iter()
+        .filter(|&&(dx, dy)| close(pixel(dx, dy), ant, 12))
+        .count();
+    assert!(coloured >= 36, "{coloured} pixels of the ant's colour");
+    let dark = |c: [u8; 3]| c.iter().all(|&v| v < 40);
+    for (dx, dy) in [(5, 0), (-5, 0), (0, 5), (0, -5)] {
+        assert!(
+            dark(pixel(dx, dy)),
+            "no outline {dx},{dy} px from the ant: {:?}",
+            pixel(dx, dy)
+        );
+    }
+}
+
 /// A tour list that outgrows the buffer's capacity recreates that buffer once, and the new
 /// tours are drawn.
 #[test]
