@@ -205,10 +205,16 @@ pub enum UnsavedChoice {
 /// What File → Record GIF… / Export image… asks for.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RecordCommand {
-    /// Ask where to write the GIF (dialog, or a path field without one).
-    RecordDialog,
-    /// Record the run (iteration 0 to the latest) into this GIF.
-    RecordTo(PathBuf),
+    /// Show the recording window (size, pace and iterations of the GIF).
+    RecordWindow,
+    /// The recording window's fields as typed.
+    RecordFields(GifFields),
+    /// Close the recording window.
+    CloseRecord,
+    /// Ask where to write a GIF of these settings (dialog, or a path field without one).
+    RecordDialog(GifSettings),
+    /// Record the run's iterations these settings name into this GIF.
+    RecordTo(PathBuf, GifSettings),
     /// Show the export window (size fields).
     ExportWindow,
     /// Ask where to write the PNG of this size.
@@ -230,6 +236,41 @@ pub enum RecordCommand {
     },
     /// Close the export window.
     CloseExport,
+}
+
+/// What a GIF recording writes: its size, pace and the iterations it shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GifSettings {
+    /// Frame width and height, px.
+    pub size_px: [u32; 2],
+    /// Frames per second.
+    pub fps: u32,
+    /// The first and last iteration recorded (both included).
+    pub iterations: [u32; 2],
+}
+
+impl GifSettings {
+    /// The delay between frames, ms: the GIF keeps hundredths of a second, so the
+    /// nearest multiple of 10 ms to `1000 / fps`.
+    pub fn frame_ms(&self) -> u32 {
+        let fps = self.fps.max(1);
+        10 * ((100 + fps / 2) / fps).max(1)
+    }
+}
+
+/// The recording window's fields, as typed.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct GifFields {
+    /// Frame width, px.
+    pub width: String,
+    /// Frame height, px.
+    pub height: String,
+    /// Frames per second.
+    pub fps: String,
+    /// The first iteration recorded.
+    pub from: String,
+    /// The last iteration recorded.
+    pub to: String,
 }
 
 /// What File → Export path… / Scenario properties… ask for.

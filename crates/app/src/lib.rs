@@ -44,8 +44,9 @@ pub use loader::OptimumState;
 use loader::{LoadJobs, OptimumJobs, WorldJobs};
 
 pub use command::{
-    AppCommand, CommandSink, EditCommand, ExportCommand, FileCommand, GeoFields, Pheromone,
-    PresentCommand, RecordCommand, RunCommand, Shown, Speed, UnsavedChoice, ViewCommand,
+    AppCommand, CommandSink, EditCommand, ExportCommand, FileCommand, GeoFields, GifFields,
+    GifSettings, Pheromone, PresentCommand, RecordCommand, RunCommand, Shown, Speed, UnsavedChoice,
+    ViewCommand,
 };
 pub use document::Document;
 use edit::{Edit, Selection};
@@ -490,6 +491,11 @@ impl IacaApp {
     /// Whether File → Export image…'s size window is open.
     pub fn export_image_window_open(&self) -> bool {
         self.record.export_open()
+    }
+
+    /// Whether the Record GIF window (size, pace, iterations) is open.
+    pub fn record_window_open(&self) -> bool {
+        self.record.record_open()
     }
 
     /// Whether the Scenario properties window is open.

@@ -7,7 +7,9 @@
 pub use crate::files::{dialog_blocker, dialog_blocker_in};
 pub use crate::interact::{handle_km, hit_test, tidy};
 pub use crate::present::{best_text, orbit_framed, orbit_step};
-pub use crate::record::{GIF_SIZE, annotation_for, camera_for, parse_size};
+pub use crate::record::{
+    GIF_FPS, GIF_SIDE_PX, GIF_SIZE, annotation_for, camera_for, default_gif_settings, parse_size,
+};
 pub use crate::rival::{GHOST_LABEL, length_curves};
 pub use crate::view3d::{
     GrabHandle, HANDLE_LIFT_PX, default_camera, fitted_clear_of_legend, grab_handles, legend_rect,

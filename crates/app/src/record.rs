@@ -5,6 +5,7 @@
 //! of every iteration from 0 to the latest), so it shows exactly the run on screen,
 //! slider changes included, without re-running the colony.
 
+use std::ops::RangeInclusive;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
@@ -17,15 +18,19 @@ use egui::{Align2, RichText};
 use super::files::{self, Picked};
 use super::worker::IterSnapshot;
 use super::{AppCommand, CommandSink, IacaApp, Message, MessageKind};
-use crate::command::RecordCommand;
+use crate::command::{GifFields, GifSettings, RecordCommand};
 use crate::widgets;
 use iaca_render::annotate::{Annotation, Layout};
 use iaca_render::{self as render, OrbitCamera, Overlays, ViewSettings};
 
-/// Size of the recorded GIF frames, px.
+/// Default size of the recorded GIF frames, px.
 pub const GIF_SIZE: [u32; 2] = [800, 500];
-/// Delay between recorded frames, ms.
-pub const GIF_FRAME_MS: u32 = render::gif::DEFAULT_FRAME_MS;
+/// Default frames per second of a GIF (140 ms a frame).
+pub const GIF_DEFAULT_FPS: u32 = 7;
+/// Frames per second a GIF may have.
+pub const GIF_FPS: RangeInclusive<u32> = 1..=30;
+/// Width and height a GIF frame may have, px.
+pub const GIF_SIDE_PX: RangeInclusive<u32> = 64..=1920;
 /// Default size of an exported image, px.
 pub const EXPORT_SIZE: [u32; 2] = [1920, 1080];
 /// Largest side of an exported image, px.
@@ -34,6 +39,7 @@ const MAX_SIDE: u32 = 8192;
 /// A GIF or PNG being written on its thread.
 struct Job {
     gif: bool,
+    size_px: [u32; 2],
     path: PathBuf,
     done: Arc<AtomicU32>,
     total: u32,
@@ -42,12 +48,20 @@ struct Job {
     started: Instant,
 }
 
+/// What the path field will write.
+#[derive(Clone, Copy)]
+enum Target {
+    /// A GIF of these settings.
+    Gif(GifSettings),
+    /// A PNG of this size, px.
+    Png([u32; 2]),
+}
+
 /// The path field shown where no dialog can be.
 struct Prompt {
     why: String,
     text: String,
-    /// `None`: a GIF; `Some(size)`: a PNG of that size.
-    png: Option<[u32; 2]>,
+    target: Target,
 }
 
 /// The export window's fields.
@@ -62,6 +76,7 @@ pub struct Recorder {
     job: Option<Job>,
     prompt: Option<Prompt>,
     export: Option<ExportFields>,
+    record: Option<GifFields>,
 }
 
 impl Recorder {
@@ -73,6 +88,11 @@ impl Recorder {
     /// Whether the export window is open (tests).
     pub fn export_open(&self) -> bool {
         self.export.is_some()
+    }
+
+    /// Whether the recording window is open (tests).
+    pub fn record_open(&self) -> bool {
+        self.record.is_some()
     }
 
     /// `(frames written, frames in all)` of the job under way.
@@ -147,10 +167,81 @@ pub fn parse_size(width: &str, height: &str) -> Result<[u32; 2], String> {
     Ok([side(width, "Width")?, side(height, "Height")?])
 }
 
+/// The latest iteration on the timeline (0 before any).
+fn latest_iteration(app: &IacaApp) -> u32 {
+    app.run.history.last().map_or(0, |s| s.iteration)
+}
+
+/// The recording window's first fields: the default size and pace, the whole timeline.
+pub fn default_gif_settings(app: &IacaApp) -> GifSettings {
+    GifSettings {
+        size_px: GIF_SIZE,
+        fps: GIF_DEFAULT_FPS,
+        iterations: [0, latest_iteration(app)],
+    }
+}
+
+impl GifFields {
+    /// The fields showing `s`.
+    pub fn of(s: &GifSettings) -> Self {
+        Self {
+            width: s.size_px[0].to_string(),
+            height: s.size_px[1].to_string(),
+            fps: s.fps.to_string(),
+            from: s.iterations[0].to_string(),
+            to: s.iterations[1].to_string(),
+        }
+    }
+
+    /// The settings typed, each field checked against its range (the iterations against
+    /// the timeline, whose latest iteration is `latest`); the message names the field and
+    /// its allowed range.
+    pub fn parse(&self, latest: u32) -> Result<GifSettings, String> {
+        let whole = |s: &str, what: &str, range: RangeInclusive<u32>, unit: &str| match s
+            .trim()
+            .parse::<u32>()
+        {
+            Ok(v) if range.contains(&v) => Ok(v),
+            _ => Err(format!(
+                "{what} `{}`: a whole number{unit} from {} to {}",
+                s.trim(),
+                range.start(),
+                range.end()
+            )),
+        };
+        let iteration = |s: &str, what: &str, first: u32| match s.trim().parse::<u32>() {
+            Ok(v) if (first..=latest).contains(&v) => Ok(v),
+            _ => Err(format!(
+                "{what} `{}`: an iteration from {first} to {latest} (the timeline's latest)",
+                s.trim()
+            )),
+        };
+        let width = whole(&self.width, "Width", GIF_SIDE_PX, " of pixels")?;
+        let height = whole(&self.height, "Height", GIF_SIDE_PX, " of pixels")?;
+        let fps = whole(&self.fps, "Frames per second", GIF_FPS, "")?;
+        let from = iteration(&self.from, "From", 0)?;
+        let to = iteration(&self.to, "To", from)?;
+        Ok(GifSettings {
+            size_px: [width, height],
+            fps,
+            iterations: [from, to],
+        })
+    }
+}
+
 /// Carry out one [`RecordCommand`].
 pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
     match cmd {
-        RecordCommand::RecordDialog => match files::pick_save_file(
+        RecordCommand::RecordWindow => {
+            app.record.record = Some(GifFields::of(&default_gif_settings(app)));
+        }
+        RecordCommand::RecordFields(fields) => {
+            if let Some(f) = &mut app.record.record {
+                *f = fields;
+            }
+        }
+        RecordCommand::CloseRecord => app.record.record = None,
+        RecordCommand::RecordDialog(settings) => match files::pick_save_file(
             app.no_dialog.as_deref(),
             "Record GIF",
             "Animated GIF",
@@ -159,13 +250,13 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
         ) {
             Picked::Path(p) => app
                 .commands
-                .push(AppCommand::Record(RecordCommand::RecordTo(p))),
+                .push(AppCommand::Record(RecordCommand::RecordTo(p, settings))),
             Picked::Cancelled => {}
             Picked::Unavailable(why) => {
                 app.record.prompt = Some(Prompt {
                     why,
                     text: file_name(app, "gif"),
-                    png: None,
+                    target: Target::Gif(settings),
                 });
             }
         },
@@ -190,11 +281,11 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
                 app.record.prompt = Some(Prompt {
                     why,
                     text: file_name(app, "png"),
-                    png: Some(size),
+                    target: Target::Png(size),
                 });
             }
         },
-        RecordCommand::RecordTo(path) => start_gif(app, path),
+        RecordCommand::RecordTo(path, settings) => start_gif(app, path, settings),
         RecordCommand::ExportTo(path, size) => start_png(app, path, size),
         RecordCommand::Cancel => {
             if let Some(job) = &app.record.job {
@@ -227,18 +318,35 @@ fn refuse_if_busy(app: &mut IacaApp) -> bool {
     false
 }
 
-fn start_gif(app: &mut IacaApp, path: PathBuf) {
+fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
     if refuse_if_busy(app) {
         return;
     }
-    let snaps: Vec<Arc<IterSnapshot>> = app.run.history.clone();
-    if snaps.is_empty() {
+    if app.run.history.is_empty() {
         app.message = Some(Message::new(
             MessageKind::Warning,
             "Nothing to record yet: the run has no iteration",
         ));
         return;
     }
+    // Checked again here: the timeline may have changed since the window was filled in.
+    if let Err(e) = GifFields::of(&settings).parse(latest_iteration(app)) {
+        app.message = Some(Message::new(
+            MessageKind::Error,
+            format!("Recording refused: {e}"),
+        ));
+        return;
+    }
+    let [from, to] = settings.iterations;
+    let size = settings.size_px;
+    let frame_ms = settings.frame_ms();
+    let snaps: Vec<Arc<IterSnapshot>> = app
+        .run
+        .history
+        .iter()
+        .filter(|s| (from..=to).contains(&s.iteration))
+        .cloned()
+        .collect();
     let world = app.doc.world.clone();
     let layers = app.state.layers;
     let optimum = app.doc.optimum().map(<[iaca::NodeId]>::to_vec);
@@ -267,13 +375,13 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
     // One camera for every frame, framed clear of the legend and the longest caption.
     let camera = camera_for(
         app,
-        GIF_SIZE,
+        size,
         &Annotation {
             legend: legend.clone(),
             caption: captions.last().cloned().unwrap_or_default(),
         },
     );
-    let settings = settings_of(app);
+    let view = settings_of(app);
     let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
     let done = Arc::new(AtomicU32::new(0));
     let cancel = Arc::new(AtomicBool::new(false));
@@ -281,7 +389,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
     let handle = std::thread::Builder::new()
         .name("iaca record".into())
         .spawn(move || {
-            let mut gif = render::gif::GifWriter::create(&p, GIF_SIZE, GIF_FRAME_MS)?;
+            let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
             let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
             for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
@@ -293,7 +401,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
                 overlays.rival_best = rival_best;
                 overlays.ghost.clone_from(&ghost);
                 let mut image = render::render_scene_on(
-                    &device, &queue, &mut scene, &overlays, &camera, &settings, GIF_SIZE,
+                    &device, &queue, &mut scene, &overlays, &camera, &view, size,
                 )?;
                 render::annotate::annotate(
                     &mut image,
@@ -310,7 +418,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf) {
                 .with_context(|| format!("writing {}", p.display()))?;
             Ok(frames)
         });
-    launch(app, true, path, done, total, cancel, handle);
+    launch(app, (true, size), path, done, total, cancel, handle);
 }
 
 fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
@@ -337,12 +445,12 @@ fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
             d.store(1, Ordering::Relaxed);
             Ok(1)
         });
-    launch(app, false, path, done, 1, cancel, handle);
+    launch(app, (false, size), path, done, 1, cancel, handle);
 }
 
 fn launch(
     app: &mut IacaApp,
-    gif: bool,
+    (gif, size_px): (bool, [u32; 2]),
     path: PathBuf,
     done: Arc<AtomicU32>,
     total: u32,
@@ -353,6 +461,7 @@ fn launch(
         Ok(h) => {
             app.record.job = Some(Job {
                 gif,
+                size_px,
                 path,
                 done,
                 total,
@@ -387,8 +496,8 @@ fn outcome(job: &Job, result: Result<u32>) -> Message {
             format!(
                 "Recorded {} ({n} frames, {}×{} px, {secs:.1} s)",
                 job.path.display(),
-                GIF_SIZE[0],
-                GIF_SIZE[1]
+                job.size_px[0],
+                job.size_px[1]
             ),
         ),
         Ok(_) => Message::new(
@@ -451,10 +560,9 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
         }
     }
     if let Some(prompt) = &app.record.prompt {
-        let (title, ok) = if prompt.png.is_some() {
-            ("Export image", "Export")
-        } else {
-            ("Record GIF", "Record")
+        let (title, ok) = match prompt.target {
+            Target::Png(_) => ("Export image", "Export"),
+            Target::Gif(_) => ("Record GIF", "Record"),
         };
         let mut text = prompt.text.clone();
         match files::path_field_window(ctx, title, ok, &prompt.why, &mut text) {
@@ -465,9 +573,9 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
             }
             files::PathField::Confirmed(path) => {
                 sink.push(AppCommand::Record(RecordCommand::ClosePrompt));
-                sink.push(AppCommand::Record(match prompt.png {
-                    Some(size) => RecordCommand::ExportTo(path, size),
-                    None => RecordCommand::RecordTo(path),
+                sink.push(AppCommand::Record(match prompt.target {
+                    Target::Png(size) => RecordCommand::ExportTo(path, size),
+                    Target::Gif(settings) => RecordCommand::RecordTo(path, settings),
                 }));
             }
             files::PathField::Cancelled => {
@@ -475,6 +583,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
             }
         }
     }
+    record_window_ui(app, sink, ctx);
     let mut close = false;
     if let Some(fields) = &app.record.export {
         let (mut width, mut height) = (fields.width.clone(), fields.height.clone());
@@ -531,6 +640,78 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     }
     if close {
         sink.push(AppCommand::Record(RecordCommand::CloseExport));
+    }
+}
+
+/// The recording window: size, frames per second and the iterations, each field with
+/// its allowed range beside it and the first invalid one's message under them.
+fn record_window_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
+    let Some(fields) = &app.record.record else {
+        return;
+    };
+    let latest = latest_iteration(app);
+    let mut f = fields.clone();
+    let mut close = false;
+    egui::Window::new("Record GIF")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.label("An animated GIF of the 3D view, one frame per iteration.");
+            let side = format!("{}–{} px", GIF_SIDE_PX.start(), GIF_SIDE_PX.end());
+            let fps = format!("{}–{}", GIF_FPS.start(), GIF_FPS.end());
+            let iterations = format!("0–{latest}");
+            egui::Grid::new("record settings").show(ui, |ui| {
+                let widest = GIF_SIDE_PX.end().to_string();
+                for (label, text, range) in [
+                    ("Width", &mut f.width, &side),
+                    ("Height", &mut f.height, &side),
+                    ("Frames per second", &mut f.fps, &fps),
+                    ("From iteration", &mut f.from, &iterations),
+                    ("To iteration", &mut f.to, &iterations),
+                ] {
+                    let l = ui.label(label);
+                    ui.add(widgets::sized_field(ui, text, &widest, 60.0))
+                        .labelled_by(l.id);
+                    ui.label(RichText::new(range.as_str()).weak());
+                    ui.end_row();
+                }
+            });
+            let settings = f.parse(latest);
+            match &settings {
+                Err(e) => {
+                    ui.label(RichText::new(e).color(MessageKind::Error.color()));
+                }
+                Ok(s) => {
+                    ui.label(
+                        RichText::new(format!(
+                            "{} frames, {} ms each",
+                            s.iterations[1] - s.iterations[0] + 1,
+                            s.frame_ms()
+                        ))
+                        .weak(),
+                    );
+                }
+            }
+            ui.horizontal(|ui| {
+                if ui
+                    .add_enabled(settings.is_ok(), egui::Button::new("Record…"))
+                    .clicked()
+                    && let Ok(s) = settings
+                {
+                    sink.push(AppCommand::Record(RecordCommand::RecordDialog(s)));
+                    close = true;
+                }
+                if ui.button("Cancel").clicked() {
+                    close = true;
+                }
+            });
+        });
+    if f != *fields {
+        sink.push(AppCommand::Record(RecordCommand::RecordFields(f)));
+    }
+    if close {
+        sink.push(AppCommand::Record(RecordCommand::CloseRecord));
     }
 }
 

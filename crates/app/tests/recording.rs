@@ -3,7 +3,10 @@
 
 mod common;
 
-use egui_kittest::kittest::Queryable as _;
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
+use iaca_app::IacaApp;
 use iaca_app::RunCommand;
 
 use common::*;
@@ -24,9 +27,11 @@ fn record_gif_writes_one_frame_per_iteration_off_the_ui_thread() {
     }
     let iterations = h.state().run.history().len();
     assert_eq!(iterations, 4, "iterations 0..=3 in the timeline");
+    let settings = iaca_app::probe::default_gif_settings(h.state());
     h.state_mut()
         .push(iaca_app::AppCommand::Record(RecordCommand::RecordTo(
             path.clone(),
+            settings,
         )));
     h.run_steps(1);
     assert_eq!(
@@ -115,6 +120,9 @@ fn record_gif_from_the_file_menu_through_the_path_field_shows_progress() {
     h.get_by_label("File").click();
     h.run_steps(2);
     h.get_by_label_contains("Record GIF…").click();
+    h.run_steps(4);
+    assert!(h.state().record_window_open(), "the recording window");
+    h.get_by_label("Record…").click();
     h.run_steps(4);
     replace_offered_path(&mut h, "paper.gif", &path, "Record");
     h.run_steps(2);
@@ -235,4 +243,144 @@ fn an_exported_picture_carries_its_legend_and_caption() {
     // Before the caption: none of the 3D view's own pixels is near white there.
     assert!(white_in(layout.legend_px) > 60, "the legend's text");
     assert!(white_in(layout.caption_px) > 60, "the caption's text");
+}
+
+/// Replace the text of the field labelled `label` with `text`, as typed.
+fn type_into(h: &mut Harness<'static, IacaApp>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::TextInput, label).focus();
+    h.run_steps(1);
+    press_command(h, egui::Key::A);
+    h.event(egui::Event::Text(text.to_owned()));
+    h.run_steps(2);
+}
+
+/// The recording window asks for the size, the frames per second and the iterations,
+/// shows each field's allowed range, refuses a value outside it with a message naming
+/// the field and the range (Record… disabled), and the GIF it writes has that size,
+/// that delay and one frame per chosen iteration, each with the caption burned in.
+#[test]
+fn the_record_window_sets_size_pace_and_iterations() {
+    use iaca_render::annotate::Layout;
+    let mut h = harness();
+    h.state_mut()
+        .set_file_dialog_blocker(iaca_app::probe::dialog_blocker_in(fake_env(&[
+            ("IACA_NO_FILE_DIALOG", "1"),
+            ("DISPLAY", ":0"),
+        ])));
+    h.run_steps(2);
+    for _ in 0..4 {
+        h.state_mut()
+            .push(iaca_app::AppCommand::Run(RunCommand::Step));
+        h.run_steps(1);
+        settle(&mut h);
+    }
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Record GIF…").click();
+    h.run_steps(4);
+    for (label, value) in [
+        ("Width", "800"),
+        ("Height", "500"),
+        ("Frames per second", "7"),
+        ("From iteration", "0"),
+        ("To iteration", "4"),
+    ] {
+        let field = h.get_by_role_and_label(Role::TextInput, label);
+        assert_eq!(field.value().as_deref(), Some(value), "{label}");
+    }
+    assert_eq!(
+        h.query_all_by_label("64–1920 px").count(),
+        2,
+        "the size's range"
+    );
+    assert!(h.query_by_label("1–30").is_some(), "the pace's range");
+    assert_eq!(
+        h.query_all_by_label("0–4").count(),
+        2,
+        "the iterations' range"
+    );
+    for (label, bad, message) in [
+        (
+            "Width",
+            "20",
+            "Width `20`: a whole number of pixels from 64 to 1920",
+        ),
+        (
+            "Frames per second",
+            "0",
+            "Frames per second `0`: a whole number from 1 to 30",
+        ),
+        (
+            "To iteration",
+            "9",
+            "To `9`: an iteration from 0 to 4 (the timeline's latest)",
+        ),
+    ] {
+        let good = h
+            .get_by_role_and_label(Role::TextInput, label)
+            .value()
+            .unwrap_or_default();
+        type_into(&mut h, label, bad);
+        assert!(
+            h.query_by_label(message).is_some(),
+            "{label} {bad}: {message}"
+        );
+        assert!(
+            h.get_by_label("Record…").accesskit_node().is_disabled(),
+            "{label} {bad}: Record… is disabled"
+        );
+        type_into(&mut h, label, &good);
+        assert!(h.query_by_label(message).is_none());
+    }
+    type_into(&mut h, "Width", "320");
+    type_into(&mut h, "Height", "200");
+    type_into(&mut h, "Frames per second", "5");
+    type_into(&mut h, "From iteration", "2");
+    type_into(&mut h, "To iteration", "1");
+    assert!(
+        h.query_by_label("To `1`: an iteration from 2 to 4 (the timeline's latest)")
+            .is_some(),
+        "the range's end is at least its start"
+    );
+    type_into(&mut h, "To iteration", "3");
+    assert!(h.query_by_label("2 frames, 200 ms each").is_some());
+    h.get_by_label("Record…").click();
+    h.run_steps(4);
+    assert!(!h.state().record_window_open(), "the window closed");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("range.gif");
+    replace_offered_path(&mut h, "paper.gif", &path, "Record");
+    h.run_steps(2);
+    assert!(h.state().recording(), "recording started");
+    finish_recording(&mut h);
+    let Some(text) = recorded_message(&h) else {
+        return;
+    };
+    assert!(
+        text.contains("(2 frames, 320×200 px"),
+        "done message: {text}"
+    );
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&path).expect("the GIF"))
+        .expect("a GIF");
+    assert_eq!((decoder.width(), decoder.height()), (320, 200));
+    let layout = Layout::of(&iaca_app::probe::annotation_for(h.state()), [320, 200]);
+    let mut frames = 0;
+    while let Some(frame) = decoder.read_next_frame().expect("a frame") {
+        frames += 1;
+        assert_eq!(frame.delay, 20, "5 frames a second: 20 hundredths each");
+        let img = image::RgbaImage::from_raw(320, 200, frame.buffer.to_vec()).expect("pixels");
+        let r = layout.caption_px;
+        let white = (r[1] as u32..r[3] as u32)
+            .flat_map(|y| (r[0] as u32..r[2] as u32).map(move |x| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0[..3].iter().all(|&c| c > 150))
+            .count();
+        assert!(
+            white > 20,
+            "frame {frames}: the caption's text ({white} px)"
+        );
+    }
+    assert_eq!(frames, 2, "iterations 2 and 3");
 }

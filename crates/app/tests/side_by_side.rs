@@ -402,9 +402,11 @@ fn record_gif_of_a_side_by_side_run_draws_the_rival() {
     h.run_steps(2);
     let rival_pixels = |h: &mut Harness<'static, IacaApp>, name: &str| -> Option<usize> {
         let path = dir.path().join(name);
+        let settings = iaca_app::probe::default_gif_settings(h.state());
         h.state_mut()
             .push(iaca_app::AppCommand::Record(RecordCommand::RecordTo(
                 path.clone(),
+                settings,
             )));
         h.run_steps(1);
         finish_recording(h);

@@ -40,7 +40,7 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                     ui,
                     "Record GIF…",
                     "",
-                    AppCommand::Record(crate::command::RecordCommand::RecordDialog),
+                    AppCommand::Record(crate::command::RecordCommand::RecordWindow),
                 );
                 item(
                     ui,
