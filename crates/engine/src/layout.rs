@@ -6,7 +6,8 @@
 //! as opened and as edited), so defaulted keys that did not change are not added,
 //! and a value written differently by hand (`[50,50]`, `1e2`) is left alone unless
 //! its value changed. Arrays of tables (`[[peak]]`, `[[wind_shear]]`) are matched
-//! by position: a removed entry shifts the later ones up.
+//! by position: a removed entry shifts the later ones up, and an added one is
+//! written right after the last entry of its kind.
 
 use toml_edit::{DocumentMut, Item, Table, Value};
 
@@ -111,7 +112,14 @@ fn merge(target: &mut Table, old: &Table, new: &Table) {
                         let ot = oa.and_then(|a| a.get(i)).unwrap_or(&empty);
                         match ta.get_mut(i) {
                             Some(tt) => merge(tt, ot, nt),
-                            None => ta.push(nt.clone()),
+                            None => {
+                                // No position of its own (the one it had in the plain
+                                // serialisation means nothing here): written right after
+                                // the entry before it, so each kind stays together.
+                                let mut added = nt.clone();
+                                added.set_position(None);
+                                ta.push(added);
+                            }
                         }
                     }
                     while ta.len() > na.len() {
@@ -196,6 +204,69 @@ spread_km = [3.0, 3.0]
         let text = s.to_toml_over(HAND_WRITTEN);
         assert!(!text.contains("[[peak]]"), "{text}");
         assert_eq!(Scenario::from_toml_str(&text, "v.toml").expect("valid"), s);
+    }
+
+    /// The table headers of `text`, in order.
+    fn headers(text: &str) -> Vec<&str> {
+        text.lines()
+            .filter(|l| l.starts_with('['))
+            .map(|l| l.split_whitespace().next().unwrap_or(l))
+            .collect()
+    }
+
+    #[test]
+    fn new_entries_go_after_the_last_of_their_kind() {
+        let original = crate::scenario::PAPER_TOML;
+        let mut s = Scenario::from_toml_str(original, "paper.toml").expect("valid");
+        let before = headers(original);
+        s.peaks.push(crate::scenario::Peak {
+            center_km: [12.5, 87.5],
+            height_km: 1.5,
+            spread_km: [4.0, 4.0],
+        });
+        s.wind_shears.push(crate::scenario::WindShear {
+            center_km: [87.5, 12.5],
+            radius_km: 3.0,
+            height_km: 2.0,
+        });
+        let text = s.to_toml_over(original);
+        assert_eq!(
+            Scenario::from_toml_str(&text, "paper.toml").expect("valid"),
+            s
+        );
+        // One more of each, right after the last entry of its kind: each kind together.
+        let mut expected = before.clone();
+        let last = |kind: &str, h: &[&str]| h.iter().rposition(|&x| x == kind).expect(kind);
+        expected.insert(last("[[peak]]", &before) + 1, "[[peak]]");
+        let at = last("[[wind_shear]]", &expected) + 1;
+        expected.insert(at, "[[wind_shear]]");
+        assert_eq!(headers(&text), expected, "{text}");
+        let new_peak = text.find("center_km = [12.5, 87.5]").expect("the new peak");
+        let first_shear = text.find("[[wind_shear]]").expect("a wind shear");
+        assert!(new_peak < first_shear, "{text}");
+        let new_shear = text.find("center_km = [87.5, 12.5]").expect("the new area");
+        assert!(
+            new_shear < text.find("[colony]").expect("[colony]"),
+            "{text}"
+        );
+        // And a second save over the saved text adds after the new ones.
+        s.peaks.push(crate::scenario::Peak {
+            center_km: [50.0, 95.0],
+            height_km: 1.0,
+            spread_km: [3.0, 3.0],
+        });
+        let again = s.to_toml_over(&text);
+        let third = again
+            .find("center_km = [50.0, 95.0]")
+            .expect("the third peak");
+        assert!(
+            again
+                .find("center_km = [12.5, 87.5]")
+                .expect("the new peak")
+                < third
+                && third < again.find("[[wind_shear]]").expect("a wind shear"),
+            "{again}"
+        );
     }
 
     #[test]
