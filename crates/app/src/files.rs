@@ -159,6 +159,17 @@ pub fn pick_save_file(
     interpret(d.save_file(), t)
 }
 
+/// The path a path field's `text` names. The field starts with a folder; a path typed
+/// after it that starts at the root (`DIR//abs/file.toml`: a `/` typed after the folder's
+/// own) is that absolute path, as in file choosers where `//` starts over at the root.
+pub fn typed_path(text: &str) -> PathBuf {
+    let text = text.trim();
+    match text.rfind("//") {
+        Some(at) => PathBuf::from(&text[at + 1..]),
+        None => PathBuf::from(text),
+    }
+}
+
 /// What the user did with a path-field window this frame.
 pub enum PathField {
     /// Still typing.
@@ -189,9 +200,13 @@ pub fn path_field_window(
                 .add(egui::TextEdit::singleline(text).desired_width(420.0))
                 .labelled_by(label.id);
             let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            // Typing goes to the field from the start (the cursor after the folder).
+            if !enter && ui.memory(|m| m.focused().is_none()) {
+                r.request_focus();
+            }
             ui.horizontal(|ui| {
                 if ui.button(ok).clicked() || enter {
-                    outcome = PathField::Confirmed(PathBuf::from(text.trim()));
+                    outcome = PathField::Confirmed(typed_path(text));
                 }
                 if ui.button("Cancel").clicked() {
                     outcome = PathField::Cancelled;
@@ -214,6 +229,19 @@ mod tests {
                 .find(|(n, _)| *n == name)
                 .map(|(_, v)| OsString::from(v))
         }
+    }
+
+    #[test]
+    fn a_path_typed_from_the_root_after_the_folder_is_absolute() {
+        assert_eq!(
+            typed_path("/home/u/maps//tmp/x/bad-syntax.toml"),
+            PathBuf::from("/tmp/x/bad-syntax.toml")
+        );
+        assert_eq!(
+            typed_path(" /home/u/maps/valley.toml "),
+            PathBuf::from("/home/u/maps/valley.toml")
+        );
+        assert_eq!(typed_path("valley.toml"), PathBuf::from("valley.toml"));
     }
 
     /// Guards the no-dialog detection: `IACA_NO_FILE_DIALOG` switches dialogs off even with a

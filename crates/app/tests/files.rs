@@ -236,6 +236,53 @@ fn without_a_file_dialog_a_path_field_is_offered() {
     assert!(h.query_by_label("Open scenario").is_none(), "closed");
 }
 
+/// The Open path field starts in the current file's folder with the keyboard in it:
+/// typing goes after the folder at once, and an absolute path typed there opens that
+/// path, not the folder followed by it.
+#[test]
+fn the_open_path_field_is_focused_and_takes_an_absolute_path() {
+    let mut h = harness();
+    h.state_mut()
+        .set_file_dialog_blocker(iaca_app::probe::dialog_blocker_in(fake_env(&[
+            ("IACA_NO_FILE_DIALOG", "1"),
+            ("DISPLAY", ":0"),
+        ])));
+    h.run_steps(2);
+    let (here, there) = (
+        tempfile::tempdir().expect("tempdir"),
+        tempfile::tempdir().expect("tempdir"),
+    );
+    let current = here.path().join("current.toml");
+    Scenario::paper().save(&current).expect("save");
+    h.state_mut()
+        .push(iaca_app::AppCommand::File(FileCommand::Open(
+            current.clone(),
+        )));
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.path.as_deref(), Some(current.as_path()));
+    let other = there.path().join("maze.toml");
+    let maze = Scenario::from_toml_str(iaca_app::BUNDLED[2].1, "maze.toml").expect("maze");
+    maze.save(&other).expect("save maze");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.run_steps(3);
+    let field = h.get_by_role_and_label(Role::TextInput, "Path");
+    assert_eq!(field.value(), Some(format!("{}/", here.path().display())));
+    assert!(field.is_focused(), "the path field has the keyboard");
+    // Typed straight away, without selecting the folder first.
+    h.event(egui::Event::Text(other.display().to_string()));
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    settle(&mut h);
+    assert_eq!(h.state().doc.path.as_deref(), Some(other.as_path()));
+    assert_eq!(h.state().doc.scenario, maze, "the absolute path opened");
+    assert!(
+        h.query_by_label("Problem with the file").is_none(),
+        "no file error"
+    );
+}
+
 #[test]
 fn dropping_a_toml_file_on_the_window_opens_it() {
     let dir = tempfile::tempdir().expect("tempdir");
