@@ -15,13 +15,17 @@ pub fn tooltip_painter(ui: &Ui) -> egui::Painter {
 }
 
 /// What is under the cursor at ground point `ground_km`: position, node, terrain and
-/// flight altitude, blocked and why, τ. Drawn next to `pos`; returns the node.
+/// flight altitude, blocked and why, τ. Drawn next to `pos`; returns the node. Nothing
+/// while a menu or popup is open (the right-click menu opens where the readout would be).
 pub fn hover_box_ui(
     app: &IacaApp,
     painter: &egui::Painter,
     pos: Pos2,
     ground_km: [f64; 2],
 ) -> Option<NodeId> {
+    if egui::Popup::is_any_open(painter.ctx()) {
+        return None;
+    }
     let world = &app.doc.world;
     let [x, y] = ground_km;
     let [px, py] = world.pitch_km();

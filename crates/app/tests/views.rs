@@ -326,3 +326,45 @@ fn the_reset_buttons_fit_the_left_panel() {
     }
     assert!(seen >= 5, "only {seen} reset buttons");
 }
+
+/// The hover readout (position, node, altitudes) gives way to the right-click menu: it
+/// shows over open ground, not while the menu is open, and again once the menu closed.
+#[test]
+fn the_hover_readout_hides_while_the_context_menu_is_open() {
+    let mut h = harness();
+    h.run_steps(3);
+    let pos = open_ground_pos(&h);
+    let readout = |h: &Harness<'static, IacaApp>| {
+        painted_texts(h)
+            .iter()
+            .any(|(_, t)| t.contains(" · node (") && t.contains("flight altitude"))
+    };
+    h.event(egui::Event::PointerMoved(pos));
+    h.run_steps(2);
+    assert!(readout(&h), "the readout shows over open ground");
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Secondary,
+            pressed,
+            modifiers: Default::default(),
+        });
+        h.step();
+    }
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Add a peak here").is_some(),
+        "the context menu is open"
+    );
+    // Still over the view, beside the menu (which opens below and right of the click).
+    h.event(egui::Event::PointerMoved(pos + egui::vec2(-20.0, -20.0)));
+    h.run_steps(2);
+    assert!(h.query_by_label("Add a peak here").is_some(), "still open");
+    assert!(!readout(&h), "no readout over the open menu");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(h.query_by_label("Add a peak here").is_none(), "closed");
+    h.event(egui::Event::PointerMoved(pos));
+    h.run_steps(2);
+    assert!(readout(&h), "the readout is back");
+}
