@@ -51,8 +51,15 @@ pub enum Edit {
     AddWindShear(WindShear),
     /// Remove a peak or a wind-shear area.
     Delete(Selection),
-    /// Set keys of the typed table (a sweep point loaded from the Experiments workspace).
+    /// Set keys of the typed table (a sweep point loaded from the Experiments workspace,
+    /// a field of the scenario properties).
     SetKeys(Vec<(iaca::Key, f64)>),
+    /// Set the grid's nodes `[nx, ny]` (`space.grid`).
+    SetGrid([u32; 2]),
+    /// Set the ground extent `[X, Y]`, km (`space.extent_km`).
+    SetExtent([f64; 2]),
+    /// Rename the scenario (`name`).
+    SetName(String),
 }
 
 /// Apply `edit` to a copy of `scenario` and validate the result exactly as a file would be
@@ -146,6 +153,9 @@ fn edited(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
                 k.set(&mut s, v)?;
             }
         }
+        Edit::SetGrid(grid) => s.space.grid = *grid,
+        Edit::SetExtent(extent) => s.space.extent_km = *extent,
+        Edit::SetName(name) => s.name.clone_from(name),
     }
     Ok(s)
 }

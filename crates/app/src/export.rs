@@ -1,5 +1,6 @@
 //! File → Export path… (the best path shown, in any format of [`iaca::export`]) and
-//! File → Scenario properties… (the scenario's geo reference, `[geo]`).
+//! File → Scenario properties… (the scenario's own fields, see [`crate::properties`],
+//! and its geo reference, `[geo]`).
 //!
 //! The geo reference changes no path, so setting it neither rebuilds the `World`
 //! nor restarts the colony: it changes the document's scenario (one undo step, saved
@@ -214,6 +215,8 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
         .resizable(false)
         .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
         .show(ctx, |ui| {
+            crate::properties::scenario_fields_ui(app, sink, ui);
+            ui.separator();
             ui.label(RichText::new("Geo reference").strong());
             ui.label("Where x = 0, y = 0, z = 0 lies on the Earth (WGS84); used by the exports.");
             egui::Grid::new("geo fields").show(ui, |ui| {

@@ -500,7 +500,10 @@ impl IacaApp {
         match cmd {
             // A large grid: the edit is checked at once and its world builds on the
             // "world" thread; a small one builds it here (less than a frame).
-            EditCommand::Apply(e) if builds_off_thread(&self.doc.scenario) => {
+            EditCommand::Apply(e)
+                if builds_off_thread(self.doc.scenario.space.grid)
+                    || matches!(e, edit::Edit::SetGrid(g) if builds_off_thread(g)) =>
+            {
                 self.stale(Stale::Clears);
                 let current = &self.doc.scenario;
                 match edit::apply_checked(current, &e) {
@@ -580,7 +583,7 @@ impl IacaApp {
     /// Replace the scenario after an edit, undo or redo: rebuild the world and restart the
     /// colony, carrying the pheromone over when "keep pheromone" is on and the grid is the same.
     fn set_scenario(&mut self, scenario: Scenario, world: Option<World>) {
-        if world.is_none() && builds_off_thread(&scenario) {
+        if world.is_none() && builds_off_thread(scenario.space.grid) {
             // The edited scenario shows at once (threats, fields); the world on screen and
             // the colony stay until the "world" thread has built the new one.
             self.world_jobs.start(scenario.clone());
@@ -697,8 +700,7 @@ impl IacaApp {
 }
 
 /// Whether an edit of `scenario` builds its world on the "world" thread (a large grid).
-fn builds_off_thread(scenario: &Scenario) -> bool {
-    let [nx, ny] = scenario.space.grid;
+fn builds_off_thread([nx, ny]: [u32; 2]) -> bool {
     u64::from(nx) * u64::from(ny) >= super::loader::ASYNC_WORLD_NODES
 }
 

@@ -26,6 +26,7 @@ mod message;
 mod panels;
 mod present;
 pub mod probe;
+mod properties;
 mod record;
 mod rival;
 mod run;

@@ -177,3 +177,141 @@ fn scenario_properties_edit_the_geo_reference_without_restarting_the_run() {
         Some(46.55)
     );
 }
+
+/// Replace the text of the field labelled `label` with `text` and press Enter.
+fn enter_into(h: &mut egui_kittest::Harness<'static, iaca_app::IacaApp>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::TextInput, label).focus();
+    h.run_steps(1);
+    press_command(h, egui::Key::A);
+    h.event(egui::Event::Text(text.to_owned()));
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+}
+
+/// Scenario properties edit the name, the grid, the extent and every `[space]` and
+/// `[aircraft]` key of the engine's table, each field beside its allowed range: a field
+/// left with a new value is one edit and one undo step, a value outside its range is
+/// refused with the file's message, and a text that is not a number names its field.
+#[test]
+fn scenario_properties_edit_the_grid_extent_ceiling_and_aircraft() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Scenario properties…").click();
+    h.run_steps(3);
+    let labels = [
+        ("Name", "paper"),
+        ("Grid nodes x", "50"),
+        ("Grid nodes y", "50"),
+        ("Extent x (km)", "100"),
+        ("Extent y (km)", "100"),
+        ("Base altitude (km)", "0"),
+        ("Ceiling (km)", "4"),
+        ("Clearance (km)", "0.3"),
+        ("Max turn (°)", "45"),
+        ("Max climb (°)", "15"),
+        ("Max dive (°)", "20"),
+        ("Max range (km)", "250"),
+    ];
+    for (label, value) in labels {
+        let field = h.get_by_role_and_label(Role::TextInput, label);
+        assert_eq!(field.value().as_deref(), Some(value), "{label}");
+    }
+    for range in ["[2, 4000] nodes", "(0.0, 180.0] °", "(0.0, 2000.0] km"] {
+        assert!(
+            h.query_all_by_label(range).count() >= 1,
+            "the range {range}"
+        );
+    }
+    let undo_len =
+        |h: &egui_kittest::Harness<'static, iaca_app::IacaApp>| h.state().edit.undo.undo_len();
+    type Holds = fn(&Scenario) -> bool;
+    let edits: [(&str, &str, Holds); 7] = [
+        ("Name", "valley run", |s| s.name == "valley run"),
+        ("Grid nodes x", "60", |s| s.space.grid == [60, 50]),
+        ("Extent y (km)", "120", |s| {
+            s.space.extent_km == [100.0, 120.0]
+        }),
+        ("Ceiling (km)", "4.5", |s| s.space.ceiling_km == 4.5),
+        ("Base altitude (km)", "0.25", |s| {
+            s.space.base_altitude_km == 0.25
+        }),
+        ("Max turn (°)", "60", |s| s.aircraft.max_turn_deg == 60.0),
+        ("Max range (km)", "300", |s| {
+            s.aircraft.max_range_km == 300.0
+        }),
+    ];
+    for (k, (label, text, holds)) in edits.iter().enumerate() {
+        enter_into(&mut h, label, text);
+        settle(&mut h);
+        assert!(holds(&h.state().doc.scenario), "{label} = {text}");
+        assert_eq!(undo_len(&h), k + 1, "{label}: one undo step");
+        let field = h.get_by_role_and_label(Role::TextInput, label);
+        assert_eq!(field.value().as_deref(), Some(*text), "{label} shows it");
+    }
+    assert_eq!(h.state().doc.world.nx(), 60, "the world follows the grid");
+    // Refused with the file's message; the scenario stays.
+    let before = h.state().doc.scenario.clone();
+    for (label, text, message) in [
+        (
+            "Max turn (°)",
+            "200",
+            "edit refused: `aircraft.max_turn_deg` = 200.0: must be in (0.0, 180.0]",
+        ),
+        (
+            "Grid nodes y",
+            "1",
+            "edit refused: `space.grid[1]` = 1: must be in [2, 4000] nodes",
+        ),
+        (
+            "Ceiling (km)",
+            "abc",
+            "Ceiling (km): \"abc\" is not a number",
+        ),
+    ] {
+        enter_into(&mut h, label, text);
+        let shown = h.state().message().map(|(_, t)| t.to_owned());
+        assert_eq!(shown.as_deref(), Some(message), "{label} = {text}");
+        assert!(
+            h.query_all_by_label(message).count() >= 2,
+            "in the window as on the status line: {message}"
+        );
+        assert_eq!(h.state().doc.scenario, before, "{label} = {text} refused");
+    }
+    // Each step undoes alone, back to the paper scenario.
+    for _ in 0..edits.len() {
+        h.state_mut()
+            .push(iaca_app::AppCommand::Edit(EditCommand::Undo));
+        h.run_steps(2);
+    }
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, Scenario::paper());
+    let field = h.get_by_role_and_label(Role::TextInput, "Grid nodes x");
+    assert_eq!(
+        field.value().as_deref(),
+        Some("50"),
+        "the field follows the undo"
+    );
+}
+
+/// The *Random* button beside the seed sets a new seed, which restarts the run.
+#[test]
+fn the_random_seed_button_sets_a_new_seed() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.state_mut()
+        .push(iaca_app::AppCommand::Run(RunCommand::Step));
+    h.run_steps(1);
+    settle(&mut h);
+    assert_eq!(h.state().iterations_done(), 1);
+    let seed = h.state().state.seed;
+    h.get_by_label("Random").click();
+    h.run_steps(2);
+    settle(&mut h);
+    let new = h.state().state.seed;
+    assert_ne!(new, seed, "a new seed");
+    assert!(new < 1 << 32);
+    assert_eq!(h.state().iterations_done(), 0, "the run restarted");
+}

@@ -127,15 +127,40 @@ fn run_controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             }
             ui.end_row();
             let label = ui.label("Seed");
-            let mut seed = app.state.seed;
-            let r = ui
-                .add(egui::DragValue::new(&mut seed))
-                .labelled_by(label.id);
-            if r.on_hover_text("Changing the seed restarts the run")
-                .changed()
-            {
-                sink.push(AppCommand::Run(RunCommand::SetSeed(seed)));
-            }
+            ui.horizontal(|ui| {
+                let mut seed = app.state.seed;
+                let r = ui
+                    .add(egui::DragValue::new(&mut seed))
+                    .labelled_by(label.id);
+                if r.on_hover_text("Changing the seed restarts the run")
+                    .changed()
+                {
+                    sink.push(AppCommand::Run(RunCommand::SetSeed(seed)));
+                }
+                if ui
+                    .small_button("Random")
+                    .on_hover_text("A new random seed (restarts the run)")
+                    .clicked()
+                {
+                    sink.push(AppCommand::Run(RunCommand::SetSeed(random_seed(seed))));
+                }
+            });
             ui.end_row();
         });
+}
+
+/// A random seed below 2³², other than `current`, from the standard library's per-process
+/// random hash keys.
+fn random_seed(current: u64) -> u64 {
+    use std::hash::{BuildHasher as _, Hasher as _};
+    let mut k = 0u64;
+    loop {
+        let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+        h.write_u64(k);
+        let seed = h.finish() >> 32;
+        if seed != current {
+            return seed;
+        }
+        k += 1;
+    }
 }
