@@ -60,6 +60,22 @@ pub enum Edit {
     SetExtent([f64; 2]),
     /// Rename the scenario (`name`).
     SetName(String),
+    /// Add a copy of a peak or a wind-shear area beside it ([`duplicate_offset_km`]).
+    Duplicate(Selection),
+}
+
+/// How far a duplicate lies from its original, km: its own size (the larger spread of a
+/// peak, the diameter of a cylinder), so the two do not cover each other; towards the
+/// map's inside on an axis where the original is near the edge.
+pub fn duplicate_offset_km(size_km: f64, center_km: [f64; 2], extent_km: [f64; 2]) -> [f64; 2] {
+    let d = size_km.max(1.0);
+    [0, 1].map(|a| {
+        if center_km[a] + d <= extent_km[a] {
+            d
+        } else {
+            -d
+        }
+    })
 }
 
 /// Apply `edit` to a copy of `scenario` and validate the result exactly as a file would be
@@ -156,6 +172,25 @@ fn edited(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
         Edit::SetGrid(grid) => s.space.grid = *grid,
         Edit::SetExtent(extent) => s.space.extent_km = *extent,
         Edit::SetName(name) => s.name.clone_from(name),
+        Edit::Duplicate(sel) => {
+            let extent = s.space.extent_km;
+            match *sel {
+                Selection::Peak(i) => {
+                    let mut p = s.peaks.get(i).ok_or_else(|| missing(*sel))?.clone();
+                    let size = p.spread_km[0].max(p.spread_km[1]);
+                    let d = duplicate_offset_km(size, p.center_km, extent);
+                    p.center_km = [0, 1].map(|a| p.center_km[a] + d[a]);
+                    s.peaks.push(p);
+                }
+                Selection::WindShear(i) => {
+                    let mut w = s.wind_shears.get(i).ok_or_else(|| missing(*sel))?.clone();
+                    let d = duplicate_offset_km(2.0 * w.radius_km, w.center_km, extent);
+                    w.center_km = [0, 1].map(|a| w.center_km[a] + d[a]);
+                    s.wind_shears.push(w);
+                }
+                Selection::Start | Selection::Goal => return Err(missing(*sel)),
+            }
+        }
     }
     Ok(s)
 }

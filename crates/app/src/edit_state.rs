@@ -46,12 +46,15 @@ impl Default for EditState {
 
 impl EditState {
     /// `edit` turned `before` into `next`: one undo step (or part of the drag under way);
-    /// an added object is selected, a deleted one is not.
+    /// an added or duplicated object is selected, a deleted one is not.
     pub fn edited(&mut self, edit: &Edit, before: Scenario, next: &Scenario) {
         match edit {
             Edit::AddPeak(_) => self.selection = Some(Selection::Peak(next.peaks.len() - 1)),
-            Edit::AddWindShear(_) => {
+            Edit::AddWindShear(_) | Edit::Duplicate(Selection::WindShear(_)) => {
                 self.selection = Some(Selection::WindShear(next.wind_shears.len() - 1));
+            }
+            Edit::Duplicate(Selection::Peak(_)) => {
+                self.selection = Some(Selection::Peak(next.peaks.len() - 1));
             }
             Edit::Delete(_) => self.selection = None,
             _ => {}

@@ -470,11 +470,19 @@ pub fn edit_input(
             return;
         };
         ui.label(crate::format::km_point(p));
-        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection
-            && ui.button(format!("Delete {}", sel.name())).clicked()
-        {
-            sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
-            ui.close();
+        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection {
+            if ui.button(format!("Delete {}", sel.name())).clicked() {
+                sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
+                ui.close();
+            }
+            if ui
+                .button(format!("Duplicate {}", sel.name()))
+                .on_hover_text("A copy beside it (Ctrl+D)")
+                .clicked()
+            {
+                sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Duplicate(sel))));
+                ui.close();
+            }
         }
         if ui.button("Add a peak here").clicked() {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::AddPeak(Peak {

@@ -539,6 +539,12 @@ impl IacaApp {
         {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
         }
+        if !typing
+            && hit(Modifiers::COMMAND, Key::D)
+            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = self.edit.selection
+        {
+            sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Duplicate(sel))));
+        }
         // Esc closes an open menu or popup first (egui does that); only with none open
         // does it cancel the tool and the selection.
         if !typing && !egui::Popup::is_any_open(ctx) && ctx.input(|i| i.key_pressed(Key::Escape)) {

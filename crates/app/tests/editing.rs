@@ -678,3 +678,80 @@ fn esc_closes_a_menu_before_it_clears_the_selection() {
     h.run_steps(2);
     assert_eq!(h.state().edit.selection, None, "the second Esc clears it");
 }
+
+/// Ctrl+D duplicates the selected peak beside it (offset by its larger spread, so both
+/// show) and selects the copy, one undo step; the right-click menu over a wind-shear
+/// area duplicates it too, offset by its diameter.
+#[test]
+fn ctrl_d_and_the_context_menu_duplicate_a_threat() {
+    use iaca_app::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    let s0 = h.state().doc.scenario.clone();
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(EditCommand::Select(Some(
+            Selection::Peak(2),
+        ))));
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::D);
+    h.run_steps(2);
+    settle(&mut h);
+    let s1 = h.state().doc.scenario.clone();
+    assert_eq!(s1.peaks.len(), s0.peaks.len() + 1, "one more peak");
+    let (orig, copy) = (&s0.peaks[2], &s1.peaks[s0.peaks.len()]);
+    let d = orig.spread_km[0].max(orig.spread_km[1]);
+    assert_eq!(copy.height_km, orig.height_km);
+    assert_eq!(copy.spread_km, orig.spread_km);
+    for a in 0..2 {
+        assert!(
+            ((copy.center_km[a] - orig.center_km[a]).abs() - d).abs() < 1e-9,
+            "offset by the spread on axis {a}: {:?} → {:?}",
+            orig.center_km,
+            copy.center_km
+        );
+    }
+    assert_eq!(
+        h.state().edit.selection,
+        Some(Selection::Peak(s0.peaks.len())),
+        "the copy is selected"
+    );
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(EditCommand::Undo));
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, s0, "one undo step");
+
+    // The right-click menu over wind-shear area 6 (index 5, the large one).
+    let centre = s0.wind_shears[5].center_km;
+    let pos = screen_of(&h, centre);
+    h.event(egui::Event::PointerMoved(pos));
+    h.step();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Secondary,
+            pressed,
+            modifiers: Default::default(),
+        });
+        h.step();
+    }
+    h.run_steps(2);
+    h.get_by_label("Duplicate Wind-shear area 6").click();
+    h.run_steps(2);
+    settle(&mut h);
+    let s2 = h.state().doc.scenario.clone();
+    assert_eq!(s2.wind_shears.len(), s0.wind_shears.len() + 1);
+    let (orig, copy) = (&s0.wind_shears[5], &s2.wind_shears[s0.wind_shears.len()]);
+    assert_eq!(
+        (copy.radius_km, copy.height_km),
+        (orig.radius_km, orig.height_km)
+    );
+    let d = 2.0 * orig.radius_km;
+    for a in 0..2 {
+        assert!(((copy.center_km[a] - orig.center_km[a]).abs() - d).abs() < 1e-9);
+    }
+    assert_eq!(
+        h.state().edit.selection,
+        Some(Selection::WindShear(s0.wind_shears.len()))
+    );
+}
