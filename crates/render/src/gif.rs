@@ -22,8 +22,10 @@ pub const DEFAULT_FRAME_MS: u32 = 150;
 const QUANT_SPEED: i32 = 15;
 /// Colours every frame's palette holds exactly, beside NeuQuant's: the pillars and the
 /// keys of the legend. NeuQuant spends its entries on large areas, so a small pillar's
-/// green would otherwise take the nearest terrain colour (teal).
-pub const KEPT_RGB: [[u8; 3]; 12] = [
+/// green would otherwise take the nearest terrain colour (teal). The side-by-side
+/// rival's orange is left to NeuQuant: its thick line is large enough, and a fixed
+/// entry would draw the orange-brown of shaded slopes into it.
+pub const KEPT_RGB: [[u8; 3]; 11] = [
     START_COLOR,
     GOAL_COLOR,
     palette::rgb(palette::BEST),
@@ -33,18 +35,14 @@ pub const KEPT_RGB: [[u8; 3]; 12] = [
     palette::rgb(palette::ANT),
     palette::rgb(palette::SELECTION),
     palette::rgb(palette::HALO),
-    palette::rgb(palette::RIVAL),
     palette::rgb(palette::GHOST),
     [255, 255, 255],
 ];
 
 /// Squared RGB distance.
 fn distance2(a: &[u8], b: &[u8]) -> u32 {
-    a.iter()
-        .zip(b)
-        .take(3)
-        .map(|(&x, &y)| u32::from(x.abs_diff(y)).pow(2))
-        .sum()
+    let d = |k: usize| u32::from(a[k].abs_diff(b[k]));
+    d(0) * d(0) + d(1) * d(1) + d(2) * d(2)
 }
 
 /// `rgba` (opaque pixels) as palette indices and an RGB palette of at most 256 colours:
@@ -56,18 +54,23 @@ pub fn quantise(rgba: &[u8]) -> (Vec<u8>, Vec<u8>) {
     for c in KEPT_RGB {
         palette.extend_from_slice(&c);
     }
+    // A frame has far fewer colours than pixels: each is matched once.
+    let mut seen: std::collections::HashMap<[u8; 4], u8> = std::collections::HashMap::new();
     let indices = rgba
         .chunks_exact(4)
         .map(|px| {
-            let i = nq.index_of(px);
-            let mut best = (distance2(&palette[3 * i..3 * i + 3], px), i);
-            for (k, c) in KEPT_RGB.iter().enumerate() {
-                let d = distance2(c, px);
-                if d < best.0 {
-                    best = (d, kept_from + k);
+            let key = [px[0], px[1], px[2], px[3]];
+            *seen.entry(key).or_insert_with(|| {
+                let i = nq.index_of(px);
+                let mut best = (distance2(&palette[3 * i..3 * i + 3], px), i);
+                for (k, c) in KEPT_RGB.iter().enumerate() {
+                    let d = distance2(c, px);
+                    if d < best.0 {
+                        best = (d, kept_from + k);
+                    }
                 }
-            }
-            best.1 as u8
+                best.1 as u8
+            })
         })
         .collect();
     (indices, palette)
