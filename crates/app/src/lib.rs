@@ -28,6 +28,7 @@ mod panels;
 pub(crate) mod panes;
 mod present;
 pub mod probe;
+mod properties;
 mod record;
 mod rival;
 mod run;
@@ -47,8 +48,9 @@ use loader::{LoadJobs, OptimumJobs, WorldJobs};
 
 pub use camera_presets::CameraPreset;
 pub use command::{
-    AppCommand, CommandSink, EditCommand, ExportCommand, FileCommand, GeoFields, Pheromone,
-    PresentCommand, RecordCommand, RunCommand, Shown, Speed, UnsavedChoice, ViewCommand,
+    AppCommand, CommandSink, EditCommand, ExportCommand, FileCommand, GeoFields, GifFields,
+    GifSettings, Pheromone, PresentCommand, RecordCommand, RunCommand, Shown, Speed, UnsavedChoice,
+    ViewCommand,
 };
 pub use document::Document;
 use edit::{Edit, Selection};
@@ -517,6 +519,11 @@ impl IacaApp {
         self.follow.is_some()
     }
 
+    /// Whether the Record GIF window (size, pace, iterations) is open.
+    pub fn record_window_open(&self) -> bool {
+        self.record.record_open()
+    }
+
     /// Whether the Scenario properties window is open.
     pub fn properties_open(&self) -> bool {
         self.export.properties_open()
@@ -556,6 +563,12 @@ impl IacaApp {
             && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = self.edit.selection
         {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
+        }
+        if !typing
+            && hit(Modifiers::COMMAND, Key::D)
+            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = self.edit.selection
+        {
+            sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Duplicate(sel))));
         }
         // Esc closes an open menu or popup first (egui does that); only with none open
         // does it cancel the tool and the selection.

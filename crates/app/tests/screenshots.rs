@@ -51,10 +51,9 @@ fn readme_screenshots() {
         .push(AppCommand::View(iaca_app::ViewCommand::SetViewMode(
             iaca_app::ViewMode::ThreeD,
         )));
-    h.state_mut()
-        .push(AppCommand::Run(RunCommand::SetRival(
-            iaca_app::RivalChoice::Algorithm(iaca_app::AlgorithmChoice::IacaPlus),
-        )));
+    h.state_mut().push(AppCommand::Run(RunCommand::SetRival(
+        iaca_app::RivalChoice::Algorithm(iaca_app::AlgorithmChoice::IacaPlus),
+    )));
     h.run_steps(2);
     side_by_side_on(&mut h);
     run_both_to_end(&mut h);
