@@ -485,7 +485,9 @@ fn record_gif_of_a_side_by_side_run_draws_the_rival() {
     h.run_steps(2);
     let rival_pixels = |h: &mut Harness<'static, IacaApp>, name: &str| -> Option<usize> {
         let path = dir.path().join(name);
-        let settings = iaca_app::probe::default_gif_settings(h.state());
+        // The last frame is what is checked: record the run's last iterations only.
+        let mut settings = iaca_app::probe::default_gif_settings(h.state());
+        settings.iterations[0] = settings.iterations[1].saturating_sub(2);
         h.state_mut()
             .push(iaca_app::AppCommand::Record(RecordCommand::RecordTo(
                 path.clone(),
