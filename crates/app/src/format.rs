@@ -9,6 +9,11 @@
 //!   trailing zeros dropped, whole numbers without a point: `1.5`, `2.5`, `0.05`, `60`;
 //!   magnitudes below 0.001 in exponent form (`2.5e-5`) so they never read as `0`.
 //! - Factors (the vertical exaggeration): one decimal and `×`: `8.0×`, `20.0×`.
+//! - Percentages in the views and status lines (gaps, differences, success rates):
+//!   one decimal, a space before `%`, signed where it is a difference: `14.0 %`,
+//!   `+6.9 %`. The Experiments workspace's tables keep the command line's two
+//!   decimals (`+0.15 %`), so a table reads the same in both.
+//! - Playback speeds: one decimal and `it/s`: `4.0 it/s`, `0.5 it/s`.
 
 /// Decimals of a kilometre reading: 10 m.
 pub const KM_DECIMALS: usize = 2;
@@ -97,6 +102,24 @@ pub fn key_params(p: &iaca::ColonyParams) -> String {
     )
 }
 
+/// Decimals of a percentage in the views.
+pub const PERCENT_DECIMALS: usize = 1;
+
+/// A share or rate: `14.0 %`.
+pub fn percent(v_percent: f64) -> String {
+    format!("{v_percent:.PERCENT_DECIMALS$} %")
+}
+
+/// A difference in percent, signed: `+6.9 %`, `-12.8 %`.
+pub fn signed_percent(v_percent: f64) -> String {
+    format!("{v_percent:+.PERCENT_DECIMALS$} %")
+}
+
+/// A playback speed: `4.0 it/s`.
+pub fn speed(v_ips: f64) -> String {
+    format!("{v_ips:.1} it/s")
+}
+
 /// A factor's number without its sign: `8.0`.
 pub fn factor_value(x: f64) -> String {
     format!("{x:.FACTOR_DECIMALS$}")
@@ -110,6 +133,16 @@ pub fn factor(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn percentages_and_speeds_have_one_rule_each() {
+        assert_eq!(percent(14.0), "14.0 %");
+        assert_eq!(percent(2.0 / 3.0 * 100.0), "66.7 %");
+        assert_eq!(signed_percent(6.94), "+6.9 %");
+        assert_eq!(signed_percent(-12.84), "-12.8 %");
+        assert_eq!(speed(4.0), "4.0 it/s");
+        assert_eq!(speed(0.5), "0.5 it/s");
+    }
 
     #[test]
     fn kilometres() {

@@ -123,8 +123,8 @@ pub fn best_text_of(app: &IacaApp, best: Option<f64>) -> String {
     let computing = app.doc.optimum_computing();
     match (best, app.doc.optimum_km()) {
         (Some(b), Some(o)) => format!(
-            "Best {b_km} · gap {:+.1} %",
-            (b - o) / o * 100.0,
+            "Best {b_km} · gap {}",
+            crate::format::signed_percent((b - o) / o * 100.0),
             b_km = crate::format::km(b)
         ),
         (Some(b), None) if computing => format!(
@@ -144,14 +144,14 @@ pub fn best_text_of(app: &IacaApp, best: Option<f64>) -> String {
     }
 }
 
-/// "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4 it/s": what
+/// "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4.0 it/s": what
 /// runs, with the parameters the paper varies and the playback speed.
 pub fn run_text(app: &IacaApp) -> String {
     let p = app.engine_params();
     let speed = if app.state.max_speed {
         "full speed".to_owned()
     } else {
-        format!("{} it/s", app.state.speed_ips)
+        crate::format::speed(f64::from(app.state.speed_ips))
     };
     format!(
         "{} · {} · {} ants · {speed}",

@@ -283,8 +283,8 @@ pub fn rival_text(app: &IacaApp, snap: &IterSnapshot) -> Option<String> {
         .map(|b| b.length_km);
     Some(match (theirs, mine) {
         (Some(t), Some(m)) => format!(
-            "{other} best {t_km} ({:+.1} %)",
-            (t - m) / m * 100.0,
+            "{other} best {t_km} ({})",
+            crate::format::signed_percent((t - m) / m * 100.0),
             t_km = crate::format::km(t)
         ),
         (Some(t), None) => format!("{other} best {t_km}", t_km = crate::format::km(t)),

@@ -237,7 +237,7 @@ fn the_presentation_overlay_names_the_run_and_replays_it() {
     h.run_steps(3);
     assert!(
         h.query_by_label(
-            "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4 it/s"
+            "IACA (paper) · α 2.5 · β 1.5 · ρ 0.3 · ξ 0.3 · q0 0.8 · 20 ants · 4.0 it/s"
         )
         .is_some(),
         "algorithm, parameters and speed"

@@ -104,8 +104,8 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
                     .color(palette::BEST),
             );
             parts.push(RichText::new(format!(
-                "optimum {o_km} (gap {:+.1} %)",
-                (b.length_km - o) / o * 100.0,
+                "optimum {o_km} (gap {})",
+                crate::format::signed_percent((b.length_km - o) / o * 100.0),
                 o_km = crate::format::km(o)
             )));
         }
@@ -155,8 +155,8 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         .sum();
     if solo && all > 0 {
         parts.push(RichText::new(format!(
-            "success rate {:.0} %",
-            f64::from(runs) / f64::from(all) * 100.0
+            "success rate {}",
+            crate::format::percent(f64::from(runs) / f64::from(all) * 100.0)
         )));
     }
     if app.run.shown.is_some() {
