@@ -314,6 +314,12 @@ keys! {
         /// Longest horizontal path.
         MaxRangeKm = max_range_km => row("Max range", "km", "Longest horizontal path",
             Interval::POSITIVE, (10.0, 1000.0), Log, 250.0, None, false, Wd),
+        /// True airspeed of the flyable track.
+        AirspeedMS = airspeed_m_s => row("Airspeed", "m/s", "True airspeed of the flyable track (no wind)",
+            Interval::closed(1.0, 400.0), (10.0, 100.0), Linear, 25.0, None, false, Wd),
+        /// Steepest bank angle of a turn (with the airspeed, the minimum turn radius).
+        MaxBankDeg = max_bank_deg => row("Max bank", "°", "Steepest bank angle of a level turn: sets the minimum turn radius",
+            Interval::closed(1.0, 80.0), (5.0, 60.0), Linear, 30.0, None, false, Wd),
     }
     space(Space): Space {
         /// z0 of eq. (1).

@@ -41,6 +41,7 @@ pub mod study;
 pub mod sweep;
 pub mod terrain;
 pub mod tolerance;
+pub mod track;
 pub mod verify;
 pub mod world;
 

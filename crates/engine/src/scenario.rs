@@ -88,6 +88,43 @@ pub struct Aircraft {
     pub max_dive_deg: f64,
     /// Longest horizontal path.
     pub max_range_km: f64,
+    /// True airspeed of the flyable track (no wind), m/s.
+    #[serde(default = "default_airspeed_m_s")]
+    pub airspeed_m_s: f64,
+    /// Steepest bank angle of a level coordinated turn: with the airspeed it sets the
+    /// track's minimum turn radius.
+    #[serde(default = "default_max_bank_deg")]
+    pub max_bank_deg: f64,
+}
+
+/// The airspeed of a file that gives none, m/s.
+pub const DEFAULT_AIRSPEED_M_S: f64 = 25.0;
+/// The largest bank angle of a file that gives none.
+pub const DEFAULT_MAX_BANK_DEG: f64 = 30.0;
+/// Standard gravity, m/s² (the turn radius's g).
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
+fn default_airspeed_m_s() -> f64 {
+    DEFAULT_AIRSPEED_M_S
+}
+
+fn default_max_bank_deg() -> f64 {
+    DEFAULT_MAX_BANK_DEG
+}
+
+impl Aircraft {
+    /// The minimum turn radius of a level coordinated turn, R = v² / (g · tan φ), km
+    /// (110 m at 25 m/s and 30°).
+    ///
+    /// ```
+    /// let a = iaca::Scenario::paper().aircraft;
+    /// assert!((a.min_turn_radius_km() - 0.1104).abs() < 1e-4);
+    /// ```
+    pub fn min_turn_radius_km(&self) -> f64 {
+        self.airspeed_m_s.powi(2)
+            / (STANDARD_GRAVITY_M_S2 * self.max_bank_deg.to_radians().tan())
+            / 1000.0
+    }
 }
 
 /// A Gaussian peak of eq. (1).

@@ -659,3 +659,409 @@ pub fn check_plan(world: &World, plan: &PlanRecord) -> Vec<Violation> {
     }
     out
 }
+
+/// A broken rule of a flyable track, found by [`check_track`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrackViolation {
+    /// The track does not start at the start or end at the goal.
+    Endpoint {
+        /// `"start"` or `"goal"`.
+        which: &'static str,
+        /// How far the track's end is from it (horizontally, or in altitude), km.
+        off_km: f64,
+    },
+    /// Two pieces do not join: a gap or a kink in heading.
+    Join {
+        /// The later piece (0-based).
+        piece: usize,
+        /// The gap, km.
+        gap_km: f64,
+        /// The heading change at the join, degrees.
+        kink_deg: f64,
+    },
+    /// An arc tighter than the minimum turn radius.
+    TurnTooTight {
+        /// The piece (0-based).
+        piece: usize,
+        /// Its radius, km.
+        radius_km: f64,
+        /// The minimum turn radius, km.
+        min_radius_km: f64,
+    },
+    /// Below terrain + clearance.
+    BelowClearance {
+        /// Where, km along the track.
+        s_km: f64,
+        /// The flight altitude there, km.
+        z_km: f64,
+        /// Terrain + clearance there, km.
+        floor_km: f64,
+    },
+    /// Above the ceiling.
+    AboveCeiling {
+        /// Where, km along the track.
+        s_km: f64,
+        /// The flight altitude there, km.
+        z_km: f64,
+        /// The ceiling, km.
+        ceiling_km: f64,
+    },
+    /// A climb or dive beyond the limits.
+    Climb {
+        /// Where (the interval's start), km along the track.
+        s_km: f64,
+        /// The angle, degrees (positive up).
+        angle_deg: f64,
+        /// The limit it breaks, degrees.
+        limit_deg: f64,
+    },
+    /// Inside a wind-shear cylinder (rim and top included).
+    WindShear {
+        /// Which cylinder (0-based, as in the file).
+        index: usize,
+        /// Where (the interval's start), km along the track.
+        s_km: f64,
+        /// The least horizontal distance to its axis over the interval, km.
+        distance_km: f64,
+        /// Its radius, km.
+        radius_km: f64,
+        /// The lowest flight altitude over the interval, km.
+        z_km: f64,
+        /// Its top, km.
+        top_km: f64,
+    },
+    /// Longer than the range.
+    Range {
+        /// The track's horizontal length, km.
+        length_km: f64,
+        /// The range, km.
+        limit_km: f64,
+    },
+    /// A sample is not on its piece, or the samples are out of order.
+    Samples {
+        /// The sample (0-based).
+        sample: usize,
+        /// How far it is from its piece, km.
+        off_km: f64,
+    },
+}
+
+impl fmt::Display for TrackViolation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Endpoint { which, off_km } => {
+                write!(
+                    f,
+                    "the track's end is {:.3} m from the {which}",
+                    off_km * 1000.0
+                )
+            }
+            Self::Join {
+                piece,
+                gap_km,
+                kink_deg,
+            } => write!(
+                f,
+                "piece {piece} does not join the one before: a gap of {:.3} m and a kink of {kink_deg:.4}°",
+                gap_km * 1000.0
+            ),
+            Self::TurnTooTight {
+                piece,
+                radius_km,
+                min_radius_km,
+            } => write!(
+                f,
+                "the turn of piece {piece} has a radius of {:.0} m, below the minimum turn radius {:.0} m",
+                radius_km * 1000.0,
+                min_radius_km * 1000.0
+            ),
+            Self::BelowClearance {
+                s_km,
+                z_km,
+                floor_km,
+            } => write!(
+                f,
+                "{s_km:.3} km along the track, the flight altitude {z_km:.4} km is below terrain + clearance {floor_km:.4} km"
+            ),
+            Self::AboveCeiling {
+                s_km,
+                z_km,
+                ceiling_km,
+            } => write!(
+                f,
+                "{s_km:.3} km along the track, the flight altitude {z_km:.4} km is above the ceiling {ceiling_km} km"
+            ),
+            Self::Climb {
+                s_km,
+                angle_deg,
+                limit_deg,
+            } => write!(
+                f,
+                "{s_km:.3} km along the track, a climb angle of {angle_deg:.3}° breaks the limit of {limit_deg}°"
+            ),
+            Self::WindShear {
+                index,
+                s_km,
+                distance_km,
+                radius_km,
+                z_km,
+                top_km,
+            } => write!(
+                f,
+                "{s_km:.3} km along the track, {distance_km:.3} km from wind-shear area {} (radius {radius_km} km) at {z_km:.3} km altitude (top {top_km} km)",
+                index + 1
+            ),
+            Self::Range {
+                length_km,
+                limit_km,
+            } => write!(
+                f,
+                "the track is {length_km:.3} km long, above max_range_km = {limit_km} km"
+            ),
+            Self::Samples { sample, off_km } => write!(
+                f,
+                "sample {sample} lies {:.3} m off its piece or out of order",
+                off_km * 1000.0
+            ),
+        }
+    }
+}
+
+/// The least distance from `c` to the piece `p` between its lengths `s0` and `s1`, km.
+fn piece_distance_km(p: &crate::track::Piece, s0: f64, s1: f64, c: [f64; 2]) -> f64 {
+    use crate::track::Piece;
+    match *p {
+        Piece::Line { .. } => {
+            let (a, b) = (p.point_km(s0), p.point_km(s1));
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l2 = dx * dx + dy * dy;
+            let t = if l2 > 0.0 {
+                (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a[0] + dx * t - c[0]).hypot(a[1] + dy * t - c[1])
+        }
+        Piece::Arc {
+            center_km,
+            radius_km,
+            start_rad,
+            sweep_rad,
+            ..
+        } => {
+            // The nearest point of the whole circle is on the ray from its centre
+            // through c; it is on this part of the arc if its angle is in the span.
+            let sign = sweep_rad.signum();
+            let (a0, a1) = (
+                start_rad + sign * s0 / radius_km,
+                start_rad + sign * s1 / radius_km,
+            );
+            let ac = (c[1] - center_km[1]).atan2(c[0] - center_km[0]);
+            let span = (a1 - a0).abs();
+            let from = if sign >= 0.0 { a0 } else { a1 };
+            let rel = (ac - from).rem_euclid(std::f64::consts::TAU);
+            let ends = (p.point_km(s0)[0] - c[0])
+                .hypot(p.point_km(s0)[1] - c[1])
+                .min((p.point_km(s1)[0] - c[0]).hypot(p.point_km(s1)[1] - c[1]));
+            if rel <= span {
+                ((c[0] - center_km[0]).hypot(c[1] - center_km[1]) - radius_km)
+                    .abs()
+                    .min(ends)
+            } else {
+                ends
+            }
+        }
+    }
+}
+
+/// Every rule a flyable track must keep, checked from the scenario's rules alone (not
+/// from how [`crate::track::build`] made it), the first broken one as the error:
+///
+/// - it starts at the start's position and ends at the goal's (within [`STATED_TOL_KM`]);
+/// - its pieces join with no gap and no kink in heading, each sample lies on its piece
+///   and the samples run forward;
+/// - every arc's radius is at least the minimum turn radius;
+/// - the flight altitude is at least terrain + clearance at every sample and at three
+///   points between each two (the profile is straight between samples; the terrain is
+///   eq. (1) evaluated there);
+/// - no sample is above the ceiling (the profile is straight between samples, so
+///   nothing between them is higher);
+/// - no interval climbs or dives beyond the limits;
+/// - no interval comes within a wind-shear cylinder's radius of its axis, exactly over
+///   its piece (a line or an arc), where its lowest altitude is not above the top;
+/// - the horizontal length is within the range.
+///
+/// Every comparison goes through [`crate::tolerance`].
+pub fn check_track(scenario: &Scenario, track: &crate::track::Track) -> Result<(), TrackViolation> {
+    use crate::track::Piece;
+    let a = &scenario.aircraft;
+    let terrain = Terrain::new(scenario);
+    let samples = &track.samples;
+    let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
+        return Err(TrackViolation::Samples {
+            sample: 0,
+            off_km: f64::INFINITY,
+        });
+    };
+    let rules = Rules::new(scenario);
+    let snap = |p: [f64; 2]| {
+        let n = [0, 1].map(|k| {
+            i64::from(tolerance::snap_index(
+                p[k],
+                rules.pitch_km[k],
+                scenario.space.grid[k],
+            ))
+        });
+        rules.pos_km(n)
+    };
+    for (which, sample, target) in [
+        ("start", first, snap(scenario.mission.start_km)),
+        ("goal", last, snap(scenario.mission.goal_km)),
+    ] {
+        let off = (sample.x_km - target[0]).hypot(sample.y_km - target[1]);
+        if off > STATED_TOL_KM {
+            return Err(TrackViolation::Endpoint { which, off_km: off });
+        }
+    }
+    // The pieces join, with the heading continuous.
+    for (k, w) in track.pieces.windows(2).enumerate() {
+        let (p, q) = (&w[0], &w[1]);
+        let end = p.point_km(p.length_km());
+        let start = q.point_km(0.0);
+        let gap = (end[0] - start[0]).hypot(end[1] - start[1]);
+        let kink = (q.direction_rad(0.0) - p.direction_rad(p.length_km()))
+            .sin()
+            .asin()
+            .to_degrees()
+            .abs();
+        if gap > STATED_TOL_KM || kink > 1e-6 {
+            return Err(TrackViolation::Join {
+                piece: k + 1,
+                gap_km: gap,
+                kink_deg: kink,
+            });
+        }
+    }
+    for (k, p) in track.pieces.iter().enumerate() {
+        if let Piece::Arc { radius_km, .. } = *p
+            && !within_km(track.min_turn_radius_km, radius_km)
+        {
+            return Err(TrackViolation::TurnTooTight {
+                piece: k,
+                radius_km,
+                min_radius_km: a.min_turn_radius_km(),
+            });
+        }
+    }
+    if !within_km(track.min_turn_radius_km, a.min_turn_radius_km())
+        || !within_km(a.min_turn_radius_km(), track.min_turn_radius_km)
+    {
+        return Err(TrackViolation::TurnTooTight {
+            piece: 0,
+            radius_km: track.min_turn_radius_km,
+            min_radius_km: a.min_turn_radius_km(),
+        });
+    }
+    let starts: Vec<f64> = track
+        .pieces
+        .iter()
+        .scan(0.0, |at, p| {
+            let s0 = *at;
+            *at += p.length_km();
+            Some(s0)
+        })
+        .collect();
+    let c = a.clearance_km;
+    let floor = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
+    for (i, smp) in samples.iter().enumerate() {
+        let Some(piece) = track.pieces.get(smp.piece) else {
+            return Err(TrackViolation::Samples {
+                sample: i,
+                off_km: f64::INFINITY,
+            });
+        };
+        // A sample at a piece's end belongs to the next piece's interval.
+        let local = (smp.s_km - starts[smp.piece]).clamp(0.0, piece.length_km());
+        let on = piece.point_km(local);
+        let off = (on[0] - smp.x_km).hypot(on[1] - smp.y_km);
+        let back = i > 0 && smp.s_km < samples[i - 1].s_km;
+        if off > STATED_TOL_KM || back {
+            return Err(TrackViolation::Samples {
+                sample: i,
+                off_km: off,
+            });
+        }
+        let f = floor(smp.x_km, smp.y_km);
+        if !within_km(f, smp.z_km) {
+            return Err(TrackViolation::BelowClearance {
+                s_km: smp.s_km,
+                z_km: smp.z_km,
+                floor_km: f,
+            });
+        }
+        if !within_km(smp.z_km, scenario.space.ceiling_km) {
+            return Err(TrackViolation::AboveCeiling {
+                s_km: smp.s_km,
+                z_km: smp.z_km,
+                ceiling_km: scenario.space.ceiling_km,
+            });
+        }
+    }
+    for w in samples.windows(2) {
+        let (p, q) = (&w[0], &w[1]);
+        let ds = q.s_km - p.s_km;
+        let piece = &track.pieces[p.piece];
+        let (l0, l1) = (
+            (p.s_km - starts[p.piece]).clamp(0.0, piece.length_km()),
+            (q.s_km - starts[p.piece]).clamp(0.0, piece.length_km()),
+        );
+        if ds > 0.0 {
+            let angle = (q.z_km - p.z_km).atan2(ds).to_degrees();
+            if !tolerance::climb_ok(angle, a.max_climb_deg, a.max_dive_deg) {
+                return Err(TrackViolation::Climb {
+                    s_km: p.s_km,
+                    angle_deg: angle,
+                    limit_deg: if angle > 0.0 {
+                        a.max_climb_deg
+                    } else {
+                        a.max_dive_deg
+                    },
+                });
+            }
+            for f in [0.25, 0.5, 0.75] {
+                let at = piece.point_km(l0 + (l1 - l0) * f);
+                let z = p.z_km + (q.z_km - p.z_km) * f;
+                let fl = floor(at[0], at[1]);
+                if !within_km(fl, z) {
+                    return Err(TrackViolation::BelowClearance {
+                        s_km: p.s_km + ds * f,
+                        z_km: z,
+                        floor_km: fl,
+                    });
+                }
+            }
+        }
+        let z_low = p.z_km.min(q.z_km);
+        for (index, w) in scenario.wind_shears.iter().enumerate() {
+            let d = piece_distance_km(piece, l0, l1, w.center_km);
+            if tolerance::inside_cylinder(d, w.radius_km, z_low, w.height_km) {
+                return Err(TrackViolation::WindShear {
+                    index,
+                    s_km: p.s_km,
+                    distance_km: d,
+                    radius_km: w.radius_km,
+                    z_km: z_low,
+                    top_km: w.height_km,
+                });
+            }
+        }
+    }
+    let length = last.s_km;
+    if !within_km(length, a.max_range_km) {
+        return Err(TrackViolation::Range {
+            length_km: length,
+            limit_km: a.max_range_km,
+        });
+    }
+    Ok(())
+}

@@ -31,6 +31,8 @@ fn corridor(max_range_km: f64) -> Scenario {
             max_climb_deg: 15.0,
             max_dive_deg: 20.0,
             max_range_km,
+            airspeed_m_s: 25.0,
+            max_bank_deg: 30.0,
         },
         peaks: Vec::new(),
         wind_shears: Vec::new(),

@@ -38,6 +38,8 @@ fn flat(
             max_climb_deg: 15.0,
             max_dive_deg: 20.0,
             max_range_km: 1000.0,
+            airspeed_m_s: 25.0,
+            max_bank_deg: 30.0,
         },
         peaks: Vec::new(),
         wind_shears: shears,

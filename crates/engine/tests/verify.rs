@@ -29,6 +29,8 @@ fn scenario() -> Scenario {
             max_climb_deg: 15.0,
             max_dive_deg: 20.0,
             max_range_km: 12.0,
+            airspeed_m_s: 25.0,
+            max_bank_deg: 30.0,
         },
         peaks: vec![Peak {
             center_km: [5.0, 8.0],

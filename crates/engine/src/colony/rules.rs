@@ -250,6 +250,8 @@ impl Variant {
             | Key::MaxClimbDeg
             | Key::MaxDiveDeg
             | Key::MaxRangeKm
+            | Key::AirspeedMS
+            | Key::MaxBankDeg
             | Key::BaseAltitudeKm
             | Key::CeilingKm => (false, ""),
         };
