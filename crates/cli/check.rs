@@ -101,6 +101,12 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         f(s.aircraft.max_range_km)
     );
     outln!(
+        "flying     {} m/s, bank ≤ {}°: minimum turn radius {:.0} m (R = v² / (g · tan φ))",
+        f(s.aircraft.airspeed_m_s),
+        f(s.aircraft.max_bank_deg),
+        s.aircraft.min_turn_radius_km() * 1000.0
+    );
+    outln!(
         "threats    {} peaks, {} wind-shear areas",
         s.peaks.len(),
         s.wind_shears.len()

@@ -33,6 +33,12 @@ pub struct PlanArgs {
     /// Needs a geo reference: the scenario's [geo] section or --origin.
     #[arg(long, value_name = "PATH")]
     export: Vec<PathBuf>,
+    /// Write the flyable track to this CSV file: one row at most every 25 m of
+    /// horizontal distance (t_s, s_km, x_km, y_km, z_km, heading_deg, bank_deg,
+    /// climb_deg, and lat_deg, lon_deg, alt_amsl_m with a geo reference). A track that
+    /// cannot be flown is not written: the command says why and exits with status 1.
+    #[arg(long, value_name = "FILE.csv")]
+    track: Option<PathBuf>,
     /// The geo reference LAT,LON[,AMSL_M] (WGS84 degrees of x = 0, y = 0; metres
     /// above mean sea level of z = 0, else the scenario's or 0): supplies or
     /// overrides the scenario's [geo].
@@ -52,6 +58,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         .iter()
         .map(|p| ("--json", p.as_path()))
         .chain(args.export.iter().map(|p| ("--export", p.as_path())))
+        .chain(args.track.iter().map(|p| ("--track", p.as_path())))
         .collect();
     super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
@@ -93,6 +100,27 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         for (path, format) in exports {
             export.write(path)?;
             exported.push(format!("{} ({format})", path.display()));
+        }
+    }
+
+    let flown = (out.nodes.len() >= 2)
+        .then(|| iaca::track::build(&world, &out.nodes, &iaca::track::TrackOptions::default()));
+    let flyable = flown.as_ref().map(|t| t.check(&scenario));
+    if let Some(path) = &args.track {
+        match (&flown, &flyable) {
+            (Some(t), Some(Ok(()))) => {
+                // The writer ends the text with its own newline.
+                write_output(path, iaca::export::render_track(t, geo.as_ref()).trim_end())?;
+            }
+            (_, Some(Err(why))) => bail!(
+                "the track of the path cannot be flown, so {} was not written: {why}",
+                path.display()
+            ),
+            _ => bail!(
+                "no path was found, so there is no track: {} was not written ({})",
+                path.display(),
+                no_path_reason(&out, params.iterations)
+            ),
         }
     }
 
@@ -158,11 +186,48 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         _ if out.no_path_proved => outln!("path       none exists: {}", no_path_proof(&out)),
         _ => outln!("path       none found"),
     }
+    if let (Some(t), Some(ok)) = (&flown, &flyable) {
+        let minutes = (t.duration_s / 60.0).floor();
+        let seconds = t.duration_s - 60.0 * minutes;
+        match ok {
+            Ok(()) => outln!(
+                "track      flyable: {:.2} km 3D, {minutes:.0} min {seconds:04.1} s at {} m/s, turn radius {:.0} m{}",
+                t.length_km,
+                scenario.aircraft.airspeed_m_s,
+                t.min_turn_radius_km * 1000.0,
+                climb_note(t)
+            ),
+            Err(why) => outln!("track      not flyable: {why}"),
+        }
+    }
+    if let Some(path) = &args.track
+        && path.as_os_str() != "-"
+    {
+        outln!("track file {}", path.display());
+    }
     outln!("time       {:.3} ms", out.elapsed_s * 1e3);
     for e in exported {
         outln!("exported   {e}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The climb over the start and the descent over the goal, when there are any.
+fn climb_note(t: &iaca::track::Track) -> String {
+    let mut out = String::new();
+    if t.start_climb_km > 0.0005 {
+        out.push_str(&format!(
+            ", climbs {:.0} m over the start first",
+            t.start_climb_km * 1000.0
+        ));
+    }
+    if t.goal_descent_km > 0.0005 {
+        out.push_str(&format!(
+            ", comes down {:.0} m over the goal",
+            t.goal_descent_km * 1000.0
+        ));
+    }
+    out
 }
 
 /// How a run proved that no path exists.

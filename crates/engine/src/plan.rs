@@ -197,6 +197,48 @@ pub struct PlanRecord {
     /// Wall time of the run, ms.
     #[serde(default)]
     pub elapsed_ms: f64,
+    /// The flyable track of the path ([`crate::track`]), when there is a path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<TrackRecord>,
+}
+
+/// A flyable track's summary in a plan's JSON.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TrackRecord {
+    /// Whether an aircraft can fly it.
+    pub flyable: bool,
+    /// Why not, when it cannot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Its 3D length, km.
+    pub length_km: f64,
+    /// Its horizontal length, km.
+    pub horizontal_km: f64,
+    /// The flight time at the airspeed, s.
+    pub duration_s: f64,
+    /// The minimum turn radius it was built for, km.
+    pub min_turn_radius_km: f64,
+    /// How far the aircraft climbs over the start before setting out, km.
+    pub start_climb_km: f64,
+    /// How far it comes down over the goal after arriving, km.
+    pub goal_descent_km: f64,
+}
+
+impl TrackRecord {
+    /// The summary of `track` over `scenario`, checked by [`crate::verify::check_track`].
+    pub fn of(track: &crate::track::Track, scenario: &crate::Scenario) -> Self {
+        let reason = track.check(scenario).err();
+        Self {
+            flyable: reason.is_none(),
+            reason,
+            length_km: track.length_km,
+            horizontal_km: track.horizontal_km,
+            duration_s: track.duration_s,
+            min_turn_radius_km: track.min_turn_radius_km,
+            start_climb_km: track.start_climb_km,
+            goal_descent_km: track.goal_descent_km,
+        }
+    }
 }
 
 /// A list of arrays of exactly `N` elements each: one of another length is named as
@@ -247,6 +289,14 @@ impl PlanRecord {
             waypoints_km: world.waypoints_km(&outcome.nodes),
             best_length_per_iteration_km: outcome.best_per_iteration_km.clone(),
             elapsed_ms: outcome.elapsed_s * 1e3,
+            track: (outcome.nodes.len() >= 2).then(|| {
+                let t = crate::track::build(
+                    world,
+                    &outcome.nodes,
+                    &crate::track::TrackOptions::default(),
+                );
+                TrackRecord::of(&t, world.scenario())
+            }),
         }
     }
 }

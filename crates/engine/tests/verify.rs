@@ -246,6 +246,7 @@ fn record(w: &World, path: &[[i64; 2]]) -> PlanRecord {
         waypoints_km: w.waypoints_km(&nodes),
         best_length_per_iteration_km: Vec::new(),
         elapsed_ms: 0.0,
+        track: None,
     }
 }
 

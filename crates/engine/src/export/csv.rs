@@ -34,3 +34,36 @@ pub fn render(e: &PathExport) -> String {
     }
     out
 }
+
+/// The header of a track's CSV, without and with a geo reference.
+pub const TRACK_HEADER: &str = "t_s,s_km,x_km,y_km,z_km,heading_deg,bank_deg,climb_deg";
+
+/// A flyable track as CSV: one row per sample (at most 25 m apart by default) with the
+/// flight time, the horizontal distance along the track, the position and altitude in
+/// the scenario's frame, the compass heading, the bank angle (positive right) and the
+/// climb angle to the next sample; with a geo reference, also its WGS84 latitude,
+/// longitude and altitude above mean sea level, by the conversion of every export.
+pub fn render_track(track: &crate::track::Track, geo: Option<&crate::geo::GeoRef>) -> String {
+    let mut out = String::from(TRACK_HEADER);
+    if geo.is_some() {
+        out.push_str(",lat_deg,lon_deg,alt_amsl_m");
+    }
+    out.push('\n');
+    for p in &track.samples {
+        let _ = write!(
+            out,
+            "{:.3},{:.6},{:.6},{:.6},{:.6},{:.3},{:.3},{:.4}",
+            p.t_s, p.s_km, p.x_km, p.y_km, p.z_km, p.heading_deg, p.bank_deg, p.climb_deg
+        );
+        if let Some(g) = geo {
+            let q = g.to_geo([p.x_km, p.y_km, p.z_km]);
+            let _ = write!(
+                out,
+                ",{:.9},{:.9},{:.3}",
+                q.lat_deg, q.lon_deg, q.alt_amsl_m
+            );
+        }
+        out.push('\n');
+    }
+    out
+}

@@ -5,6 +5,7 @@
 //! Every position goes through [`GeoRef::to_geo`], the one conversion rule.
 
 mod csv;
+pub use csv::{TRACK_HEADER, render_track};
 mod geojson;
 mod kml;
 mod qgc;
