@@ -25,6 +25,9 @@ pub struct BenchArgs {
     /// Run frames back to back instead of pacing them at 60 Hz.
     #[arg(long)]
     pub no_pace: bool,
+    /// Measure a paused run: the colony plays during the warm-up, then pauses.
+    #[arg(long)]
+    pub still: bool,
     /// Also write the report as JSON to this file (`-`: stdout).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -51,6 +54,7 @@ pub fn run(args: &BenchArgs) -> Result<std::process::ExitCode> {
         warmup: args.warmup,
         speed: args.speed,
         no_pace: args.no_pace,
+        still: args.still,
     })?;
     println!("{}", report.text());
     if let Some(path) = &args.json {

@@ -34,6 +34,9 @@ pub struct BenchConfig {
     pub speed: f32,
     /// Run frames back to back instead of pacing them at 60 Hz.
     pub no_pace: bool,
+    /// Measure a paused run: the colony plays during the warm-up and is paused for
+    /// the measured frames (the camera stays still, so nothing in the 3D view changes).
+    pub still: bool,
 }
 
 /// No wgpu adapter (or no device on it): the message says what to install.
@@ -86,6 +89,12 @@ pub struct FrameReport {
     pub adapter: String,
     /// Backend and device type, e.g. `Vulkan, Cpu`.
     pub backend: String,
+    /// The adapter's type (`Cpu`, `DiscreteGpu`, `IntegratedGpu`, …).
+    pub device_type: String,
+    /// How the 3D view draws on this adapter, e.g. `4× MSAA, full resolution`.
+    pub quality: String,
+    /// The colony was paused for the measured frames (`--still`).
+    pub still: bool,
     /// Frame size in pixels.
     pub size: [u32; 2],
     /// Frames measured.
@@ -113,6 +122,14 @@ pub struct FrameReport {
     pub gpu_egui_ms: Option<Stats>,
     /// Why there is no GPU time.
     pub gpu_note: Option<String>,
+    /// egui's triangles per measured frame (mean): what the software rasteriser sets up
+    /// and bins in egui's pass.
+    pub egui_triangles: f64,
+    /// egui's meshes (draw calls) per measured frame (mean), paint callbacks not counted.
+    pub egui_meshes: f64,
+    /// The area egui's triangles cover per measured frame (mean), in units of the
+    /// window's area (overdraw: what the rasteriser shades and blends).
+    pub egui_coverage: f64,
     /// Measured frames in which a new colony iteration (or a new run) was shown.
     pub frames_with_new_iteration: u64,
     /// Iterations the colony advanced during the measured frames.
@@ -131,12 +148,18 @@ impl FrameReport {
         } else {
             "back to back"
         };
+        let run = if self.still { "paused" } else { "playing" };
         let _ = writeln!(
             s,
-            "frame benchmark: paper scenario, {}×{} px, {} frames after {} warm-up, {pace}",
+            "frame benchmark: paper scenario, {}×{} px, {} frames after {} warm-up, {pace}, colony {run}",
             self.size[0], self.size[1], self.frames, self.warmup
         );
         let _ = writeln!(s, "adapter: {} ({})", self.adapter, self.backend);
+        let _ = writeln!(
+            s,
+            "3D view on this adapter type ({}): {}",
+            self.device_type, self.quality
+        );
         let _ = writeln!(
             s,
             "{:<14} {:>8} {:>8} {:>8} {:>8}",
@@ -166,6 +189,11 @@ impl FrameReport {
         if let Some(note) = &self.gpu_note {
             let _ = writeln!(s, "{note}");
         }
+        let _ = writeln!(
+            s,
+            "egui: {:.0} triangles in {:.0} meshes per frame, covering {:.2}× the window",
+            self.egui_triangles, self.egui_meshes, self.egui_coverage
+        );
         let _ = write!(
             s,
             "colony: {} of {} frames showed a new iteration ({} iterations, {} restarts)",
@@ -307,6 +335,27 @@ impl Timestamps {
     }
 }
 
+/// The pixels `mesh`'s triangles cover, each clipped to `clip`'s bounding box (an
+/// estimate of what the rasteriser shades: a triangle partly outside the clip
+/// rectangle counts by its area inside the box it shares with it).
+fn mesh_area_px(mesh: &egui::Mesh, clip: egui::Rect) -> f64 {
+    let mut area = 0.0;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| {
+            mesh.vertices
+                .get(i as usize)
+                .map_or(egui::Pos2::ZERO, |v| v.pos)
+        });
+        let full = f64::from(((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs()) * 0.5;
+        let bbox = egui::Rect::from_points(&[a, b, c]);
+        let inside = bbox.intersect(clip);
+        if full > 0.0 && inside.is_positive() {
+            area += full * f64::from(inside.area() / bbox.area()).min(1.0);
+        }
+    }
+    area
+}
+
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
@@ -368,7 +417,10 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
         },
     );
 
-    let total_frames = args.warmup + args.frames;
+    // With `still`, the warm-up goes on (up to `MAX_SETTLE_FRAMES` more) until the
+    // paused colony has delivered its last iteration.
+    const MAX_SETTLE_FRAMES: u64 = 120;
+    let mut warmup = args.warmup;
     let dt = 1.0 / 60.0;
     let n = args.frames as usize;
     let (mut ui_ms, mut prep_ms, mut render_ms, mut total_ms, mut wait_ms) = (
@@ -381,10 +433,12 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
     let (mut gpu_ms, mut scene_ms, mut egui_ms) = (Vec::new(), Vec::new(), Vec::new());
     let (mut new_iteration, mut advanced, mut restarts) = (0, 0, 0);
     let mut restarting = false;
+    let (mut triangles, mut meshes, mut area_px) = (0u64, 0u64, 0.0f64);
     let mut last_iteration = app.iterations_done();
     let t_start = Instant::now();
-    for i in 0..total_frames {
-        let measured = i >= args.warmup;
+    let mut i = 0;
+    while i < warmup + args.frames {
+        let measured = i >= warmup;
         let raw = egui::RawInput {
             viewport_id: egui::ViewportId::ROOT,
             viewports: viewports.clone(),
@@ -425,6 +479,18 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
         }
         let mut textures = output.textures_delta;
         let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        if measured {
+            for p in &primitives {
+                match &p.primitive {
+                    egui::epaint::Primitive::Mesh(m) => {
+                        triangles += m.indices.len() as u64 / 3;
+                        meshes += 1;
+                        area_px += mesh_area_px(m, p.clip_rect);
+                    }
+                    egui::epaint::Primitive::Callback(_) => {}
+                }
+            }
+        }
         let mut renderer = rs.renderer.write();
         for (id, deltas) in textures.set.drain() {
             for delta in &deltas {
@@ -488,6 +554,16 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
 
         // Keep the colony playing: a finished run is reset, and played once it is new.
         let it = app.iterations_done();
+        if args.still && i + 1 == args.warmup.max(1) {
+            app.push(AppCommand::Run(RunCommand::Pause));
+        }
+        if args.still
+            && i + 1 == warmup
+            && it != last_iteration
+            && warmup < args.warmup + MAX_SETTLE_FRAMES
+        {
+            warmup += 1;
+        }
         if measured && it != last_iteration {
             new_iteration += 1;
             // A new run starts over: its iterations so far all count.
@@ -499,7 +575,9 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
         }
         last_iteration = it;
         let end = app.engine_params().iterations;
-        if !restarting && it >= end {
+        if args.still {
+            // Paused: no restart.
+        } else if !restarting && it >= end {
             app.push(AppCommand::Run(RunCommand::Reset));
             restarting = true;
             restarts += u64::from(measured);
@@ -526,14 +604,22 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
                 std::thread::sleep(rest);
             }
         }
+        i += 1;
     }
 
+    let quality = iaca_render::installed_quality(&rs).map_or_else(
+        || "(the 3D view was not installed)".to_owned(),
+        |q| q.to_string(),
+    );
     Ok(FrameReport {
         adapter: info.name.clone(),
         backend: format!("{:?}, {:?}", info.backend, info.device_type),
+        device_type: format!("{:?}", info.device_type),
+        quality,
+        still: args.still,
         size: args.size,
         frames: args.frames,
-        warmup: args.warmup,
+        warmup,
         paced: !args.no_pace,
         cpu_ui_ms: Stats::of(&ui_ms),
         cpu_prepare_ms: Stats::of(&prep_ms),
@@ -546,6 +632,9 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
         gpu_note: timestamps
             .is_none()
             .then(|| format!("GPU timestamps: not supported by {}", info.name)),
+        egui_triangles: triangles as f64 / args.frames.max(1) as f64,
+        egui_meshes: meshes as f64 / args.frames.max(1) as f64,
+        egui_coverage: area_px / args.frames.max(1) as f64 / (f64::from(w) * f64::from(h)),
         frames_with_new_iteration: new_iteration,
         iterations_advanced: advanced,
         restarts,
@@ -563,6 +652,7 @@ mod tests {
             warmup: 2,
             speed: 30.0,
             no_pace: false,
+            still: false,
         }
     }
 
@@ -576,12 +666,11 @@ mod tests {
         assert!((s.max - 20.0).abs() < 1e-12);
     }
 
-    /// A few frames of the real app: the report counts them, the colony advanced, the
-    /// times are positive. Without an adapter: SKIPPED, or a failure under `CI=true`.
-    #[test]
-    fn bench_reports_animated_frames() {
-        let report = match bench(&args(40)) {
-            Ok(r) => r,
+    /// The benchmark's report, or `None` (skipped) without an adapter: SKIPPED, or a
+    /// failure under `CI=true`.
+    fn bench_or_skip(config: &BenchConfig) -> Option<FrameReport> {
+        match bench(config) {
+            Ok(r) => Some(r),
             Err(e) if e.downcast_ref::<NoAdapter>().is_some() => {
                 assert!(
                     std::env::var("CI").map_or(true, |v| v != "true" && v != "1"),
@@ -589,10 +678,52 @@ mod tests {
                      packages `mesa-vulkan-drivers libvulkan1` and run with WGPU_BACKEND=vulkan"
                 );
                 eprintln!("SKIPPED (no GPU adapter): {e}");
-                return;
+                None
             }
             Err(e) => panic!("{e:#}"),
+        }
+    }
+
+    /// A paused run (`--still`): the colony does not advance in the measured frames, and
+    /// the report names the adapter's type and the 3D view's quality chosen for it.
+    #[test]
+    fn bench_measures_a_paused_run() {
+        let config = BenchConfig {
+            still: true,
+            ..args(10)
         };
+        let Some(report) = bench_or_skip(&config) else {
+            return;
+        };
+        assert!(report.still);
+        // The iterations made before the pause took effect come in with the first
+        // measured frame; none after it.
+        assert!(report.frames_with_new_iteration <= 1, "{}", report.text());
+        let expected = if report.device_type == "Cpu" {
+            iaca_render::Quality::SOFTWARE
+        } else {
+            iaca_render::Quality::FULL
+        };
+        assert_eq!(report.quality, expected.to_string());
+        let text = report.text();
+        assert!(text.contains("colony paused"), "{text}");
+        assert!(
+            text.contains(&format!("({}): {}", report.device_type, report.quality)),
+            "{text}"
+        );
+        // The panels cover the whole window.
+        assert!(report.egui_coverage > 0.9, "{}", report.egui_coverage);
+        assert!(report.egui_triangles > 100.0, "{}", report.egui_triangles);
+    }
+
+    /// A few frames of the real app: the report counts them, the colony advanced, the
+    /// times are positive. Without an adapter: SKIPPED, or a failure under `CI=true`.
+    #[test]
+    fn bench_reports_animated_frames() {
+        let Some(report) = bench_or_skip(&args(40)) else {
+            return;
+        };
+        assert!(!report.still);
         assert_eq!(report.frames, 40);
         assert_eq!(report.size, [320, 240]);
         assert!(

@@ -579,8 +579,11 @@ impl IacaApp {
                 .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);
         }
         let app: &Self = self;
+        // The background is filled only where the 3D view does not paint every pixel
+        // itself: a fill under it would be shaded and then overwritten every frame.
+        let fill = ui.visuals().extreme_bg_color;
         let (rect3d, top_tf) = egui::CentralPanel::default()
-            .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
+            .frame(egui::Frame::new())
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
                 match app.state.view_mode {
@@ -588,9 +591,13 @@ impl IacaApp {
                         view3d::view3d_ui(app, &mut sink, ui, rect);
                         (Some(rect), None)
                     }
-                    ViewMode::Top => (None, Some(topview::top_view_ui(app, &mut sink, ui, rect))),
+                    ViewMode::Top => {
+                        ui.painter().rect_filled(rect, 0.0, fill);
+                        (None, Some(topview::top_view_ui(app, &mut sink, ui, rect)))
+                    }
                     ViewMode::Split => {
                         let (left, right) = rect.split_left_right_at_fraction(0.58);
+                        ui.painter().rect_filled(right, 0.0, fill);
                         view3d::view3d_ui(app, &mut sink, ui, left);
                         let tf = topview::top_view_ui(app, &mut sink, ui, right.shrink(4.0));
                         (Some(left), Some(tf))

@@ -9,6 +9,14 @@
 //! and blit bind group; the blit pipeline is shared. A pane's renderer is made the first
 //! time the pane is painted and kept (its world and overlays re-uploaded only when their
 //! generation changes), so two panes over one world never fight over one target.
+//!
+//! A pane draws its scene again only when something it shows changed: the world or the
+//! overlays (their generations), the camera, the settings or the pane's size. Otherwise
+//! `prepare()` renders nothing and `paint()` blits the target kept from the last frame
+//! (a paused run under a still camera costs egui's pass only).
+//!
+//! The scene's [`Quality`] follows the adapter ([`Quality::for_device_type`]): a
+//! software rasteriser draws without MSAA, GPUs at full quality.
 
 use std::sync::Arc;
 
@@ -16,7 +24,7 @@ use egui_wgpu::wgpu;
 use iaca::World;
 
 use super::camera::OrbitCamera;
-use super::scene::SceneRenderer;
+use super::scene::{Quality, SceneRenderer};
 use super::{Overlays, ViewSettings};
 
 /// What one frame of the view needs. Generations say when world/overlays changed:
@@ -47,20 +55,33 @@ struct Blit {
     params: wgpu::Buffer,
 }
 
-/// One pane's renderer and what it last uploaded.
+/// What a pane's target shows besides the world and the overlays: the scene is drawn
+/// again when this differs from the last frame's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ViewKey {
+    size_px: [u32; 2],
+    camera: OrbitCamera,
+    settings: ViewSettings,
+}
+
+/// One pane's renderer and what it last uploaded and drew.
 struct Pane {
     scene: SceneRenderer,
     /// The blit's bind group and the scene target generation it samples.
     bind_group: Option<(wgpu::BindGroup, u64)>,
     world_generation: Option<u64>,
     overlays_generation: Option<u64>,
+    /// The view of the last render (`None`: not drawn since the last upload).
+    drawn: Option<ViewKey>,
 }
 
 /// Everything the callback keeps in egui's `callback_resources`.
-struct ViewResources {
+pub(crate) struct ViewResources {
     /// The panes by [`FrameInput::pane`]; pane 0 is made at [`install`].
     panes: std::collections::BTreeMap<u32, Pane>,
     blit: Blit,
+    /// The quality every pane's scene is drawn at.
+    quality: Quality,
 }
 
 impl Pane {
@@ -70,24 +91,115 @@ impl Pane {
             bind_group: None,
             world_generation: None,
             overlays_generation: None,
+            drawn: None,
         }
     }
 }
 
 /// Put the renderer (scene + blit) into egui's callback resources; call once at start-up,
-/// e.g. from `eframe::CreationContext::wgpu_render_state`.
+/// e.g. from `eframe::CreationContext::wgpu_render_state`. The scene's quality is
+/// [`Quality::for_device_type`] of the render state's adapter.
 pub fn install(render_state: &egui_wgpu::RenderState, world: &World) {
-    let device = &render_state.device;
-    let scene = SceneRenderer::new(device, &render_state.queue, world);
-    let blit = Blit::new(device, render_state.target_format);
+    let quality = Quality::for_device_type(render_state.adapter.get_info().device_type);
+    let resources = ViewResources::new(
+        &render_state.device,
+        &render_state.queue,
+        render_state.target_format,
+        world,
+        quality,
+    );
     render_state
         .renderer
         .write()
         .callback_resources
-        .insert(ViewResources {
+        .insert(resources);
+}
+
+/// The quality [`install`] chose for the 3D view of `render_state` (`None` before it).
+pub fn installed_quality(render_state: &egui_wgpu::RenderState) -> Option<Quality> {
+    render_state
+        .renderer
+        .read()
+        .callback_resources
+        .get::<ViewResources>()
+        .map(|r| r.quality)
+}
+
+impl ViewResources {
+    /// Pane 0 over `world` and the blit into a `target_format` pass.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target_format: wgpu::TextureFormat,
+        world: &World,
+        quality: Quality,
+    ) -> Self {
+        let scene = SceneRenderer::with_quality(device, queue, world, quality);
+        Self {
             panes: [(0, Pane::new(scene))].into_iter().collect(),
-            blit,
+            blit: Blit::new(device, target_format),
+            quality,
+        }
+    }
+
+    /// The paint callback's `prepare` for one pane of `size_px` pixels: uploads what
+    /// changed, draws the scene only when something it shows changed, and keeps the
+    /// blit's bind group on the pane's target.
+    pub(crate) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        input: &FrameInput,
+        size_px: [u32; 2],
+    ) {
+        let quality = self.quality;
+        let pane = self.panes.entry(input.pane).or_insert_with(|| {
+            Pane::new(SceneRenderer::with_quality(
+                device,
+                queue,
+                &input.world,
+                quality,
+            ))
         });
+        if pane.world_generation != Some(input.world_generation) {
+            pane.scene.set_world(device, queue, &input.world);
+            pane.world_generation = Some(input.world_generation);
+            pane.overlays_generation = None;
+        }
+        if pane.overlays_generation != Some(input.overlays_generation) {
+            pane.scene.set_overlays(device, queue, &input.overlays);
+            pane.overlays_generation = Some(input.overlays_generation);
+            pane.drawn = None;
+        }
+        let view = ViewKey {
+            size_px,
+            camera: input.camera,
+            settings: input.settings,
+        };
+        if pane.drawn != Some(view) {
+            pane.scene.render(
+                device,
+                queue,
+                encoder,
+                size_px,
+                &input.camera,
+                &input.settings,
+            );
+            pane.drawn = Some(view);
+        }
+        let generation = pane.scene.target_generation();
+        if pane.bind_group.as_ref().map(|b| b.1) != Some(generation) {
+            let bg = self.blit.bind_group_for(device, pane.scene.target_view());
+            pane.bind_group = Some((bg, generation));
+        }
+    }
+
+    /// How many times pane `pane`'s scene has been drawn (`None`: no such pane).
+    #[cfg(test)]
+    pub(crate) fn renders(&self, pane: u32) -> Option<u64> {
+        self.panes.get(&pane).map(|p| p.scene.renders())
+    }
 }
 
 /// Paint the 3D view into `rect` of `ui` (allocate the rect and handle input yourself).
@@ -121,33 +233,7 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
             log::warn!("iaca 3D view: render::install was not called");
             return Vec::new();
         };
-        let input = &self.input;
-        let pane = res
-            .panes
-            .entry(input.pane)
-            .or_insert_with(|| Pane::new(SceneRenderer::new(device, queue, &input.world)));
-        if pane.world_generation != Some(input.world_generation) {
-            pane.scene.set_world(device, queue, &input.world);
-            pane.world_generation = Some(input.world_generation);
-            pane.overlays_generation = None;
-        }
-        if pane.overlays_generation != Some(input.overlays_generation) {
-            pane.scene.set_overlays(device, queue, &input.overlays);
-            pane.overlays_generation = Some(input.overlays_generation);
-        }
-        pane.scene.render(
-            device,
-            queue,
-            egui_encoder,
-            self.size_px,
-            &input.camera,
-            &input.settings,
-        );
-        let generation = pane.scene.target_generation();
-        if pane.bind_group.as_ref().map(|b| b.1) != Some(generation) {
-            let bg = res.blit.bind_group_for(device, pane.scene.target_view());
-            pane.bind_group = Some((bg, generation));
-        }
+        res.prepare(device, queue, egui_encoder, &self.input, self.size_px);
         Vec::new()
     }
 

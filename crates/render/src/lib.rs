@@ -1,7 +1,8 @@
 //! GPU renderer of the 3D view (wgpu): terrain, wind-shear cylinders, pheromone heatmap, paths.
 //!
 //! * [`SceneRenderer`] draws a [`World`] plus per-iteration [`Overlays`] seen by an
-//!   [`OrbitCamera`] into its own offscreen `Rgba8Unorm` + `Depth32Float` target (4× MSAA).
+//!   [`OrbitCamera`] into its own offscreen `Rgba8Unorm` + `Depth32Float` target (4× MSAA
+//!   on GPUs, none on a software rasteriser: [`Quality`]).
 //! * [`install`] / [`paint_view`]: the egui integration (offscreen render in `prepare()`,
 //!   blit in `paint()`), usable in eframe and egui_kittest alike.
 //! * [`headless_device`] / [`render_image`]: the same renderer without a window
@@ -24,14 +25,14 @@ pub(crate) mod tests;
 use iaca::{Colony, NodeId, World};
 
 pub use camera::OrbitCamera;
-pub use egui_view::{FrameInput, install, paint_view};
+pub use egui_view::{FrameInput, install, installed_quality, paint_view};
 pub use headless::{
     HeadlessGpu, commit_png, headless_device, render_image, render_image_on, render_scene_on,
     save_png, shared_headless_device,
 };
 pub use heat::HeatScale;
 pub use mesh::marker_head_km;
-pub use scene::SceneRenderer;
+pub use scene::{Quality, SceneRenderer};
 
 /// The named colours of what both views draw (the 3D overlays of [`SceneRenderer`],
 /// the top view and the legend), so that each thing has one colour everywhere.

@@ -1,5 +1,6 @@
 //! [`SceneRenderer`]: the wgpu pipelines and GPU buffers of the 3D view, drawing
-//! into its own offscreen target (4× MSAA, resolved into an `Rgba8Unorm` texture).
+//! into its own offscreen target (at [`Quality::FULL`] 4× MSAA, resolved into an
+//! `Rgba8Unorm` texture; see [`Quality`] for software adapters).
 
 use bytemuck::{Pod, Zeroable};
 use egui_wgpu::wgpu;
@@ -14,8 +15,45 @@ use super::{GOAL_COLOR, Overlays, START_COLOR, ViewSettings, palette};
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Depth format of the offscreen target.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// MSAA samples of the offscreen passes.
-pub const SAMPLES: u32 = 4;
+
+/// How the scene is drawn on an adapter: the MSAA samples of its offscreen pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Quality {
+    /// MSAA samples of the offscreen pass (1 = none: the pass draws straight into the
+    /// colour texture the blit samples).
+    pub samples: u32,
+}
+
+impl Quality {
+    /// 4× MSAA: GPUs, and every exported picture and animation.
+    pub const FULL: Self = Self { samples: 4 };
+    /// For a software rasteriser (lavapipe, llvmpipe, WARP), where every sample is CPU
+    /// time: no MSAA (the 3D scene's passes cost about half; edges show steps).
+    pub const SOFTWARE: Self = Self { samples: 1 };
+
+    /// The quality the app's 3D view uses on an adapter of type `device_type`:
+    /// [`Quality::SOFTWARE`] on a CPU adapter, [`Quality::FULL`] on every GPU
+    /// (discrete, integrated, virtual or unknown).
+    pub fn for_device_type(device_type: wgpu::DeviceType) -> Self {
+        match device_type {
+            wgpu::DeviceType::Cpu => Self::SOFTWARE,
+            wgpu::DeviceType::DiscreteGpu
+            | wgpu::DeviceType::IntegratedGpu
+            | wgpu::DeviceType::VirtualGpu
+            | wgpu::DeviceType::Other => Self::FULL,
+        }
+    }
+}
+
+impl std::fmt::Display for Quality {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.samples > 1 {
+            write!(f, "{}× MSAA", self.samples)
+        } else {
+            f.write_str("no MSAA")
+        }
+    }
+}
 
 /// Reference viewport height for line widths: widths scale with `height / LINE_REF_HEIGHT_PX`.
 const LINE_REF_HEIGHT_PX: f32 = 800.0;
@@ -178,12 +216,14 @@ struct Target {
     size: [u32; 2],
     color: wgpu::Texture,
     color_view: wgpu::TextureView,
-    msaa_view: wgpu::TextureView,
+    /// The multisampled colour, resolved into `color`; `None` without MSAA (the pass
+    /// draws into `color` itself).
+    msaa_view: Option<wgpu::TextureView>,
     depth_view: wgpu::TextureView,
 }
 
 impl Target {
-    fn new(device: &wgpu::Device, size: [u32; 2]) -> Self {
+    fn new(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Self {
         let extent = wgpu::Extent3d {
             width: size[0],
             height: size[1],
@@ -209,22 +249,24 @@ impl Target {
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
         );
-        let msaa = tex(
-            "iaca view msaa",
-            COLOR_FORMAT,
-            SAMPLES,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        );
+        let msaa = (samples > 1).then(|| {
+            tex(
+                "iaca view msaa",
+                COLOR_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+        });
         let depth = tex(
             "iaca view depth",
             DEPTH_FORMAT,
-            SAMPLES,
+            samples,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         Self {
             size,
             color_view: color.create_view(&wgpu::TextureViewDescriptor::default()),
-            msaa_view: msaa.create_view(&wgpu::TextureViewDescriptor::default()),
+            msaa_view: msaa.map(|m| m.create_view(&wgpu::TextureViewDescriptor::default())),
             depth_view: depth.create_view(&wgpu::TextureViewDescriptor::default()),
             color,
         }
@@ -278,11 +320,29 @@ pub struct SceneRenderer {
     target: Option<Target>,
     target_generation: u64,
     buffers_created: u64,
+    quality: Quality,
+    /// How many times the scene has been drawn ([`SceneRenderer::render`] calls).
+    renders: u64,
 }
 
 impl SceneRenderer {
-    /// Pipelines, buffers and the terrain of `world`.
+    /// Pipelines, buffers and the terrain of `world`, at [`Quality::FULL`] (pictures
+    /// and animations are exported at full quality on every adapter).
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, world: &World) -> Self {
+        Self::with_quality(device, queue, world, Quality::FULL)
+    }
+
+    /// [`SceneRenderer::new`] at the given quality (the app's view picks it with
+    /// [`Quality::for_device_type`]).
+    pub fn with_quality(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        world: &World,
+        quality: Quality,
+    ) -> Self {
+        let quality = Quality {
+            samples: quality.samples.max(1),
+        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("iaca scene"),
             entries: &[
@@ -328,7 +388,7 @@ impl SceneRenderer {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let pipelines = Pipelines::new(device, &layout);
+        let pipelines = Pipelines::new(device, &layout, quality.samples);
         let node_tex = node_texture(device, 1, 1);
         let bind_group = bind_group(device, &layout, &globals, &node_tex, &sampler);
         let mut me = Self {
@@ -359,6 +419,8 @@ impl SceneRenderer {
             target: None,
             target_generation: 0,
             buffers_created: 0,
+            quality,
+            renders: 0,
         };
         me.set_world(device, queue, world);
         me
@@ -577,9 +639,10 @@ impl SceneRenderer {
         camera: &OrbitCamera,
         settings: &ViewSettings,
     ) {
+        self.renders += 1;
         let size = [size_px[0].max(1), size_px[1].max(1)];
         if self.target.as_ref().map(|t| t.size) != Some(size) {
-            self.target = Some(Target::new(device, size));
+            self.target = Some(Target::new(device, size, self.quality.samples));
             self.target_generation += 1;
         }
         let exag = settings.vertical_exaggeration.clamp(0.1, 100.0);
@@ -617,12 +680,18 @@ impl SceneRenderer {
         let Some(target) = self.target.as_ref() else {
             return;
         };
+        // With MSAA the samples are resolved into the colour texture and dropped;
+        // without, the pass draws into the colour texture and keeps it.
+        let (view, resolve_target, store) = match &target.msaa_view {
+            Some(msaa) => (msaa, Some(&target.color_view), wgpu::StoreOp::Discard),
+            None => (&target.color_view, None, wgpu::StoreOp::Store),
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("iaca view"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &target.msaa_view,
+                view,
                 depth_slice: None,
-                resolve_target: Some(&target.color_view),
+                resolve_target,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color {
                         r: 0.05,
@@ -630,7 +699,7 @@ impl SceneRenderer {
                         b: 0.07,
                         a: 1.0,
                     }),
-                    store: wgpu::StoreOp::Discard,
+                    store,
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -707,6 +776,16 @@ impl SceneRenderer {
         self.node_uploads
     }
 
+    /// How many times the scene has been drawn ([`SceneRenderer::render`] calls).
+    pub fn renders(&self) -> u64 {
+        self.renders
+    }
+
+    /// The quality this renderer draws at.
+    pub fn quality(&self) -> Quality {
+        self.quality
+    }
+
     /// Bumped whenever the offscreen target is recreated (bind groups that sample it are stale).
     pub(crate) fn target_generation(&self) -> u64 {
         self.target_generation
@@ -767,7 +846,7 @@ fn bind_group(
 }
 
 impl Pipelines {
-    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> Self {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, samples: u32) -> Self {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("iaca scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(
@@ -818,7 +897,7 @@ impl Pipelines {
                     bias: wgpu::DepthBiasState::default(),
                 }),
                 multisample: wgpu::MultisampleState {
-                    count: SAMPLES,
+                    count: samples,
                     mask: !0,
                     alpha_to_coverage_enabled: false,
                 },

@@ -1188,3 +1188,123 @@ fn the_uniform_start_field_is_not_drawn() {
         "its common value"
     );
 }
+
+/// The app's 3D view draws without MSAA on a software rasteriser and at full quality on
+/// every GPU.
+#[test]
+fn the_view_quality_follows_the_adapter_type() {
+    use crate::Quality;
+    let cpu = Quality::for_device_type(wgpu::DeviceType::Cpu);
+    assert_eq!(cpu, Quality::SOFTWARE);
+    assert_eq!(cpu.samples, 1, "{cpu}");
+    for gpu in [
+        wgpu::DeviceType::DiscreteGpu,
+        wgpu::DeviceType::IntegratedGpu,
+        wgpu::DeviceType::VirtualGpu,
+        wgpu::DeviceType::Other,
+    ] {
+        let q = Quality::for_device_type(gpu);
+        assert_eq!(q, Quality::FULL, "{gpu:?}");
+        assert_eq!(q.samples, 4, "{gpu:?}");
+    }
+    assert_ne!(cpu, Quality::FULL);
+    assert_eq!(Quality::FULL.to_string(), "4× MSAA");
+    assert_eq!(cpu.to_string(), "no MSAA");
+}
+
+/// A pane whose inputs did not change is not drawn again (its kept target is blitted);
+/// each change of the camera, the settings, the overlays, the world or the size draws
+/// it once; two panes keep their own state.
+#[test]
+fn an_unchanged_pane_is_not_drawn_again() {
+    let Some(gpu) = gpu() else { return };
+    let (device, queue) = (&gpu.0, &gpu.1);
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let mut res = crate::egui_view::ViewResources::new(
+        device,
+        queue,
+        crate::scene::COLOR_FORMAT,
+        &world,
+        crate::Quality::FULL,
+    );
+    let input = FrameInput {
+        pane: 0,
+        world: world.clone(),
+        world_generation: 1,
+        overlays: Arc::new(Overlays::default()),
+        overlays_generation: 1,
+        camera: OrbitCamera::default_for(&world),
+        settings: ViewSettings::default(),
+    };
+    let frame = |res: &mut crate::egui_view::ViewResources, input: &FrameInput, size| {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        res.prepare(device, queue, &mut encoder, input, size);
+        queue.submit([encoder.finish()]);
+    };
+    let size = [200, 150];
+    frame(&mut res, &input, size);
+    assert_eq!(res.renders(0), Some(1));
+    frame(&mut res, &input, size);
+    frame(&mut res, &input, size);
+    assert_eq!(res.renders(0), Some(1), "unchanged frames drew the scene");
+
+    let mut moved = input.clone();
+    moved.camera.yaw_rad += 0.1;
+    frame(&mut res, &moved, size);
+    frame(&mut res, &moved, size);
+    assert_eq!(res.renders(0), Some(2), "a camera move draws once");
+
+    moved.settings.show_cylinders = false;
+    frame(&mut res, &moved, size);
+    assert_eq!(res.renders(0), Some(3), "a setting");
+
+    moved.overlays_generation += 1;
+    frame(&mut res, &moved, size);
+    frame(&mut res, &moved, size);
+    assert_eq!(res.renders(0), Some(4), "new overlays");
+
+    moved.world_generation += 1;
+    frame(&mut res, &moved, size);
+    assert_eq!(res.renders(0), Some(5), "a new world");
+
+    frame(&mut res, &moved, [210, 150]);
+    frame(&mut res, &moved, [210, 150]);
+    assert_eq!(res.renders(0), Some(6), "a new size");
+
+    // A second pane over the same inputs, painted in the same frames as the first.
+    let mut second = moved.clone();
+    second.pane = 1;
+    for _ in 0..3 {
+        frame(&mut res, &moved, [210, 150]);
+        frame(&mut res, &second, [180, 150]);
+    }
+    assert_eq!(res.renders(0), Some(6), "pane 0 drew again beside pane 1");
+    assert_eq!(res.renders(1), Some(1), "pane 1 drew more than once");
+    second.camera.pitch_rad *= 0.9;
+    frame(&mut res, &moved, [210, 150]);
+    frame(&mut res, &second, [180, 150]);
+    assert_eq!((res.renders(0), res.renders(1)), (Some(6), Some(2)));
+}
+
+/// The software quality draws the same picture as the full one, less the anti-aliasing:
+/// the single-sampled pass keeps what it drew (no resolve).
+#[test]
+fn the_software_quality_draws_the_same_scene() {
+    let Some(gpu) = gpu() else { return };
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let colony = colony_after(&world, 10, 1);
+    let overlays = overlays_from_colony(&colony, None);
+    let cam = OrbitCamera::default_for(&world);
+    let size = [480, 320];
+    let mut full = SceneRenderer::with_quality(&gpu.0, &gpu.1, &world, crate::Quality::FULL);
+    let mut soft = SceneRenderer::with_quality(&gpu.0, &gpu.1, &world, crate::Quality::SOFTWARE);
+    assert_eq!(soft.quality(), crate::Quality::SOFTWARE);
+    let a = render_kept(gpu, &mut full, &overlays, &cam, size);
+    let b = render_kept(gpu, &mut soft, &overlays, &cam, size);
+    assert_eq!(b.dimensions(), (size[0], size[1]));
+    let (mean, share) = image_diff(&a, &b);
+    assert!(
+        mean < 4.0 && share < 0.08,
+        "software quality differs from full: mean {mean:.2}, share {share:.3}"
+    );
+}
