@@ -646,11 +646,14 @@ impl IacaApp {
                 .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);
         }
         let app: &Self = self;
+        // The background is filled only where the 3D view does not paint every pixel
+        // itself: a fill under it would be shaded and then overwritten every frame.
+        let fill = ui.visuals().extreme_bg_color;
         let (rect3d, top_tf) = egui::CentralPanel::default()
-            .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
+            .frame(egui::Frame::new())
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
-                panes::central_ui(app, &mut sink, ui, rect)
+                panes::central_ui(app, &mut sink, ui, rect, fill)
             })
             .inner;
         if rect3d.is_some() {

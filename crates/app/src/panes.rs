@@ -51,15 +51,33 @@ pub fn layout(rect: Rect, mode: ViewMode, two: bool) -> Vec<(Pane, Option<Rect>,
 }
 
 /// Draw the central area's views into `rect`; returns where the colony's 3D view and
-/// top view were drawn.
+/// top view were drawn. The background `fill` goes only where no 3D view paints every
+/// pixel itself (a fill under it would be shaded and overwritten every frame).
 pub fn central_ui(
     app: &IacaApp,
     sink: &mut CommandSink,
     ui: &mut Ui,
     rect: Rect,
+    fill: egui::Color32,
 ) -> (Option<Rect>, Option<TopTransform>) {
     let (mut rect3d, mut top) = (None, None);
-    for (pane, r3, rt) in layout(rect, app.state.view_mode, app.rival.on()) {
+    let panes = layout(rect, app.state.view_mode, app.rival.on());
+    if panes.len() == 2
+        && let (Some(a), Some(b)) = (column_of(&panes[0]), column_of(&panes[1]))
+    {
+        ui.painter().rect_filled(
+            Rect::from_min_max(
+                egui::pos2(a.right(), rect.top()),
+                egui::pos2(b.left(), rect.bottom()),
+            ),
+            0.0,
+            fill,
+        );
+    }
+    for (pane, r3, rt) in panes {
+        if let Some(r) = rt {
+            ui.painter().rect_filled(r.expand(4.0), 0.0, fill);
+        }
         if let Some(r) = r3 {
             view3d::view3d_ui(app, sink, ui, r, pane);
             if pane == Pane::Main {
@@ -74,6 +92,14 @@ pub fn central_ui(
         }
     }
     (rect3d, top)
+}
+
+/// The horizontal extent of a pane's views (its column).
+fn column_of(p: &(Pane, Option<Rect>, Option<Rect>)) -> Option<Rect> {
+    match (p.1, p.2) {
+        (Some(a), Some(b)) => Some(a.union(b)),
+        (a, b) => a.or(b),
+    }
 }
 
 #[cfg(test)]
