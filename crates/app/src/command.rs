@@ -18,7 +18,7 @@ use super::edit_state::Tool;
 use super::experiments::setup::ExperimentCommand;
 use super::message::Message;
 use super::rival::RivalChoice;
-use super::state::{AlgorithmChoice, Layers, ViewMode};
+use super::state::{AlgorithmChoice, Layers, TopZoom, ViewMode};
 use iaca_render::OrbitCamera;
 
 /// Passes over the queue in one frame: commands that handlers push (follow-ups, e.g.
@@ -99,6 +99,8 @@ pub enum ViewCommand {
     SetExaggeration(f32),
     /// The 3D camera as the view's orbit, pan, zoom or Fit left it (`None`: the default).
     SetCamera(Option<OrbitCamera>),
+    /// The top view's zoom and pan as the wheel or a drag left them (`None`: fitted).
+    SetTopZoom(Option<TopZoom>),
     /// 3D camera presets.
     CameraTopDown,
     /// 3D camera back to the default.
@@ -167,8 +169,12 @@ pub enum EditCommand {
     Undo,
     /// Redo the last undone edit.
     Redo,
-    /// Select an object (or nothing).
+    /// Select an object alone (or nothing).
     Select(Option<Selection>),
+    /// Shift/Ctrl+click: add a peak or a wind-shear area to the selection, or take it out.
+    ToggleSelect(Selection),
+    /// Select these objects, the first the primary one.
+    SelectAll(Vec<Selection>),
     /// The editing tool of the views.
     SetTool(Tool),
     /// Esc: back to the Select tool, nothing selected.

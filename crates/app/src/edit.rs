@@ -31,6 +31,47 @@ impl Selection {
     }
 }
 
+/// The inspector's label of each field of a peak and a wind-shear area, by its table
+/// and key in the file: the inspector's rows and the app's messages about an edit both
+/// read it (the command line keeps the file's keys).
+pub const FIELD_LABELS: [(&str, &str, &str); 6] = [
+    ("peak", "center_km", "centre"),
+    ("peak", "height_km", "height h"),
+    ("peak", "spread_km", "spread"),
+    ("wind_shear", "center_km", "centre"),
+    ("wind_shear", "radius_km", "radius"),
+    ("wind_shear", "height_km", "top height"),
+];
+
+/// The inspector's label of `key` of `table` (`wind_shear`, `height_km` → `top
+/// height`); the key itself where the table has none.
+pub fn field_label(table: &str, key: &'static str) -> &'static str {
+    FIELD_LABELS
+        .iter()
+        .find(|(t, k, _)| *t == table && *k == key)
+        .map_or(key, |(_, _, l)| l)
+}
+
+/// A refused value as the app says it: the object and field named as the inspector
+/// names them (`Wind-shear area 9 · top height = -1.0: must be in [0.0, 1000.0]`), the
+/// value and the reason (with the allowed range) as the file's message has them; a key
+/// of no object keeps the file's message.
+pub fn refusal(err: &Invalid) -> String {
+    use iaca::error::KeySeg;
+    if let [KeySeg::Key(t), KeySeg::Index(i), KeySeg::Key(k)] = err.key.0.as_slice() {
+        let object = match *t {
+            "peak" => Some(Selection::Peak(*i)),
+            "wind_shear" => Some(Selection::WindShear(*i)),
+            _ => None,
+        };
+        if let Some(o) = object {
+            let label = field_label(t, k);
+            return format!("{} · {label} = {}: {}", o.name(), err.value, err.reason);
+        }
+    }
+    err.to_string()
+}
+
 /// One edit of the scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Edit {
@@ -62,6 +103,88 @@ pub enum Edit {
     SetName(String),
     /// Add a copy of a peak or a wind-shear area beside it ([`duplicate_offset_km`]).
     Duplicate(Selection),
+    /// Move several objects' centres at once (km): a drag of a multiple selection.
+    MoveAll(Vec<(Selection, [f64; 2])>),
+    /// Remove several peaks and wind-shear areas at once (indices before the edit).
+    DeleteAll(Vec<Selection>),
+    /// Add a copy of each of several peaks and wind-shear areas, as [`Edit::Duplicate`]
+    /// does for one (the copies appended in the order given).
+    DuplicateAll(Vec<Selection>),
+}
+
+impl Selection {
+    /// Whether it is a peak or a wind-shear area (what can be selected with others,
+    /// deleted and duplicated).
+    pub fn is_threat(self) -> bool {
+        matches!(self, Self::Peak(_) | Self::WindShear(_))
+    }
+}
+
+/// The selection after a Shift/Ctrl+click on `sel`, from `primary` and the `extra`
+/// objects selected with it: a peak or wind-shear area is added, or removed when it was
+/// selected (the next one then becomes the primary); the start or the goal is selected
+/// alone.
+pub fn toggled(
+    primary: Option<Selection>,
+    extra: &[Selection],
+    sel: Selection,
+) -> (Option<Selection>, Vec<Selection>) {
+    match primary {
+        _ if !sel.is_threat() => (Some(sel), Vec::new()),
+        Some(p) if p == sel => {
+            let mut rest = extra.to_vec();
+            let next = (!rest.is_empty()).then(|| rest.remove(0));
+            (next, rest)
+        }
+        Some(p) if p.is_threat() => {
+            let mut rest = extra.to_vec();
+            if let Some(k) = rest.iter().position(|&e| e == sel) {
+                rest.remove(k);
+            } else {
+                rest.push(sel);
+            }
+            (Some(p), rest)
+        }
+        _ => (Some(sel), Vec::new()),
+    }
+}
+
+/// The selection after the pointer grabbed (or right-clicked) `sel`: unchanged when
+/// `sel` is part of it, else `sel` alone.
+pub fn grabbed(
+    primary: Option<Selection>,
+    extra: &[Selection],
+    sel: Selection,
+) -> (Option<Selection>, Vec<Selection>) {
+    if primary == Some(sel) || extra.contains(&sel) {
+        (primary, extra.to_vec())
+    } else {
+        (Some(sel), Vec::new())
+    }
+}
+
+/// The selection `list` as a primary object and the others: the first is the primary;
+/// the others are kept only when all are peaks or wind-shear areas.
+pub fn from_list(list: &[Selection]) -> (Option<Selection>, Vec<Selection>) {
+    match list.split_first() {
+        None => (None, Vec::new()),
+        Some((first, rest)) if first.is_threat() && rest.iter().all(|s| s.is_threat()) => {
+            let mut extra: Vec<Selection> = Vec::new();
+            for &s in rest {
+                if s != *first && !extra.contains(&s) {
+                    extra.push(s);
+                }
+            }
+            (Some(*first), extra)
+        }
+        Some((first, _)) => (Some(*first), Vec::new()),
+    }
+}
+
+/// Round a moved object's coordinate to a micrometre: the offset of a multiple drag
+/// kept exact while float noise (`60.590000000000003`) is dropped.
+pub fn tidy_fine(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
 }
 
 /// How far a duplicate lies from its original, km: its own size (the larger spread of a
@@ -189,6 +312,45 @@ fn edited(scenario: &Scenario, edit: &Edit) -> Result<Scenario, Invalid> {
                     s.wind_shears.push(w);
                 }
                 Selection::Start | Selection::Goal => return Err(missing(*sel)),
+            }
+        }
+        Edit::MoveAll(moves) => {
+            for &(sel, p) in moves {
+                s = edited(&s, &Edit::Move(sel, p))?;
+            }
+        }
+        Edit::DeleteAll(sels) => {
+            let mut peaks: Vec<usize> = Vec::new();
+            let mut shears: Vec<usize> = Vec::new();
+            for &sel in sels {
+                match sel {
+                    Selection::Peak(i) if i < s.peaks.len() => peaks.push(i),
+                    Selection::WindShear(i) if i < s.wind_shears.len() => shears.push(i),
+                    _ => return Err(missing(sel)),
+                }
+            }
+            for list in [&mut peaks, &mut shears] {
+                list.sort_unstable_by(|a, b| b.cmp(a));
+                list.dedup();
+            }
+            for i in peaks {
+                s.peaks.remove(i);
+            }
+            for i in shears {
+                s.wind_shears.remove(i);
+            }
+        }
+        Edit::DuplicateAll(sels) => {
+            let original = s.clone();
+            for &sel in sels {
+                let copy = edited(&original, &Edit::Duplicate(sel))?;
+                match sel {
+                    Selection::Peak(_) => s.peaks.extend(copy.peaks.last().cloned()),
+                    Selection::WindShear(_) => {
+                        s.wind_shears.extend(copy.wind_shears.last().cloned());
+                    }
+                    Selection::Start | Selection::Goal => return Err(missing(sel)),
+                }
             }
         }
     }

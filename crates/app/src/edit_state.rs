@@ -1,10 +1,11 @@
-//! The editing state of the views: the undo/redo history, the selected object, the
+//! The editing state of the views: the undo/redo history, the selected objects (one
+//! primary, and the peaks and wind-shear areas Shift/Ctrl+clicked with it), the
 //! pointer drag under way, the tool, and where the context menu opened. Only command
 //! handlers change it; views read it and push commands.
 
 use iaca::Scenario;
 
-use super::edit::{Drag, Edit, History, Selection};
+use super::edit::{self, Drag, Edit, History, Selection};
 
 /// Editing tool of the views.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,8 +23,11 @@ pub enum Tool {
 pub struct EditState {
     /// Undo/redo of scenario edits.
     pub undo: History,
-    /// The selected object.
+    /// The selected object (the primary one: the inspector's, with the resize handle).
     pub selection: Option<Selection>,
+    /// The other selected peaks and wind-shear areas (Shift/Ctrl+click), in the order
+    /// they were added; empty unless `selection` is a peak or a wind-shear area.
+    pub extra: Vec<Selection>,
     /// The object drag under way.
     pub drag: Option<Drag>,
     /// The editing tool.
@@ -37,6 +41,7 @@ impl Default for EditState {
         Self {
             undo: History::default(),
             selection: None,
+            extra: Vec::new(),
             drag: None,
             tool: Tool::Select,
             context_km: None,
@@ -46,20 +51,89 @@ impl Default for EditState {
 
 impl EditState {
     /// `edit` turned `before` into `next`: one undo step (or part of the drag under way);
-    /// an added or duplicated object is selected, a deleted one is not.
+    /// an added or duplicated object is selected (all the copies of a multiple
+    /// duplicate), a deleted one is not.
     pub fn edited(&mut self, edit: &Edit, before: Scenario, next: &Scenario) {
         match edit {
-            Edit::AddPeak(_) => self.selection = Some(Selection::Peak(next.peaks.len() - 1)),
+            Edit::AddPeak(_) => self.select(Some(Selection::Peak(next.peaks.len() - 1))),
             Edit::AddWindShear(_) | Edit::Duplicate(Selection::WindShear(_)) => {
-                self.selection = Some(Selection::WindShear(next.wind_shears.len() - 1));
+                self.select(Some(Selection::WindShear(next.wind_shears.len() - 1)));
             }
             Edit::Duplicate(Selection::Peak(_)) => {
-                self.selection = Some(Selection::Peak(next.peaks.len() - 1));
+                self.select(Some(Selection::Peak(next.peaks.len() - 1)));
             }
-            Edit::Delete(_) => self.selection = None,
+            Edit::DuplicateAll(sels) => {
+                let (mut peak, mut shear) = (before.peaks.len(), before.wind_shears.len());
+                let copies: Vec<Selection> = sels
+                    .iter()
+                    .filter_map(|s| match s {
+                        Selection::Peak(_) => {
+                            peak += 1;
+                            Some(Selection::Peak(peak - 1))
+                        }
+                        Selection::WindShear(_) => {
+                            shear += 1;
+                            Some(Selection::WindShear(shear - 1))
+                        }
+                        Selection::Start | Selection::Goal => None,
+                    })
+                    .collect();
+                self.select_all(&copies);
+            }
+            Edit::Delete(_) | Edit::DeleteAll(_) => self.select(None),
             _ => {}
         }
         self.undo.record(before, next);
+    }
+
+    /// Every selected object, the primary one first.
+    pub fn selected(&self) -> Vec<Selection> {
+        self.selection
+            .into_iter()
+            .chain(self.extra.iter().copied())
+            .collect()
+    }
+
+    /// The selected peaks and wind-shear areas (what Delete and Duplicate act on).
+    pub fn threats(&self) -> Vec<Selection> {
+        self.selected()
+            .into_iter()
+            .filter(|s| s.is_threat())
+            .collect()
+    }
+
+    /// The edit that deletes the selected peaks and wind-shear areas (one undo step).
+    pub fn delete_edit(&self) -> Option<Edit> {
+        match self.threats().as_slice() {
+            [] => None,
+            [one] => Some(Edit::Delete(*one)),
+            all => Some(Edit::DeleteAll(all.to_vec())),
+        }
+    }
+
+    /// The edit that duplicates the selected peaks and wind-shear areas (one undo step).
+    pub fn duplicate_edit(&self) -> Option<Edit> {
+        match self.threats().as_slice() {
+            [] => None,
+            [one] => Some(Edit::Duplicate(*one)),
+            all => Some(Edit::DuplicateAll(all.to_vec())),
+        }
+    }
+
+    /// Select `sel` alone (or nothing).
+    pub fn select(&mut self, sel: Option<Selection>) {
+        self.selection = sel;
+        self.extra.clear();
+    }
+
+    /// Select `list`, its first object the primary one ([`edit::from_list`]).
+    pub fn select_all(&mut self, list: &[Selection]) {
+        (self.selection, self.extra) = edit::from_list(list);
+    }
+
+    /// Shift/Ctrl+click on `sel`: add it to the selection or take it out ([`edit::toggled`]).
+    pub fn toggle(&mut self, sel: Selection) {
+        (self.selection, self.extra) = edit::toggled(self.selection, &self.extra, sel);
     }
 
     /// The scenario to go back to from `current`, if any (the selection kept when it
@@ -78,8 +152,10 @@ impl EditState {
     }
 
     /// The pointer grabbed an object of `current`: it is selected and its drag is one undo step.
+    /// A grabbed object that is part of a multiple selection keeps it (the drag moves
+    /// them all).
     pub fn grab(&mut self, drag: Drag, current: &Scenario) {
-        self.selection = Some(drag.selection);
+        (self.selection, self.extra) = edit::grabbed(self.selection, &self.extra, drag.selection);
         self.drag = Some(drag);
         self.undo.begin_drag(current);
     }
@@ -93,21 +169,26 @@ impl EditState {
     /// Back to the Select tool with nothing selected (Esc).
     pub fn cancel_tool(&mut self) {
         self.tool = Tool::Select;
-        self.selection = None;
+        self.select(None);
     }
 
     /// The context menu opened at `at_km` over `selection`.
     pub fn context_menu(&mut self, at_km: Option<[f64; 2]>, selection: Option<Selection>) {
         self.context_km = at_km;
         if at_km.is_some() {
-            self.selection = selection;
+            match selection {
+                Some(sel) => {
+                    (self.selection, self.extra) = edit::grabbed(self.selection, &self.extra, sel);
+                }
+                None => self.select(None),
+            }
         }
     }
 
     /// Another scenario was opened: nothing to undo, nothing selected.
     pub fn opened(&mut self) {
         self.undo.clear();
-        self.selection = None;
+        self.select(None);
         self.drag = None;
     }
 
@@ -117,6 +198,15 @@ impl EditState {
             Some(Selection::WindShear(i)) if i >= s.wind_shears.len() => None,
             other => other,
         };
+        let fits = |sel: &Selection| match *sel {
+            Selection::Peak(i) => i < s.peaks.len(),
+            Selection::WindShear(i) => i < s.wind_shears.len(),
+            Selection::Start | Selection::Goal => true,
+        };
+        self.extra.retain(fits);
+        if self.selection.is_none() && !self.extra.is_empty() {
+            self.selection = Some(self.extra.remove(0));
+        }
     }
 }
 

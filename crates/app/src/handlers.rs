@@ -300,6 +300,10 @@ impl IacaApp {
                 self.follow = None;
                 self.state.camera = cam;
             }
+            ViewCommand::SetTopZoom(z) => {
+                self.stale(Stale::Keeps);
+                self.state.top_zoom = z;
+            }
             ViewCommand::CameraTopDown => {
                 self.stale(Stale::Keeps);
                 self.follow = None;
@@ -541,7 +545,8 @@ impl IacaApp {
                         self.set_scenario(next, None);
                     }
                     Err(err) => {
-                        self.message = Some(Message::edit_error(format!("edit refused: {err}")));
+                        let text = format!("edit refused: {}", edit::refusal(&err));
+                        self.message = Some(Message::edit_error(text));
                     }
                 }
             }
@@ -554,7 +559,8 @@ impl IacaApp {
                         self.set_scenario(next, Some(world));
                     }
                     Err(err) => {
-                        self.message = Some(Message::edit_error(format!("edit refused: {err}")));
+                        let text = format!("edit refused: {}", edit::refusal(&err));
+                        self.message = Some(Message::edit_error(text));
                     }
                 }
             }
@@ -592,7 +598,15 @@ impl IacaApp {
             }
             EditCommand::Select(sel) => {
                 self.stale(Stale::Clears);
-                self.edit.selection = sel;
+                self.edit.select(sel);
+            }
+            EditCommand::ToggleSelect(sel) => {
+                self.stale(Stale::Clears);
+                self.edit.toggle(sel);
+            }
+            EditCommand::SelectAll(list) => {
+                self.stale(Stale::Clears);
+                self.edit.select_all(&list);
             }
             EditCommand::SetTool(t) => {
                 self.stale(Stale::Keeps);

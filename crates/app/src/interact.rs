@@ -15,10 +15,12 @@ use super::{AppCommand, CommandSink, EditState, IacaApp, Tool};
 
 /// A view's working copy of the edit state for one frame: what its input changed is
 /// pushed as commands and kept here too, until the handlers apply them after the views.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PointerEdit {
-    /// The selected object.
+    /// The selected object (the primary one).
     pub selection: Option<Selection>,
+    /// The other selected peaks and wind-shear areas.
+    pub extra: Vec<Selection>,
     /// The object drag under way.
     pub drag: Option<Drag>,
     /// The editing tool.
@@ -30,14 +32,25 @@ impl PointerEdit {
     pub fn of(edit: &EditState) -> Self {
         Self {
             selection: edit.selection,
+            extra: edit.extra.clone(),
             drag: edit.drag,
             tool: edit.tool,
         }
     }
 
-    /// Grab an object: it is selected and dragged.
+    /// Every selected object, the primary one first.
+    pub fn selected(&self) -> Vec<Selection> {
+        self.selection
+            .into_iter()
+            .chain(self.extra.iter().copied())
+            .collect()
+    }
+
+    /// Grab an object: it is dragged, and selected (a multiple selection it belongs to
+    /// stays selected).
     fn grab(&mut self, sink: &mut CommandSink, drag: Drag) {
-        self.selection = Some(drag.selection);
+        (self.selection, self.extra) =
+            super::edit::grabbed(self.selection, &self.extra, drag.selection);
         self.drag = Some(drag);
         sink.push(AppCommand::Edit(EditCommand::Grab(drag)));
     }
@@ -278,6 +291,35 @@ pub fn hit_test(app: &IacaApp, p: [f64; 2], tol_km: f64) -> Option<Selection> {
         .map(|(i, _)| Selection::WindShear(i))
 }
 
+/// The edit that moves the grabbed object `sel` to `target_km`: with several peaks and
+/// wind-shear areas selected and `sel` among them, each selected one moves by the same
+/// offset (one edit, so one step of the drag's undo step).
+fn moved_together(app: &IacaApp, edit: &PointerEdit, sel: Selection, target_km: [f64; 2]) -> Edit {
+    let selected = edit.selected();
+    let Some(c) = center_km(app, sel).filter(|_| selected.len() > 1 && selected.contains(&sel))
+    else {
+        return Edit::Move(sel, target_km);
+    };
+    let d = [target_km[0] - c[0], target_km[1] - c[1]];
+    let moves = selected
+        .into_iter()
+        .filter_map(|o| {
+            if o == sel {
+                return Some((o, target_km));
+            }
+            let p = center_km(app, o)?;
+            Some((
+                o,
+                [
+                    super::edit::tidy_fine(p[0] + d[0]),
+                    super::edit::tidy_fine(p[1] + d[1]),
+                ],
+            ))
+        })
+        .collect();
+    Edit::MoveAll(moves)
+}
+
 /// Handle pointer input on a view: commands into `sink`, and `edit` kept in step with
 /// them. `ground_at` maps a screen position to the ground point under it (km), `tol_km`
 /// is the pick tolerance. Returns whether the input was an edit (so that a 3D view does
@@ -363,7 +405,7 @@ pub fn edit_input(
                         ];
                     }
                     (center_km(app, d.selection) != Some(target))
-                        .then_some(Edit::Move(d.selection, target))
+                        .then(|| moved_together(app, edit, d.selection, target))
                 }
                 DragKind::Resize => {
                     let c = center_km(app, d.selection).unwrap_or(g);
@@ -388,6 +430,10 @@ pub fn edit_input(
         && let Some(g) = ground
     {
         let p = [tidy(g[0]), tidy(g[1])];
+        let hit = hit_test(app, g, tol_km);
+        // Shift/Ctrl+click with the Select tool adds a threat to the selection or takes
+        // it out; Shift+click on open ground leaves the selection as it is.
+        let multi = edit.tool == Tool::Select && (modifiers.shift || modifiers.command);
         let add_peak = edit.tool == Tool::AddPeak || modifiers.command;
         let add_shear = edit.tool == Tool::AddWindShear || modifiers.alt;
         // An add tool places one object, then it is back to Select; Shift keeps it.
@@ -395,12 +441,17 @@ pub fn edit_input(
             edit.tool = Tool::Select;
             sink.push(AppCommand::Edit(EditCommand::SetTool(Tool::Select)));
         }
-        if add_peak {
+        if multi && let Some(sel) = hit.filter(|h| h.is_threat()) {
+            (edit.selection, edit.extra) = super::edit::toggled(edit.selection, &edit.extra, sel);
+            sink.push(AppCommand::Edit(EditCommand::ToggleSelect(sel)));
+        } else if add_peak {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::AddPeak(Peak {
                 center_km: p,
                 height_km: 2.5,
                 spread_km: [6.0, 6.0],
             }))));
+        } else if multi && hit.is_none() {
+            // Shift+click beside the objects: nothing changes.
         } else if add_shear {
             sink.push(AppCommand::Edit(EditCommand::Apply(Edit::AddWindShear(
                 WindShear {
@@ -410,9 +461,9 @@ pub fn edit_input(
                 },
             ))));
         } else {
-            sink.push(AppCommand::Edit(EditCommand::Select(hit_test(
-                app, g, tol_km,
-            ))));
+            edit.selection = hit;
+            edit.extra.clear();
+            sink.push(AppCommand::Edit(EditCommand::Select(hit)));
         }
         consumed = true;
     }
@@ -458,7 +509,10 @@ pub fn edit_input(
         context_km = ground;
         let selection = ground.and_then(|g| hit_test(app, g, tol_km));
         if ground.is_some() {
-            edit.selection = selection;
+            (edit.selection, edit.extra) = match selection {
+                Some(sel) => super::edit::grabbed(edit.selection, &edit.extra, sel),
+                None => (None, Vec::new()),
+            };
         }
         sink.push(AppCommand::Edit(EditCommand::ContextMenu {
             at_km: ground,
@@ -470,17 +524,31 @@ pub fn edit_input(
             return;
         };
         ui.label(crate::format::km_point(p));
-        if let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = edit.selection {
-            if ui.button(format!("Delete {}", sel.name())).clicked() {
-                sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
+        let threats: Vec<Selection> = edit
+            .selected()
+            .into_iter()
+            .filter(|s| s.is_threat())
+            .collect();
+        let what = match threats.as_slice() {
+            [] => None,
+            [one] => Some((one.name(), Edit::Delete(*one), Edit::Duplicate(*one))),
+            all => Some((
+                format!("{} objects", all.len()),
+                Edit::DeleteAll(all.to_vec()),
+                Edit::DuplicateAll(all.to_vec()),
+            )),
+        };
+        if let Some((name, delete, duplicate)) = what {
+            if ui.button(format!("Delete {name}")).clicked() {
+                sink.push(AppCommand::Edit(EditCommand::Apply(delete)));
                 ui.close();
             }
             if ui
-                .button(format!("Duplicate {}", sel.name()))
+                .button(format!("Duplicate {name}"))
                 .on_hover_text("A copy beside it (Ctrl+D)")
                 .clicked()
             {
-                sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Duplicate(sel))));
+                sink.push(AppCommand::Edit(EditCommand::Apply(duplicate)));
                 ui.close();
             }
         }

@@ -53,12 +53,11 @@ pub use command::{
     ViewCommand,
 };
 pub use document::Document;
-use edit::{Edit, Selection};
 pub use edit_state::{EditState, Tool};
 pub use message::{Message, MessageKind, Topic};
 pub use rival::{Ghost, Rival, RivalChoice};
 pub use run::RunState;
-pub use state::{AlgorithmChoice, AppState, Layers, ViewMode};
+pub use state::{AlgorithmChoice, AppState, Layers, MAX_TOP_ZOOM, TopZoom, ViewMode};
 pub(crate) use view_cache::snapshot_overlays;
 use view_cache::speed_of;
 pub use view_cache::{Pane, ViewCache};
@@ -560,15 +559,15 @@ impl IacaApp {
         }
         if !typing
             && ctx.input(|i| i.key_pressed(Key::Delete) || i.key_pressed(Key::Backspace))
-            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = self.edit.selection
+            && let Some(e) = self.edit.delete_edit()
         {
-            sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
+            sink.push(AppCommand::Edit(EditCommand::Apply(e)));
         }
         if !typing
             && hit(Modifiers::COMMAND, Key::D)
-            && let Some(sel @ (Selection::Peak(_) | Selection::WindShear(_))) = self.edit.selection
+            && let Some(e) = self.edit.duplicate_edit()
         {
-            sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Duplicate(sel))));
+            sink.push(AppCommand::Edit(EditCommand::Apply(e)));
         }
         // Esc closes an open menu or popup first (egui does that); only with none open
         // does it cancel the tool and the selection.

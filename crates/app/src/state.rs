@@ -61,6 +61,31 @@ impl Default for Layers {
     }
 }
 
+/// The top view zoomed in and panned: how much larger than the fitted map, and which
+/// ground point sits at the pane's centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopZoom {
+    /// Scale over the fitted view (1: fitted), in `[1, MAX_TOP_ZOOM]`.
+    pub factor: f32,
+    /// The ground point at the pane's centre, km (always on the map).
+    pub center_km: [f64; 2],
+}
+
+/// The top view's largest zoom over the fitted map.
+pub const MAX_TOP_ZOOM: f32 = 64.0;
+
+impl TopZoom {
+    /// Held to its ranges on a map of `extent_km`: the factor in `[1, MAX_TOP_ZOOM]`, the
+    /// centre on the map (so the map can never leave the pane).
+    #[must_use]
+    pub fn clamped(self, extent_km: [f64; 2]) -> Self {
+        Self {
+            factor: self.factor.clamp(1.0, MAX_TOP_ZOOM),
+            center_km: [0, 1].map(|a| self.center_km[a].clamp(0.0, extent_km[a])),
+        }
+    }
+}
+
 /// Persisted UI state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -79,6 +104,10 @@ pub struct AppState {
     /// next launch may open another scenario, for which this view would be wrong.
     #[serde(skip)]
     pub camera: Option<OrbitCamera>,
+    /// The top view's zoom and pan, one for both panes side by side (None: the map
+    /// fitted to its pane). Not kept between launches, as the camera.
+    #[serde(skip)]
+    pub top_zoom: Option<TopZoom>,
     /// Vertical exaggeration of the 3D view.
     pub exaggeration: f32,
     /// Overlay toggles.
@@ -114,6 +143,7 @@ impl Default for AppState {
             max_speed: false,
             view_mode: ViewMode::Split,
             camera: None,
+            top_zoom: None,
             exaggeration: 8.0,
             layers: Layers::default(),
             show_plots: true,

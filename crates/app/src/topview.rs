@@ -2,29 +2,39 @@
 //! threats, paths and ants drawn with egui's painter, and a hover readout of
 //! what is under the cursor (position, altitude, blocked and why, τ).
 
-use egui::{Align2, Color32, ColorImage, FontId, Pos2, Rect, Sense, Shape, Stroke, Ui, pos2, vec2};
+use egui::{
+    Align2, Color32, ColorImage, FontId, PointerButton, Pos2, Rect, Sense, Shape, Stroke, Ui, pos2,
+    vec2,
+};
 use iaca::{NodeId, World};
 
+use super::command::{EditCommand, ViewCommand};
 use super::edit::Selection;
 use super::hover::{hover_box_ui, tooltip_painter};
-use super::state::Layers;
+use super::state::{Layers, MAX_TOP_ZOOM, TopZoom};
 use super::view_cache::Pane;
 use super::worker::IterSnapshot;
-use super::{CommandSink, IacaApp, interact};
+use super::{AppCommand, CommandSink, IacaApp, interact};
 use iaca_render::heat;
 use iaca_render::palette;
 use iaca_render::{GOAL_COLOR, START_COLOR};
 
-/// Maps km on the ground to screen points, keeping the aspect ratio.
+/// Maps km on the ground to screen points, keeping the aspect ratio: the map fitted to
+/// its pane, then zoomed and panned ([`TopZoom`]).
 #[derive(Debug, Clone, Copy)]
 pub struct TopTransform {
-    /// Screen rect of the area `[0, X] × [0, Y]`.
+    /// Screen rect of the area `[0, X] × [0, Y]` as zoomed and panned.
     pub area: Rect,
     /// `[X, Y]` in km.
     pub extent_km: [f32; 2],
     /// The pane the area is fitted into.
     pub pane: Rect,
+    /// Screen rect of the area fitted to the pane (zoom 1, centred).
+    pub fitted: Rect,
 }
+
+/// Zoom of one wheel notch in the top view, as in the 3D view.
+pub const TOP_ZOOM_PER_NOTCH: f32 = 1.1;
 
 impl TopTransform {
     /// Fit the area of `world` into `rect`: centred, its aspect kept, as large as fits
@@ -39,8 +49,74 @@ impl TopTransform {
             area,
             extent_km: [x, y],
             pane: rect,
+            fitted: area,
         }
     }
+
+    /// The fitted view of `world` in `rect`, zoomed and panned by `zoom` (held to its
+    /// ranges first; `None`: fitted).
+    pub fn view(world: &World, rect: Rect, zoom: Option<TopZoom>) -> Self {
+        let fit = Self::fit(world, rect);
+        let Some(z) = zoom else {
+            return fit;
+        };
+        let z = z.clamped(fit.extent_km.map(f64::from));
+        let size = fit.fitted.size() * z.factor;
+        let ppk = vec2(size.x / fit.extent_km[0], size.y / fit.extent_km[1]);
+        let c = rect.center();
+        let left = c.x - z.center_km[0] as f32 * ppk.x;
+        let bottom = c.y + z.center_km[1] as f32 * ppk.y;
+        Self {
+            area: Rect::from_min_size(pos2(left, bottom - size.y), size),
+            ..fit
+        }
+    }
+
+    /// The zoom and pan this transform shows.
+    pub fn zoom(&self) -> TopZoom {
+        TopZoom {
+            factor: self.area.width() / self.fitted.width().max(1e-6),
+            center_km: self.km_from_screen(self.pane.center()),
+        }
+    }
+
+    /// Screen points per km at zoom `factor`.
+    fn px_per_km_at(&self, factor: f32) -> f32 {
+        self.fitted.width() / self.extent_km[0] * factor
+    }
+
+    /// The zoom after `notches` wheel notches (positive: in) at screen point `at`: each
+    /// notch 10 % larger, the ground point under `at` staying under it.
+    pub fn zoomed_at(&self, at: Pos2, notches: f32) -> TopZoom {
+        let z = self.zoom();
+        let g = self.km_from_screen(at);
+        let factor = (z.factor * TOP_ZOOM_PER_NOTCH.powf(notches)).clamp(1.0, MAX_TOP_ZOOM);
+        let ppk = f64::from(self.px_per_km_at(factor));
+        let c = self.pane.center();
+        TopZoom {
+            factor,
+            center_km: [
+                g[0] + f64::from(c.x - at.x) / ppk,
+                g[1] - f64::from(c.y - at.y) / ppk,
+            ],
+        }
+        .clamped(self.extent_km.map(f64::from))
+    }
+
+    /// The zoom after the map was dragged by `delta` screen points.
+    pub fn panned(&self, delta: egui::Vec2) -> TopZoom {
+        let z = self.zoom();
+        let ppk = f64::from(self.px_per_km_at(z.factor));
+        TopZoom {
+            factor: z.factor,
+            center_km: [
+                z.center_km[0] - f64::from(delta.x) / ppk,
+                z.center_km[1] + f64::from(delta.y) / ppk,
+            ],
+        }
+        .clamped(self.extent_km.map(f64::from))
+    }
+
     /// Screen position of a ground point.
     pub fn screen_from_km(&self, p_km: [f64; 2]) -> Pos2 {
         pos2(
@@ -60,6 +136,26 @@ impl TopTransform {
         km as f32 / self.extent_km[0] * self.area.width()
     }
 }
+
+/// The scale bar's length for screen scale `px_per_km`: the longest 1-2-5 length
+/// (…, 0.5, 1, 2, 5, 10, 20, … km) that is at most [`SCALE_BAR_MAX_PX`] long.
+pub fn scale_bar_km(px_per_km: f32) -> f64 {
+    let max_km = f64::from(SCALE_BAR_MAX_PX / px_per_km.max(1e-6));
+    let decade = 10f64.powf(max_km.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&l| l <= max_km * (1.0 + 1e-9))
+        .unwrap_or(decade)
+}
+
+/// The scale bar's label: `10 km`, `0.5 km`.
+pub fn scale_bar_label(length_km: f64) -> String {
+    format!("{} km", crate::format::number(length_km))
+}
+
+/// The scale bar's largest length on screen, points.
+pub const SCALE_BAR_MAX_PX: f32 = 120.0;
 
 /// Colour of the terrain at a node (altitude ramp with hill shading), as in the 3D view.
 fn terrain_color(world: &World, node: NodeId) -> [f32; 3] {
@@ -149,7 +245,7 @@ pub fn top_view_ui(
     pane: Pane,
 ) -> TopTransform {
     let world = app.doc.world.clone();
-    let tf = TopTransform::fit(&world, rect);
+    let tf = TopTransform::view(&world, rect, app.state.top_zoom);
     let resp = ui.interact(
         rect,
         ui.scope_id().with(("topview", pane)),
@@ -157,7 +253,13 @@ pub fn top_view_ui(
     );
     let km_per_px = f64::from(tf.extent_km[0] / tf.area.width().max(1.0));
     let mut edit = interact::PointerEdit::of(&app.edit);
-    interact::edit_input(
+    // A double-click resets the zoom and must not change the selection, but its first
+    // click has selected already: remember the selection before each single click.
+    let before_click = resp.id.with("selection before click");
+    if resp.clicked() && !resp.double_clicked() {
+        ui.data_mut(|d| d.insert_temp(before_click, edit.selected()));
+    }
+    let edited = interact::edit_input(
         app,
         &mut edit,
         sink,
@@ -166,6 +268,7 @@ pub fn top_view_ui(
         &|p| Some(tf.km_from_screen(p)),
         8.0 * km_per_px,
     );
+    zoom_input(app, sink, ui, &resp, &tf, edited, before_click);
     let painter = ui.painter_at(tf.pane);
     painter.rect_filled(tf.pane, 0.0, Color32::from_rgb(18, 20, 26));
 
@@ -204,6 +307,7 @@ pub fn top_view_ui(
             );
         }
     }
+    let labels = top_labels(ui.ctx(), app, &tf);
     for p in &s.peaks {
         let c = tf.screen_from_km(p.center_km);
         let tri = vec![c + vec2(0.0, -7.0), c + vec2(6.0, 5.0), c + vec2(-6.0, 5.0)];
@@ -212,23 +316,19 @@ pub fn top_view_ui(
             Color32::from_rgb(235, 225, 210),
             Stroke::new(1.0, Color32::BLACK),
         ));
-        // Right of the marker, or left of it where the pane's edge would cut the text.
-        let text = crate::format::km(p.height_km);
-        let font = FontId::proportional(11.0);
-        let width = painter
-            .layout_no_wrap(text.clone(), font.clone(), Color32::WHITE)
-            .size()
-            .x;
-        let (at, align) = if c.x + 8.0 + width > painter.clip_rect().right() {
-            (c + vec2(-8.0, -2.0), Align2::RIGHT_CENTER)
-        } else {
-            (c + vec2(8.0, -2.0), Align2::LEFT_CENTER)
-        };
-        painter.text(at, align, text, font, Color32::from_white_alpha(200));
+    }
+    for (_, r, text) in &labels.peaks {
+        painter.text(
+            r.min,
+            Align2::LEFT_TOP,
+            text,
+            FontId::proportional(PEAK_LABEL_PT),
+            Color32::from_white_alpha(200),
+        );
     }
 
-    if let Some(sel) = edit.selection {
-        highlight_ui(app, &painter, &tf, sel);
+    for sel in edit.selected() {
+        highlight_ui(app, &painter, &tf, sel, edit.selection == Some(sel));
     }
 
     // Paths.
@@ -307,25 +407,24 @@ pub fn top_view_ui(
         }
     }
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
-    for (node, color, label) in [
-        (world.start(), rgb(START_COLOR), "Start"),
-        (world.goal(), rgb(GOAL_COLOR), "Goal"),
-    ] {
+    for ((node, color), (r, name)) in [
+        (world.start(), rgb(START_COLOR)),
+        (world.goal(), rgb(GOAL_COLOR)),
+    ]
+    .into_iter()
+    .zip(&labels.names)
+    {
         let c = tf.screen_from_km(world.node_pos_km(node));
         painter.circle(c, 7.0, color, Stroke::new(2.0, Color32::BLACK));
-        // Right of the marker, or left of it where the pane's edge would cut the name.
-        let font = FontId::proportional(13.0);
-        let width = painter
-            .layout_no_wrap(label.to_owned(), font.clone(), Color32::WHITE)
-            .size()
-            .x;
-        let (at, align) = if c.x + 10.0 + width > painter.clip_rect().right() {
-            (c + vec2(-10.0, 0.0), Align2::RIGHT_CENTER)
-        } else {
-            (c + vec2(10.0, 0.0), Align2::LEFT_CENTER)
-        };
-        painter.text(at, align, label, font, Color32::WHITE);
+        painter.text(
+            r.min,
+            Align2::LEFT_TOP,
+            *name,
+            FontId::proportional(NAME_PT),
+            Color32::WHITE,
+        );
     }
+    scale_bar_ui(&painter, &tf);
     let title = if app.rival.on() {
         let titles = super::rival::pane_titles(app);
         let t = if pane == Pane::Main {
@@ -409,8 +508,14 @@ fn hover_readout_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, tf: &TopTra
     }
 }
 
-/// Outline of the selected object and its resize handle.
-fn highlight_ui(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: Selection) {
+/// Outline of a selected object, and the resize handle of the `primary` one.
+fn highlight_ui(
+    app: &IacaApp,
+    painter: &egui::Painter,
+    tf: &TopTransform,
+    sel: Selection,
+    primary: bool,
+) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };
@@ -442,9 +547,176 @@ fn highlight_ui(app: &IacaApp, painter: &egui::Painter, tf: &TopTransform, sel: 
             painter.circle_stroke(centre, 11.0, Stroke::new(2.5, accent));
         }
     }
-    if let Some(h) = interact::handle_km(app, sel) {
+    if primary && let Some(h) = interact::handle_km(app, sel) {
         let hp = tf.screen_from_km(h);
         painter.line_segment([centre, hp], Stroke::new(1.0, accent));
         painter.circle(hp, 5.0, Color32::WHITE, Stroke::new(2.0, accent));
     }
+}
+
+/// The wheel zooms about the pointer (unless it edited the selected object), a right or
+/// middle drag pans, a double-click goes back to the fitted map (the selection as it was
+/// before the double-click's first click). One zoom for both panes side by side.
+fn zoom_input(
+    app: &IacaApp,
+    sink: &mut CommandSink,
+    ui: &Ui,
+    resp: &egui::Response,
+    tf: &TopTransform,
+    edited: bool,
+    before_click: egui::Id,
+) {
+    let mut zoom = app.state.top_zoom;
+    if resp.hovered()
+        && !edited
+        && let Some(at) = resp.hover_pos()
+    {
+        let (notches, _) = interact::wheel_notches(ui);
+        if notches != 0.0 {
+            zoom = Some(tf.zoomed_at(at, notches));
+        }
+    }
+    if resp.dragged_by(PointerButton::Secondary) || resp.dragged_by(PointerButton::Middle) {
+        // egui reports a drag once the pointer has moved a little: its first frame
+        // takes the whole way from the press, so the map stays under the pointer.
+        let since_press = ui.input(|i| {
+            i.pointer
+                .press_origin()
+                .zip(i.pointer.latest_pos())
+                .map(|(from, to)| to - from)
+        });
+        let delta = match since_press {
+            Some(d) if resp.drag_started() => d,
+            _ => resp.drag_delta(),
+        };
+        if delta != egui::Vec2::ZERO {
+            zoom = Some(tf.panned(delta));
+        }
+    }
+    if resp.double_clicked() {
+        zoom = None;
+        let restored = ui
+            .data(|d| d.get_temp::<Vec<Selection>>(before_click))
+            .unwrap_or_else(|| app.edit.selected());
+        sink.push(AppCommand::Edit(EditCommand::SelectAll(restored)));
+    }
+    if zoom != app.state.top_zoom {
+        sink.push(AppCommand::View(ViewCommand::SetTopZoom(zoom)));
+        ui.ctx().request_repaint();
+    }
+}
+
+/// Font size of a peak's height label, points.
+const PEAK_LABEL_PT: f32 = 11.0;
+/// Font size of the Start and Goal names, points.
+const NAME_PT: f32 = 13.0;
+
+/// Where the top view puts its markers and labels (screen rects).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopLabels {
+    /// The peaks' triangles and the start's and goal's discs.
+    pub markers: Vec<Rect>,
+    /// The Start and Goal names, in that order.
+    pub names: Vec<(Rect, &'static str)>,
+    /// The peaks' height labels that fit: the peak's index, where, the text.
+    pub peaks: Vec<(usize, Rect, String)>,
+}
+
+/// Whether two rects share more than an edge.
+pub fn rects_overlap(a: Rect, b: Rect) -> bool {
+    let i = a.intersect(b);
+    i.width() > 0.0 && i.height() > 0.0
+}
+
+/// Lay out the top view's labels: the Start and Goal names right of their disc (left
+/// where the pane's edge would cut them), then each peak's height at the first of its
+/// candidate places (right of its marker, left, above, below) that lies in the pane and
+/// overlaps no marker, no name and no label placed before; a label that fits nowhere is
+/// left out (the inspector and the 3D view show every height).
+pub fn top_labels(ctx: &egui::Context, app: &IacaApp, tf: &TopTransform) -> TopLabels {
+    let world = &app.doc.world;
+    let s = world.scenario();
+    let size = |text: &str, pt: f32| {
+        ctx.fonts_mut(|f| {
+            f.layout_no_wrap(text.to_owned(), FontId::proportional(pt), Color32::WHITE)
+                .size()
+        })
+    };
+    let pane = tf.pane;
+    let peak_marker = |c: Pos2| Rect::from_min_max(c + vec2(-6.0, -7.0), c + vec2(6.0, 5.0));
+    let mut markers: Vec<Rect> = s
+        .peaks
+        .iter()
+        .map(|p| peak_marker(tf.screen_from_km(p.center_km)))
+        .collect();
+    let mut names = Vec::new();
+    for (node, name) in [(world.start(), "Start"), (world.goal(), "Goal")] {
+        let c = tf.screen_from_km(world.node_pos_km(node));
+        markers.push(Rect::from_center_size(c, vec2(18.0, 18.0)));
+        let sz = size(name, NAME_PT);
+        let min = if c.x + 10.0 + sz.x > pane.right() {
+            pos2(c.x - 10.0 - sz.x, c.y - 0.5 * sz.y)
+        } else {
+            pos2(c.x + 10.0, c.y - 0.5 * sz.y)
+        };
+        names.push((Rect::from_min_size(min, sz), name));
+    }
+    let mut taken: Vec<Rect> = markers.clone();
+    taken.extend(names.iter().map(|(r, _)| *r));
+    let mut peaks = Vec::new();
+    for (i, p) in s.peaks.iter().enumerate() {
+        let m = peak_marker(tf.screen_from_km(p.center_km));
+        if !pane.intersects(m) {
+            continue;
+        }
+        let text = crate::format::km(p.height_km);
+        let sz = size(&text, PEAK_LABEL_PT);
+        let gap = 2.0;
+        let cy = m.center().y - 0.5 * sz.y;
+        let candidates = [
+            pos2(m.right() + gap, cy),
+            pos2(m.left() - gap - sz.x, cy),
+            pos2(m.center().x - 0.5 * sz.x, m.top() - gap - sz.y),
+            pos2(m.center().x - 0.5 * sz.x, m.bottom() + gap),
+        ];
+        let place = candidates
+            .into_iter()
+            .map(|min| Rect::from_min_size(min, sz))
+            .find(|r| pane.contains_rect(*r) && !taken.iter().any(|t| rects_overlap(*r, *t)));
+        if let Some(r) = place {
+            taken.push(r);
+            peaks.push((i, r, text));
+        }
+    }
+    TopLabels {
+        markers,
+        names,
+        peaks,
+    }
+}
+
+/// Where the scale bar sits in the pane: its left end, and its length in km.
+pub fn scale_bar(tf: &TopTransform) -> (Pos2, f64) {
+    let ppk = tf.area.width() / tf.extent_km[0];
+    (tf.pane.left_bottom() + vec2(12.0, -14.0), scale_bar_km(ppk))
+}
+
+/// The km scale bar at the pane's bottom left: a 1-2-5 length that follows the zoom.
+fn scale_bar_ui(painter: &egui::Painter, tf: &TopTransform) {
+    let (at, km) = scale_bar(tf);
+    let len = tf.len(km);
+    let stroke = Stroke::new(2.0, Color32::WHITE);
+    let back = Rect::from_min_max(at + vec2(-6.0, -22.0), at + vec2(len + 6.0, 6.0));
+    painter.rect_filled(back, 3.0, Color32::from_black_alpha(150));
+    painter.line_segment([at, at + vec2(len, 0.0)], stroke);
+    for x in [0.0, len] {
+        painter.line_segment([at + vec2(x, -4.0), at + vec2(x, 0.0)], stroke);
+    }
+    painter.text(
+        at + vec2(0.5 * len, -5.0),
+        Align2::CENTER_BOTTOM,
+        scale_bar_label(km),
+        FontId::proportional(11.0),
+        Color32::WHITE,
+    );
 }

@@ -78,7 +78,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
     // click has selected already: remember the selection before each single click.
     let before_click = resp.id.with("selection before click");
     if resp.clicked() && !resp.double_clicked() {
-        ui.data_mut(|d| d.insert_temp(before_click, edit.selection));
+        ui.data_mut(|d| d.insert_temp(before_click, edit.selected()));
     }
     // A press on a grab handle, or on the selected peak's body (its slopes included),
     // moves that object instead of orbiting.
@@ -153,9 +153,9 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
     if resp.double_clicked() {
         cam = default_camera(app, rect);
         let restored = ui
-            .data(|d| d.get_temp::<Option<Selection>>(before_click))
-            .unwrap_or(edit.selection);
-        sink.push(AppCommand::Edit(EditCommand::Select(restored)));
+            .data(|d| d.get_temp::<Vec<Selection>>(before_click))
+            .unwrap_or_else(|| edit.selected());
+        sink.push(AppCommand::Edit(EditCommand::SelectAll(restored)));
     }
     if cam != before {
         sink.push(AppCommand::View(ViewCommand::SetCamera(Some(cam))));
@@ -192,8 +192,8 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
     }
     if !presenting {
         handles_ui(app, edit.selection, ui, rect, &cam);
-        if let Some(sel) = edit.selection {
-            highlight_ui(app, ui, rect, &cam, sel);
+        for sel in edit.selected() {
+            highlight_ui(app, ui, rect, &cam, sel, edit.selection == Some(sel));
         }
     }
     legend_ui(app, ui, rect, pane);
@@ -464,8 +464,16 @@ pub fn pick_ground(
     None
 }
 
-/// Outline of the selected object on the terrain, drawn over the 3D view.
-fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, sel: Selection) {
+/// Outline of a selected object on the terrain, drawn over the 3D view, with the resize
+/// handle of the `primary` one.
+fn highlight_ui(
+    app: &IacaApp,
+    ui: &Ui,
+    rect: Rect,
+    cam: &render::OrbitCamera,
+    sel: Selection,
+    primary: bool,
+) {
     let Some(c) = interact::center_km(app, sel) else {
         return;
     };
@@ -489,7 +497,8 @@ fn highlight_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, s
         ring,
         Stroke::new(2.5, palette::SELECTION),
     ));
-    if let (Some(h), Some(cp)) = (interact::handle_km(app, sel).and_then(at), at(c)) {
+    if let (true, Some(h), Some(cp)) = (primary, interact::handle_km(app, sel).and_then(at), at(c))
+    {
         p.line_segment([cp, h], Stroke::new(1.0, palette::SELECTION));
         p.circle(h, 5.0, Color32::WHITE, Stroke::new(2.0, palette::SELECTION));
     }

@@ -755,3 +755,206 @@ fn ctrl_d_and_the_context_menu_duplicate_a_threat() {
         Some(Selection::WindShear(s0.wind_shears.len()))
     );
 }
+
+/// The selected objects, the primary one first.
+fn selected(h: &Harness<'static, IacaApp>) -> Vec<iaca_app::edit::Selection> {
+    h.state().edit.selected()
+}
+
+/// Guards the multiple selection: Shift+click adds a second peak in the top view (both
+/// highlighted, the inspector says how many), a drag of one moves both by the same
+/// offset, and one undo puts both back.
+#[test]
+fn shift_click_selects_two_peaks_and_a_drag_moves_both_in_one_undo_step() {
+    use iaca_app::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    let before = h.state().doc.scenario.clone();
+    let tf = h.state().view.top_tf.expect("top view drawn");
+    let (p2, p3) = (before.peaks[2].center_km, before.peaks[3].center_km);
+    click_at(&mut h, tf.screen_from_km(p2));
+    click_with(&mut h, tf.screen_from_km(p3), egui::Modifiers::SHIFT);
+    assert_eq!(selected(&h), vec![Selection::Peak(2), Selection::Peak(3)]);
+    assert!(
+        h.query_by_label("2 objects selected").is_some(),
+        "the inspector counts them"
+    );
+    // Shift+click on a selected one takes it out; again puts it back.
+    click_with(&mut h, tf.screen_from_km(p3), egui::Modifiers::SHIFT);
+    assert_eq!(selected(&h), vec![Selection::Peak(2)]);
+    click_with(&mut h, tf.screen_from_km(p3), egui::Modifiers::COMMAND);
+    assert_eq!(selected(&h), vec![Selection::Peak(2), Selection::Peak(3)]);
+    assert_eq!(h.state().doc.scenario, before, "selecting adds no peak");
+    // Drag peak 3 (the second one selected) 10 km west.
+    drag(
+        &mut h,
+        tf.screen_from_km(p3),
+        tf.screen_from_km([p3[0] - 10.0, p3[1]]),
+    );
+    let after = h.state().doc.scenario.clone();
+    let d = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
+    let (d2, d3) = (
+        d(p2, after.peaks[2].center_km),
+        d(p3, after.peaks[3].center_km),
+    );
+    assert!(
+        (d3[0] + 10.0).abs() < 0.3 && d3[1].abs() < 0.3,
+        "the dragged peak moved by {d3:?}"
+    );
+    assert!(
+        (d2[0] - d3[0]).abs() < 1e-6 && (d2[1] - d3[1]).abs() < 1e-6,
+        "both moved by the same offset: {d2:?} and {d3:?}"
+    );
+    assert_eq!(after.peaks[0], before.peaks[0], "the others stay");
+    assert_eq!(selected(&h).len(), 2, "the drag keeps both selected");
+    assert_eq!(h.state().edit.undo.undo_len(), 1, "one undo step");
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, before, "one undo puts both back");
+}
+
+/// Guards Delete on a multiple selection: every selected peak and wind-shear area goes
+/// in one undo step; Esc clears the selection.
+#[test]
+fn delete_removes_every_selected_threat_in_one_undo_step() {
+    use iaca_app::edit::Selection;
+    let mut h = harness();
+    h.run_steps(3);
+    let before = h.state().doc.scenario.clone();
+    let tf = h.state().view.top_tf.expect("top view drawn");
+    click_at(&mut h, tf.screen_from_km(before.peaks[2].center_km));
+    click_with(
+        &mut h,
+        tf.screen_from_km(before.wind_shears[1].center_km),
+        egui::Modifiers::SHIFT,
+    );
+    click_with(
+        &mut h,
+        tf.screen_from_km(before.peaks[0].center_km),
+        egui::Modifiers::SHIFT,
+    );
+    assert_eq!(
+        selected(&h),
+        vec![
+            Selection::Peak(2),
+            Selection::WindShear(1),
+            Selection::Peak(0)
+        ]
+    );
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    settle(&mut h);
+    let after = h.state().doc.scenario.clone();
+    let mut expected = before.clone();
+    expected.peaks.remove(2);
+    expected.peaks.remove(0);
+    expected.wind_shears.remove(1);
+    assert_eq!(
+        after, expected,
+        "the three selected threats are gone, nothing else"
+    );
+    assert!(selected(&h).is_empty());
+    assert_eq!(h.state().edit.undo.undo_len(), 1, "one undo step");
+    press_command(&mut h, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().doc.scenario, before);
+    // Duplicate (Ctrl+D) copies each selected threat; Esc clears the selection.
+    click_at(&mut h, tf.screen_from_km(before.peaks[2].center_km));
+    click_with(
+        &mut h,
+        tf.screen_from_km(before.peaks[3].center_km),
+        egui::Modifiers::SHIFT,
+    );
+    press_command(&mut h, egui::Key::D);
+    h.run_steps(2);
+    settle(&mut h);
+    let dup = h.state().doc.scenario.clone();
+    assert_eq!(dup.peaks.len(), before.peaks.len() + 2, "two copies");
+    let n = before.peaks.len();
+    assert_eq!(
+        selected(&h),
+        vec![Selection::Peak(n), Selection::Peak(n + 1)],
+        "the copies are selected"
+    );
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(selected(&h).is_empty(), "Esc clears the selection");
+}
+
+/// Guards the left panel's steadiness: selecting a peak (the inspector appears) and an
+/// invalid inspector value (its error appears) leave the α slider where it was.
+#[test]
+fn the_sliders_stay_put_when_the_inspector_and_its_errors_appear() {
+    use egui::accesskit::Role;
+    let mut h = harness();
+    h.run_steps(3);
+    let alpha = |h: &Harness<'static, IacaApp>| {
+        h.get_by_role_and_label(Role::Slider, "α  pheromone weight")
+            .rect()
+    };
+    let before = alpha(&h);
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(EditCommand::Select(Some(
+            iaca_app::edit::Selection::Peak(0),
+        ))));
+    h.run_steps(3);
+    assert!(h.query_by_label("Selected: Peak 1").is_some());
+    assert_eq!(alpha(&h), before, "the inspector moved the α slider");
+    h.get_by_label("height h").focus();
+    h.run_steps(2);
+    press_command(&mut h, egui::Key::A);
+    h.get_by_label("height h").type_text("-1");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert!(
+        h.state()
+            .message()
+            .is_some_and(|(_, t)| t.contains("must be in")),
+        "the value was refused: {:?}",
+        h.state().message()
+    );
+    assert_eq!(alpha(&h), before, "the error moved the α slider");
+}
+
+/// Guards the app's messages about a refused edit: they name the object and the field
+/// as the inspector does, keep the value and the allowed range, and quote no file key.
+#[test]
+fn a_refused_top_height_names_the_wind_shear_area_and_the_field() {
+    let mut h = harness();
+    h.run_steps(3);
+    h.state_mut()
+        .push(iaca_app::AppCommand::Edit(EditCommand::Select(Some(
+            iaca_app::edit::Selection::WindShear(2),
+        ))));
+    h.run_steps(3);
+    h.get_by_label("top height").focus();
+    h.run_steps(2);
+    press_command(&mut h, egui::Key::A);
+    h.get_by_label("top height").type_text("-1");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    let text = h
+        .state()
+        .message()
+        .map(|(_, t)| t.to_owned())
+        .unwrap_or_default();
+    assert!(
+        text.contains("Wind-shear area 3 · top height") && text.contains("-1"),
+        "{text}"
+    );
+    assert!(
+        text.contains("must be in [0.0, 1000.0]"),
+        "the allowed range: {text}"
+    );
+    assert!(!text.contains("wind_shear["), "no file key: {text}");
+    assert!(
+        h.query_all_by_label_contains("Wind-shear area 3 · top height")
+            .count()
+            > 0,
+        "the inspector shows it"
+    );
+}

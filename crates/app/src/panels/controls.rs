@@ -1,5 +1,6 @@
 //! The left panel: the scenario, the run controls (play, pause, step, speed, algorithm,
-//! seed), side by side, the parameters, the layers and the help, top to bottom.
+//! seed), side by side, the parameters, the layers and the help, top to bottom, and the
+//! inspector in a place of fixed height at the bottom.
 
 use egui::{RichText, Ui};
 
@@ -11,12 +12,28 @@ use crate::command::RunCommand;
 use crate::widgets::heading_ui;
 use crate::{AlgorithmChoice, AppCommand, CommandSink, IacaApp, Speed};
 
-/// Left panel: run controls, parameters, layers.
+/// Height of the inspector's place at the bottom of the left panel, points: a peak's
+/// five fields, its node, the Delete button and a two-line message.
+pub const INSPECTOR_HEIGHT: f32 = 250.0;
+
+/// Left panel: run controls, parameters, layers; the inspector in a place of its own
+/// at the bottom.
 pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::left("controls")
         .exact_size(372.0)
         .resizable(false)
         .show(ui, |ui| {
+            // The inspector and its messages keep a place of their own at the bottom,
+            // so that a selection or an error appearing never moves the controls.
+            egui::Panel::bottom("inspector-area")
+                .exact_size(INSPECTOR_HEIGHT)
+                .resizable(false)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical()
+                        .id_salt("inspector-scroll")
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| super::inspector::inspector_ui(app, sink, ui));
+                });
             egui::ScrollArea::vertical().show(ui, |ui| {
                 scenario_ui(app, sink, ui);
                 ui.separator();

@@ -4,7 +4,7 @@
 use egui::{RichText, Ui};
 
 use crate::command::{EditCommand, ViewCommand};
-use crate::edit::{Edit, Selection};
+use crate::edit::{Edit, Selection, field_label};
 use crate::widgets::parse_number;
 use crate::{AppCommand, CommandSink, IacaApp, Message, Topic};
 use crate::{format, interact};
@@ -54,11 +54,32 @@ impl FieldEvents {
 
 /// The selected object's exact numbers, editable and validated like the file.
 pub(super) fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    let Some(sel) = app.edit.selection else {
+    let selected = app.edit.selected();
+    if selected.len() > 1 {
+        ui.label(RichText::new(format!("{} objects selected", selected.len())).strong());
+        let names: Vec<String> = selected.iter().map(|s| s.name()).collect();
+        ui.label(RichText::new(names.join(", ")).weak().small());
         ui.label(
-            RichText::new("Click a peak, a wind-shear area, the start or the goal to edit it.")
+            RichText::new("Drag one to move them all; Shift+click to add or remove one.")
                 .weak()
                 .small(),
+        );
+        if ui.button("Delete").clicked()
+            && let Some(e) = app.edit.delete_edit()
+        {
+            sink.push(AppCommand::Edit(EditCommand::Apply(e)));
+        }
+        edit_message_ui(app, ui);
+        return;
+    }
+    let Some(sel) = app.edit.selection else {
+        ui.label(
+            RichText::new(
+                "Click a peak, a wind-shear area, the start or the goal to edit it; \
+                 Shift+click to select several.",
+            )
+            .weak()
+            .small(),
         );
         return;
     };
@@ -71,19 +92,51 @@ pub(super) fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         .show(ui, |ui| match sel {
             Selection::Peak(i) => {
                 let mut p = s.peaks.get(i)?.clone();
-                ev.row(ui, "centre x", &mut p.center_km[0], 0.1);
-                ev.row(ui, "centre y", &mut p.center_km[1], 0.1);
-                ev.row(ui, "height h", &mut p.height_km, 0.02);
-                ev.row(ui, "spread x", &mut p.spread_km[0], 0.05);
-                ev.row(ui, "spread y", &mut p.spread_km[1], 0.05);
+                let l = |k| field_label("peak", k);
+                ev.row(
+                    ui,
+                    &format!("{} x", l("center_km")),
+                    &mut p.center_km[0],
+                    0.1,
+                );
+                ev.row(
+                    ui,
+                    &format!("{} y", l("center_km")),
+                    &mut p.center_km[1],
+                    0.1,
+                );
+                ev.row(ui, l("height_km"), &mut p.height_km, 0.02);
+                ev.row(
+                    ui,
+                    &format!("{} x", l("spread_km")),
+                    &mut p.spread_km[0],
+                    0.05,
+                );
+                ev.row(
+                    ui,
+                    &format!("{} y", l("spread_km")),
+                    &mut p.spread_km[1],
+                    0.05,
+                );
                 Some(Edit::SetPeak(i, p))
             }
             Selection::WindShear(i) => {
                 let mut w = s.wind_shears.get(i)?.clone();
-                ev.row(ui, "centre x", &mut w.center_km[0], 0.1);
-                ev.row(ui, "centre y", &mut w.center_km[1], 0.1);
-                ev.row(ui, "radius", &mut w.radius_km, 0.05);
-                ev.row(ui, "top height", &mut w.height_km, 0.02);
+                let l = |k| field_label("wind_shear", k);
+                ev.row(
+                    ui,
+                    &format!("{} x", l("center_km")),
+                    &mut w.center_km[0],
+                    0.1,
+                );
+                ev.row(
+                    ui,
+                    &format!("{} y", l("center_km")),
+                    &mut w.center_km[1],
+                    0.1,
+                );
+                ev.row(ui, l("radius_km"), &mut w.radius_km, 0.05);
+                ev.row(ui, l("height_km"), &mut w.height_km, 0.02);
                 Some(Edit::SetWindShear(i, w))
             }
             Selection::Start | Selection::Goal => {
@@ -129,12 +182,17 @@ pub(super) fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     {
         sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
     }
+    edit_message_ui(app, ui);
+    if let Some(m) = ev.invalid {
+        sink.push(AppCommand::View(ViewCommand::Tell(Message::edit_error(m))));
+    }
+}
+
+/// The message about the edited object, if any (it also shows on the status line).
+fn edit_message_ui(app: &IacaApp, ui: &mut Ui) {
     if let Some(m) = &app.message
         && m.topic == Topic::Edit
     {
         ui.colored_label(m.kind.color(), &m.text);
-    }
-    if let Some(m) = ev.invalid {
-        sink.push(AppCommand::View(ViewCommand::Tell(Message::edit_error(m))));
     }
 }

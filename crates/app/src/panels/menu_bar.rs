@@ -4,7 +4,6 @@
 use egui::{RichText, Ui};
 
 use crate::command::{EditCommand, FileCommand, PresentCommand, ViewCommand};
-use crate::edit::{Edit, Selection};
 use crate::{AppCommand, BUNDLED, CommandSink, IacaApp, Shown, ViewMode};
 
 /// The menu bar: File (open, bundled scenarios, recent), View.
@@ -98,19 +97,16 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                     sink.push(AppCommand::Edit(EditCommand::Redo));
                     ui.close();
                 }
-                let deletable = matches!(
-                    app.edit.selection,
-                    Some(Selection::Peak(_) | Selection::WindShear(_))
-                );
+                let delete = app.edit.delete_edit();
                 if ui
                     .add_enabled(
-                        deletable,
+                        delete.is_some(),
                         egui::Button::new("Delete selection").shortcut_text("Del"),
                     )
                     .clicked()
-                    && let Some(sel) = app.edit.selection
+                    && let Some(e) = delete
                 {
-                    sink.push(AppCommand::Edit(EditCommand::Apply(Edit::Delete(sel))));
+                    sink.push(AppCommand::Edit(EditCommand::Apply(e)));
                     ui.close();
                 }
             });

@@ -1,6 +1,6 @@
 //! Panels, one file each: the menu bar (top), the controls (left: scenario, run
 //! controls, parameters, layers, help), the plots (right), the bottom bar (timeline and
-//! status line), and the inspector inside the scenario section. They read the app
+//! status line), and the inspector in its own place at the bottom of the controls. They read the app
 //! (`&IacaApp`) and push commands into a `&mut CommandSink`; a widget that needs a `&mut`
 //! value gets a local copy, and a change becomes a command.
 

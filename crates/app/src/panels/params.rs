@@ -22,6 +22,9 @@ enum RowChange {
     Refused(String),
 }
 
+/// Height of the line under the sliders that says when a change applies, points.
+const HINT_HEIGHT: f32 = 22.0;
+
 /// One parameter row of the typed table [`Key`]: label, slider (the key's slider range
 /// and scale, whole numbers for integer keys), the paper's value (our default where the
 /// paper gives none) and a reset button; disabled when `ignored` says why the algorithm
@@ -175,6 +178,12 @@ pub(super) fn params_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             )))),
         }
     }
+    // The hint's line is kept when there is none, so the sections below never move.
+    let (line, _) = ui.allocate_exact_size(
+        egui::vec2(ui.available_width(), HINT_HEIGHT),
+        egui::Sense::hover(),
+    );
+    let ui = &mut ui.new_child(egui::UiBuilder::new().max_rect(line));
     match app.run.last_change {
         ParamChange::NeedsRestart => {
             ui.horizontal(|ui| {

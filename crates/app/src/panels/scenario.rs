@@ -1,14 +1,13 @@
-//! The scenario section: the editing tools, undo/redo, keep pheromone, and the inspector
-//! below them.
+//! The scenario section: the editing tools, undo/redo and keep pheromone (the inspector
+//! has its own place at the bottom of the left panel).
 
 use egui::Ui;
 
-use super::inspector::inspector_ui;
 use crate::command::EditCommand;
 use crate::widgets::heading_ui;
 use crate::{AppCommand, CommandSink, IacaApp, Pheromone, Tool};
 
-/// Scenario section: editing tools, undo/redo, keep pheromone, and the inspector.
+/// Scenario section: editing tools, undo/redo, keep pheromone.
 pub(super) fn scenario_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     heading_ui(ui, "Scenario");
     ui.horizontal(|ui| {
@@ -51,5 +50,4 @@ pub(super) fn scenario_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             })));
         }
     });
-    inspector_ui(app, sink, ui);
 }
