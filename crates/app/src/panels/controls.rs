@@ -1,6 +1,6 @@
 //! The left panel: the scenario, the run controls (play, pause, step, speed, algorithm,
 //! seed), side by side, the parameters, the layers and the help, top to bottom, and the
-//! inspector in a place of fixed height at the bottom.
+//! inspector in a place of its own at the bottom.
 
 use egui::{RichText, Ui};
 
@@ -12,9 +12,9 @@ use crate::command::RunCommand;
 use crate::widgets::heading_ui;
 use crate::{AlgorithmChoice, AppCommand, CommandSink, IacaApp, Speed};
 
-/// Height of the inspector's place at the bottom of the left panel, points: a peak's
-/// five fields, its node, the Delete button and a two-line message.
-pub const INSPECTOR_HEIGHT: f32 = 250.0;
+/// The inspector's largest height at the bottom of the left panel, points: a peak's
+/// five fields, its node, the Delete button and a two-line message (more scrolls).
+pub const INSPECTOR_MAX_HEIGHT: f32 = 250.0;
 
 /// Left panel: run controls, parameters, layers; the inspector in a place of its own
 /// at the bottom.
@@ -25,13 +25,13 @@ pub fn controls_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         .show(ui, |ui| {
             // The inspector and its messages keep a place of their own at the bottom,
             // so that a selection or an error appearing never moves the controls.
+            // It grows upwards over the sections' scroll area, which keeps its top.
             egui::Panel::bottom("inspector-area")
-                .exact_size(INSPECTOR_HEIGHT)
                 .resizable(false)
                 .show(ui, |ui| {
                     egui::ScrollArea::vertical()
                         .id_salt("inspector-scroll")
-                        .auto_shrink([false, false])
+                        .max_height(INSPECTOR_MAX_HEIGHT)
                         .show(ui, |ui| super::inspector::inspector_ui(app, sink, ui));
                 });
             egui::ScrollArea::vertical().show(ui, |ui| {
