@@ -14,6 +14,8 @@
 //!   `+6.9 %`. The Experiments workspace's tables keep the command line's two
 //!   decimals (`+0.15 %`), so a table reads the same in both.
 //! - Playback speeds: one decimal and `it/s`: `4.0 it/s`, `0.5 it/s`.
+//! - A scale bar names its round 1-2-5 length as a dimensionless number (`20 km`,
+//!   `0.5 km`): it is a length drawn, not a reading.
 
 /// Decimals of a kilometre reading: 10 m.
 pub const KM_DECIMALS: usize = 2;

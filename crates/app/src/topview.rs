@@ -650,16 +650,41 @@ pub fn top_labels(ctx: &egui::Context, app: &IacaApp, tf: &TopTransform) -> TopL
         .map(|p| peak_marker(tf.screen_from_km(p.center_km)))
         .collect();
     let mut names = Vec::new();
-    for (node, name) in [(world.start(), "Start"), (world.goal(), "Goal")] {
+    let ends = [(world.start(), "Start"), (world.goal(), "Goal")];
+    for (node, _) in ends {
         let c = tf.screen_from_km(world.node_pos_km(node));
         markers.push(Rect::from_center_size(c, vec2(18.0, 18.0)));
+    }
+    // Start and Goal first, each at the first of right, left, above, below and the
+    // diagonals of its marker that covers no marker and stays in the pane (right where
+    // none does).
+    for (node, name) in ends {
+        let c = tf.screen_from_km(world.node_pos_km(node));
         let sz = size(name, NAME_PT);
-        let min = if c.x + 10.0 + sz.x > pane.right() {
-            pos2(c.x - 10.0 - sz.x, c.y - 0.5 * sz.y)
-        } else {
-            pos2(c.x + 10.0, c.y - 0.5 * sz.y)
+        let candidates = [
+            pos2(c.x + 10.0, c.y - 0.5 * sz.y),
+            pos2(c.x - 10.0 - sz.x, c.y - 0.5 * sz.y),
+            pos2(c.x - 0.5 * sz.x, c.y - 10.0 - sz.y),
+            pos2(c.x - 0.5 * sz.x, c.y + 10.0),
+            // Diagonally, for a marker at the pane's edge.
+            pos2(c.x + 4.0, c.y - 10.0 - sz.y),
+            pos2(c.x + 4.0, c.y + 10.0),
+            pos2(c.x - 4.0 - sz.x, c.y - 10.0 - sz.y),
+            pos2(c.x - 4.0 - sz.x, c.y + 10.0),
+        ];
+        let rects = candidates.map(|min| Rect::from_min_size(min, sz));
+        let free = |r: &Rect| {
+            pane.contains_rect(*r)
+                && !markers.iter().any(|m| rects_overlap(*r, *m))
+                && !names.iter().any(|(n, _)| rects_overlap(*r, *n))
         };
-        names.push((Rect::from_min_size(min, sz), name));
+        let r = rects
+            .iter()
+            .copied()
+            .find(free)
+            .or_else(|| rects.iter().copied().find(|r| pane.contains_rect(*r)))
+            .unwrap_or(rects[0]);
+        names.push((r, name));
     }
     let mut taken: Vec<Rect> = markers.clone();
     taken.extend(names.iter().map(|(r, _)| *r));

@@ -333,6 +333,17 @@ fn peak_labels_overlap_no_marker_and_no_other_label() {
             );
         }
     }
+    // Start and Goal are named clear of every peak marker (the paper's start sits
+    // beside a peak, where a name right of it covered the marker).
+    let peak_markers = &markers[..s.peaks.len()];
+    for n in &names {
+        for m in peak_markers {
+            assert!(
+                !rects_overlap(*n, *m),
+                "a name at {n:?} covers a peak marker at {m:?}"
+            );
+        }
+    }
     let laid = iaca_app::probe::top_labels(&h.ctx, app, &tf);
     assert_eq!(laid.peaks.len(), labels.len());
     for (_, r, t) in &laid.peaks {

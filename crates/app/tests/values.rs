@@ -121,10 +121,16 @@ fn each_unit_has_one_number_format() {
     }
     // Kilometres, two decimals: the views' heights as the status line's lengths.
     run_to_end(&mut h);
+    // The top view's scale bar names its round length ("20 km"), not a reading.
+    let scale = h
+        .state()
+        .view
+        .top_tf
+        .map(|tf| iaca_app::probe::scale_bar_label(iaca_app::probe::scale_bar(&tf).1));
     let km_texts: Vec<String> = painted_texts(&h)
         .into_iter()
         .map(|(_, t)| t)
-        .filter(|t| t.ends_with(" km"))
+        .filter(|t| t.ends_with(" km") && Some(t) != scale.as_ref())
         .collect();
     assert!(km_texts.len() >= 5, "few km texts: {km_texts:?}");
     for t in &km_texts {

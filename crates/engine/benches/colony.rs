@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the engine: one colony run, the exact optimum,
-//! world building, and how an iteration scales with grid size.
+//! world building, the flyable track, and how an iteration scales with grid size.
 #![expect(missing_docs, reason = "criterion_group! generates an undocumented fn")]
 
 use std::hint::black_box;
@@ -43,6 +43,20 @@ fn bench(c: &mut Criterion) {
     c.bench_function("world build, paper.toml", |b| {
         b.iter(|| World::new(black_box(&scenario)))
     });
+    let best = optimal::shortest_path(&world)
+        .path()
+        .expect("the paper's optimum")
+        .nodes
+        .clone();
+    c.bench_function("flyable track of the optimum, paper.toml", |b| {
+        b.iter(|| {
+            iaca::track::build(
+                &world,
+                black_box(&best),
+                &iaca::track::TrackOptions::default(),
+            )
+        })
+    });
 
     let mut group = c.benchmark_group("grid side");
     group.sample_size(10);
@@ -58,6 +72,14 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("heuristic table {side}x{side}"), |b| {
             b.iter(|| Colony::build_heuristic(&w, Variant::Iaca, &params));
         });
+        if let Some(o) = optimal::shortest_path(&w).path() {
+            let nodes = o.nodes.clone();
+            group.bench_function(format!("flyable track {side}x{side}"), |b| {
+                b.iter(|| {
+                    iaca::track::build(&w, black_box(&nodes), &iaca::track::TrackOptions::default())
+                })
+            });
+        }
         let long = ColonyParams {
             iterations: iaca::params::MAX_ITERATIONS,
             ..params.clone()
