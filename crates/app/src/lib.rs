@@ -425,6 +425,7 @@ impl IacaApp {
     fn extras(&self) -> rival::Extras {
         rival::Extras {
             rival: None,
+            colors: rival::colors_rgb(self),
             ..rival::extras(&self.rival, None, self.ghost.as_ref(), self.doc.generation)
         }
     }
@@ -585,11 +586,13 @@ impl IacaApp {
             .run()
             .map(|r| r.run_id)
             .zip(self.pane_snapshot(Pane::Rival).cloned());
+        let rgb = rival::colors_rgb(self).map(|c| c[1]);
         self.view.refresh_rival_overlays(
             &self.doc,
             shown.as_ref().map(|(id, s)| (*id, s)),
             &self.state,
             fraction,
+            rgb,
         );
         if shown.is_some() && self.state.view_mode != ViewMode::ThreeD {
             self.view.refresh_rival_top_texture(

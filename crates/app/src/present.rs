@@ -199,7 +199,7 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         ui.label(
             RichText::new(text)
                 .size(16.0)
-                .color(iaca_render::palette::RIVAL),
+                .color(crate::rival::colors(app)[1]),
         );
     }
     ui.horizontal(|ui| {

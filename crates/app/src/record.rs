@@ -349,6 +349,7 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
         .collect();
     let world = app.doc.world.clone();
     let layers = app.state.layers;
+    let colors = super::rival::colors_rgb(app);
     let optimum = app.doc.optimum().map(<[iaca::NodeId]>::to_vec);
     // Side by side: the rival's best at each frame's iteration; the ghost as on screen.
     let rival_bests: Vec<Option<Vec<[f32; 3]>>> = snaps
@@ -399,6 +400,8 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
                 let mut overlays =
                     crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
                 overlays.rival_best = rival_best;
+                overlays.best_rgb = colors.map(|c| c[0]);
+                overlays.rival_rgb = colors.map(|c| c[1]);
                 overlays.ghost.clone_from(&ghost);
                 let mut image = render::render_scene_on(
                     &device, &queue, &mut scene, &overlays, &camera, &view, size,
@@ -426,8 +429,13 @@ fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
         return;
     }
     let world = app.doc.world.clone();
+    // Side by side, the picture draws the rival's best path over the colony's pane,
+    // in its colour, as its legend says.
+    let (rival, _) = app.view.pane_overlays(super::view_cache::Pane::Rival);
     let overlays = Overlays {
         ants: Vec::new(),
+        rival_best: rival.rival_best.clone(),
+        rival_rgb: rival.rival_rgb,
         ..(*app.view.overlays).clone()
     };
     let annotation = annotation_for(app);

@@ -207,17 +207,30 @@ pub struct Extras {
     pub rival: Option<(u64, Arc<IterSnapshot>)>,
     /// The ghost's nodes, with its id (only for the current world).
     pub ghost: Option<(u64, Vec<NodeId>)>,
+    /// Side by side, the colony's and the rival's colours ([`colors`]).
+    pub colors: Option<[[u8; 3]; 2]>,
 }
+
+/// What identifies a pane's extras in its overlays' key.
+pub type ExtrasKey = (Option<(u64, u32)>, Option<u64>, Option<[[u8; 3]; 2]>);
 
 impl Extras {
     /// What identifies these extras in the overlays' key: the rival's run and iteration,
-    /// the ghost's id.
-    pub fn key(&self) -> (Option<(u64, u32)>, Option<u64>) {
+    /// the ghost's id, the colours.
+    pub fn key(&self) -> ExtrasKey {
         (
             self.rival.as_ref().map(|(id, s)| (*id, s.iteration)),
             self.ghost.as_ref().map(|(id, _)| *id),
+            self.colors,
         )
     }
+}
+
+/// [`colors`] as RGB, while side by side is on.
+pub fn colors_rgb(app: &IacaApp) -> Option<[[u8; 3]; 2]> {
+    app.rival
+        .on()
+        .then(|| colors(app).map(|c| [c.r(), c.g(), c.b()]))
 }
 
 /// The extras to draw: the rival's snapshot for the shown `iteration`, the ghost when it
@@ -237,6 +250,7 @@ pub fn extras(
         ghost: ghost
             .filter(|g| g.generation == generation)
             .map(|g| (g.id, g.nodes.clone())),
+        colors: None,
     }
 }
 
@@ -254,14 +268,11 @@ pub fn length_curves(app: &IacaApp) -> Vec<(String, egui::Color32, Vec<[f64; 2]>
     match app.rival.run() {
         Some(r) => {
             let main = short_label(app.state.algorithm);
-            out.push((
-                format!("{main} best so far"),
-                palette::BEST,
-                curve(&app.run),
-            ));
+            let [mc, rc] = colors(app);
+            out.push((format!("{main} best so far"), mc, curve(&app.run)));
             out.push((
                 format!("{} best so far", app.rival.label(app.state.algorithm)),
-                palette::RIVAL,
+                rc,
                 curve(r),
             ));
         }
@@ -306,10 +317,10 @@ pub fn status_parts(app: &IacaApp, snap: &IterSnapshot) -> Option<Vec<egui::Rich
     let mut parts = vec![match mine {
         Some(b) => RichText::new(format!("{main} best {b_km}", b_km = crate::format::km(b)))
             .strong()
-            .color(palette::BEST),
-        None => RichText::new(format!("{main}: no path yet")).color(palette::BEST),
+            .color(colors(app)[0]),
+        None => RichText::new(format!("{main}: no path yet")).color(colors(app)[0]),
     }];
-    let rival = RichText::new(rival_text(app, snap)?).color(palette::RIVAL);
+    let rival = RichText::new(rival_text(app, snap)?).color(colors(app)[1]);
     parts.push(if theirs.is_some() {
         rival.strong()
     } else {
@@ -382,6 +393,36 @@ pub fn titles_of(
         out[1].push_str(" (same parameters)");
     }
     out
+}
+
+/// The colour of a second run of the same algorithm side by side (the table gives each
+/// algorithm one colour): Okabe–Ito's yellow, apart from every algorithm's.
+pub const SAME_ALGORITHM: egui::Color32 = egui::Color32::from_rgb(240, 228, 66);
+
+/// The two colonies' colours: one colour per algorithm, the engine table's (as in the
+/// Experiments workspace and the study's figures) while side by side is on, the
+/// second run of the same algorithm in [`SAME_ALGORITHM`]; with one colony, the best
+/// path's cyan ([`palette::BEST`]) and the rival's orange.
+pub fn colors(app: &IacaApp) -> [egui::Color32; 2] {
+    if !app.rival.on() {
+        return [palette::BEST, palette::RIVAL];
+    }
+    let rgb = |a: AlgorithmChoice| {
+        let [r, g, b] = iaca::Algorithm::Colony(a).color_srgb();
+        egui::Color32::from_rgb(r, g, b)
+    };
+    let (main, rival) = (
+        app.state.algorithm,
+        app.rival.algorithm(app.state.algorithm),
+    );
+    [
+        rgb(main),
+        if main == rival {
+            SAME_ALGORITHM
+        } else {
+            rgb(rival)
+        },
+    ]
 }
 
 /// The legend's name of the previous run's best path.

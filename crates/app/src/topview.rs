@@ -379,7 +379,10 @@ pub fn top_view_ui(
                 pts.clone(),
                 Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
             ));
-            painter.add(Shape::line(pts, Stroke::new(3.0, palette::RIVAL)));
+            painter.add(Shape::line(
+                pts,
+                Stroke::new(3.0, super::rival::colors(app)[1]),
+            ));
         }
         if pane == Pane::Main
             && app.state.layers.best
@@ -390,7 +393,10 @@ pub fn top_view_ui(
                 pts.clone(),
                 Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
             ));
-            painter.add(Shape::line(pts, Stroke::new(3.0, palette::BEST)));
+            painter.add(Shape::line(
+                pts,
+                Stroke::new(3.0, super::rival::colors(app)[0]),
+            ));
         }
     }
     let (overlays, _) = app.view.pane_overlays(pane);
@@ -458,8 +464,12 @@ fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect, pane: 
     let mut keys: Vec<(Color32, String, f32)> = Vec::new();
     if let Some(rival) = super::rival::rival_label(app) {
         keys.push(match pane {
-            Pane::Main => (palette::BEST, super::rival::main_best_label(app), 3.0),
-            Pane::Rival => (palette::RIVAL, rival, 3.0),
+            Pane::Main => (
+                super::rival::colors(app)[0],
+                super::rival::main_best_label(app),
+                3.0,
+            ),
+            Pane::Rival => (super::rival::colors(app)[1], rival, 3.0),
         });
     }
     if pane == Pane::Main && super::rival::shown_ghost(app).is_some() {

@@ -546,8 +546,8 @@ fn pane_title_height(app: &IacaApp) -> f32 {
 fn pane_title_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
     let titles = super::rival::pane_titles(app);
     let (title, color) = match pane {
-        Pane::Main => (&titles[0], palette::BEST),
-        Pane::Rival => (&titles[1], palette::RIVAL),
+        Pane::Main => (&titles[0], super::rival::colors(app)[0]),
+        Pane::Rival => (&titles[1], super::rival::colors(app)[1]),
     };
     let best = app
         .pane_snapshot(pane)
@@ -739,13 +739,13 @@ fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)>
         Some(rival) => {
             if pane != Some(Pane::Rival) {
                 keys.push((
-                    palette::BEST,
+                    super::rival::colors(app)[0],
                     super::rival::main_best_label(app),
                     Key::Line(4.0),
                 ));
             }
             if pane != Some(Pane::Main) {
-                keys.push((palette::RIVAL, rival, Key::Line(4.0)));
+                keys.push((super::rival::colors(app)[1], rival, Key::Line(4.0)));
             }
         }
         None => keys.push((palette::BEST, "Best path".into(), Key::Line(4.0))),

@@ -21,8 +21,8 @@ pub struct OverlayKey {
     iteration: usize,
     layers: Layers,
     world_generation: u64,
-    /// The side-by-side rival's run and iteration, the ghost's id.
-    extras: (Option<(u64, u32)>, Option<u64>),
+    /// The side-by-side rival's run and iteration, the ghost's id, the colours.
+    extras: super::rival::ExtrasKey,
 }
 
 /// The views' cache: rebuilt when what it shows changed.
@@ -166,6 +166,7 @@ impl ViewCache {
         shown: Option<(u64, &Arc<IterSnapshot>)>,
         state: &AppState,
         fraction: f32,
+        rgb: Option<[u8; 3]>,
     ) {
         let Some((run_id, snap)) = shown else {
             if self.rival.key.is_some() {
@@ -179,7 +180,7 @@ impl ViewCache {
             iteration: snap.iteration as usize,
             layers: l,
             world_generation: doc.generation,
-            extras: (None, None),
+            extras: (None, None, rgb.map(|c| [c, c])),
         };
         let animating = l.animate_ants && l.tours && snap.iteration > 0;
         if self.rival.key == Some(key) && !animating {
@@ -199,6 +200,7 @@ impl ViewCache {
         let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
         // The rival's best path keeps the rival's colour, as in the plots.
         overlays.rival_best = overlays.best.take();
+        overlays.rival_rgb = rgb;
         overlays.ants = ants;
         overlays.dead_ants = dead_ants;
         self.rival.overlays = Arc::new(overlays);
@@ -250,6 +252,8 @@ impl ViewCache {
             .as_ref()
             .and_then(|(_, s)| s.best.as_ref())
             .map(|b| render::path_polyline(&doc.world, &b.nodes));
+        overlays.best_rgb = extras.colors.map(|c| c[0]);
+        overlays.rival_rgb = extras.colors.map(|c| c[1]);
         overlays.ghost = extras
             .ghost
             .as_ref()

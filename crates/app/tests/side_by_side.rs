@@ -69,9 +69,14 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
     assert_eq!(curves.len(), 2, "two curves");
     assert_eq!(curves[0].0, "IACA best so far");
     assert_eq!(curves[1].0, "ACA best so far");
+    // One colour per algorithm: the engine table's, as in the Experiments workspace.
+    let table = |a: iaca::Variant| {
+        let [r, g, b] = iaca::Algorithm::Colony(a).color_srgb();
+        egui::Color32::from_rgb(r, g, b)
+    };
     assert_eq!(
         (curves[0].1, curves[1].1),
-        (iaca_render::palette::BEST, iaca_render::palette::RIVAL)
+        (table(iaca::Variant::Iaca), table(iaca::Variant::Aca))
     );
     for (name, _, points) in &curves {
         // One point per iteration from the first path found on.
@@ -163,7 +168,13 @@ fn side_by_side_runs_aca_in_lockstep_and_shows_both_results() {
     };
     assert_eq!(bars[0].2, counts(&app.run));
     assert_eq!(bars[1].2, counts(app.rival.run().expect("the rival runs")));
-    assert_eq!(bars[1].1, iaca_render::palette::RIVAL);
+    assert_eq!(bars[1].1, table(iaca::Variant::Aca));
+    let (rival_pane, _) = app.view.pane_overlays(iaca_app::Pane::Rival);
+    assert_eq!(
+        rival_pane.rival_rgb,
+        Some(iaca::Algorithm::Colony(iaca::Variant::Aca).color_srgb()),
+        "the rival's path is drawn in ACA's colour"
+    );
     let profiles = iaca_app::probe::profile_series(app);
     assert_eq!(profiles.len(), 2, "both best paths' altitude profiles");
     for ((name, _, points), best) in profiles.iter().zip([&mine, &theirs]) {
@@ -463,7 +474,7 @@ fn the_rival_follows_every_playback_and_restart() {
 }
 
 /// Guards the GIF of a side-by-side run: its frames draw the rival's best path in
-/// `palette::RIVAL` (the 3D view's overlays, frame by frame), and a GIF of the same run
+/// ACA's colour (the 3D view's overlays, frame by frame), and a GIF of the same run
 /// without the rival has no such pixels.
 #[test]
 fn record_gif_of_a_side_by_side_run_draws_the_rival() {
@@ -505,7 +516,7 @@ fn record_gif_of_a_side_by_side_run_draws_the_rival() {
         while let Some(frame) = decoder.read_next_frame().expect("a frame") {
             last = frame.buffer.to_vec();
         }
-        let [r, g, b, _] = iaca_render::palette::RIVAL.to_array();
+        let [r, g, b] = iaca::Algorithm::Colony(iaca::Variant::Aca).color_srgb();
         Some(
             last.chunks_exact(4)
                 .filter(|p| {

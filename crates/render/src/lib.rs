@@ -106,6 +106,10 @@ pub struct Overlays {
     pub ants: Vec<[f32; 3]>,
     /// Positions of the ants on tours that do not ([`palette::DEAD_ANT`]).
     pub dead_ants: Vec<[f32; 3]>,
+    /// The best path's colour (`None`: [`palette::BEST`]); side by side, the algorithm's.
+    pub best_rgb: Option<[u8; 3]>,
+    /// The side-by-side run's colour (`None`: [`palette::RIVAL`]).
+    pub rival_rgb: Option<[u8; 3]>,
 }
 
 /// How the view is drawn.

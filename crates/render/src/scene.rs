@@ -544,7 +544,12 @@ impl SceneRenderer {
                 rival,
                 LineStyle {
                     width_px: 6.0,
-                    color: palette::rgba(palette::RIVAL, 1.0),
+                    color: palette::rgba(
+                        overlays
+                            .rival_rgb
+                            .map_or(palette::RIVAL, |[r, g, b]| egui::Color32::from_rgb(r, g, b)),
+                        1.0,
+                    ),
                     dash_km: 0.0,
                     lift_km: RIVAL_LIFT_KM,
                 },
@@ -556,7 +561,12 @@ impl SceneRenderer {
                 best,
                 LineStyle {
                     width_px: 6.0,
-                    color: palette::rgba(palette::BEST, 1.0),
+                    color: palette::rgba(
+                        overlays
+                            .best_rgb
+                            .map_or(palette::BEST, |[r, g, b]| egui::Color32::from_rgb(r, g, b)),
+                        1.0,
+                    ),
                     dash_km: 0.0,
                     lift_km: 0.12,
                 },

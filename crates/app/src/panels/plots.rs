@@ -67,14 +67,14 @@ struct Colony<'a> {
 fn colonies(app: &IacaApp) -> Vec<Colony<'_>> {
     let mut out = vec![Colony {
         name: crate::rival::short_label(app.state.algorithm).to_owned(),
-        color: palette::BEST,
+        color: crate::rival::colors(app)[0],
         run: &app.run,
         snap: app.pane_snapshot(crate::Pane::Main),
     }];
     if let Some(r) = app.rival.run() {
         out.push(Colony {
             name: app.rival.label(app.state.algorithm),
-            color: iaca_render::palette::RIVAL,
+            color: crate::rival::colors(app)[1],
             run: r,
             snap: app.pane_snapshot(crate::Pane::Rival),
         });
