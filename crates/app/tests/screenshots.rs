@@ -21,8 +21,8 @@ fn asset(name: &str) -> std::path::PathBuf {
 
 /// Draw the whole window and write it to `assets/NAME`.
 fn save(h: &mut Harness<'static, IacaApp>, name: &str) {
-    // The pointer rests on the status line's empty end, where it shows nothing.
-    h.hover_at(egui::pos2(1440.0, 912.0));
+    // The pointer leaves the window, so no hover shows.
+    h.event(egui::Event::PointerGone);
     h.run_steps(4);
     let img = h.render().expect("render the whole app");
     assert_eq!(img.width(), 1500, "{name}: one pixel per point");
