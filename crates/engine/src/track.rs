@@ -28,9 +28,12 @@
 //!   the terrain is bounded by a tent, `T(d) ≤ min(T_a + L·d, T_b + L·(Δ − d))`, with
 //!   `L` an upper bound of eq. (1)'s gradient over the disc that holds the interval
 //!   (each peak's gradient `2h·r·e^(−r²) / min(σ)` maximised over the disc's range of
-//!   the normalised radius `r`), and samples are raised until the line clears the tent
-//!   everywhere. So no point of the track, between samples included, dips below
-//!   terrain + clearance; the paper's grid path can (a ridge between two nodes).
+//!   the normalised radius `r`), and the line must clear the tent
+//!   everywhere: each sample's floor is raised by the larger deficit of its two
+//!   intervals (the deficit of the line between the unraised floors under the tent),
+//!   so the line between any two altitudes at or above the raised floors clears it. So
+//!   no point of the track, between samples included, dips below terrain + clearance;
+//!   the paper's grid path can (a ridge between two nodes).
 //! - **Time.** At the airspeed along the 3D track (no wind).
 //!
 //! The track is flyable only if no [`TrackProblem`] arose; the independent checks of
@@ -368,6 +371,10 @@ pub fn horizontal(points: &[[f64; 2]], radius_km: f64) -> (Vec<Piece>, Vec<Track
     (pieces, problems)
 }
 
+/// The normalised distance from a peak beyond which its gradient term `2r·e^(−r²)`
+/// is below 10⁻²⁰.
+const FAR_R: f64 = 7.0;
+
 /// An upper bound of eq. (1)'s gradient magnitude over the disc of radius `radius_km`
 /// around `center_km` (a Lipschitz constant of the terrain there).
 pub fn gradient_bound(peaks: &[Peak], center_km: [f64; 2], radius_km: f64) -> f64 {
@@ -386,6 +393,11 @@ pub fn gradient_bound(peaks: &[Peak], center_km: [f64; 2], radius_km: f64) -> f6
             let r = u.hypot(v);
             let dr = radius_km / s;
             let (lo, hi) = ((r - dr).max(0.0), r + dr);
+            // Far from the peak φ is below 10⁻²⁰ (φ(7) ≈ 7·10⁻²¹ and falls beyond):
+            // that bound, without the exponential.
+            if lo >= FAR_R {
+                return p.height_km.abs() * 1e-20 / s;
+            }
             let m = if lo <= r_peak && r_peak <= hi {
                 phi(r_peak)
             } else if hi < r_peak {
@@ -498,45 +510,42 @@ pub fn build_through(
     let tan_climb = a.max_climb_deg.to_radians().tan();
     let tan_dive = a.max_dive_deg.to_radians().tan();
     // The floor of each sample: terrain + clearance, the start's and the goal's
-    // altitudes at the ends, raised where the terrain between samples needs it.
+    // altitudes at the ends, raised for the terrain between samples: over each interval
+    // the straight line between the two floors raised by the interval's tent deficit
+    // clears the tent, and so does the line between any altitudes above those floors.
     let mut floor: Vec<f64> = ground.iter().map(|g| g + c + jump).collect();
     floor[0] = floor[0].max(z_start);
     floor[n - 1] = floor[n - 1].max(z_goal);
-    let mut z = floor.clone();
-    for _ in 0..64 {
-        // Forward: never drop faster than the dive limit.
-        z[0] = floor[0];
-        for i in 1..n {
-            let ds = xy[i].1 - xy[i - 1].1;
-            z[i] = floor[i].max(z[i - 1] - tan_dive * ds);
-        }
-        // Backward: be high enough to climb to what comes next.
-        for i in (0..n - 1).rev() {
-            let ds = xy[i + 1].1 - xy[i].1;
-            z[i] = z[i].max(z[i + 1] - tan_climb * ds);
-        }
-        // Between samples: raise both ends of every interval whose line the tent rises over.
-        let mut settled = true;
-        for i in 0..n - 1 {
+    let deficits: Vec<f64> = (0..n - 1)
+        .map(|i| {
             let len = xy[i + 1].1 - xy[i].1;
-            let (deficit, _) = tent_deficit(
-                z[i],
-                z[i + 1],
+            tent_deficit(
+                floor[i],
+                floor[i + 1],
                 ground[i] + jump,
                 ground[i + 1] + jump,
                 lips[i],
                 len,
                 c,
-            );
-            if deficit > 0.1 * LENGTH_TOL_KM {
-                settled = false;
-                floor[i] = z[i] + deficit;
-                floor[i + 1] = z[i + 1] + deficit;
-            }
-        }
-        if settled {
-            break;
-        }
+            )
+            .0
+        })
+        .collect();
+    for i in 0..n {
+        let before = if i > 0 { deficits[i - 1] } else { 0.0 };
+        let after = deficits.get(i).copied().unwrap_or(0.0);
+        floor[i] += before.max(after);
+    }
+    let mut z = floor.clone();
+    // Forward: never drop faster than the dive limit.
+    for i in 1..n {
+        let ds = xy[i].1 - xy[i - 1].1;
+        z[i] = floor[i].max(z[i - 1] - tan_dive * ds);
+    }
+    // Backward: be high enough to climb to what comes next.
+    for i in (0..n - 1).rev() {
+        let ds = xy[i + 1].1 - xy[i].1;
+        z[i] = z[i].max(z[i + 1] - tan_climb * ds);
     }
     // Where the profile must be higher than the start's or the goal's altitude, the
     // aircraft climbs over the start before setting out (the mission's takeoff) and
