@@ -11,7 +11,7 @@ use std::path::Path;
 use std::str::FromStr as _;
 use std::sync::Arc;
 
-use iaca::export::{ExportError, Format, PathExport};
+use iaca::export::{ExportError, Format, MissionEnd, PathExport};
 use iaca::geo::GeoRef;
 use iaca::{Algorithm, ColonyParams, Scenario, World, plan};
 
@@ -376,6 +376,91 @@ fn check_waypoints(got: &[(f64, f64, f64)], e: &PathExport, what: &str) {
     }
 }
 
+/// A mission item: command, param1–3, position (lat, lon, alt AMSL).
+type Item = (u32, [f64; 3], (f64, f64, f64));
+
+/// The mission a flyable track gives, recomputed here from the track's pieces and
+/// samples and the grid path: (command, param1–3, position) per item after home.
+fn expected_mission(e: &PathExport, end: &str) -> Vec<Item> {
+    let t = e.track.as_ref().expect("a track");
+    assert!(e.track_problem.is_none(), "{:?}", e.track_problem);
+    let (first, last) = (t.samples[0], *t.samples.last().unwrap());
+    // The altitude at `s` along the track, between the samples around it.
+    let z_at = |s: f64| {
+        let k = t.samples.iter().position(|p| p.s_km >= s).unwrap();
+        let (a, b) = (t.samples[k.max(1) - 1], t.samples[k.max(1)]);
+        a.z_km + (b.z_km - a.z_km) * (s - a.s_km) / (b.s_km - a.s_km)
+    };
+    let mut out = vec![(
+        22,
+        [e.scenario.aircraft.max_climb_deg, 0.0, 0.0],
+        expected(&e.geo, [first.x_km, first.y_km, first.z_km]),
+    )];
+    let mut s0 = 0.0;
+    for piece in &t.pieces {
+        let len = piece.length_km();
+        if let iaca::track::Piece::Arc { node, .. } = *piece {
+            // The heading change at the node, from the grid path's legs.
+            let w = &e.waypoints_km;
+            let h = |a: [f64; 3], b: [f64; 3]| (b[1] - a[1]).atan2(b[0] - a[0]);
+            let mut dpsi = h(w[node], w[node + 1]) - h(w[node - 1], w[node]);
+            dpsi = (dpsi + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            let accept = 1000.0 * t.min_turn_radius_km * (dpsi.abs() / 2.0).tan();
+            let z = z_at(s0 + len / 2.0);
+            out.push((
+                16,
+                [0.0, accept, 0.0],
+                expected(&e.geo, [w[node][0], w[node][1], z]),
+            ));
+        }
+        s0 += len;
+    }
+    out.push((
+        16,
+        [0.0; 3],
+        expected(&e.geo, [last.x_km, last.y_km, last.z_km]),
+    ));
+    let r = 1000.0 * t.min_turn_radius_km;
+    out.push(match end {
+        "loiter" => (
+            17,
+            [0.0, 0.0, r],
+            expected(&e.geo, [last.x_km, last.y_km, t.goal_altitude_km]),
+        ),
+        "rtl" => (20, [0.0; 3], (0.0, 0.0, 0.0)),
+        "land" => (
+            21,
+            [0.0; 3],
+            expected(&e.geo, [last.x_km, last.y_km, last.terrain_km]),
+        ),
+        other => panic!("{other}"),
+    });
+    out
+}
+
+/// `got` (command, param1–3, position) against `want`: params to the millimetre.
+fn check_mission(got: &[Item], want: &[Item], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: items");
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert_eq!(g.0, w.0, "{what}: item {i}'s command");
+        for k in 0..3 {
+            assert!(
+                (g.1[k] - w.1[k]).abs() < 1e-3,
+                "{what}: item {i}'s param{}: {} vs {}",
+                k + 1,
+                g.1[k],
+                w.1[k]
+            );
+        }
+        if w.0 == 20 {
+            assert_eq!(g.2, (0.0, 0.0, 0.0), "{what}: RTL has no position");
+        } else {
+            assert_close(g.2, w.2, &format!("{what}: item {i}"));
+        }
+    }
+}
+
 #[test]
 fn qgc_waypoints_file() {
     let (e, _) = paper_export();
@@ -383,19 +468,19 @@ fn qgc_waypoints_file() {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("QGC WPL 110"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split('\t').collect()).collect();
-    assert_eq!(rows.len(), e.waypoints_km.len() + 1);
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.len(), 12, "{r:?}");
         assert_eq!(r[0], i.to_string());
         assert_eq!(r[1], if i == 0 { "1" } else { "0" });
         assert_eq!(
-            (r[2], r[3], r[11]),
-            ("0", "16", "1"),
-            "frame, command, autocontinue"
+            (r[2], r[7], r[11]),
+            ("0", "0", "1"),
+            "frame, yaw, autocontinue"
         );
     }
     let num = |s: &str| s.parse::<f64>().unwrap();
     let home = &rows[0];
+    assert_eq!(home[3], "16");
     assert_close(
         (num(home[8]), num(home[9]), num(home[10])),
         expected(&e.geo, e.home_km),
@@ -403,9 +488,99 @@ fn qgc_waypoints_file() {
     );
     let got: Vec<_> = rows[1..]
         .iter()
-        .map(|r| (num(r[8]), num(r[9]), num(r[10])))
+        .map(|r| {
+            (
+                r[3].parse().unwrap(),
+                [num(r[4]), num(r[5]), num(r[6])],
+                (num(r[8]), num(r[9]), num(r[10])),
+            )
+        })
         .collect();
-    check_waypoints(&got, &e, "waypoints");
+    check_mission(&got, &expected_mission(&e, "loiter"), "waypoints");
+    // Takeoff, a waypoint per turn, the goal and the loiter: far fewer than the nodes.
+    let turns = e
+        .track
+        .as_ref()
+        .unwrap()
+        .pieces
+        .iter()
+        .filter(|p| matches!(p, iaca::track::Piece::Arc { .. }))
+        .count();
+    assert_eq!(got.len(), turns + 3);
+    assert!(got.len() < e.waypoints_km.len() / 2, "{} items", got.len());
+}
+
+fn plan_items(e: &PathExport) -> Vec<Item> {
+    let v: serde_json::Value = serde_json::from_str(&e.render(Format::QgcPlan)).unwrap();
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    v["mission"]["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, it)| {
+            assert_eq!(it["type"], "SimpleItem");
+            assert_eq!(it["frame"], 0);
+            assert_eq!(it["autoContinue"], true);
+            assert_eq!(it["doJumpId"], i + 1);
+            assert_eq!(it["AltitudeMode"], 2);
+            assert!(it["AMSLAltAboveTerrain"].is_null());
+            let p = it["params"].as_array().unwrap();
+            assert_eq!(p.len(), 7);
+            assert!(p[3].is_null(), "yaw unchanged");
+            assert_eq!(f(&it["Altitude"]), f(&p[6]));
+            (
+                u32::try_from(it["command"].as_u64().unwrap()).unwrap(),
+                [f(&p[0]), f(&p[1]), f(&p[2])],
+                (f(&p[4]), f(&p[5]), f(&p[6])),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn qgc_plan_mission_ends() {
+    let (e, _) = paper_export();
+    for (end, name) in [
+        (MissionEnd::Loiter, "loiter"),
+        (MissionEnd::Rtl, "rtl"),
+        (MissionEnd::Land, "land"),
+    ] {
+        assert_eq!(end.name(), name);
+        let e = e.clone().with_mission_end(end);
+        check_mission(&plan_items(&e), &expected_mission(&e, name), name);
+    }
+}
+
+/// A track that cannot be flown (an aircraft too fast for the grid's legs): the
+/// mission is the grid path, one waypoint per node, as without a track.
+#[test]
+fn an_unflyable_track_gives_the_grid_mission() {
+    let mut s = Scenario::paper();
+    s.aircraft.airspeed_m_s = 80.0;
+    s.aircraft.max_bank_deg = 10.0;
+    let world = World::new(&s).unwrap();
+    let w = Arc::new(world.clone());
+    let out = plan(&w, Algorithm::Optimal, &s.colony, 0, None).unwrap();
+    let e = PathExport::new(&world, s.geo.unwrap(), &out.nodes, "optimal", "none").unwrap();
+    assert!(
+        e.track_problem
+            .as_deref()
+            .is_some_and(|p| p.contains("fillets")),
+        "{:?}",
+        e.track_problem
+    );
+    let items = plan_items(&e);
+    assert!(items.iter().all(|i| i.0 == 16 && i.1 == [0.0; 3]));
+    let got: Vec<_> = items.iter().map(|i| i.2).collect();
+    check_waypoints(&got, &e, "grid plan items");
+    let wpl = e.render(Format::QgcWaypoints);
+    assert_eq!(wpl.lines().count(), e.waypoints_km.len() + 2);
+    assert!(
+        wpl.lines()
+            .skip(1)
+            .all(|l| l.split('\t').nth(3) == Some("16"))
+    );
 }
 
 #[test]
@@ -428,22 +603,11 @@ fn qgc_plan_file() {
         expected(&e.geo, e.home_km),
         "home",
     );
-    let items = m["items"].as_array().unwrap();
-    let mut got = Vec::new();
-    for (i, it) in items.iter().enumerate() {
-        assert_eq!(it["type"], "SimpleItem");
-        assert_eq!(it["command"], 16);
-        assert_eq!(it["frame"], 0);
-        assert_eq!(it["autoContinue"], true);
-        assert_eq!(it["doJumpId"], i + 1);
-        assert_eq!(it["AltitudeMode"], 2);
-        assert!(it["AMSLAltAboveTerrain"].is_null());
-        let p = it["params"].as_array().unwrap();
-        assert_eq!(p.len(), 7);
-        assert_eq!(f(&it["Altitude"]), f(&p[6]));
-        got.push((f(&p[4]), f(&p[5]), f(&p[6])));
-    }
-    check_waypoints(&got, &e, "plan items");
+    check_mission(
+        &plan_items(&e),
+        &expected_mission(&e, "loiter"),
+        "plan items",
+    );
     let fence = &v["geoFence"];
     assert_eq!(fence["version"], 2);
     assert!(fence["polygons"].as_array().unwrap().is_empty());
@@ -845,17 +1009,29 @@ fn cli_exports_every_format_held_to_the_json_waypoints() {
             "cli csv",
         );
     }
+    // The mission flies the track: takeoff over the start, a waypoint per turn at its
+    // node, the goal, the loiter over it (the file's own tests check every item).
     let wpl = std::fs::read_to_string(d.join("p.waypoints")).unwrap();
-    assert_eq!(wpl.lines().count(), want.len() + 2);
-    for (line, w) in wpl.lines().skip(2).zip(&want) {
-        let f: Vec<f64> = line.split('\t').map(|x| x.parse().unwrap()).collect();
-        assert_close((f[8], f[9], f[10]), *w, "cli wpl");
+    let rows: Vec<Vec<f64>> = wpl
+        .lines()
+        .skip(2)
+        .map(|l| l.split('\t').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let (first, goal, end) = (&rows[0], &rows[rows.len() - 2], &rows[rows.len() - 1]);
+    assert_eq!((first[3], goal[3], end[3]), (22.0, 16.0, 17.0));
+    let ground = |r: &Vec<f64>, w: &(f64, f64, f64)| ground_m((r[8], r[9]), (w.0, w.1));
+    assert!(ground(first, &want[0]) < 1.0 && ground(goal, want.last().unwrap()) < 1.0);
+    for r in &rows[1..rows.len() - 2] {
+        assert!(
+            want.iter().any(|w| ground(r, w) < 1.0),
+            "a turn at a node: {r:?}"
+        );
     }
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("p.plan")).unwrap()).unwrap();
     assert_eq!(
         plan["mission"]["items"].as_array().unwrap().len(),
-        want.len()
+        rows.len()
     );
     assert!(
         geojson::GeoJson::from_str(&std::fs::read_to_string(d.join("p.geojson")).unwrap()).is_ok()
@@ -1200,4 +1376,80 @@ fn gdal_and_pymavlink_read_the_exports() {
         rows.to_string(),
         "pymavlink loads every item"
     );
+}
+
+/// pymavlink, a real MAVLink client, loads the `.waypoints` mission flown from the
+/// paper optimum's track: its own constants name the commands (takeoff, a waypoint
+/// per turn, the goal, the loiter), and each turn's acceptance radius is the fillet's
+/// tangent length R·tan(|Δψ|/2), Δψ recomputed here from the grid path. Without
+/// pymavlink: SKIPPED, or a failure under `CI=true`.
+#[test]
+fn pymavlink_reads_the_mission_flown_from_the_track() {
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
+    let ok = std::process::Command::new("python3")
+        .args(["-c", "import pymavlink.mavwp"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        let msg = "needs pymavlink (pip install pymavlink)";
+        assert!(!ci, "CI=true: {msg}");
+        eprintln!("SKIPPED: {msg}");
+        return;
+    }
+    let (e, _) = paper_export();
+    let dir = tempfile::tempdir().unwrap();
+    for end in ["loiter", "rtl", "land"] {
+        let e = e.clone().with_mission_end(match end {
+            "loiter" => MissionEnd::Loiter,
+            "rtl" => MissionEnd::Rtl,
+            _ => MissionEnd::Land,
+        });
+        let wp = dir.path().join(format!("{end}.waypoints"));
+        std::fs::write(&wp, e.render(Format::QgcWaypoints)).unwrap();
+        let script = "import sys, json\n\
+from pymavlink import mavwp, mavutil\n\
+m = mavutil.mavlink\n\
+w = mavwp.MAVWPLoader()\n\
+n = w.load(sys.argv[1])\n\
+items = [[p.command, p.param1, p.param2, p.param3, p.x, p.y, p.z] for p in (w.wp(i) for i in range(n))]\n\
+print(json.dumps({'ids': {'takeoff': m.MAV_CMD_NAV_TAKEOFF, 'waypoint': m.MAV_CMD_NAV_WAYPOINT, \
+'loiter': m.MAV_CMD_NAV_LOITER_UNLIM, 'rtl': m.MAV_CMD_NAV_RETURN_TO_LAUNCH, \
+'land': m.MAV_CMD_NAV_LAND}, 'items': items}))\n";
+        let o = std::process::Command::new("python3")
+            .args(["-c", script])
+            .arg(&wp)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let id = |k: &str| u32::try_from(v["ids"][k].as_u64().unwrap()).unwrap();
+        let f = |x: &serde_json::Value| x.as_f64().unwrap();
+        let items = v["items"].as_array().unwrap();
+        // Item 0 is the home position.
+        let got: Vec<_> = items[1..]
+            .iter()
+            .map(|it| {
+                (
+                    u32::try_from(it[0].as_u64().unwrap()).unwrap(),
+                    [f(&it[1]), f(&it[2]), f(&it[3])],
+                    (f(&it[4]), f(&it[5]), f(&it[6])),
+                )
+            })
+            .collect();
+        let mut want = expected_mission(&e, end);
+        // Our expectation's numbers against pymavlink's constants.
+        let cmds: Vec<u32> = want.iter().map(|w| w.0).collect();
+        let mut named = vec![id("takeoff")];
+        named.extend(std::iter::repeat_n(id("waypoint"), want.len() - 2));
+        named.push(id(end));
+        assert_eq!(cmds, named, "{end}: command ids");
+        for (w, n) in want.iter_mut().zip(&named) {
+            w.0 = *n;
+        }
+        check_mission(&got, &want, &format!("pymavlink {end}"));
+        // Takeoff + one per turn + goal + end: far fewer than the 46 grid nodes.
+        assert_eq!(e.waypoints_km.len(), 46);
+        assert!(got.len() <= 12, "{end}: {} items", got.len());
+        assert!(got[1..got.len() - 2].iter().all(|g| g.1[1] > 0.0));
+    }
 }

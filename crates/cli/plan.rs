@@ -5,8 +5,8 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::{Result, bail};
-use clap::Args;
-use iaca::export::{Format, PathExport};
+use clap::{Args, ValueEnum};
+use iaca::export::{Format, MissionEnd, PathExport};
 use iaca::geo::GeoRef;
 use iaca::plan::{PlanOutcome, PlanRecord};
 use iaca::{Algorithm, World, optimal, plan_with};
@@ -33,6 +33,10 @@ pub struct PlanArgs {
     /// Needs a geo reference: the scenario's [geo] section or --origin.
     #[arg(long, value_name = "PATH")]
     export: Vec<PathBuf>,
+    /// What the .plan and .waypoints missions do after the goal: loiter there on a
+    /// circle of the minimum turn radius, return to launch, or land there.
+    #[arg(long, value_enum, default_value_t = EndArg::Loiter)]
+    mission_end: EndArg,
     /// Write the flyable track to this CSV file: one row at most every 25 m of
     /// horizontal distance (t_s, s_km, x_km, y_km, z_km, heading_deg, bank_deg,
     /// climb_deg, and lat_deg, lon_deg, alt_amsl_m with a geo reference). A track that
@@ -50,6 +54,27 @@ pub struct PlanArgs {
     budget: ExactBudget,
     #[command(flatten)]
     memory: crate::memory::MemoryArgs,
+}
+
+/// `--mission-end`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum EndArg {
+    /// MAV_CMD_NAV_LOITER_UNLIM over the goal.
+    Loiter,
+    /// MAV_CMD_NAV_RETURN_TO_LAUNCH.
+    Rtl,
+    /// MAV_CMD_NAV_LAND at the goal.
+    Land,
+}
+
+impl From<EndArg> for MissionEnd {
+    fn from(e: EndArg) -> Self {
+        match e {
+            EndArg::Loiter => Self::Loiter,
+            EndArg::Rtl => Self::Rtl,
+            EndArg::Land => Self::Land,
+        }
+    }
 }
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
@@ -96,7 +121,18 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let mut exported = Vec::new();
     if let (Some(geo), false) = (geo, exports.is_empty()) {
         let reason = no_path_reason(&out, params.iterations);
-        let export = PathExport::new(&world, geo, &out.nodes, args.algorithm.name(), &reason)?;
+        let export = PathExport::new(&world, geo, &out.nodes, args.algorithm.name(), &reason)?
+            .with_mission_end(args.mission_end.into());
+        let mission = exports
+            .iter()
+            .any(|(_, f)| matches!(f, Format::QgcPlan | Format::QgcWaypoints));
+        if let (true, Some(why)) = (mission, &export.track_problem) {
+            eprintln!(
+                "warning: the track of the path cannot be flown ({why}), so the mission \
+                 follows the grid path, one waypoint per node, which a fixed-wing cannot fly \
+                 as planned"
+            );
+        }
         for (path, format) in exports {
             export.write(path)?;
             exported.push(format!("{} ({format})", path.display()));

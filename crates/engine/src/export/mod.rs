@@ -17,10 +17,39 @@ use thiserror::Error;
 
 use crate::geo::{GeoPoint, GeoRef};
 use crate::scenario::Scenario;
+use crate::track::{Track, TrackOptions};
 use crate::world::{NodeId, World};
 
 pub use kml::{GOAL_RGB, PATH_RGB, START_RGB, WIND_SHEAR_RGB};
-pub use qgc::{CRUISE_SPEED_M_S, HOVER_SPEED_M_S};
+pub use qgc::{CRUISE_SPEED_M_S, HOVER_SPEED_M_S, MissionItem, mission_items};
+
+/// What the mission does after the goal (the last item of a `.plan` or `.waypoints`
+/// mission flown from the track).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum MissionEnd {
+    /// `MAV_CMD_NAV_LOITER_UNLIM` (17) over the goal, at the goal's altitude, on a
+    /// circle of the minimum turn radius flown clockwise.
+    #[default]
+    Loiter,
+    /// `MAV_CMD_NAV_RETURN_TO_LAUNCH` (20).
+    Rtl,
+    /// `MAV_CMD_NAV_LAND` (21) at the goal, on the ground.
+    Land,
+}
+
+impl MissionEnd {
+    /// Every mission end, in the order the help lists them.
+    pub const ALL: [Self; 3] = [Self::Loiter, Self::Rtl, Self::Land];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Loiter => "loiter",
+            Self::Rtl => "rtl",
+            Self::Land => "land",
+        }
+    }
+}
 
 /// Vertices of the ground ring that approximates a wind-shear circle (GeoJSON, KML).
 pub const CIRCLE_VERTICES: usize = 64;
@@ -158,6 +187,14 @@ pub struct PathExport {
     pub home_km: [f64; 3],
     /// Who planned it (`iaca`, `optimal`, …), for the files' descriptions.
     pub planner: String,
+    /// The track of the path ([`crate::track::build`] with the default options; `None`
+    /// for a path of fewer than two nodes).
+    pub track: Option<Track>,
+    /// Why the track cannot be flown ([`Track::check`]); `None`: it can. The missions
+    /// then follow the grid path, one waypoint per node.
+    pub track_problem: Option<String>,
+    /// What a mission flown from the track does after the goal.
+    pub mission_end: MissionEnd,
 }
 
 impl PathExport {
@@ -177,13 +214,33 @@ impl PathExport {
         }
         let start = world.start();
         let [hx, hy] = world.node_pos_km(start);
+        let track =
+            (nodes.len() >= 2).then(|| crate::track::build(world, nodes, &TrackOptions::default()));
+        let track_problem = match &track {
+            Some(t) => t.check(world.scenario()).err(),
+            None => Some(crate::track::TrackProblem::TooShort.to_string()),
+        };
         Ok(Self {
             scenario: world.scenario().clone(),
             geo,
             waypoints_km: world.waypoints_km(nodes),
             home_km: [hx, hy, world.terrain_km(start)],
             planner: planner.to_owned(),
+            track,
+            track_problem,
+            mission_end: MissionEnd::default(),
         })
+    }
+
+    /// The same export with the mission ending in `end`.
+    pub fn with_mission_end(mut self, end: MissionEnd) -> Self {
+        self.mission_end = end;
+        self
+    }
+
+    /// The track, when it can be flown.
+    pub fn flyable_track(&self) -> Option<&Track> {
+        self.track.as_ref().filter(|_| self.track_problem.is_none())
     }
 
     /// The geo reference of `scenario`, or `origin` where given (it wins).
