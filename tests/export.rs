@@ -576,6 +576,20 @@ fn an_unflyable_track_gives_the_grid_mission() {
     check_waypoints(&got, &e, "grid plan items");
     let wpl = e.render(Format::QgcWaypoints);
     assert_eq!(wpl.lines().count(), e.waypoints_km.len() + 2);
+    // The GeoJSON and the KML still carry the track, marked as not flyable.
+    let gj: serde_json::Value = serde_json::from_str(&e.render(Format::GeoJson)).unwrap();
+    let track = gj["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["properties"]["kind"] == "track")
+        .unwrap();
+    assert_eq!(track["properties"]["flyable"], false);
+    assert_eq!(
+        track["properties"]["reason"].as_str(),
+        e.track_problem.as_deref()
+    );
+    assert!(e.render(Format::Kml).contains("<description>not flyable: "));
     assert!(
         wpl.lines()
             .skip(1)
@@ -647,6 +661,7 @@ fn geojson_file() {
             .to_owned()
     };
     let mut lines = 0;
+    let mut tracks = 0;
     let mut polygons = Vec::new();
     let mut peaks = 0;
     let mut ends = Vec::new();
@@ -657,6 +672,24 @@ fn geojson_file() {
                 lines += 1;
                 let got: Vec<_> = coordinates.iter().map(|p| (p[1], p[0], p[2])).collect();
                 check_waypoints(&got, &e, "geojson path");
+            }
+            (geojson::GeometryValue::LineString { coordinates }, "track") => {
+                tracks += 1;
+                let t = e.track.as_ref().unwrap();
+                assert_eq!(f.property("flyable"), Some(&serde_json::json!(true)));
+                assert!(f.property("reason").is_none());
+                let n = f.property("samples").unwrap().as_u64().unwrap();
+                assert_eq!(n as usize, t.samples.len());
+                assert_eq!(coordinates.len(), t.samples.len());
+                let d = f.property("duration_s").unwrap().as_f64().unwrap();
+                assert!((d - t.duration_s).abs() < 1e-9);
+                for (c, p) in coordinates.iter().zip(&t.samples) {
+                    assert_close(
+                        (c[1], c[0], c[2]),
+                        expected(&e.geo, [p.x_km, p.y_km, p.z_km]),
+                        "geojson track",
+                    );
+                }
             }
             (geojson::GeometryValue::Polygon { coordinates }, "wind_shear") => {
                 polygons.push((
@@ -686,6 +719,7 @@ fn geojson_file() {
         }
     }
     assert_eq!(lines, 1);
+    assert_eq!(tracks, 1);
     assert_eq!(peaks, e.scenario.peaks.len());
     assert_eq!(polygons.len(), e.scenario.wind_shears.len());
     for ((rings, top), w) in polygons.iter().zip(&e.scenario.wind_shears) {
@@ -775,6 +809,50 @@ fn kml_file() {
     let ls = child(*line, "LineString");
     assert_eq!(text_of(ls, "altitudeMode"), "absolute");
     check_waypoints(&kml_coords(&text_of(ls, "coordinates")), &e, "kml path");
+    // The flyable track: a gx:Track with a <when> and a <gx:coord> per sample.
+    let gx = "http://www.google.com/kml/ext/2.2";
+    let track = e.track.as_ref().unwrap();
+    let tp = placemarks
+        .iter()
+        .find(|p| text_of(**p, "name") == "Track")
+        .unwrap();
+    assert_eq!(text_of(*tp, "styleUrl"), "#track");
+    assert!(text_of(*tp, "description").starts_with("flyable;"));
+    let gt = tp
+        .children()
+        .find(|c| c.tag_name().name() == "Track" && c.tag_name().namespace() == Some(gx))
+        .expect("gx:Track");
+    assert_eq!(text_of(gt, "altitudeMode"), "absolute");
+    let whens: Vec<&str> = gt
+        .children()
+        .filter(|c| c.has_tag_name("when"))
+        .map(|c| c.text().unwrap())
+        .collect();
+    let gcoords: Vec<&str> = gt
+        .children()
+        .filter(|c| c.tag_name().name() == "coord" && c.tag_name().namespace() == Some(gx))
+        .map(|c| c.text().unwrap())
+        .collect();
+    assert_eq!(whens.len(), track.samples.len());
+    assert_eq!(gcoords.len(), track.samples.len());
+    assert!(track.samples.len() > 1000, "dense: {}", track.samples.len());
+    for ((w, c), p) in whens.iter().zip(&gcoords).zip(&track.samples) {
+        // 2000-01-01Thh:mm:ss.sssZ within the first day (the flight is 74 min).
+        let hms = w
+            .strip_prefix("2000-01-01T")
+            .and_then(|r| r.strip_suffix('Z'))
+            .unwrap_or_else(|| panic!("{w}"));
+        let f: Vec<f64> = hms.split(':').map(|x| x.parse().unwrap()).collect();
+        let t = 3600.0 * f[0] + 60.0 * f[1] + f[2];
+        assert!((t - p.t_s).abs() <= 0.0005 + 1e-9, "{w} vs {} s", p.t_s);
+        let v: Vec<f64> = c.split(' ').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(v.len(), 3, "lon lat alt: {c}");
+        assert_close(
+            (v[1], v[0], v[2]),
+            expected(&e.geo, [p.x_km, p.y_km, p.z_km]),
+            "gx:coord",
+        );
+    }
     let shears: Vec<_> = placemarks
         .iter()
         .filter(|p| text_of(**p, "name").starts_with("Wind shear"))
@@ -1358,6 +1436,32 @@ fn gdal_and_pymavlink_read_the_exports() {
         assert!(o.status.success() && !err.contains("ERROR"), "{ext}: {err}");
         assert!(out.contains("Feature Count"), "{ext}: {out}");
     }
+    // GDAL reads the gx:Track as a LineString of every sample, timed from the epoch.
+    let o = std::process::Command::new("ogrinfo")
+        .args(["-ro", "-al", "-geom=SUMMARY", "-where", "Name='Track'"])
+        .arg(dir.path().join("p.kml"))
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    let n = e.track.as_ref().unwrap().samples.len();
+    assert!(out.contains(&format!("LINESTRING : {n} points")), "{out}");
+    assert!(
+        out.contains("begin (DateTime) = 2000/01/01 00:00:00"),
+        "{out}"
+    );
+    assert!(out.contains("end (DateTime) = 2000/01/01 01:14:"), "{out}");
+    // GDAL's GeoJSON reader sees the track feature, a LineString of every sample.
+    let o = std::process::Command::new("ogrinfo")
+        .args(["-ro", "-al", "-geom=SUMMARY", "-where", "kind='track'"])
+        .arg(dir.path().join("p.geojson"))
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains(&format!("LINESTRING Z : {n} points"))
+            || out.contains(&format!("LINESTRING : {n} points")),
+        "{out}"
+    );
     let wp = dir.path().join("p.waypoints");
     std::fs::write(&wp, e.render(Format::QgcWaypoints)).unwrap();
     let o = std::process::Command::new("python3")
@@ -1452,4 +1556,111 @@ print(json.dumps({'ids': {'takeoff': m.MAV_CMD_NAV_TAKEOFF, 'waypoint': m.MAV_CM
         assert!(got.len() <= 12, "{end}: {} items", got.len());
         assert!(got[1..got.len() - 2].iter().all(|g| g.1[1] > 0.0));
     }
+}
+
+/// `--mission-end` picks the last item, clap refuses other values, and a path whose
+/// track cannot be flown is exported as the grid mission with a warning naming why.
+#[test]
+fn cli_mission_end_and_the_unflyable_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let last_command = |path: &Path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        text.lines()
+            .last()
+            .unwrap()
+            .split('\t')
+            .nth(3)
+            .unwrap()
+            .to_owned()
+    };
+    for (end, cmd) in [("loiter", "17"), ("rtl", "20"), ("land", "21")] {
+        let wp = d.join(format!("{end}.waypoints"));
+        let plan_file = d.join(format!("{end}.plan"));
+        let out = iaca()
+            .args([
+                "plan",
+                "scenarios/paper.toml",
+                "-a",
+                "optimal",
+                "--mission-end",
+                end,
+            ])
+            .arg("--export")
+            .arg(&wp)
+            .arg("--export")
+            .arg(&plan_file)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+        assert_eq!(last_command(&wp), cmd, "{end}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&plan_file).unwrap()).unwrap();
+        let items = v["mission"]["items"].as_array().unwrap();
+        assert_eq!(items.last().unwrap()["command"].to_string(), cmd, "{end}");
+        assert_eq!(items[0]["command"], 22);
+    }
+    let out = iaca()
+        .args([
+            "plan",
+            "scenarios/paper.toml",
+            "--mission-end",
+            "circle",
+            "--export",
+        ])
+        .arg(d.join("x.waypoints"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("possible values: loiter, rtl, land"), "{err}");
+    assert!(!d.join("x.waypoints").exists());
+    // Too fast for the grid's legs: R = 80² / (g · tan 10°) ≈ 3.7 km.
+    let text = std::fs::read_to_string("scenarios/paper.toml")
+        .unwrap()
+        .replace(
+            "max_range_km = 250.0",
+            "max_range_km = 250.0\nairspeed_m_s = 80.0\nmax_bank_deg = 10.0",
+        );
+    let sc = write_scenario(d, "fast.toml", &text);
+    let wp = d.join("fast.waypoints");
+    let out = iaca()
+        .args(["plan", "-a", "optimal"])
+        .arg(&sc)
+        .arg("--export")
+        .arg(&wp)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: the track of the path cannot be flown (")
+            && err.contains("fillets")
+            && err.contains("the mission follows the grid path"),
+        "{err}"
+    );
+    let wpl = std::fs::read_to_string(&wp).unwrap();
+    assert!(
+        wpl.lines()
+            .skip(1)
+            .all(|l| l.split('\t').nth(3) == Some("16"))
+    );
+    // A GeoJSON alone is no mission: no warning.
+    let out = iaca()
+        .args(["plan", "-a", "optimal"])
+        .arg(&sc)
+        .arg("--export")
+        .arg(d.join("fast.geojson"))
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
 }

@@ -1,5 +1,5 @@
 //! RFC 7946 GeoJSON through the `geojson` crate: the path as one LineString of
-//! `[lon, lat, alt_amsl_m]`, each wind-shear area as a Polygon (its ground circle,
+//! `[lon, lat, alt_amsl_m]`, its track as another (every sample, `kind: "track"`), each wind-shear area as a Polygon (its ground circle,
 //! a closed counterclockwise ring of [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)
 //! vertices and the first repeated) with its top in the properties, each peak,
 //! the start and the goal as Points.
@@ -37,6 +37,28 @@ pub fn render(e: &PathExport) -> String {
             "waypoints": waypoints.len(),
         }),
     ));
+    if let Some(t) = &e.track {
+        let mut props = json!({
+            "kind": "track",
+            "flyable": e.track_problem.is_none(),
+            "samples": t.samples.len(),
+            "duration_s": t.duration_s,
+            "length_km": t.length_km,
+            "horizontal_km": t.horizontal_km,
+            "min_turn_radius_km": t.min_turn_radius_km,
+        });
+        if let (Some(why), Some(map)) = (&e.track_problem, props.as_object_mut()) {
+            map.insert("reason".into(), why.clone().into());
+        }
+        features.push(feature(
+            Geometry::new_line_string(
+                t.samples
+                    .iter()
+                    .map(|p| lon_lat_alt(g.to_geo([p.x_km, p.y_km, p.z_km]))),
+            ),
+            props,
+        ));
+    }
     for (i, w) in s.wind_shears.iter().enumerate() {
         let ring = PathExport::circle_km(w.center_km, w.radius_km)
             .into_iter()

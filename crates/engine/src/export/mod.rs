@@ -20,7 +20,7 @@ use crate::scenario::Scenario;
 use crate::track::{Track, TrackOptions};
 use crate::world::{NodeId, World};
 
-pub use kml::{GOAL_RGB, PATH_RGB, START_RGB, WIND_SHEAR_RGB};
+pub use kml::{GOAL_RGB, PATH_RGB, START_RGB, TRACK_EPOCH, WIND_SHEAR_RGB, track_when};
 pub use qgc::{CRUISE_SPEED_M_S, HOVER_SPEED_M_S, MissionItem, mission_items};
 
 /// What the mission does after the goal (the last item of a `.plan` or `.waypoints`
