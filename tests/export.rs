@@ -1,6 +1,7 @@
 //! Geo reference and path exports: the conversion against values computed
 //! independently, `[geo]` parsing and saving, every export format read back with an
-//! independent reader and held to the plan's waypoints within 1 m, the command line.
+//! independent reader and held to the plan's waypoints (or the missions and the
+//! track, to the flyable track's items and samples) within 1 m, the command line.
 
 #![allow(
     clippy::unwrap_used,

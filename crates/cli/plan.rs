@@ -30,6 +30,8 @@ pub struct PlanArgs {
     json: Option<PathBuf>,
     /// Export the path to this file (repeatable); the format comes from the extension:
     /// .plan (QGroundControl), .waypoints (QGC WPL 110), .geojson, .kml, .csv.
+    /// The missions fly the flyable track (takeoff, a waypoint per turn, the goal,
+    /// --mission-end); the GeoJSON and the KML carry the track too.
     /// Needs a geo reference: the scenario's [geo] section or --origin.
     #[arg(long, value_name = "PATH")]
     export: Vec<PathBuf>,
