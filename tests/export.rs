@@ -1655,6 +1655,31 @@ fn cli_mission_end_and_the_unflyable_warning() {
             .skip(1)
             .all(|l| l.split('\t').nth(3) == Some("16"))
     );
+    // Fast enough for R = 60² / (g · tan 20°) ≈ 1009 m, still flyable: the turns' 418 m
+    // acceptance radii are more than ArduPilot stores, and the command says so.
+    let text = std::fs::read_to_string("scenarios/paper.toml")
+        .unwrap()
+        .replace(
+            "max_range_km = 250.0",
+            "max_range_km = 250.0\nairspeed_m_s = 60.0\nmax_bank_deg = 20.0",
+        );
+    let wide = write_scenario(d, "wide.toml", &text);
+    let out = iaca()
+        .args(["plan", "-a", "optimal"])
+        .arg(&wide)
+        .arg("--export")
+        .arg(d.join("wide.waypoints"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("acceptance radii up to 418 m")
+            && err.contains("minimum turn radius 1009 m")
+            && err.contains("than the 255 m ArduPilot can store")
+            && !err.contains("cannot be flown"),
+        "{err}"
+    );
     // A GeoJSON alone is no mission: no warning.
     let out = iaca()
         .args(["plan", "-a", "optimal"])

@@ -135,6 +135,22 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                  as planned"
             );
         }
+        let widest_m = iaca::export::mission_items(&export)
+            .iter()
+            .map(|i| i.params[1])
+            .fold(0.0, f64::max);
+        if mission && widest_m > iaca::export::ARDUPILOT_MAX_ACCEPTANCE_M {
+            eprintln!(
+                "warning: the mission's turns need acceptance radii up to {widest_m:.0} m \
+                 (the fillets' tangent lengths at the minimum turn radius {:.0} m), more than \
+                 the {:.0} m ArduPilot can store",
+                export
+                    .track
+                    .as_ref()
+                    .map_or(0.0, |t| 1000.0 * t.min_turn_radius_km),
+                iaca::export::ARDUPILOT_MAX_ACCEPTANCE_M
+            );
+        }
         for (path, format) in exports {
             export.write(path)?;
             exported.push(format!("{} ({format})", path.display()));

@@ -21,7 +21,9 @@ use crate::track::{Track, TrackOptions};
 use crate::world::{NodeId, World};
 
 pub use kml::{GOAL_RGB, PATH_RGB, START_RGB, TRACK_EPOCH, WIND_SHEAR_RGB, track_when};
-pub use qgc::{CRUISE_SPEED_M_S, HOVER_SPEED_M_S, MissionItem, mission_items};
+pub use qgc::{
+    ARDUPILOT_MAX_ACCEPTANCE_M, CRUISE_SPEED_M_S, HOVER_SPEED_M_S, MissionItem, mission_items,
+};
 
 /// What the mission does after the goal (the last item of a `.plan` or `.waypoints`
 /// mission flown from the track).

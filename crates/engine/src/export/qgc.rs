@@ -44,6 +44,10 @@ pub const CRUISE_SPEED_M_S: f64 = 20.0;
 /// The plan's `hoverSpeed`, m/s (unused by a fixed wing; QGroundControl requires it).
 pub const HOVER_SPEED_M_S: f64 = 5.0;
 
+/// The largest acceptance radius ArduPilot can store, m: it keeps a waypoint's
+/// acceptance radius in one byte, whole metres.
+pub const ARDUPILOT_MAX_ACCEPTANCE_M: f64 = 255.0;
+
 /// One mission item, in MAV_FRAME_GLOBAL; param4 (yaw) is left unchanged.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MissionItem {
