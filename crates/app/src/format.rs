@@ -67,6 +67,22 @@ pub fn km(v_km: f64) -> String {
     format!("{} km", km_value(v_km))
 }
 
+/// A flight time, to the second: `74 min 24 s`, `42 s`.
+pub fn duration(v_s: f64) -> String {
+    let total = v_s.max(0.0).round() as u64;
+    let (min, s) = (total / 60, total % 60);
+    if min == 0 {
+        format!("{s} s")
+    } else {
+        format!("{min} min {s} s")
+    }
+}
+
+/// A length read in metres, to the metre: `110 m`.
+pub fn metres(v_km: f64) -> String {
+    format!("{:.0} m", v_km * 1000.0)
+}
+
 /// A point on the map, km: `(12.35, 40.10) km`.
 pub fn km_point(p_km: [f64; 2]) -> String {
     format!("({}, {}) km", km_value(p_km[0]), km_value(p_km[1]))
@@ -173,5 +189,13 @@ mod tests {
         assert_eq!(factor(8.0), "8.0×");
         assert_eq!(factor(20.0), "20.0×");
         assert_eq!(factor(1.0), "1.0×");
+    }
+
+    #[test]
+    fn flight_times_and_metres() {
+        assert_eq!(duration(4464.4), "74 min 24 s");
+        assert_eq!(duration(42.0), "42 s");
+        assert_eq!(duration(59.6), "1 min 0 s");
+        assert_eq!(metres(0.1104), "110 m");
     }
 }

@@ -60,7 +60,7 @@ pub use run::RunState;
 pub use state::{AlgorithmChoice, AppState, Layers, MAX_TOP_ZOOM, TopZoom, ViewMode};
 pub(crate) use view_cache::snapshot_overlays;
 use view_cache::speed_of;
-pub use view_cache::{Pane, ViewCache};
+pub use view_cache::{Pane, ShownTrack, ViewCache};
 use worker::{IterSnapshot, RunSpec};
 
 use iaca_render as render;
@@ -577,6 +577,27 @@ impl IacaApp {
         }
     }
 
+    /// Build the flyable tracks of the panes' shown best paths when they changed (the
+    /// status line and the plots read them before the views draw).
+    fn refresh_tracks(&mut self) {
+        let main = self.run.shown_snapshot().cloned();
+        self.view.refresh_track(
+            &self.doc,
+            Pane::Main,
+            main.as_deref().map(|s| (self.run.run_id, s)),
+        );
+        let rival = self
+            .rival
+            .run()
+            .map(|r| r.run_id)
+            .zip(self.pane_snapshot(Pane::Rival).cloned());
+        self.view.refresh_track(
+            &self.doc,
+            Pane::Rival,
+            rival.as_ref().map(|(id, s)| (*id, s.as_ref())),
+        );
+    }
+
     /// Side by side: rebuild the rival pane's overlays (its ants as far along as the
     /// colony's) and top texture; with side by side off, drop them.
     fn refresh_rival_pane(&mut self, ctx: &egui::Context) {
@@ -610,6 +631,7 @@ impl IacaApp {
     fn draw(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         let mut sink = std::mem::take(&mut self.commands);
+        self.refresh_tracks();
         if self.present.on {
             let extras = self.extras();
             self.view

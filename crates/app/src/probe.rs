@@ -6,7 +6,9 @@
 
 pub use crate::files::{dialog_blocker, dialog_blocker_in};
 pub use crate::interact::{handle_km, hit_test, tidy};
-pub use crate::panels::{profile_series, success_series, viewed_iteration_marked};
+pub use crate::panels::{
+    profile_series, success_series, track_profile_series, viewed_iteration_marked,
+};
 pub use crate::panes::layout as pane_layout;
 pub use crate::present::{best_text, orbit_framed, orbit_step};
 pub use crate::record::{

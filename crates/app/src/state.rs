@@ -44,6 +44,9 @@ pub struct Layers {
     pub animate_ants: bool,
     /// The previous run's best path, faint, after a parameter, algorithm or seed change.
     pub ghost: bool,
+    /// The flyable track of the best path (legs joined by arcs of the minimum turn
+    /// radius, at the altitudes the aircraft can climb and dive to).
+    pub track: bool,
 }
 
 impl Default for Layers {
@@ -57,6 +60,7 @@ impl Default for Layers {
             optimum: false,
             animate_ants: true,
             ghost: true,
+            track: true,
         }
     }
 }

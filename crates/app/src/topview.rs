@@ -400,6 +400,21 @@ pub fn top_view_ui(
         }
     }
     let (overlays, _) = app.view.pane_overlays(pane);
+    // The flyable track: thin, over the best path.
+    if let Some(track) = &overlays.track {
+        let color = if overlays.track_warning {
+            palette::TRACK_WARNING
+        } else {
+            palette::TRACK
+        };
+        painter.add(Shape::line(
+            track
+                .iter()
+                .map(|p| tf.screen_from_km([f64::from(p[0]), f64::from(p[1])]))
+                .collect(),
+            Stroke::new(1.2, color),
+        ));
+    }
     for (ants, color) in [
         (&overlays.ants, palette::ANT),
         (&overlays.dead_ants, palette::DEAD_ANT),

@@ -522,8 +522,8 @@ pub fn legend_rect(app: &IacaApp, rect: Rect, pane: Pane) -> Rect {
 }
 
 /// Keys the legend may hold besides the rival's and the ghost's (start, goal, best,
-/// optimum, ant tours, dead ants, selection, wind shear, blocked).
-const LEGEND_FIT_ROWS: usize = 9;
+/// the flyable track, optimum, ant tours, dead ants, selection, wind shear, blocked).
+const LEGEND_FIT_ROWS: usize = 10;
 
 /// The legend's room as the camera fits clear of it: as many rows as it may hold, so
 /// that selecting an object or toggling a layer, which adds or removes a key, does not
@@ -760,6 +760,19 @@ fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)>
     // Only what the view draws now: a key for a hidden layer or an absent object
     // explains nothing.
     let l = &app.state.layers;
+    if l.track
+        && let Some(t) = app.view.track(pane.unwrap_or(Pane::Main))
+    {
+        keys.push(if t.flyable() {
+            (palette::TRACK, "Flyable track".into(), Key::Line(2.0))
+        } else {
+            (
+                palette::TRACK_WARNING,
+                "Track not flyable".into(),
+                Key::Line(2.0),
+            )
+        });
+    }
     if l.optimum && app.doc.optimum().is_some() {
         keys.push((palette::OPTIMUM, "Optimum".into(), Key::Dashed));
     }

@@ -50,6 +50,50 @@ pub struct ViewCache {
     /// The second pane's overlays and top texture while side by side is on: the rival
     /// colony's heatmap, tours, ants and best path.
     pub(super) rival: PaneOverlays,
+    /// Per pane ([`Pane::index`]), the flyable track of its shown best path and what it
+    /// was built from (built once per run, iteration and world, not per frame).
+    tracks: [Option<(TrackKey, Option<Arc<ShownTrack>>)>; 2],
+}
+
+/// What a pane's track was built from: the run, the iteration, the world's generation.
+type TrackKey = (u64, u32, u64);
+
+/// The flyable track of a shown best path ([`iaca::track::build`]), whether it can be
+/// flown, and what the views draw of it.
+#[derive(Debug, Clone)]
+pub struct ShownTrack {
+    /// The track.
+    pub track: iaca::track::Track,
+    /// `Ok`: it can be flown; else why not ([`iaca::track::Track::check`]).
+    pub verdict: Result<(), String>,
+    /// Its samples decimated for drawing ([`render::track_polyline`]), km.
+    pub polyline: Vec<[f32; 3]>,
+    /// The same samples' profile for the altitude plot: `[s_km, z_km, terrain_km]`.
+    pub profile: Vec<[f64; 3]>,
+}
+
+impl ShownTrack {
+    /// The track of `nodes` in `world`, checked against the world's scenario.
+    pub fn build(world: &World, nodes: &[NodeId]) -> Self {
+        let track = iaca::track::build(world, nodes, &iaca::track::TrackOptions::default());
+        let verdict = track.check(world.scenario());
+        let polyline = render::track_polyline(&track);
+        let profile = render::track_drawn_samples(&track)
+            .into_iter()
+            .map(|s| [s.s_km, s.z_km, s.terrain_km])
+            .collect();
+        Self {
+            track,
+            verdict,
+            polyline,
+            profile,
+        }
+    }
+
+    /// Whether it can be flown.
+    pub fn flyable(&self) -> bool {
+        self.verdict.is_ok()
+    }
 }
 
 /// A pane's overlays beside the main one's: what the rival's pane draws.
@@ -107,6 +151,7 @@ impl Default for ViewCache {
             lengths_plot_transform: None,
             default_camera: std::cell::Cell::new(None),
             rival: PaneOverlays::default(),
+            tracks: [None, None],
         }
     }
 }
@@ -149,8 +194,41 @@ impl ViewCache {
         self.lengths_plot_transform
     }
 
+    /// The flyable track of a pane's shown best path, as last built (`None`: no best
+    /// path is shown).
+    pub fn track(&self, pane: Pane) -> Option<&Arc<ShownTrack>> {
+        self.tracks[pane.index() as usize]
+            .as_ref()
+            .and_then(|(_, t)| t.as_ref())
+    }
+
+    /// Build a pane's track when what it shows changed: `shown` is the pane's run id and
+    /// snapshot (`None`: nothing is shown, the track is dropped).
+    pub fn refresh_track(
+        &mut self,
+        doc: &Document,
+        pane: Pane,
+        shown: Option<(u64, &IterSnapshot)>,
+    ) {
+        let slot = &mut self.tracks[pane.index() as usize];
+        let Some((run_id, snap)) = shown else {
+            *slot = None;
+            return;
+        };
+        let key = (run_id, snap.iteration, doc.generation);
+        if slot.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        let track = snap
+            .best
+            .as_ref()
+            .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)));
+        *slot = Some((key, track));
+    }
+
     /// Forget what was built (the world or its optimum changed).
     pub fn invalidate(&mut self) {
+        self.tracks = [None, None];
         self.overlays_key = None;
         self.top_texture = None;
         self.rival.key = None;
@@ -197,7 +275,9 @@ impl ViewCache {
         {
             return;
         }
+        self.refresh_track(doc, Pane::Rival, Some((run_id, snap)));
         let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
+        set_track(&mut overlays, self.track(Pane::Rival), l);
         // The rival's best path keeps the rival's colour, as in the plots.
         overlays.rival_best = overlays.best.take();
         overlays.rival_rgb = rgb;
@@ -244,7 +324,9 @@ impl ViewCache {
         {
             return;
         }
+        self.refresh_track(doc, Pane::Main, Some((run.run_id, &snap)));
         let mut overlays = snapshot_overlays(&doc.world, &snap, l, doc.optimum());
+        set_track(&mut overlays, self.track(Pane::Main), l);
         overlays.ants = ants;
         overlays.dead_ants = dead_ants;
         overlays.rival_best = extras
@@ -350,6 +432,14 @@ pub(crate) fn snapshot_overlays(
             .flatten(),
         ..Overlays::default()
     }
+}
+
+/// The flyable track in `overlays` under the layers `l` (the track layer on and a
+/// track built), in the warning colour where it cannot be flown.
+fn set_track(overlays: &mut Overlays, track: Option<&Arc<ShownTrack>>, l: Layers) {
+    let track = track.filter(|_| l.track);
+    overlays.track = track.map(|t| t.polyline.clone());
+    overlays.track_warning = track.is_some_and(|t| !t.flyable());
 }
 
 /// Where the ants are `t` (0..=1) into their tours: those on tours that reach the goal,

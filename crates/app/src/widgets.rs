@@ -8,7 +8,7 @@ use egui::{Color32, RichText, Ui};
 pub mod palette {
     use egui::Color32;
     /// The overlays' colours, one palette for both views, the legend and the plots.
-    pub use iaca_render::palette::{BEST, OPTIMUM};
+    pub use iaca_render::palette::{BEST, OPTIMUM, TRACK, TRACK_WARNING};
     /// Mean tour length.
     pub const MEAN: Color32 = Color32::from_rgb(255, 170, 60);
     /// Accent for headings.

@@ -59,6 +59,12 @@ pub mod palette {
     pub const RIVAL: Color32 = Color32::from_rgb(255, 150, 40);
     /// The previous run's best path, kept as a faint ghost after a parameter change.
     pub const GHOST: Color32 = Color32::from_rgb(200, 200, 215);
+    /// The flyable track of the best path (a thin line: legs joined by arcs of the
+    /// minimum turn radius, at the track's altitude).
+    pub const TRACK: Color32 = Color32::from_rgb(250, 250, 240);
+    /// The flyable track where it cannot be flown (a turn tightened below the minimum
+    /// radius, or a check that fails).
+    pub const TRACK_WARNING: Color32 = Color32::from_rgb(255, 60, 90);
 
     /// `c` as the renderer's `[r, g, b, a]` in 0..=1 (gamma-encoded, as egui's), with `alpha`.
     pub fn rgba(c: Color32, alpha: f32) -> [f32; 4] {
@@ -102,6 +108,11 @@ pub struct Overlays {
     pub rival_best: Option<Vec<[f32; 3]>>,
     /// The previous run's best path (thin translucent line, [`palette::GHOST`]).
     pub ghost: Option<Vec<[f32; 3]>>,
+    /// The flyable track of the best path ([`track_polyline`]: thin line,
+    /// [`palette::TRACK`], or [`palette::TRACK_WARNING`] with `track_warning`).
+    pub track: Option<Vec<[f32; 3]>>,
+    /// The track cannot be flown: draw it in [`palette::TRACK_WARNING`].
+    pub track_warning: bool,
     /// Positions of the ants on tours that reach the goal (small markers, [`palette::ANT`]).
     pub ants: Vec<[f32; 3]>,
     /// Positions of the ants on tours that do not ([`palette::DEAD_ANT`]).
@@ -141,6 +152,32 @@ pub fn path_polyline(world: &World, nodes: &[NodeId]) -> Vec<[f32; 3]> {
             let [x, y] = world.node_pos_km(n);
             [x as f32, y as f32, world.altitude_km(n) as f32]
         })
+        .collect()
+}
+
+/// The most points a drawn track keeps ([`track_polyline`]).
+pub const TRACK_MAX_POINTS: usize = 2000;
+
+/// The samples of a flyable track that are drawn: every `k`-th (the smallest `k` that
+/// keeps at most [`TRACK_MAX_POINTS`]) and the last one.
+pub fn track_drawn_samples(track: &iaca::track::Track) -> Vec<&iaca::track::TrackSample> {
+    let n = track.samples.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let step = (n - 1).div_ceil(TRACK_MAX_POINTS - 1).max(1);
+    let mut out: Vec<_> = track.samples.iter().step_by(step).collect();
+    if !(n - 1).is_multiple_of(step) {
+        out.push(&track.samples[n - 1]);
+    }
+    out
+}
+
+/// A flyable track's drawn samples ([`track_drawn_samples`]) as a polyline, km.
+pub fn track_polyline(track: &iaca::track::Track) -> Vec<[f32; 3]> {
+    track_drawn_samples(track)
+        .into_iter()
+        .map(|s| [s.x_km as f32, s.y_km as f32, s.z_km as f32])
         .collect()
 }
 

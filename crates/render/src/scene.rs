@@ -76,6 +76,8 @@ const MIN_GROW_BYTES: u64 = 16 * 1024;
 /// How far above its points the side-by-side run's best path is drawn, km (below the
 /// colony's own best path at 0.12 km, so shared legs show the colony's colour).
 pub const RIVAL_LIFT_KM: f32 = 0.1;
+/// How far the flyable track is lifted towards the camera: over the best path.
+pub const TRACK_LIFT_KM: f32 = 0.14;
 
 /// A GPU buffer kept across frames and rewritten in place with `queue.write_buffer`; it is
 /// recreated, with the next power-of-two capacity, only when the data outgrows it.
@@ -569,6 +571,26 @@ impl SceneRenderer {
                     ),
                     dash_km: 0.0,
                     lift_km: 0.12,
+                },
+            );
+        }
+        // The flyable track: thin, over the best path (which stays visible around it).
+        if let Some(track) = &overlays.track {
+            mesh::push_polyline(
+                &mut over,
+                track,
+                LineStyle {
+                    width_px: 2.5,
+                    color: palette::rgba(
+                        if overlays.track_warning {
+                            palette::TRACK_WARNING
+                        } else {
+                            palette::TRACK
+                        },
+                        1.0,
+                    ),
+                    dash_km: 0.0,
+                    lift_km: TRACK_LIFT_KM,
                 },
             );
         }

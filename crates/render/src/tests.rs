@@ -1348,3 +1348,54 @@ fn the_software_quality_draws_the_same_scene() {
         "software quality differs from full: mean {mean:.2}, share {share:.3}"
     );
 }
+
+/// The flyable track: drawn thin in `palette::TRACK` along its projection, in
+/// `palette::TRACK_WARNING` where it cannot be flown, and not at all without it; a
+/// long track is decimated to at most `TRACK_MAX_POINTS` samples, its ends kept.
+#[test]
+fn the_flyable_track_is_drawn_in_its_colour() {
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let colony = colony_after(&world, 10, 4);
+    let nodes = &colony.best().expect("a best path").nodes;
+    let track = iaca::track::build(&world, nodes, &iaca::track::TrackOptions::default());
+    let line = track_polyline(&track);
+    let n = track.samples.len();
+    assert!(n > TRACK_MAX_POINTS, "a long track: {n} samples");
+    assert!(line.len() <= TRACK_MAX_POINTS && line.len() > TRACK_MAX_POINTS / 2);
+    let at = |s: &iaca::track::TrackSample| [s.x_km as f32, s.y_km as f32, s.z_km as f32];
+    assert_eq!(line[0], at(&track.samples[0]));
+    assert_eq!(line[line.len() - 1], at(&track.samples[n - 1]));
+    let Some(gpu) = gpu() else { return };
+    let top = OrbitCamera::top_down(&world);
+    let coverage = |o: &Overlays, color| {
+        // Large enough that the thin line keeps its width (lines scale with the height).
+        let shot = render(gpu, &world, o, &top, [1152, 720]);
+        polyline_coverage(&shot, &top, &line, crate::scene::TRACK_LIFT_KM, color)
+    };
+    let flyable = Overlays {
+        track: Some(line.clone()),
+        ..Overlays::default()
+    };
+    let (drawn, samples) = coverage(&flyable, palette::rgb(palette::TRACK));
+    assert!(
+        samples >= 50,
+        "the track spans the view ({samples} samples)"
+    );
+    assert!(
+        drawn >= 0.8,
+        "the track is drawn: {:.1} % of {samples} samples (need 80 %)",
+        drawn * 100.0
+    );
+    let warned = Overlays {
+        track_warning: true,
+        ..flyable.clone()
+    };
+    let (warning, _) = coverage(&warned, palette::rgb(palette::TRACK_WARNING));
+    assert!(
+        warning >= 0.8,
+        "an unflyable track in the warning colour: {:.1} %",
+        warning * 100.0
+    );
+    let (absent, _) = coverage(&Overlays::default(), palette::rgb(palette::TRACK));
+    assert!(absent < 0.1, "without the track: {:.1} %", absent * 100.0);
+}

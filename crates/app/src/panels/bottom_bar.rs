@@ -128,6 +128,9 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
             RichText::new("No feasible path exists (exact search)").color(Color32::LIGHT_RED),
         ),
     }
+    if solo && snap.best.is_some() {
+        parts.extend(track_parts(app));
+    }
     if solo && let Some(r) = &snap.report {
         let ants = r.succeeded + r.dead_ants;
         parts.push(RichText::new(format!(
@@ -179,4 +182,28 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         ui.label(RichText::new("·").weak());
     }
     message(ui);
+}
+
+/// The status line's words on the flyable track of the shown best path: its flight time
+/// and minimum turn radius, or why it cannot be flown (nothing before it is built).
+fn track_parts(app: &IacaApp) -> Vec<RichText> {
+    let Some(t) = app.view.track(crate::Pane::Main) else {
+        return Vec::new();
+    };
+    match &t.verdict {
+        Ok(()) => vec![
+            RichText::new(format!(
+                "flight {}",
+                crate::format::duration(t.track.duration_s)
+            ))
+            .color(palette::TRACK),
+            RichText::new(format!(
+                "turn radius {}",
+                crate::format::metres(t.track.min_turn_radius_km)
+            )),
+        ],
+        Err(why) => {
+            vec![RichText::new(format!("track not flyable: {why}")).color(palette::TRACK_WARNING)]
+        }
+    }
 }

@@ -22,6 +22,10 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         ui.checkbox(&mut l.blocked, "Blocked nodes");
         ui.end_row();
         ui.checkbox(&mut l.animate_ants, "Animate ants");
+        ui.checkbox(&mut l.track, "Flyable track").on_hover_text(
+            "The track a fixed-wing flies for the best path: legs joined by arcs of the \
+             minimum turn radius, climbing and diving within the limits",
+        );
         ui.end_row();
     });
     ui.checkbox(&mut l.ghost, "Ghost of the previous run")

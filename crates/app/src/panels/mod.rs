@@ -19,5 +19,7 @@ mod windows;
 pub use bottom_bar::bottom_bar_ui;
 pub use controls::controls_ui;
 pub use menu_bar::menu_bar_ui;
-pub use plots::{plots_ui, profile_series, success_series, viewed_iteration_marked};
+pub use plots::{
+    plots_ui, profile_series, success_series, track_profile_series, viewed_iteration_marked,
+};
 pub use windows::windows_ui;

@@ -138,6 +138,43 @@ pub fn profile_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
         .collect()
 }
 
+/// The altitude plot's flyable-track series: per colony on screen whose best path has
+/// a track, its name, colour (the warning colour where it cannot be flown) and
+/// `[distance along the track km, altitude km]` at its (decimated) samples.
+pub fn track_profile_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
+    track_profiles(app)
+        .into_iter()
+        .map(|(name, color, t)| {
+            let points = t.profile.iter().map(|p| [p[0], p[1]]).collect();
+            (name, color, points)
+        })
+        .collect()
+}
+
+/// The colonies' tracks with the altitude plot's name and colour for each.
+fn track_profiles(app: &IacaApp) -> Vec<(String, Color32, std::sync::Arc<crate::ShownTrack>)> {
+    let colonies = colonies(app);
+    let solo = colonies.len() == 1;
+    [crate::Pane::Main, crate::Pane::Rival]
+        .into_iter()
+        .zip(&colonies)
+        .filter_map(|(pane, c)| {
+            let t = app.view.track(pane)?;
+            let name = if solo {
+                "flyable track".to_owned()
+            } else {
+                format!("{} flyable track", c.name)
+            };
+            let color = if t.flyable() {
+                palette::TRACK
+            } else {
+                palette::TRACK_WARNING
+            };
+            Some((name, color, t.clone()))
+        })
+        .collect()
+}
+
 /// The iteration the plots mark as viewed (while scrubbing the timeline; `None`: the
 /// latest is on screen and nothing is marked).
 pub fn viewed_iteration_marked(app: &IacaApp) -> Option<u32> {
@@ -159,6 +196,9 @@ const VIEWED: Color32 = Color32::from_rgba_premultiplied(200, 200, 200, 200);
 
 /// Terrain under a path in the altitude profile.
 const TERRAIN: Color32 = Color32::from_rgb(160, 130, 90);
+
+/// Terrain + clearance under the flyable track in the altitude profile.
+const CLEARANCE: Color32 = Color32::from_rgb(200, 170, 120);
 
 /// The room kept below an optimum line so that it never sits on the plot's edge: this
 /// fraction of the span from the optimum to the highest value plotted.
@@ -323,7 +363,14 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 .zip(&flight_names)
                 .map(|(c, n)| (n.as_str(), c.color))
                 .collect();
+            let tracks = track_profiles(app);
+            if let Some((_, color, _)) = tracks.first() {
+                entries.push(("flyable track", *color));
+            }
             entries.push(("terrain", TERRAIN));
+            if !tracks.is_empty() {
+                entries.push(("clearance", CLEARANCE));
+            }
             entries.push(("ceiling", Color32::LIGHT_RED));
             legend_row_ui(ui, &entries);
             if profiles.is_empty() {
@@ -375,6 +422,33 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                             Line::new(name, PlotPoints::from(flight))
                                 .color(color)
                                 .width(2.0),
+                        );
+                    }
+                    // The first track's terrain and terrain + clearance (dashed), the
+                    // tracks over the grid paths' altitudes.
+                    let clearance = app.doc.scenario.aircraft.clearance_km;
+                    for (k, (name, color, t)) in tracks.iter().enumerate() {
+                        let along = |f: &dyn Fn(&[f64; 3]) -> f64| {
+                            PlotPoints::from(
+                                t.profile.iter().map(|q| [q[0], f(q)]).collect::<Vec<_>>(),
+                            )
+                        };
+                        if k == 0 {
+                            p.line(
+                                Line::new("terrain under the track", along(&|q| q[2]))
+                                    .color(TERRAIN)
+                                    .width(1.0),
+                            );
+                            p.line(
+                                Line::new("clearance", along(&|q| q[2] + clearance))
+                                    .color(CLEARANCE)
+                                    .style(egui_plot::LineStyle::dashed_dense()),
+                            );
+                        }
+                        p.line(
+                            Line::new(name.as_str(), along(&|q| q[1]))
+                                .color(*color)
+                                .width(1.2),
                         );
                     }
                 });
