@@ -393,12 +393,26 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
             let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
             let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
+            // The flyable track of each frame's best path, built again only when the
+            // best path changed.
+            let mut track: Option<(Vec<iaca::NodeId>, crate::ShownTrack)> = None;
             for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
                 if c.load(Ordering::Relaxed) {
                     break;
                 }
                 let mut overlays =
                     crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
+                if layers.track
+                    && let Some(b) = &snap.best
+                {
+                    if track.as_ref().is_none_or(|(n, _)| *n != b.nodes) {
+                        track = Some((b.nodes.clone(), crate::ShownTrack::build(&world, &b.nodes)));
+                    }
+                    if let Some((_, t)) = &track {
+                        overlays.track = Some(t.polyline.clone());
+                        overlays.track_warning = !t.flyable();
+                    }
+                }
                 overlays.rival_best = rival_best;
                 overlays.best_rgb = colors.map(|c| c[0]);
                 overlays.rival_rgb = colors.map(|c| c[1]);

@@ -112,12 +112,29 @@ pub const LEGEND_TEXT: Color32 = Color32::from_gray(225);
 pub fn legend_row_ui(ui: &mut Ui, entries: &[(&str, Color32)]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
-        for (name, color) in entries {
+        for (k, (name, color)) in entries.iter().enumerate() {
+            // An entry moves to the next row whole (its swatch with its name).
+            let width = 18.0
+                + 4.0
+                + ui.painter()
+                    .layout_no_wrap(
+                        (*name).to_owned(),
+                        egui::FontId::proportional(12.5),
+                        LEGEND_TEXT,
+                    )
+                    .size()
+                    .x;
+            if k > 0 && ui.available_size_before_wrap().x < width {
+                ui.end_row();
+            }
             let (r, _) = ui.allocate_exact_size(egui::vec2(18.0, 12.0), egui::Sense::hover());
             ui.painter()
                 .hline(r.x_range(), r.center().y, egui::Stroke::new(3.0, *color));
             // Legible beside the plot: body size, near-white.
-            ui.label(RichText::new(*name).size(12.5).color(LEGEND_TEXT));
+            ui.add(
+                egui::Label::new(RichText::new(*name).size(12.5).color(LEGEND_TEXT))
+                    .wrap_mode(egui::TextWrapMode::Extend),
+            );
             ui.add_space(6.0);
         }
     });

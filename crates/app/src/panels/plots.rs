@@ -198,7 +198,7 @@ const VIEWED: Color32 = Color32::from_rgba_premultiplied(200, 200, 200, 200);
 const TERRAIN: Color32 = Color32::from_rgb(160, 130, 90);
 
 /// Terrain + clearance under the flyable track in the altitude profile.
-const CLEARANCE: Color32 = Color32::from_rgb(200, 170, 120);
+const CLEARANCE: Color32 = Color32::from_rgb(140, 190, 110);
 
 /// The room kept below an optimum line so that it never sits on the plot's edge: this
 /// fraction of the span from the optimum to the highest value plotted.
@@ -365,7 +365,15 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 .collect();
             let tracks = track_profiles(app);
             if let Some((_, color, _)) = tracks.first() {
-                entries.push(("flyable track", *color));
+                // Side by side the rival's track is dashed.
+                entries.push((
+                    if tracks.len() == 1 {
+                        "flyable track"
+                    } else {
+                        "flyable tracks"
+                    },
+                    *color,
+                ));
             }
             entries.push(("terrain", TERRAIN));
             if !tracks.is_empty() {
@@ -445,11 +453,14 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                                     .style(egui_plot::LineStyle::dashed_dense()),
                             );
                         }
-                        p.line(
-                            Line::new(name.as_str(), along(&|q| q[1]))
-                                .color(*color)
-                                .width(1.2),
-                        );
+                        let line = Line::new(name.as_str(), along(&|q| q[1]))
+                            .color(*color)
+                            .width(1.2);
+                        p.line(if k == 0 {
+                            line
+                        } else {
+                            line.style(egui_plot::LineStyle::dashed_dense())
+                        });
                     }
                 });
         });
