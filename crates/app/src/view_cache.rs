@@ -511,4 +511,40 @@ mod tests {
         cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(cache.overlays_generation, 3, "invalidated");
     }
+
+    #[test]
+    fn the_track_is_built_once_per_run_iteration_and_world() {
+        let doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        let spec = RunSpec {
+            world: doc.world.clone(),
+            variant: iaca::Variant::Iaca,
+            params: doc.scenario.colony.clone(),
+            seed: 1,
+            pheromone: None,
+        };
+        let mut run = RunState::spawn(spec, 10.0, Box::new(|| {})).expect("a worker");
+        run.step();
+        let t0 = std::time::Instant::now();
+        while run.iterations_done() < 1 {
+            assert!(t0.elapsed().as_secs() < 30, "no iteration");
+            run.sync();
+        }
+        let snap = run.shown_snapshot().cloned().expect("a snapshot");
+        let best = snap.best.clone().expect("a best path after one iteration");
+        let mut cache = ViewCache::default();
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id, &snap)));
+        let first = cache.track(Pane::Main).cloned().expect("a track");
+        assert_eq!(
+            first.track,
+            iaca::track::build(&doc.world, &best.nodes, &Default::default())
+        );
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id, &snap)));
+        let again = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(Arc::ptr_eq(&first, &again), "same key: not built again");
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id + 1, &snap)));
+        let other = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(!Arc::ptr_eq(&first, &other), "another run: built again");
+        cache.refresh_track(&doc, Pane::Main, None);
+        assert!(cache.track(Pane::Main).is_none(), "nothing shown");
+    }
 }
