@@ -50,8 +50,9 @@ pub struct ViewCache {
     /// The second pane's overlays and top texture while side by side is on: the rival
     /// colony's heatmap, tours, ants and best path.
     pub(super) rival: PaneOverlays,
-    /// Per pane ([`Pane::index`]), the flyable track of its shown best path and what it
-    /// was built from (built once per run, iteration and world, not per frame).
+    /// Per pane ([`Pane::index`]), the flyable track of its shown best path and the run,
+    /// iteration and world it is shown for (built again only when the best path or the
+    /// world changed, never per frame).
     tracks: [Option<(TrackKey, Option<Arc<ShownTrack>>)>; 2],
 }
 
@@ -70,6 +71,8 @@ pub struct ShownTrack {
     pub polyline: Vec<[f32; 3]>,
     /// The same samples' profile for the altitude plot: `[s_km, z_km, terrain_km]`.
     pub profile: Vec<[f64; 3]>,
+    /// The path it was built for.
+    pub nodes: Vec<NodeId>,
 }
 
 impl ShownTrack {
@@ -87,6 +90,7 @@ impl ShownTrack {
             verdict,
             polyline,
             profile,
+            nodes: nodes.to_vec(),
         }
     }
 
@@ -219,10 +223,19 @@ impl ViewCache {
         if slot.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
         }
-        let track = snap
-            .best
-            .as_ref()
-            .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)));
+        // The best path changes a few times a run: an iteration that kept it keeps its
+        // track (in the same world).
+        let kept = slot.take().and_then(|((_, _, generation), t)| {
+            t.filter(|t| {
+                generation == doc.generation
+                    && snap.best.as_ref().is_some_and(|b| b.nodes == t.nodes)
+            })
+        });
+        let track = kept.or_else(|| {
+            snap.best
+                .as_ref()
+                .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)))
+        });
         *slot = Some((key, track));
     }
 
@@ -513,7 +526,7 @@ mod tests {
     }
 
     #[test]
-    fn the_track_is_built_once_per_run_iteration_and_world() {
+    fn the_track_is_built_once_per_best_path_and_world() {
         let doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
         let spec = RunSpec {
             world: doc.world.clone(),
@@ -542,8 +555,28 @@ mod tests {
         let again = cache.track(Pane::Main).cloned().expect("a track");
         assert!(Arc::ptr_eq(&first, &again), "same key: not built again");
         cache.refresh_track(&doc, Pane::Main, Some((run.run_id + 1, &snap)));
+        let same_path = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(
+            Arc::ptr_eq(&first, &same_path),
+            "another run or iteration with the same best path: kept"
+        );
+        let mut edited = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        edited.generation = doc.generation + 1;
+        cache.refresh_track(&edited, Pane::Main, Some((run.run_id, &snap)));
         let other = cache.track(Pane::Main).cloned().expect("a track");
-        assert!(!Arc::ptr_eq(&first, &other), "another run: built again");
+        assert!(!Arc::ptr_eq(&first, &other), "another world: built again");
+        let mut shorter = (*snap).clone();
+        shorter.iteration += 1;
+        if let Some(b) = shorter.best.as_mut() {
+            b.nodes.pop();
+        }
+        cache.refresh_track(&edited, Pane::Main, Some((run.run_id, &shorter)));
+        let changed = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(
+            !Arc::ptr_eq(&other, &changed),
+            "another best path: built again"
+        );
+        assert_eq!(changed.nodes.len(), best.nodes.len() - 1);
         cache.refresh_track(&doc, Pane::Main, None);
         assert!(cache.track(Pane::Main).is_none(), "nothing shown");
     }

@@ -223,3 +223,32 @@ fn a_track_that_cannot_be_flown_is_marked() {
     let series = iaca_app::probe::track_profile_series(app);
     assert_eq!(series[0].1, iaca_render::palette::TRACK_WARNING);
 }
+
+/// Guards the rival's pane: side by side, each pane's overlays hold the flyable track of
+/// its own colony's best path.
+#[test]
+fn side_by_side_each_pane_draws_its_colonys_track() {
+    let mut h = harness();
+    h.run_steps(3);
+    side_by_side_on(&mut h);
+    run_both_to_end(&mut h);
+    let app = h.state();
+    for pane in [iaca_app::Pane::Main, iaca_app::Pane::Rival] {
+        let best = app
+            .pane_snapshot(pane)
+            .and_then(|s| s.best.clone())
+            .expect("both colonies have a best path");
+        let track = iaca::track::build(&app.doc.world, &best.nodes, &TrackOptions::default());
+        let (overlays, _) = app.view.pane_overlays(pane);
+        assert_eq!(
+            overlays.track.as_ref(),
+            Some(&iaca_render::track_polyline(&track)),
+            "{pane:?}"
+        );
+    }
+    let names: Vec<String> = iaca_app::probe::track_profile_series(app)
+        .into_iter()
+        .map(|(n, _, _)| n)
+        .collect();
+    assert_eq!(names, ["IACA flyable track", "ACA flyable track"]);
+}
