@@ -230,6 +230,27 @@ impl GifFields {
 }
 
 /// Carry out one [`RecordCommand`].
+/// A recorded frame's flyable track: that of the frame's best path with the track
+/// layer on, from `cache` while the best path stays (built again when it changed).
+fn frame_track(
+    overlays: &mut Overlays,
+    world: &iaca::World,
+    snap: &IterSnapshot,
+    layers: crate::Layers,
+    cache: &mut Option<crate::ShownTrack>,
+) {
+    let Some(b) = snap.best.as_ref().filter(|_| layers.track) else {
+        return;
+    };
+    if cache.as_ref().is_none_or(|t| t.nodes != b.nodes) {
+        *cache = Some(crate::ShownTrack::build(world, &b.nodes));
+    }
+    if let Some(t) = cache {
+        overlays.track = Some(t.polyline.clone());
+        overlays.track_warning = !t.flyable();
+    }
+}
+
 pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
     match cmd {
         RecordCommand::RecordWindow => {
@@ -395,24 +416,14 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
             // The flyable track of each frame's best path, built again only when the
             // best path changed.
-            let mut track: Option<(Vec<iaca::NodeId>, crate::ShownTrack)> = None;
+            let mut track = None;
             for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
                 if c.load(Ordering::Relaxed) {
                     break;
                 }
                 let mut overlays =
                     crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
-                if layers.track
-                    && let Some(b) = &snap.best
-                {
-                    if track.as_ref().is_none_or(|(n, _)| *n != b.nodes) {
-                        track = Some((b.nodes.clone(), crate::ShownTrack::build(&world, &b.nodes)));
-                    }
-                    if let Some((_, t)) = &track {
-                        overlays.track = Some(t.polyline.clone());
-                        overlays.track_warning = !t.flyable();
-                    }
-                }
+                frame_track(&mut overlays, &world, snap, layers, &mut track);
                 overlays.rival_best = rival_best;
                 overlays.best_rgb = colors.map(|c| c[0]);
                 overlays.rival_rgb = colors.map(|c| c[1]);
@@ -755,4 +766,47 @@ pub fn wait(app: &IacaApp, limit: Duration) -> Result<()> {
 /// The path of the job under way (tests).
 pub fn job_path(app: &IacaApp) -> Option<&std::path::Path> {
     app.record.job.as_ref().map(|j| j.path.as_path())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::document::Document;
+    use crate::worker::RunSpec;
+    use iaca::Scenario;
+
+    #[test]
+    fn a_recorded_frame_draws_the_track_of_its_best_path() {
+        let doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        let spec = RunSpec {
+            world: doc.world.clone(),
+            variant: iaca::Variant::Iaca,
+            params: doc.scenario.colony.clone(),
+            seed: 1,
+            pheromone: None,
+        };
+        let mut run = crate::RunState::spawn(spec, 10.0, Box::new(|| {})).expect("a worker");
+        run.step();
+        let t0 = std::time::Instant::now();
+        while run.iterations_done() < 1 {
+            assert!(t0.elapsed().as_secs() < 30, "no iteration");
+            run.sync();
+        }
+        let snap = run.shown_snapshot().cloned().expect("a snapshot");
+        let best = snap.best.clone().expect("a best path after one iteration");
+        let layers = crate::Layers::default();
+        let mut cache = None;
+        let mut overlays = Overlays::default();
+        frame_track(&mut overlays, &doc.world, &snap, layers, &mut cache);
+        let track = iaca::track::build(&doc.world, &best.nodes, &Default::default());
+        assert_eq!(overlays.track, Some(render::track_polyline(&track)));
+        assert_eq!(overlays.track_warning, !track.problems.is_empty());
+        let off = crate::Layers {
+            track: false,
+            ..layers
+        };
+        let mut without = Overlays::default();
+        frame_track(&mut without, &doc.world, &snap, off, &mut cache);
+        assert!(without.track.is_none(), "the layer off");
+    }
 }
