@@ -50,6 +50,54 @@ pub struct ViewCache {
     /// The second pane's overlays and top texture while side by side is on: the rival
     /// colony's heatmap, tours, ants and best path.
     pub(super) rival: PaneOverlays,
+    /// Per pane ([`Pane::index`]), the flyable track of its shown best path and the run,
+    /// iteration and world it is shown for (built again only when the best path or the
+    /// world changed, never per frame).
+    tracks: [Option<(TrackKey, Option<Arc<ShownTrack>>)>; 2],
+}
+
+/// What a pane's track was built from: the run, the iteration, the world's generation.
+type TrackKey = (u64, u32, u64);
+
+/// The flyable track of a shown best path ([`iaca::track::build`]), whether it can be
+/// flown, and what the views draw of it.
+#[derive(Debug, Clone)]
+pub struct ShownTrack {
+    /// The track.
+    pub track: iaca::track::Track,
+    /// `Ok`: it can be flown; else why not ([`iaca::track::Track::check`]).
+    pub verdict: Result<(), String>,
+    /// Its samples decimated for drawing ([`render::track_polyline`]), km.
+    pub polyline: Vec<[f32; 3]>,
+    /// The same samples' profile for the altitude plot: `[s_km, z_km, terrain_km]`.
+    pub profile: Vec<[f64; 3]>,
+    /// The path it was built for.
+    pub nodes: Vec<NodeId>,
+}
+
+impl ShownTrack {
+    /// The track of `nodes` in `world`, checked against the world's scenario.
+    pub fn build(world: &World, nodes: &[NodeId]) -> Self {
+        let track = iaca::track::build(world, nodes, &iaca::track::TrackOptions::default());
+        let verdict = track.check(world.scenario());
+        let polyline = render::track_polyline(&track);
+        let profile = render::track_drawn_samples(&track)
+            .into_iter()
+            .map(|s| [s.s_km, s.z_km, s.terrain_km])
+            .collect();
+        Self {
+            track,
+            verdict,
+            polyline,
+            profile,
+            nodes: nodes.to_vec(),
+        }
+    }
+
+    /// Whether it can be flown.
+    pub fn flyable(&self) -> bool {
+        self.verdict.is_ok()
+    }
 }
 
 /// A pane's overlays beside the main one's: what the rival's pane draws.
@@ -107,6 +155,7 @@ impl Default for ViewCache {
             lengths_plot_transform: None,
             default_camera: std::cell::Cell::new(None),
             rival: PaneOverlays::default(),
+            tracks: [None, None],
         }
     }
 }
@@ -149,8 +198,50 @@ impl ViewCache {
         self.lengths_plot_transform
     }
 
+    /// The flyable track of a pane's shown best path, as last built (`None`: no best
+    /// path is shown).
+    pub fn track(&self, pane: Pane) -> Option<&Arc<ShownTrack>> {
+        self.tracks[pane.index() as usize]
+            .as_ref()
+            .and_then(|(_, t)| t.as_ref())
+    }
+
+    /// Build a pane's track when what it shows changed: `shown` is the pane's run id and
+    /// snapshot (`None`: nothing is shown, the track is dropped).
+    pub fn refresh_track(
+        &mut self,
+        doc: &Document,
+        pane: Pane,
+        shown: Option<(u64, &IterSnapshot)>,
+    ) {
+        let slot = &mut self.tracks[pane.index() as usize];
+        let Some((run_id, snap)) = shown else {
+            *slot = None;
+            return;
+        };
+        let key = (run_id, snap.iteration, doc.generation);
+        if slot.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        // The best path changes a few times a run: an iteration that kept it keeps its
+        // track (in the same world).
+        let kept = slot.take().and_then(|((_, _, generation), t)| {
+            t.filter(|t| {
+                generation == doc.generation
+                    && snap.best.as_ref().is_some_and(|b| b.nodes == t.nodes)
+            })
+        });
+        let track = kept.or_else(|| {
+            snap.best
+                .as_ref()
+                .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)))
+        });
+        *slot = Some((key, track));
+    }
+
     /// Forget what was built (the world or its optimum changed).
     pub fn invalidate(&mut self) {
+        self.tracks = [None, None];
         self.overlays_key = None;
         self.top_texture = None;
         self.rival.key = None;
@@ -197,7 +288,9 @@ impl ViewCache {
         {
             return;
         }
+        self.refresh_track(doc, Pane::Rival, Some((run_id, snap)));
         let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
+        set_track(&mut overlays, self.track(Pane::Rival), l);
         // The rival's best path keeps the rival's colour, as in the plots.
         overlays.rival_best = overlays.best.take();
         overlays.rival_rgb = rgb;
@@ -244,7 +337,9 @@ impl ViewCache {
         {
             return;
         }
+        self.refresh_track(doc, Pane::Main, Some((run.run_id, &snap)));
         let mut overlays = snapshot_overlays(&doc.world, &snap, l, doc.optimum());
+        set_track(&mut overlays, self.track(Pane::Main), l);
         overlays.ants = ants;
         overlays.dead_ants = dead_ants;
         overlays.rival_best = extras
@@ -352,6 +447,14 @@ pub(crate) fn snapshot_overlays(
     }
 }
 
+/// The flyable track in `overlays` under the layers `l` (the track layer on and a
+/// track built), in the warning colour where it cannot be flown.
+fn set_track(overlays: &mut Overlays, track: Option<&Arc<ShownTrack>>, l: Layers) {
+    let track = track.filter(|_| l.track);
+    overlays.track = track.map(|t| t.polyline.clone());
+    overlays.track_warning = track.is_some_and(|t| !t.flyable());
+}
+
 /// Where the ants are `t` (0..=1) into their tours: those on tours that reach the goal,
 /// and those that do not.
 fn ant_positions(world: &World, snap: &IterSnapshot, t: f32) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
@@ -420,5 +523,61 @@ mod tests {
         cache.invalidate();
         cache.refresh_overlays(&doc, &mut run, &state, &Extras::default());
         assert_eq!(cache.overlays_generation, 3, "invalidated");
+    }
+
+    #[test]
+    fn the_track_is_built_once_per_best_path_and_world() {
+        let doc = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        let spec = RunSpec {
+            world: doc.world.clone(),
+            variant: iaca::Variant::Iaca,
+            params: doc.scenario.colony.clone(),
+            seed: 1,
+            pheromone: None,
+        };
+        let mut run = RunState::spawn(spec, 10.0, Box::new(|| {})).expect("a worker");
+        run.step();
+        let t0 = std::time::Instant::now();
+        while run.iterations_done() < 1 {
+            assert!(t0.elapsed().as_secs() < 30, "no iteration");
+            run.sync();
+        }
+        let snap = run.shown_snapshot().cloned().expect("a snapshot");
+        let best = snap.best.clone().expect("a best path after one iteration");
+        let mut cache = ViewCache::default();
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id, &snap)));
+        let first = cache.track(Pane::Main).cloned().expect("a track");
+        assert_eq!(
+            first.track,
+            iaca::track::build(&doc.world, &best.nodes, &Default::default())
+        );
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id, &snap)));
+        let again = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(Arc::ptr_eq(&first, &again), "same key: not built again");
+        cache.refresh_track(&doc, Pane::Main, Some((run.run_id + 1, &snap)));
+        let same_path = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(
+            Arc::ptr_eq(&first, &same_path),
+            "another run or iteration with the same best path: kept"
+        );
+        let mut edited = Document::new(Scenario::paper(), None, 0).expect("the paper's world");
+        edited.generation = doc.generation + 1;
+        cache.refresh_track(&edited, Pane::Main, Some((run.run_id, &snap)));
+        let other = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(!Arc::ptr_eq(&first, &other), "another world: built again");
+        let mut shorter = (*snap).clone();
+        shorter.iteration += 1;
+        if let Some(b) = shorter.best.as_mut() {
+            b.nodes.pop();
+        }
+        cache.refresh_track(&edited, Pane::Main, Some((run.run_id, &shorter)));
+        let changed = cache.track(Pane::Main).cloned().expect("a track");
+        assert!(
+            !Arc::ptr_eq(&other, &changed),
+            "another best path: built again"
+        );
+        assert_eq!(changed.nodes.len(), best.nodes.len() - 1);
+        cache.refresh_track(&doc, Pane::Main, None);
+        assert!(cache.track(Pane::Main).is_none(), "nothing shown");
     }
 }
