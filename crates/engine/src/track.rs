@@ -26,7 +26,7 @@
 //!   higher and comes down over the goal ([`Track::goal_descent_km`]). Between two samples the profile
 //!   is a straight line, and the terrain can rise above the samples: on each interval
 //!   the terrain is bounded by a tent, `T(d) ≤ min(T_a + L·d, T_b + L·(Δ − d))`, with
-//!   `L` an upper bound of eq. (1)'s gradient over the disc that holds the interval
+//!   `L` an upper bound of eq. (1)'s gradient over a disc that holds the interval
 //!   (each peak's gradient `2h·r·e^(−r²) / min(σ)` maximised over the disc's range of
 //!   the normalised radius `r`), and the line must clear the tent
 //!   everywhere: each sample's floor is raised by the larger deficit of its two
@@ -46,7 +46,7 @@ use std::f64::consts::PI;
 use std::fmt;
 
 use crate::scenario::{Aircraft, Peak, Scenario};
-use crate::terrain::{TERRAIN_TOL_KM, Terrain};
+use crate::terrain::TERRAIN_TOL_KM;
 use crate::tolerance::LENGTH_TOL_KM;
 use crate::world::{NodeId, World};
 
@@ -410,6 +410,53 @@ pub fn gradient_bound(peaks: &[Peak], center_km: [f64; 2], radius_km: f64) -> f6
         .sum()
 }
 
+/// Eq. (1)'s altitude at `p_km` (every peak's term, none cut off, so never below
+/// [`crate::terrain::Terrain::altitude_km`]) and an upper bound of its gradient magnitude over the disc
+/// of radius `radius_km` about `p_km`, from one exponential per peak: with `r` the
+/// normalised distance, each peak's gradient is at most `(|h| / min σ)·2ρ·e^(−ρ²)` for
+/// ρ in `[r − δ, r + δ]`, δ = radius / min σ, and `e^(−(r − δ)²) ≤ e^(−r²)·e^(2rδ)`,
+/// `e^x ≤ 1 + x + x²` for x ≤ 1.
+pub fn terrain_and_gradient_bound(
+    scenario: &Scenario,
+    p_km: [f64; 2],
+    radius_km: f64,
+) -> (f64, f64) {
+    let phi_peak = std::f64::consts::SQRT_2 * (-0.5f64).exp();
+    let r_peak = std::f64::consts::FRAC_1_SQRT_2;
+    let mut z = scenario.space.base_altitude_km;
+    let mut bound = 0.0;
+    for pk in &scenario.peaks {
+        let u = (p_km[0] - pk.center_km[0]) / pk.spread_km[0];
+        let v = (p_km[1] - pk.center_km[1]) / pk.spread_km[1];
+        let q = u * u + v * v;
+        let e = (-q).exp();
+        z += pk.height_km * e;
+        let s = pk.spread_km[0].min(pk.spread_km[1]);
+        if s <= 0.0 || pk.height_km == 0.0 {
+            continue;
+        }
+        let r = q.sqrt();
+        let d = radius_km / s;
+        let (lo, hi) = ((r - d).max(0.0), r + d);
+        let m = if lo <= r_peak && r_peak <= hi {
+            phi_peak
+        } else if hi < r_peak {
+            // φ rises here: at most φ(hi) ≤ 2·hi·e^(−r²)·e^(2rd) (hi > r); bound the
+            // factor as below.
+            let x = 2.0 * r * d;
+            let grow = if x <= 1.0 { 1.0 + x + x * x } else { x.exp() };
+            2.0 * hi * e * grow
+        } else {
+            // φ falls here: at most φ(lo) = 2·lo·e^(−lo²) ≤ 2·lo·e^(−r²)·e^(2rd).
+            let x = 2.0 * r * d;
+            let grow = if x <= 1.0 { 1.0 + x + x * x } else { x.exp() };
+            (2.0 * lo * e * grow).min(phi_peak)
+        };
+        bound += pk.height_km.abs() * m / s;
+    }
+    (z, bound)
+}
+
 /// The largest amount by which terrain + `clearance_km` rises above the straight
 /// profile from `z_a` to `z_b` over an interval of horizontal length `len_km` whose end
 /// terrain altitudes are `t_a`, `t_b` and whose terrain gradient is at most `l` (0:
@@ -462,7 +509,6 @@ pub fn build_through(
     if pieces.is_empty() {
         return empty;
     }
-    let terrain = Terrain::new(scenario);
     // The samples along the pieces: each piece in equal steps of at most max_step_km.
     let step = options.max_step_km.max(1e-6);
     let mut xy: Vec<([f64; 2], f64, usize, f64)> = Vec::new(); // point, s, piece, direction
@@ -485,27 +531,23 @@ pub fn build_through(
     }
     let n = xy.len();
     let c = a.clearance_km;
-    let ground: Vec<f64> = xy
-        .iter()
-        .map(|(p, ..)| terrain.altitude_km(p[0], p[1]))
-        .collect();
+    // Per sample, eq. (1) with each peak's exponential computed once: the terrain, and
+    // the gradient bound of the interval from this sample to the next (the disc of
+    // radius Δ about the sample holds the whole interval) from the same exponentials.
+    let mut ground = Vec::with_capacity(n);
+    let mut lips = Vec::with_capacity(n);
+    for (i, (p, ..)) in xy.iter().enumerate() {
+        let reach = if i + 1 < n {
+            xy[i + 1].1 - xy[i].1
+        } else {
+            0.0
+        };
+        let (t, l) = terrain_and_gradient_bound(scenario, *p, reach);
+        ground.push(t);
+        lips.push(l);
+    }
     // The terrain's cut-off drops terms below its tolerance: a jump of at most that much.
     let jump = TERRAIN_TOL_KM * scenario.peaks.len() as f64;
-    let starts: Vec<f64> = pieces
-        .iter()
-        .scan(0.0, |at, p| {
-            let s0 = *at;
-            *at += p.length_km();
-            Some(s0)
-        })
-        .collect();
-    let lips: Vec<f64> = (0..n - 1)
-        .map(|i| {
-            let len = xy[i + 1].1 - xy[i].1;
-            let mid = pieces[xy[i].2].point_km(0.5 * (xy[i].1 + xy[i + 1].1) - starts[xy[i].2]);
-            gradient_bound(&scenario.peaks, mid, 0.5 * len)
-        })
-        .collect();
     let (z_start, z_goal) = endpoints_km.unwrap_or((ground[0] + c, ground[n - 1] + c));
     let tan_climb = a.max_climb_deg.to_radians().tan();
     let tan_dive = a.max_dive_deg.to_radians().tan();
@@ -620,6 +662,7 @@ pub fn min_turn_radius_km(aircraft: &Aircraft) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::terrain::Terrain;
 
     #[test]
     fn a_right_angle_turn_gets_a_fillet_tangent_to_both_legs() {
@@ -687,13 +730,26 @@ mod tests {
             let e = 3.0 * (-(u * u) - v * v).exp();
             (2.0 * e * u / 4.0).hypot(2.0 * e * v / 6.0)
         };
-        for c in [[10.0, 10.0], [12.0, 11.0], [20.0, 3.0], [13.0, 10.0]] {
+        let mut s = crate::Scenario::paper();
+        s.peaks = peaks.to_vec();
+        s.space.base_altitude_km = 0.0;
+        for c in [
+            [10.0, 10.0],
+            [12.0, 11.0],
+            [20.0, 3.0],
+            [13.0, 10.0],
+            [10.3, 10.2],
+        ] {
             let bound = gradient_bound(&peaks, c, 0.5);
+            let (z, shared) = terrain_and_gradient_bound(&s, c, 0.5);
+            let t = Terrain::new(&s).altitude_km(c[0], c[1]);
+            assert!((z - t).abs() < 1e-12 && z >= t, "{z} vs {t}");
             for k in 0..64 {
                 let a = k as f64 * PI / 32.0;
                 for r in [0.0, 0.25, 0.5] {
                     let g = terrain_grad(c[0] + r * a.cos(), c[1] + r * a.sin());
                     assert!(g <= bound + 1e-12, "{g} > {bound} at {c:?}");
+                    assert!(g <= shared + 1e-12, "{g} > {shared} at {c:?}");
                 }
             }
         }
