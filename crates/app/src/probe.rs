@@ -19,6 +19,7 @@ pub use crate::topview::{
     SCALE_BAR_MAX_PX, TOP_ZOOM_PER_NOTCH, TopLabels, TopTransform, rects_overlap, scale_bar,
     scale_bar_km, scale_bar_label, top_labels,
 };
+pub use crate::view_cache::PLOT_PROFILE_POINTS;
 pub use crate::view3d::{
     GrabHandle, HANDLE_LIFT_PX, default_camera, fitted_clear_of_legend, grab_handles, legend_rect,
     pick_ground,

@@ -59,6 +59,9 @@ pub struct ViewCache {
 /// What a pane's track was built from: the run, the iteration, the world's generation.
 type TrackKey = (u64, u32, u64);
 
+/// The most points of a track's profile in the altitude plot.
+pub const PLOT_PROFILE_POINTS: usize = 400;
+
 /// The flyable track of a shown best path ([`iaca::track::build`]), whether it can be
 /// flown, and what the views draw of it.
 #[derive(Debug, Clone)]
@@ -69,7 +72,9 @@ pub struct ShownTrack {
     pub verdict: Result<(), String>,
     /// Its samples decimated for drawing ([`render::track_polyline`]), km.
     pub polyline: Vec<[f32; 3]>,
-    /// The same samples' profile for the altitude plot: `[s_km, z_km, terrain_km]`.
+    /// Its profile for the altitude plot, `[s_km, z_km, terrain_km]`: at most
+    /// [`PLOT_PROFILE_POINTS`] samples, evenly spaced, the last one kept (the plot is a
+    /// few hundred pixels wide; more points only cost tessellation every frame).
     pub profile: Vec<[f64; 3]>,
     /// The path it was built for.
     pub nodes: Vec<NodeId>,
@@ -81,10 +86,20 @@ impl ShownTrack {
         let track = iaca::track::build(world, nodes, &iaca::track::TrackOptions::default());
         let verdict = track.check(world.scenario());
         let polyline = render::track_polyline(&track);
-        let profile = render::track_drawn_samples(&track)
-            .into_iter()
+        let n = track.samples.len();
+        let step = n.saturating_sub(1).div_ceil(PLOT_PROFILE_POINTS - 1).max(1);
+        let mut profile: Vec<[f64; 3]> = track
+            .samples
+            .iter()
+            .step_by(step)
             .map(|s| [s.s_km, s.z_km, s.terrain_km])
             .collect();
+        if let Some(last) = track.samples.last()
+            && n > 1
+            && !(n - 1).is_multiple_of(step)
+        {
+            profile.push([last.s_km, last.z_km, last.terrain_km]);
+        }
         Self {
             track,
             verdict,

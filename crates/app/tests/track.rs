@@ -168,7 +168,8 @@ fn the_status_line_gives_the_flight_time_and_turn_radius() {
 }
 
 /// Guards the altitude plot: it has the track's profile, named "flyable track", its
-/// altitude against the distance along the track at the decimated samples.
+/// altitude against the distance along the track at evenly decimated samples (at most
+/// `PLOT_PROFILE_POINTS`, the first and the last kept), each one of the track's.
 #[test]
 fn the_altitude_plot_has_the_track_profile() {
     let mut h = harness();
@@ -181,8 +182,17 @@ fn the_altitude_plot_has_the_track_profile() {
     let (name, color, points) = &series[0];
     assert_eq!(name, "flyable track");
     assert_eq!(*color, iaca_render::palette::TRACK);
-    let drawn = iaca_render::track_polyline(&track);
-    assert_eq!(points.len(), drawn.len(), "the drawn samples");
+    assert!(
+        (100..=iaca_app::probe::PLOT_PROFILE_POINTS).contains(&points.len()),
+        "{} points: few enough to tessellate every frame, enough to show the profile",
+        points.len()
+    );
+    for p in points {
+        assert!(
+            track.samples.iter().any(|s| [s.s_km, s.z_km] == *p),
+            "{p:?} is a sample of the track"
+        );
+    }
     let first = &track.samples[0];
     let last = track.samples.last().expect("samples");
     assert_eq!(points[0], [first.s_km, first.z_km]);

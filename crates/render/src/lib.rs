@@ -155,8 +155,9 @@ pub fn path_polyline(world: &World, nodes: &[NodeId]) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// The most points a drawn track keeps ([`track_polyline`]).
-pub const TRACK_MAX_POINTS: usize = 2000;
+/// The most points a drawn track keeps ([`track_polyline`]): its overlay is rebuilt
+/// every frame while the ants move, so it stays small.
+pub const TRACK_MAX_POINTS: usize = 600;
 
 /// The samples of a flyable track that are drawn: every `k`-th (the smallest `k` that
 /// keeps at most [`TRACK_MAX_POINTS`]) and the last one.
