@@ -45,7 +45,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
-use crate::scenario::{Aircraft, Peak, Scenario};
+use crate::scenario::Scenario;
 use crate::terrain::TERRAIN_TOL_KM;
 use crate::tolerance::LENGTH_TOL_KM;
 use crate::world::{NodeId, World};
@@ -371,45 +371,6 @@ pub fn horizontal(points: &[[f64; 2]], radius_km: f64) -> (Vec<Piece>, Vec<Track
     (pieces, problems)
 }
 
-/// The normalised distance from a peak beyond which its gradient term `2r·e^(−r²)`
-/// is below 10⁻²⁰.
-const FAR_R: f64 = 7.0;
-
-/// An upper bound of eq. (1)'s gradient magnitude over the disc of radius `radius_km`
-/// around `center_km` (a Lipschitz constant of the terrain there).
-pub fn gradient_bound(peaks: &[Peak], center_km: [f64; 2], radius_km: f64) -> f64 {
-    // φ(r) = 2r·e^(−r²) rises to its maximum at r = 1/√2 and falls after it.
-    let phi = |r: f64| 2.0 * r * (-r * r).exp();
-    let r_peak = std::f64::consts::FRAC_1_SQRT_2;
-    peaks
-        .iter()
-        .map(|p| {
-            let s = p.spread_km[0].min(p.spread_km[1]);
-            if s <= 0.0 || p.height_km == 0.0 {
-                return 0.0;
-            }
-            let u = (center_km[0] - p.center_km[0]) / p.spread_km[0];
-            let v = (center_km[1] - p.center_km[1]) / p.spread_km[1];
-            let r = u.hypot(v);
-            let dr = radius_km / s;
-            let (lo, hi) = ((r - dr).max(0.0), r + dr);
-            // Far from the peak φ is below 10⁻²⁰ (φ(7) ≈ 7·10⁻²¹ and falls beyond):
-            // that bound, without the exponential.
-            if lo >= FAR_R {
-                return p.height_km.abs() * 1e-20 / s;
-            }
-            let m = if lo <= r_peak && r_peak <= hi {
-                phi(r_peak)
-            } else if hi < r_peak {
-                phi(hi)
-            } else {
-                phi(lo)
-            };
-            p.height_km.abs() * m / s
-        })
-        .sum()
-}
-
 /// Eq. (1)'s altitude at `p_km` (every peak's term, none cut off, so never below
 /// [`crate::terrain::Terrain::altitude_km`]) and an upper bound of its gradient magnitude over the disc
 /// of radius `radius_km` about `p_km`, from one exponential per peak: with `r` the
@@ -460,15 +421,15 @@ pub fn terrain_and_gradient_bound(
 /// The largest amount by which terrain + `clearance_km` rises above the straight
 /// profile from `z_a` to `z_b` over an interval of horizontal length `len_km` whose end
 /// terrain altitudes are `t_a`, `t_b` and whose terrain gradient is at most `l` (0:
-/// the line clears the tent everywhere), and where (distance from `a`) it is worst.
-fn tent_deficit(z_a: f64, z_b: f64, t_a: f64, t_b: f64, l: f64, len_km: f64, c: f64) -> (f64, f64) {
+/// the line clears the tent everywhere).
+fn tent_deficit(z_a: f64, z_b: f64, t_a: f64, t_b: f64, l: f64, len_km: f64, c: f64) -> f64 {
     if l <= 0.0 || len_km <= 0.0 {
-        return (0.0, 0.0);
+        return 0.0;
     }
     let d = ((t_b - t_a + l * len_km) / (2.0 * l)).clamp(0.0, len_km);
     let tent = (t_a + l * d).min(t_b + l * (len_km - d));
     let z = z_a + (z_b - z_a) * d / len_km;
-    ((c + tent - z).max(0.0), d)
+    (c + tent - z).max(0.0)
 }
 
 /// Build the flyable track of the path `nodes` in `world`.
@@ -570,7 +531,6 @@ pub fn build_through(
                 len,
                 c,
             )
-            .0
         })
         .collect();
     for i in 0..n {
@@ -654,14 +614,10 @@ pub fn build_through(
     }
 }
 
-/// The minimum turn radius of `aircraft`, km (a convenience for reports).
-pub fn min_turn_radius_km(aircraft: &Aircraft) -> f64 {
-    aircraft.min_turn_radius_km()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::Peak;
     use crate::terrain::Terrain;
 
     #[test]
@@ -740,7 +696,6 @@ mod tests {
             [13.0, 10.0],
             [10.3, 10.2],
         ] {
-            let bound = gradient_bound(&peaks, c, 0.5);
             let (z, shared) = terrain_and_gradient_bound(&s, c, 0.5);
             let t = Terrain::new(&s).altitude_km(c[0], c[1]);
             assert!((z - t).abs() < 1e-12 && z >= t, "{z} vs {t}");
@@ -748,7 +703,6 @@ mod tests {
                 let a = k as f64 * PI / 32.0;
                 for r in [0.0, 0.25, 0.5] {
                     let g = terrain_grad(c[0] + r * a.cos(), c[1] + r * a.sin());
-                    assert!(g <= bound + 1e-12, "{g} > {bound} at {c:?}");
                     assert!(g <= shared + 1e-12, "{g} > {shared} at {c:?}");
                 }
             }
