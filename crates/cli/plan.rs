@@ -119,12 +119,21 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let world = Arc::new(World::new(&scenario)?);
     let budget = args.budget.budget();
     let out = plan_with(&world, args.algorithm, &params, args.seed, None, &budget)?;
+    // The path's track, built and checked once for every report of it.
+    let flown = iaca::track::Flown::of(&world, &out.nodes);
 
     let mut exported = Vec::new();
     if let (Some(geo), false) = (geo, exports.is_empty()) {
         let reason = no_path_reason(&out, params.iterations);
-        let export = PathExport::new(&world, geo, &out.nodes, args.algorithm.name(), &reason)?
-            .with_mission_end(args.mission_end.into());
+        let export = PathExport::with_track(
+            &world,
+            geo,
+            &out.nodes,
+            args.algorithm.name(),
+            &reason,
+            flown.clone(),
+        )?
+        .with_mission_end(args.mission_end.into());
         let mission = exports
             .iter()
             .any(|(_, f)| matches!(f, Format::QgcPlan | Format::QgcWaypoints));
@@ -157,16 +166,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         }
     }
 
-    let flown = (out.nodes.len() >= 2)
-        .then(|| iaca::track::build(&world, &out.nodes, &iaca::track::TrackOptions::default()));
-    let flyable = flown.as_ref().map(|t| t.check(&scenario));
     if let Some(path) = &args.track {
-        match (&flown, &flyable) {
-            (Some(t), Some(Ok(()))) => {
+        match flown.as_ref().map(|f| (&f.track, &f.verdict)) {
+            Some((t, Ok(()))) => {
                 // The writer ends the text with its own newline.
                 write_output(path, iaca::export::render_track(t, geo.as_ref()).trim_end())?;
             }
-            (_, Some(Err(why))) => bail!(
+            Some((_, Err(why))) => bail!(
                 "the track of the path cannot be flown, so {} was not written: {why}",
                 path.display()
             ),
@@ -179,7 +185,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     }
 
     if let Some(path) = &args.json {
-        let json = PlanRecord::new(&world, &out);
+        let json = PlanRecord::with_track(&world, &out, flown.as_ref());
         write_output(path, &serde_json::to_string_pretty(&json)?)?;
         if path.as_os_str() == "-" {
             return Ok(ExitCode::SUCCESS);
@@ -240,7 +246,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         _ if out.no_path_proved => outln!("path       none exists: {}", no_path_proof(&out)),
         _ => outln!("path       none found"),
     }
-    if let (Some(t), Some(ok)) = (&flown, &flyable) {
+    if let Some(iaca::track::Flown {
+        track: t,
+        verdict: ok,
+    }) = &flown
+    {
         let minutes = (t.duration_s / 60.0).floor();
         let seconds = t.duration_s - 60.0 * minutes;
         match ok {

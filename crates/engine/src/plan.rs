@@ -225,9 +225,10 @@ pub struct TrackRecord {
 }
 
 impl TrackRecord {
-    /// The summary of `track` over `scenario`, checked by [`crate::verify::check_track`].
-    pub fn of(track: &crate::track::Track, scenario: &crate::Scenario) -> Self {
-        let reason = track.check(scenario).err();
+    /// The summary of a checked track.
+    pub fn of(flown: &crate::track::Flown) -> Self {
+        let track = &flown.track;
+        let reason = flown.verdict.clone().err();
         Self {
             flyable: reason.is_none(),
             reason,
@@ -263,6 +264,19 @@ where
 impl PlanRecord {
     /// The record of a run on `world`.
     pub fn new(world: &World, outcome: &PlanOutcome) -> Self {
+        Self::with_track(
+            world,
+            outcome,
+            crate::track::Flown::of(world, &outcome.nodes).as_ref(),
+        )
+    }
+
+    /// [`PlanRecord::new`] with the path's track already built and checked.
+    pub fn with_track(
+        world: &World,
+        outcome: &PlanOutcome,
+        flown: Option<&crate::track::Flown>,
+    ) -> Self {
         Self {
             scenario: world.scenario().name.clone(),
             algorithm: outcome.algorithm.name().to_owned(),
@@ -289,14 +303,7 @@ impl PlanRecord {
             waypoints_km: world.waypoints_km(&outcome.nodes),
             best_length_per_iteration_km: outcome.best_per_iteration_km.clone(),
             elapsed_ms: outcome.elapsed_s * 1e3,
-            track: (outcome.nodes.len() >= 2).then(|| {
-                let t = crate::track::build(
-                    world,
-                    &outcome.nodes,
-                    &crate::track::TrackOptions::default(),
-                );
-                TrackRecord::of(&t, world.scenario())
-            }),
+            track: flown.map(TrackRecord::of),
         }
     }
 }

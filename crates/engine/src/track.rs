@@ -260,6 +260,28 @@ impl Track {
     }
 }
 
+/// A path's track with its verdict, checked once: what every report of it reads
+/// (`iaca plan`'s summary, `--track`, `--json`, the missions).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flown {
+    /// The track.
+    pub track: Track,
+    /// `Ok`: it can be flown; else why not ([`Track::check`]).
+    pub verdict: Result<(), String>,
+}
+
+impl Flown {
+    /// The track of the path `nodes` in `world` with the default options, checked
+    /// against the world's scenario (`None`: fewer than two nodes, no track).
+    pub fn of(world: &World, nodes: &[NodeId]) -> Option<Self> {
+        (nodes.len() >= 2).then(|| {
+            let track = build(world, nodes, &TrackOptions::default());
+            let verdict = track.check(world.scenario());
+            Self { track, verdict }
+        })
+    }
+}
+
 /// Heading change from direction `a` to direction `b`, in (−π, π].
 fn turn_rad(a: [f64; 2], b: [f64; 2]) -> f64 {
     let cross = a[0] * b[1] - a[1] * b[0];

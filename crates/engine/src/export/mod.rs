@@ -17,7 +17,7 @@ use thiserror::Error;
 
 use crate::geo::{GeoPoint, GeoRef};
 use crate::scenario::Scenario;
-use crate::track::{Track, TrackOptions};
+use crate::track::Track;
 use crate::world::{NodeId, World};
 
 pub use kml::{GOAL_RGB, PATH_RGB, START_RGB, TRACK_EPOCH, WIND_SHEAR_RGB, track_when};
@@ -209,6 +209,19 @@ impl PathExport {
         planner: &str,
         no_path_reason: &str,
     ) -> Result<Self, ExportError> {
+        let flown = crate::track::Flown::of(world, nodes);
+        Self::with_track(world, geo, nodes, planner, no_path_reason, flown)
+    }
+
+    /// [`PathExport::new`] with the path's track already built and checked.
+    pub fn with_track(
+        world: &World,
+        geo: GeoRef,
+        nodes: &[NodeId],
+        planner: &str,
+        no_path_reason: &str,
+        flown: Option<crate::track::Flown>,
+    ) -> Result<Self, ExportError> {
         if nodes.is_empty() {
             return Err(ExportError::NoPath {
                 reason: no_path_reason.to_owned(),
@@ -216,11 +229,9 @@ impl PathExport {
         }
         let start = world.start();
         let [hx, hy] = world.node_pos_km(start);
-        let track =
-            (nodes.len() >= 2).then(|| crate::track::build(world, nodes, &TrackOptions::default()));
-        let track_problem = match &track {
-            Some(t) => t.check(world.scenario()).err(),
-            None => Some(crate::track::TrackProblem::TooShort.to_string()),
+        let (track, track_problem) = match flown {
+            Some(f) => (Some(f.track), f.verdict.err()),
+            None => (None, Some(crate::track::TrackProblem::TooShort.to_string())),
         };
         Ok(Self {
             scenario: world.scenario().clone(),
