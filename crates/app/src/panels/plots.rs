@@ -106,6 +106,25 @@ pub fn success_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
         .collect()
 }
 
+/// `[distance along the path km, value(node)]` at each node of the path `nodes`.
+fn along_path(
+    world: &iaca::World,
+    nodes: &[iaca::NodeId],
+    value: impl Fn(iaca::NodeId) -> f64,
+) -> Vec<[f64; 2]> {
+    let mut d = 0.0;
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(i, &n)| {
+            if i > 0 {
+                d += world.path_length_km(&nodes[i - 1..=i]);
+            }
+            [d, value(n)]
+        })
+        .collect()
+}
+
 /// The altitude plot's flight-altitude series: per colony on screen that has a best
 /// path, its name, colour and `[distance along the path km, altitude km]` at its nodes.
 pub fn profile_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
@@ -116,18 +135,7 @@ pub fn profile_series(app: &IacaApp) -> Vec<(String, Color32, Vec<[f64; 2]>)> {
         .iter()
         .filter_map(|c| {
             let b = c.snap?.best.as_ref()?;
-            let mut d = 0.0;
-            let points = b
-                .nodes
-                .iter()
-                .enumerate()
-                .map(|(i, &n)| {
-                    if i > 0 {
-                        d += world.path_length_km(&b.nodes[i - 1..=i]);
-                    }
-                    [d, world.altitude_km(n)]
-                })
-                .collect();
+            let points = along_path(world, &b.nodes, |n| world.altitude_km(n));
             let name = if solo {
                 "flight altitude".to_owned()
             } else {
@@ -401,14 +409,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                             .color(Color32::LIGHT_RED),
                     );
                     for (k, (c, b)) in profiles.iter().enumerate() {
-                        let mut ground = Vec::new();
-                        let mut d = 0.0;
-                        for (i, &n) in b.nodes.iter().enumerate() {
-                            if i > 0 {
-                                d += world.path_length_km(&b.nodes[i - 1..=i]);
-                            }
-                            ground.push([d, world.terrain_km(n)]);
-                        }
+                        let ground = along_path(world, &b.nodes, |n| world.terrain_km(n));
                         // The first path's terrain filled, the second's as a dashed line.
                         let terrain = Line::new(
                             if profiles.len() == 1 {
