@@ -288,29 +288,22 @@ impl ViewCache {
             world_generation: doc.generation,
             extras: (None, None, rgb.map(|c| [c, c])),
         };
-        let animating = l.animate_ants && l.tours && snap.iteration > 0;
-        if self.rival.key == Some(key) && !animating {
+        let Some(mut overlays) = rebuilt_overlays(
+            doc,
+            snap,
+            l,
+            key,
+            self.rival.key,
+            &self.rival.overlays,
+            fraction,
+        ) else {
             return;
-        }
-        let (ants, dead_ants) = if animating {
-            ant_positions(&doc.world, snap, fraction)
-        } else {
-            (Vec::new(), Vec::new())
         };
-        if self.rival.key == Some(key)
-            && ants == self.rival.overlays.ants
-            && dead_ants == self.rival.overlays.dead_ants
-        {
-            return;
-        }
         self.refresh_track(doc, Pane::Rival, Some((run_id, snap)));
-        let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
         set_track(&mut overlays, self.track(Pane::Rival), l);
         // The rival's best path keeps the rival's colour, as in the plots.
         overlays.rival_best = overlays.best.take();
         overlays.rival_rgb = rgb;
-        overlays.ants = ants;
-        overlays.dead_ants = dead_ants;
         self.rival.overlays = Arc::new(overlays);
         self.rival.generation += 1;
         self.rival.key = Some(key);
@@ -337,26 +330,20 @@ impl ViewCache {
             world_generation: doc.generation,
             extras: extras.key(),
         };
-        let animating = l.animate_ants && l.tours && snap.iteration > 0;
-        if self.overlays_key == Some(key) && !animating {
+        let fraction = run.animation_fraction(speed_of(state));
+        let Some(mut overlays) = rebuilt_overlays(
+            doc,
+            &snap,
+            l,
+            key,
+            self.overlays_key,
+            &self.overlays,
+            fraction,
+        ) else {
             return;
-        }
-        let (ants, dead_ants) = if animating {
-            ant_positions(&doc.world, &snap, run.animation_fraction(speed_of(state)))
-        } else {
-            (Vec::new(), Vec::new())
         };
-        if self.overlays_key == Some(key)
-            && ants == self.overlays.ants
-            && dead_ants == self.overlays.dead_ants
-        {
-            return;
-        }
         self.refresh_track(doc, Pane::Main, Some((run.run_id, &snap)));
-        let mut overlays = snapshot_overlays(&doc.world, &snap, l, doc.optimum());
         set_track(&mut overlays, self.track(Pane::Main), l);
-        overlays.ants = ants;
-        overlays.dead_ants = dead_ants;
         overlays.rival_best = extras
             .rival
             .as_ref()
@@ -410,6 +397,36 @@ impl ViewCache {
             self.rival.top_texture = Some((key, tex));
         }
     }
+}
+
+/// A pane's overlays of `snap` under the layers `l`, its ants `fraction` along their
+/// tours, when they differ from `old`, built for `old_key` (`None`: unchanged, nothing
+/// to rebuild): what `key` shows changed, or the ants moved.
+fn rebuilt_overlays(
+    doc: &Document,
+    snap: &IterSnapshot,
+    l: Layers,
+    key: OverlayKey,
+    old_key: Option<OverlayKey>,
+    old: &Overlays,
+    fraction: f32,
+) -> Option<Overlays> {
+    let animating = l.animate_ants && l.tours && snap.iteration > 0;
+    if old_key == Some(key) && !animating {
+        return None;
+    }
+    let (ants, dead_ants) = if animating {
+        ant_positions(&doc.world, snap, fraction)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    if old_key == Some(key) && ants == old.ants && dead_ants == old.dead_ants {
+        return None;
+    }
+    let mut overlays = snapshot_overlays(&doc.world, snap, l, doc.optimum());
+    overlays.ants = ants;
+    overlays.dead_ants = dead_ants;
+    Some(overlays)
 }
 
 /// Iterations per second the worker runs at.
