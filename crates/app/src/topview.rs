@@ -653,8 +653,20 @@ pub fn rects_overlap(a: Rect, b: Rect) -> bool {
     i.width() > 0.0 && i.height() > 0.0
 }
 
-/// Lay out the top view's labels: the Start and Goal names right of their disc (left
-/// where the pane's edge would cut them), then each peak's height at the first of its
+/// The first of `candidates` inside `pane` that overlaps none of `taken`.
+fn first_free(
+    candidates: impl IntoIterator<Item = Rect>,
+    pane: Rect,
+    taken: &[Rect],
+) -> Option<Rect> {
+    candidates
+        .into_iter()
+        .find(|r| pane.contains_rect(*r) && !taken.iter().any(|t| rects_overlap(*r, *t)))
+}
+
+/// Lay out the top view's labels: the Start and Goal names at the first of right, left,
+/// above, below and the diagonals of their disc that lies in the pane and covers no
+/// marker or name (right where none does), then each peak's height at the first of its
 /// candidate places (right of its marker, left, above, below) that lies in the pane and
 /// overlaps no marker, no name and no label placed before; a label that fits nowhere is
 /// left out (the inspector and the 3D view show every height).
@@ -698,16 +710,13 @@ pub fn top_labels(ctx: &egui::Context, app: &IacaApp, tf: &TopTransform) -> TopL
             pos2(c.x - 4.0 - sz.x, c.y + 10.0),
         ];
         let rects = candidates.map(|min| Rect::from_min_size(min, sz));
-        let free = |r: &Rect| {
-            pane.contains_rect(*r)
-                && !markers.iter().any(|m| rects_overlap(*r, *m))
-                && !names.iter().any(|(n, _)| rects_overlap(*r, *n))
-        };
-        let r = rects
+        let taken: Vec<Rect> = markers
             .iter()
+            .chain(names.iter().map(|(n, _)| n))
             .copied()
-            .find(free)
-            .or_else(|| rects.iter().copied().find(|r| pane.contains_rect(*r)))
+            .collect();
+        let r = first_free(rects, pane, &taken)
+            .or_else(|| first_free(rects, pane, &[]))
             .unwrap_or(rects[0]);
         names.push((r, name));
     }
@@ -729,10 +738,11 @@ pub fn top_labels(ctx: &egui::Context, app: &IacaApp, tf: &TopTransform) -> TopL
             pos2(m.center().x - 0.5 * sz.x, m.top() - gap - sz.y),
             pos2(m.center().x - 0.5 * sz.x, m.bottom() + gap),
         ];
-        let place = candidates
-            .into_iter()
-            .map(|min| Rect::from_min_size(min, sz))
-            .find(|r| pane.contains_rect(*r) && !taken.iter().any(|t| rects_overlap(*r, *t)));
+        let place = first_free(
+            candidates.map(|min| Rect::from_min_size(min, sz)),
+            pane,
+            &taken,
+        );
         if let Some(r) = place {
             taken.push(r);
             peaks.push((i, r, text));
