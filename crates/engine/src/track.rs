@@ -5,7 +5,7 @@
 //! built here is one it can fly:
 //!
 //! - **Horizontal.** Straight legs joined at every turn by a circular arc of the minimum
-//!   turn radius R = v² / (g · tan φ) ([`Aircraft::min_turn_radius_km`]), tangent to
+//!   turn radius R = v² / (g · tan φ) ([`crate::scenario::Aircraft::min_turn_radius_km`]), tangent to
 //!   both legs (an inside fillet): at a node where the heading changes by Δψ the arc's
 //!   tangent points lie t = R · tan(|Δψ|/2) before and after the node. Where the tangent
 //!   points of two turns would overlap on a leg (t₁ + t₂ > L), the track cannot be flown
