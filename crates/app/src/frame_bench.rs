@@ -711,8 +711,10 @@ mod tests {
             text.contains(&format!("({}): {}", report.device_type, report.quality)),
             "{text}"
         );
-        // The panels cover the whole window.
-        assert!(report.egui_coverage > 0.9, "{}", report.egui_coverage);
+        // The panels' backgrounds are one opaque fill of the renderer's, not egui's
+        // rectangles: egui's own triangles cover well under half the window (they
+        // covered it 1.3 times over when egui filled the panels).
+        assert!(report.egui_coverage < 0.6, "{}", report.egui_coverage);
         assert!(report.egui_triangles > 100.0, "{}", report.egui_triangles);
     }
 

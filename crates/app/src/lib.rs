@@ -60,7 +60,7 @@ pub use run::RunState;
 pub use state::{AlgorithmChoice, AppState, Layers, MAX_TOP_ZOOM, TopZoom, ViewMode};
 pub(crate) use view_cache::snapshot_overlays;
 use view_cache::speed_of;
-pub use view_cache::{Pane, ShownTrack, ViewCache};
+pub use view_cache::{Pane, ShownTrack, TopPicture, ViewCache};
 use worker::{IterSnapshot, RunSpec};
 
 use iaca_render as render;
@@ -183,6 +183,28 @@ impl Background {
     }
 }
 
+/// The environment variable that overrides the drawing quality chosen by adapter type:
+/// `full` or `software` (see [`view_quality`]).
+pub const QUALITY_ENV: &str = "IACA_QUALITY";
+
+/// The quality the app draws at on an adapter of `device_type`: [`QUALITY_ENV`]'s
+/// value `env` when set (`full`, `software`), else [`render::Quality::for_device_type`].
+/// An unknown value is an error naming the allowed ones.
+pub fn view_quality(
+    device_type: egui_wgpu::wgpu::DeviceType,
+    env: Option<&str>,
+) -> Result<render::Quality, String> {
+    match env.map(str::trim).filter(|v| !v.is_empty()) {
+        None => Ok(render::Quality::for_device_type(device_type)),
+        Some(v) => render::Quality::named(&v.to_ascii_lowercase()).ok_or_else(|| {
+            format!(
+                "{QUALITY_ENV}={v:?} is not a quality: use `full` or `software` \
+                 (unset: chosen by the adapter type)"
+            )
+        }),
+    }
+}
+
 impl IacaApp {
     /// Create the app; uses eframe's storage for the UI state when there is one.
     pub fn new(
@@ -242,8 +264,16 @@ impl IacaApp {
             }
             None => None,
         };
+        let mut message = message;
         if let Some(rs) = render_state {
-            render::install(rs, &doc.world);
+            let device_type = rs.adapter.get_info().device_type;
+            let env = std::env::var(QUALITY_ENV).ok();
+            let quality = view_quality(device_type, env.as_deref()).unwrap_or_else(|e| {
+                message.get_or_insert(Message::new(MessageKind::Warning, e));
+                render::Quality::for_device_type(device_type)
+            });
+            render::install_with_quality(rs, &doc.world, quality);
+            ctx.tessellation_options_mut(|o| o.feathering = quality.feathering);
         }
         let repaint = ctx.clone();
         let spec = RunSpec {
@@ -289,6 +319,18 @@ impl IacaApp {
         app.start_optimum();
         app.run.pull();
         app
+    }
+
+    /// Draw at `quality` whatever the adapter (the 3D view's resources are made again,
+    /// and egui's feathering follows): e.g. [`render::Quality::FULL`] for pictures made
+    /// on a software rasteriser. Without wgpu it changes nothing.
+    pub fn with_quality(self, cc: &eframe::CreationContext<'_>, quality: render::Quality) -> Self {
+        if let Some(rs) = cc.wgpu_render_state.as_ref() {
+            render::install_with_quality(rs, &self.doc.world, quality);
+            cc.egui_ctx
+                .tessellation_options_mut(|o| o.feathering = quality.feathering);
+        }
+        self
     }
 
     /// A window-less app on the paper scenario over a bare egui context, waiting for
@@ -621,6 +663,7 @@ impl IacaApp {
                 &self.doc,
                 shown.as_ref().map(|(_, s)| s),
                 self.state.layers,
+                self.has_wgpu,
             );
         }
     }
@@ -630,6 +673,15 @@ impl IacaApp {
     /// shortcuts' commands of this frame).
     fn draw(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        // The panels' background, under everything, in one opaque fill; the panels
+        // themselves then fill nothing (see `widgets::fill_rect`).
+        let background = if self.present.on {
+            ui.visuals().extreme_bg_color
+        } else {
+            ui.visuals().panel_fill
+        };
+        widgets::fill_rect(ui.painter(), ctx.content_rect(), background, self.has_wgpu);
+        ui.visuals_mut().panel_fill = egui::Color32::TRANSPARENT;
         let mut sink = std::mem::take(&mut self.commands);
         self.refresh_tracks();
         if self.present.on {
@@ -666,12 +718,15 @@ impl IacaApp {
         self.refresh_rival_pane(&ctx);
         camera_presets::advance_follow(self, &ctx);
         if self.state.view_mode != ViewMode::ThreeD {
-            self.view
-                .refresh_top_texture(&ctx, &self.doc, &self.run, self.state.layers);
+            self.view.refresh_top_texture(
+                &ctx,
+                &self.doc,
+                &self.run,
+                self.state.layers,
+                self.has_wgpu,
+            );
         }
         let app: &Self = self;
-        // The background is filled only where the 3D view does not paint every pixel
-        // itself: a fill under it would be shaded and then overwritten every frame.
         let fill = ui.visuals().extreme_bg_color;
         let (rect3d, top_tf) = egui::CentralPanel::default()
             .frame(egui::Frame::new())

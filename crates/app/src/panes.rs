@@ -8,6 +8,7 @@ use egui::{Rect, Ui, vec2};
 use super::state::ViewMode;
 use super::topview::{self, TopTransform};
 use super::view_cache::Pane;
+use super::widgets::fill_rect;
 use super::{CommandSink, IacaApp, view3d};
 
 /// Gap between the two columns side by side, points.
@@ -51,8 +52,8 @@ pub fn layout(rect: Rect, mode: ViewMode, two: bool) -> Vec<(Pane, Option<Rect>,
 }
 
 /// Draw the central area's views into `rect`; returns where the colony's 3D view and
-/// top view were drawn. The background `fill` goes only where no 3D view paints every
-/// pixel itself (a fill under it would be shaded and overwritten every frame).
+/// top view were drawn. The views' background `fill` goes only where no 3D view paints
+/// every pixel itself (a fill under it would be shaded and overwritten every frame).
 pub fn central_ui(
     app: &IacaApp,
     sink: &mut CommandSink,
@@ -65,18 +66,15 @@ pub fn central_ui(
     if panes.len() == 2
         && let (Some(a), Some(b)) = (column_of(&panes[0]), column_of(&panes[1]))
     {
-        ui.painter().rect_filled(
-            Rect::from_min_max(
-                egui::pos2(a.right(), rect.top()),
-                egui::pos2(b.left(), rect.bottom()),
-            ),
-            0.0,
-            fill,
+        let gap = Rect::from_min_max(
+            egui::pos2(a.right(), rect.top()),
+            egui::pos2(b.left(), rect.bottom()),
         );
+        fill_rect(ui.painter(), gap, fill, app.has_wgpu);
     }
     for (pane, r3, rt) in panes {
         if let Some(r) = rt {
-            ui.painter().rect_filled(r.expand(4.0), 0.0, fill);
+            fill_rect(ui.painter(), r.expand(4.0), fill, app.has_wgpu);
         }
         if let Some(r) = r3 {
             view3d::view3d_ui(app, sink, ui, r, pane);

@@ -87,7 +87,7 @@ pub fn advance_orbit(app: &mut IacaApp, ctx: &egui::Context) {
 pub fn presentation_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) -> egui::Rect {
     let ctx = ui.ctx().clone();
     let rect = egui::CentralPanel::default()
-        .frame(egui::Frame::new().fill(ui.visuals().extreme_bg_color))
+        .frame(egui::Frame::new())
         .show(ui, |ui| {
             let rect = ui.available_rect_before_wrap();
             // Side by side: both colonies' 3D views, one camera.

@@ -234,7 +234,7 @@ impl GifFields {
 /// layer on, from `cache` while the best path stays (built again when it changed).
 fn frame_track(
     overlays: &mut Overlays,
-    world: &iaca::World,
+    world: &std::sync::Arc<iaca::World>,
     snap: &IterSnapshot,
     layers: crate::Layers,
     cache: &mut Option<crate::ShownTrack>,

@@ -270,7 +270,12 @@ pub fn top_view_ui(
     );
     zoom_input(app, sink, ui, &resp, &tf, edited, before_click);
     let painter = ui.painter_at(tf.pane);
-    painter.rect_filled(tf.pane, 0.0, Color32::from_rgb(18, 20, 26));
+    crate::widgets::fill_rect(
+        &painter,
+        tf.pane,
+        Color32::from_rgb(18, 20, 26),
+        app.has_wgpu,
+    );
 
     // The texture follows what the overlays show (run, iteration, layers, world); the
     // app remade it before the views ran.
@@ -279,13 +284,23 @@ pub fn top_view_ui(
         tf.screen_from_km([-px / 2.0, world.ny() as f64 * py - py / 2.0]),
         tf.screen_from_km([world.nx() as f64 * px - px / 2.0, -py / 2.0]),
     );
-    if let Some(tex) = app.view.top_texture(pane) {
-        painter.image(
-            tex.id(),
+    if let Some(picture) = app.view.top_texture(pane) {
+        if let Some(tex) = &picture.texture {
+            painter.image(
+                tex.id(),
+                img_rect,
+                Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        } else if let Some(cb) = iaca_render::picture(
             img_rect,
-            Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
-            Color32::WHITE,
-        );
+            tf.pane,
+            pane as u64,
+            picture.generation,
+            picture.image.clone(),
+        ) {
+            painter.add(cb);
+        }
     }
     painter.rect_stroke(
         tf.area,

@@ -33,8 +33,8 @@ pub struct ViewCache {
     pub(super) overlays_generation: u64,
     /// What `overlays` shows (`None`: rebuild).
     pub(super) overlays_key: Option<OverlayKey>,
-    /// The top view's terrain and pheromone texture, and the overlays' key it was made for.
-    pub(super) top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
+    /// The top view's terrain and pheromone picture, and the overlays' key it was made for.
+    pub(super) top_texture: Option<(Option<OverlayKey>, TopPicture)>,
     /// Where the top view was last drawn (for picking and tests).
     pub top_tf: Option<TopTransform>,
     /// Where the 3D view was last drawn.
@@ -59,6 +59,13 @@ pub struct ViewCache {
 /// What a pane's track was built from: the run, the iteration, the world's generation.
 type TrackKey = (u64, u32, u64);
 
+/// The same path in the same world (everything else is built from them).
+impl PartialEq for ShownTrack {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.world, &other.world) && self.nodes == other.nodes
+    }
+}
+
 /// The most points of a track's profile in the altitude plot.
 pub const PLOT_PROFILE_POINTS: usize = 400;
 
@@ -78,11 +85,13 @@ pub struct ShownTrack {
     pub profile: Vec<[f64; 3]>,
     /// The path it was built for.
     pub nodes: Vec<NodeId>,
+    /// The world it was built in.
+    pub world: Arc<World>,
 }
 
 impl ShownTrack {
     /// The track of `nodes` in `world`, checked against the world's scenario.
-    pub fn build(world: &World, nodes: &[NodeId]) -> Self {
+    pub fn build(world: &Arc<World>, nodes: &[NodeId]) -> Self {
         let track = iaca::track::build(world, nodes, &iaca::track::TrackOptions::default());
         let verdict = track.check(world.scenario());
         let polyline = render::track_polyline(&track);
@@ -106,6 +115,7 @@ impl ShownTrack {
             polyline,
             profile,
             nodes: nodes.to_vec(),
+            world: world.clone(),
         }
     }
 
@@ -124,8 +134,8 @@ pub struct PaneOverlays {
     pub(super) generation: u64,
     /// What `overlays` shows.
     pub(super) key: Option<OverlayKey>,
-    /// The pane's top view texture and the key it was made for.
-    pub(super) top_texture: Option<(Option<OverlayKey>, egui::TextureHandle)>,
+    /// The pane's top view picture and the key it was made for.
+    pub(super) top_texture: Option<(Option<OverlayKey>, TopPicture)>,
 }
 
 /// Which of the two panes side by side (the main colony's, or the rival's).
@@ -189,8 +199,8 @@ impl ViewCache {
         }
     }
 
-    /// A pane's top view texture, as last made.
-    pub fn top_texture(&self, pane: Pane) -> Option<&egui::TextureHandle> {
+    /// A pane's top view picture, as last made.
+    pub fn top_texture(&self, pane: Pane) -> Option<&TopPicture> {
         match pane {
             Pane::Main => self.top_texture.as_ref(),
             Pane::Rival => self.rival.top_texture.as_ref(),
@@ -246,7 +256,14 @@ impl ViewCache {
                     && snap.best.as_ref().is_some_and(|b| b.nodes == t.nodes)
             })
         });
-        let track = kept.or_else(|| {
+        // The colony's worker built it, unless the snapshot is of another world (the
+        // scenario was just edited).
+        let built = snap
+            .track
+            .as_ref()
+            .filter(|t| Arc::ptr_eq(&t.world, &doc.world))
+            .cloned();
+        let track = kept.or(built).or_else(|| {
             snap.best
                 .as_ref()
                 .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)))
@@ -368,22 +385,23 @@ impl ViewCache {
         doc: &Document,
         run: &RunState,
         layers: Layers,
+        gpu: bool,
     ) {
         let key = self.overlays_key;
         if self.top_texture.as_ref().is_none_or(|(k, _)| *k != key) {
             let image = topview::node_image(&doc.world, run.shown_snapshot(), layers);
-            let tex = ctx.load_texture("top-view", image, egui::TextureOptions::NEAREST);
-            self.top_texture = Some((key, tex));
+            self.top_texture = Some((key, TopPicture::new(ctx, "top-view", image, gpu)));
         }
     }
 
-    /// Remake the rival pane's top view texture from `snap` when its overlays moved on.
+    /// Remake the rival pane's top view picture from `snap` when its overlays moved on.
     pub fn refresh_rival_top_texture(
         &mut self,
         ctx: &egui::Context,
         doc: &Document,
         snap: Option<&Arc<IterSnapshot>>,
         layers: Layers,
+        gpu: bool,
     ) {
         let key = self.rival.key;
         if self
@@ -393,8 +411,33 @@ impl ViewCache {
             .is_none_or(|(k, _)| *k != key)
         {
             let image = topview::node_image(&doc.world, snap, layers);
-            let tex = ctx.load_texture("top-view rival", image, egui::TextureOptions::NEAREST);
-            self.rival.top_texture = Some((key, tex));
+            let picture = TopPicture::new(ctx, "top-view rival", image, gpu);
+            self.rival.top_texture = Some((key, picture));
+        }
+    }
+}
+
+/// The top view's node picture (one texel a node), as the renderer's
+/// [`picture`](iaca_render::picture) pipeline draws it with wgpu, or as an egui texture
+/// without.
+pub struct TopPicture {
+    /// The picture.
+    pub image: Arc<egui::ColorImage>,
+    /// Different for every picture made (the renderer uploads a picture only once).
+    pub generation: u64,
+    /// The picture as an egui texture, made only without wgpu.
+    pub texture: Option<egui::TextureHandle>,
+}
+
+impl TopPicture {
+    fn new(ctx: &egui::Context, name: &str, image: egui::ColorImage, gpu: bool) -> Self {
+        static GENERATION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let texture =
+            (!gpu).then(|| ctx.load_texture(name, image.clone(), egui::TextureOptions::NEAREST));
+        Self {
+            image: Arc::new(image),
+            generation: GENERATION.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            texture,
         }
     }
 }

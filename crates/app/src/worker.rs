@@ -159,6 +159,9 @@ pub struct IterSnapshot {
     pub tours: Vec<Tour>,
     /// Best so far.
     pub best: Option<BestPath>,
+    /// The best path's flyable track in the run's world, built here off the UI thread
+    /// (again only when the best path changed; otherwise the previous snapshot's).
+    pub track: Option<Arc<crate::ShownTrack>>,
 }
 
 impl IterSnapshot {
@@ -183,6 +186,12 @@ impl IterSnapshot {
                     .collect()
             },
             best: colony.best().cloned(),
+            track: colony.best().map(|b| {
+                prev.and_then(|p| p.track.as_ref())
+                    .filter(|t| t.nodes == b.nodes && Arc::ptr_eq(&t.world, colony.world()))
+                    .cloned()
+                    .unwrap_or_else(|| Arc::new(crate::ShownTrack::build(colony.world(), &b.nodes)))
+            }),
         }
     }
 }

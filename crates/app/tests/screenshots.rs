@@ -40,7 +40,12 @@ fn readme_screenshots() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1500.0, 920.0))
         .wgpu()
-        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None).with_blocking_background());
+        .build_eframe(|cc| {
+            // The pictures show the full quality (4× MSAA, feathered shapes) on any adapter.
+            IacaApp::new(cc, Scenario::paper(), None)
+                .with_quality(cc, iaca_render::Quality::FULL)
+                .with_blocking_background()
+        });
     h.run_steps(4);
     run_to_end(&mut h);
     settle(&mut h);

@@ -16,7 +16,8 @@
 //! (a paused run under a still camera costs egui's pass only).
 //!
 //! The scene's [`Quality`] follows the adapter ([`Quality::for_device_type`]): a
-//! software rasteriser draws without MSAA, GPUs at full quality.
+//! software rasteriser draws without MSAA into a target of 70 % of the pane's pixels
+//! per side (the blit upscales it), GPUs at full quality.
 
 use std::sync::Arc;
 
@@ -96,11 +97,22 @@ impl Pane {
     }
 }
 
-/// Put the renderer (scene + blit) into egui's callback resources; call once at start-up,
-/// e.g. from `eframe::CreationContext::wgpu_render_state`. The scene's quality is
+/// Put the renderer (scene + blit, and the [`fill`](crate::fill) and
+/// [`picture`](crate::picture) pipelines) into egui's
+/// callback resources; call once at start-up, e.g. from
+/// `eframe::CreationContext::wgpu_render_state`. The scene's quality is
 /// [`Quality::for_device_type`] of the render state's adapter.
 pub fn install(render_state: &egui_wgpu::RenderState, world: &World) {
     let quality = Quality::for_device_type(render_state.adapter.get_info().device_type);
+    install_with_quality(render_state, world, quality);
+}
+
+/// [`install`] at a chosen `quality`.
+pub fn install_with_quality(
+    render_state: &egui_wgpu::RenderState,
+    world: &World,
+    quality: Quality,
+) {
     let resources = ViewResources::new(
         &render_state.device,
         &render_state.queue,
@@ -108,11 +120,13 @@ pub fn install(render_state: &egui_wgpu::RenderState, world: &World) {
         world,
         quality,
     );
-    render_state
-        .renderer
-        .write()
-        .callback_resources
-        .insert(resources);
+    let (device, format) = (&render_state.device, render_state.target_format);
+    let fill = super::fill::FillResources::new(device, format);
+    let picture = super::picture::PictureResources::new(device, format);
+    let mut renderer = render_state.renderer.write();
+    renderer.callback_resources.insert(resources);
+    renderer.callback_resources.insert(fill);
+    renderer.callback_resources.insert(picture);
 }
 
 /// The quality [`install`] chose for the 3D view of `render_state` (`None` before it).
@@ -182,7 +196,7 @@ impl ViewResources {
                 device,
                 queue,
                 encoder,
-                size_px,
+                quality.target_size_px(size_px),
                 &input.camera,
                 &input.settings,
             );
@@ -199,6 +213,12 @@ impl ViewResources {
     #[cfg(test)]
     pub(crate) fn renders(&self, pane: u32) -> Option<u64> {
         self.panes.get(&pane).map(|p| p.scene.renders())
+    }
+
+    /// The size of pane `pane`'s offscreen target (`None`: not drawn yet).
+    #[cfg(test)]
+    pub(crate) fn target_size(&self, pane: u32) -> Option<[u32; 2]> {
+        self.panes.get(&pane).and_then(|p| p.scene.target_size())
     }
 }
 

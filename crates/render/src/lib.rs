@@ -4,7 +4,9 @@
 //!   [`OrbitCamera`] into its own offscreen `Rgba8Unorm` + `Depth32Float` target (4× MSAA
 //!   on GPUs, none on a software rasteriser: [`Quality`]).
 //! * [`install`] / [`paint_view`]: the egui integration (offscreen render in `prepare()`,
-//!   blit in `paint()`), usable in eframe and egui_kittest alike.
+//!   blit in `paint()`), usable in eframe and egui_kittest alike; [`fill`] and
+//!   [`picture`]: opaque solid fills and CPU-made pictures in egui's pass, which a
+//!   software rasteriser draws far more cheaply than egui's own shapes.
 //! * [`headless_device`] / [`render_image`]: the same renderer without a window
 //!   (`iaca render`, the tests).
 //!
@@ -14,10 +16,12 @@
 pub mod annotate;
 mod camera;
 mod egui_view;
+mod fill;
 pub mod gif;
 mod headless;
 pub mod heat;
 mod mesh;
+mod picture;
 mod scene;
 #[cfg(test)]
 pub(crate) mod tests;
@@ -25,13 +29,15 @@ pub(crate) mod tests;
 use iaca::{Colony, NodeId, World};
 
 pub use camera::OrbitCamera;
-pub use egui_view::{FrameInput, install, installed_quality, paint_view};
+pub use egui_view::{FrameInput, install, install_with_quality, installed_quality, paint_view};
+pub use fill::fill;
 pub use headless::{
     HeadlessGpu, commit_png, headless_device, render_image, render_image_on, render_scene_on,
     save_png, shared_headless_device,
 };
 pub use heat::HeatScale;
 pub use mesh::marker_head_km;
+pub use picture::picture;
 pub use scene::{Quality, SceneRenderer};
 
 /// The named colours of what both views draw (the 3D overlays of [`SceneRenderer`],

@@ -6,7 +6,7 @@
 use bytemuck::{Pod, Zeroable};
 use iaca::{NodeId, World};
 
-/// Terrain segments per planning-grid cell along each axis.
+/// Terrain segments per planning-grid cell along each axis at full quality.
 pub const TERRAIN_REFINE: u32 = 4;
 /// Most terrain segments along one axis.
 pub const TERRAIN_MAX_SEGMENTS: u32 = 511;
@@ -83,17 +83,20 @@ impl<V> Geometry<V> {
     }
 }
 
-/// Terrain mesh resolution (segments) along x and y for a world.
-pub fn terrain_segments(world: &World) -> [u32; 2] {
+/// Terrain mesh resolution (segments) along x and y for a world, `refine` segments per
+/// grid cell (at most [`TERRAIN_MAX_SEGMENTS`]).
+pub fn terrain_segments(world: &World, refine: u32) -> [u32; 2] {
+    let refine = refine.max(1);
     [
-        (world.nx() * TERRAIN_REFINE).clamp(2, TERRAIN_MAX_SEGMENTS),
-        (world.ny() * TERRAIN_REFINE).clamp(2, TERRAIN_MAX_SEGMENTS),
+        (world.nx() * refine).clamp(2, TERRAIN_MAX_SEGMENTS),
+        (world.ny() * refine).clamp(2, TERRAIN_MAX_SEGMENTS),
     ]
 }
 
 /// The height field of eq. (1) over the whole extent, finer than the planning grid.
-pub fn terrain(world: &World) -> Geometry<TerrainVertex> {
-    let [sx, sy] = terrain_segments(world);
+/// `refine` segments per grid cell (see [`terrain_segments`]).
+pub fn terrain(world: &World, refine: u32) -> Geometry<TerrainVertex> {
+    let [sx, sy] = terrain_segments(world, refine);
     let ext = world.scenario().space.extent_km;
     let t = world.terrain();
     let mut g = Geometry {

@@ -16,20 +16,56 @@ pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Depth format of the offscreen target.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// How the scene is drawn on an adapter: the MSAA samples of its offscreen pass.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How the scene is drawn on an adapter: the MSAA samples of its offscreen pass and
+/// the resolution of its target relative to the view's pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quality {
     /// MSAA samples of the offscreen pass (1 = none: the pass draws straight into the
     /// colour texture the blit samples).
     pub samples: u32,
+    /// Pixels of the offscreen target per pixel of the view, per side (1 = full
+    /// resolution; less is upscaled by the blit's linear filter).
+    pub scale: f32,
+    /// egui's anti-aliased shape edges (feathering) around the view: each line and
+    /// filled shape gets a one-pixel fringe of extra triangles, about two thirds of
+    /// egui's triangles, which a software rasteriser sets up one by one. Text is drawn
+    /// the same either way. Applied by the app (`egui::TessellationOptions::feathering`).
+    pub feathering: bool,
+    /// Terrain mesh segments per planning-grid cell along each axis (every triangle
+    /// is set up on a software rasteriser, whether it covers one pixel or a hundred).
+    pub terrain_refine: u32,
 }
 
 impl Quality {
-    /// 4× MSAA: GPUs, and every exported picture and animation.
-    pub const FULL: Self = Self { samples: 4 };
-    /// For a software rasteriser (lavapipe, llvmpipe, WARP), where every sample is CPU
-    /// time: no MSAA (the 3D scene's passes cost about half; edges show steps).
-    pub const SOFTWARE: Self = Self { samples: 1 };
+    /// 4× MSAA at full resolution: GPUs, and every exported picture and animation.
+    pub const FULL: Self = Self {
+        samples: 4,
+        scale: 1.0,
+        feathering: true,
+        terrain_refine: mesh::TERRAIN_REFINE,
+    };
+    /// For a software rasteriser (lavapipe, llvmpipe, WARP), where every sample and
+    /// every triangle is CPU time: no MSAA and 70 % of the view's resolution per side
+    /// (half its pixels; the 3D scene is softer and its edges show steps), half the
+    /// terrain mesh's segments per side (a quarter of its triangles; the peaks' shading
+    /// is the same, their outlines a little coarser), and no feathering of egui's
+    /// shapes (their edges show steps).
+    pub const SOFTWARE: Self = Self {
+        samples: 1,
+        scale: 0.7,
+        feathering: false,
+        terrain_refine: 2,
+    };
+
+    /// The quality named `name`: `full` ([`Quality::FULL`]) or `software`
+    /// ([`Quality::SOFTWARE`]), whatever the adapter.
+    pub fn named(name: &str) -> Option<Self> {
+        match name {
+            "full" => Some(Self::FULL),
+            "software" => Some(Self::SOFTWARE),
+            _ => None,
+        }
+    }
 
     /// The quality the app's 3D view uses on an adapter of type `device_type`:
     /// [`Quality::SOFTWARE`] on a CPU adapter, [`Quality::FULL`] on every GPU
@@ -43,15 +79,32 @@ impl Quality {
             | wgpu::DeviceType::Other => Self::FULL,
         }
     }
+
+    /// The offscreen target's size for a view of `size_px` pixels (at least 1 × 1).
+    pub fn target_size_px(&self, size_px: [u32; 2]) -> [u32; 2] {
+        let scale = if self.scale.is_finite() {
+            self.scale.clamp(0.05, 1.0)
+        } else {
+            1.0
+        };
+        size_px.map(|n| ((n as f32 * scale).round() as u32).max(1))
+    }
 }
 
 impl std::fmt::Display for Quality {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         if self.samples > 1 {
-            write!(f, "{}× MSAA", self.samples)
+            write!(f, "{}× MSAA", self.samples)?;
         } else {
-            f.write_str("no MSAA")
+            f.write_str("no MSAA")?;
         }
+        if self.scale < 1.0 {
+            write!(f, ", {:.0} % resolution", self.scale * 100.0)?;
+        }
+        if !self.feathering {
+            f.write_str(", no feathering")?;
+        }
+        Ok(())
     }
 }
 
@@ -344,6 +397,7 @@ impl SceneRenderer {
     ) -> Self {
         let quality = Quality {
             samples: quality.samples.max(1),
+            ..quality
         };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("iaca scene"),
@@ -455,7 +509,12 @@ impl SceneRenderer {
         self.upload_nodes(queue, None);
         self.uploaded_pheromone = None;
         let n = &mut self.buffers_created;
-        self.terrain = GpuMesh::new(device, "iaca terrain", &mesh::terrain(world), n);
+        self.terrain = GpuMesh::new(
+            device,
+            "iaca terrain",
+            &mesh::terrain(world, self.quality.terrain_refine),
+            n,
+        );
         self.cylinders = GpuMesh::new(device, "iaca cylinders", &mesh::cylinders(world), n);
         self.markers = GpuMesh::new(
             device,
@@ -783,6 +842,11 @@ impl SceneRenderer {
             pass.set_pipeline(&p.cyl_front);
             m.draw(&mut pass);
         }
+    }
+
+    /// The offscreen target's size in pixels (`None` before the first render).
+    pub fn target_size(&self) -> Option<[u32; 2]> {
+        self.target.as_ref().map(|t| t.size)
     }
 
     /// The resolved colour of the last [`SceneRenderer::render`] (`Rgba8Unorm`, gamma-encoded).

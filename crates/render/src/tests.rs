@@ -1229,8 +1229,8 @@ fn the_uniform_start_field_is_not_drawn() {
     );
 }
 
-/// The app's 3D view draws without MSAA on a software rasteriser and at full quality on
-/// every GPU.
+/// The app's 3D view draws without MSAA at 70 % resolution on a software rasteriser and
+/// at full quality on every GPU.
 #[test]
 fn the_view_quality_follows_the_adapter_type() {
     use crate::Quality;
@@ -1249,7 +1249,44 @@ fn the_view_quality_follows_the_adapter_type() {
     }
     assert_ne!(cpu, Quality::FULL);
     assert_eq!(Quality::FULL.to_string(), "4× MSAA");
-    assert_eq!(cpu.to_string(), "no MSAA");
+    assert_eq!(cpu.to_string(), "no MSAA, 70 % resolution, no feathering");
+    assert!(Quality::FULL.feathering && !cpu.feathering);
+    assert_eq!((Quality::FULL.terrain_refine, cpu.terrain_refine), (4, 2));
+    assert_eq!(Quality::named("full"), Some(Quality::FULL));
+    assert_eq!(Quality::named("software"), Some(Quality::SOFTWARE));
+    assert_eq!(Quality::named("best"), None);
+    assert_eq!(cpu.target_size_px([1000, 500]), [700, 350]);
+    assert_eq!(Quality::FULL.target_size_px([1000, 500]), [1000, 500]);
+    assert_eq!(cpu.target_size_px([1, 1]), [1, 1], "never an empty target");
+}
+
+/// At [`Quality::SOFTWARE`](crate::Quality::SOFTWARE) a pane's scene is drawn into a
+/// target of 70 % of the pane's pixels per side, which the blit scales up to the pane.
+#[test]
+fn a_software_pane_draws_at_its_reduced_resolution() {
+    let Some(gpu) = gpu() else { return };
+    let (device, queue) = (&gpu.0, &gpu.1);
+    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
+    let mut res = crate::egui_view::ViewResources::new(
+        device,
+        queue,
+        crate::scene::COLOR_FORMAT,
+        &world,
+        crate::Quality::SOFTWARE,
+    );
+    let input = FrameInput {
+        pane: 0,
+        world: world.clone(),
+        world_generation: 1,
+        overlays: Arc::new(Overlays::default()),
+        overlays_generation: 1,
+        camera: OrbitCamera::default_for(&world),
+        settings: ViewSettings::default(),
+    };
+    let mut encoder = device.create_command_encoder(&Default::default());
+    res.prepare(device, queue, &mut encoder, &input, [400, 300]);
+    queue.submit([encoder.finish()]);
+    assert_eq!(res.target_size(0), Some([280, 210]));
 }
 
 /// A pane whose inputs did not change is not drawn again (its kept target is blitted);
@@ -1284,6 +1321,11 @@ fn an_unchanged_pane_is_not_drawn_again() {
     let size = [200, 150];
     frame(&mut res, &input, size);
     assert_eq!(res.renders(0), Some(1));
+    assert_eq!(
+        res.target_size(0),
+        Some(size),
+        "full quality: full resolution"
+    );
     frame(&mut res, &input, size);
     frame(&mut res, &input, size);
     assert_eq!(res.renders(0), Some(1), "unchanged frames drew the scene");

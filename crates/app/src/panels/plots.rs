@@ -4,7 +4,7 @@
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 
-use crate::widgets::{heading_ui, legend_row_ui, nice_steps, palette};
+use crate::widgets::{fill_shape, heading_ui, legend_row_ui, nice_steps, palette};
 use crate::{IacaApp, format};
 
 /// X axis hints: the 1-2-5 labels may sit closer than egui_plot's default 60 px.
@@ -12,6 +12,31 @@ fn x_axis(label: &str) -> egui_plot::AxisHints<'static> {
     egui_plot::AxisHints::new_x()
         .label(label.to_owned())
         .label_spacing(30.0..=50.0)
+}
+
+/// Show `plot` with its background painted by [`fill_rect`] under it instead of by
+/// egui_plot (cheap on a software rasteriser), and egui_plot's frame stroke on top.
+fn show_plot<R>(
+    app: &IacaApp,
+    ui: &mut Ui,
+    plot: Plot<'_>,
+    build: impl FnOnce(&mut egui_plot::PlotUi<'_>) -> R,
+) -> egui_plot::PlotResponse<R> {
+    let slot = ui.painter().add(egui::Shape::Noop);
+    let shown = plot.show_background(false).show(ui, build);
+    let rect = shown.response.rect;
+    let visuals = ui.visuals();
+    ui.painter().set(
+        slot,
+        fill_shape(rect, visuals.extreme_bg_color, app.has_wgpu),
+    );
+    ui.painter().rect_stroke(
+        rect,
+        2,
+        visuals.widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
+    shown
 }
 
 /// What an empty plot shows instead of meaningless axes.
@@ -281,7 +306,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     let room = (OPTIMUM_MARGIN * (top - o)).max(0.01 * o);
                     plot = plot.include_y(o).include_y(o - room);
                 }
-                let shown_plot = plot.show(ui, |p| {
+                let shown_plot = show_plot(app, ui, plot, |p| {
                     if solo {
                         p.line(
                             Line::new("mean of iteration", PlotPoints::from(mean))
@@ -320,7 +345,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .map(|c| c.run.engine_params().ants)
                     .max()
                     .unwrap_or(1);
-                Plot::new("successes")
+                let plot = Plot::new("successes")
                     .height(h * 0.8)
                     .custom_x_axes(vec![x_axis("iteration")])
                     .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
@@ -332,23 +357,23 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                     .include_x(total)
                     .include_y(0.0)
                     .include_y(f64::from(ants))
-                    .allow_scroll(false)
-                    .show(ui, |p| {
-                        let series = success_series(app);
-                        let width = 0.8 / series.len().max(1) as f64;
-                        for (k, (name, color, counts)) in series.into_iter().enumerate() {
-                            // Side by side, each iteration's bars stand next to each other.
-                            let offset = (k as f64 - 0.5 * (colonies.len() - 1) as f64) * width;
-                            let bars = counts
-                                .iter()
-                                .map(|&[x, y]| Bar::new(x + offset, y).width(width))
-                                .collect();
-                            p.bar_chart(BarChart::new(name, bars).color(color));
-                        }
-                        if let Some(v) = viewed_iteration(app) {
-                            p.vline(v);
-                        }
-                    });
+                    .allow_scroll(false);
+                show_plot(app, ui, plot, |p| {
+                    let series = success_series(app);
+                    let width = 0.8 / series.len().max(1) as f64;
+                    for (k, (name, color, counts)) in series.into_iter().enumerate() {
+                        // Side by side, each iteration's bars stand next to each other.
+                        let offset = (k as f64 - 0.5 * (colonies.len() - 1) as f64) * width;
+                        let bars = counts
+                            .iter()
+                            .map(|&[x, y]| Bar::new(x + offset, y).width(width))
+                            .collect();
+                        p.bar_chart(BarChart::new(name, bars).color(color));
+                    }
+                    if let Some(v) = viewed_iteration(app) {
+                        p.vline(v);
+                    }
+                });
             }
             heading_ui(ui, "Altitude profile of the best path");
             let world = &app.doc.world;
@@ -393,7 +418,7 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 placeholder_ui(ui, h, "No path yet");
                 return;
             }
-            Plot::new("profile")
+            let plot = Plot::new("profile")
                 .height(h)
                 .custom_x_axes(vec![x_axis("distance along path (km)")])
                 .y_axis_label("km")
@@ -402,68 +427,66 @@ pub fn plots_ui(app: &IacaApp, ui: &mut Ui) -> Option<(egui::Rect, egui_plot::Pl
                 .label_formatter(hover_label("distance (km)", format::km_value, format::km))
                 .include_y(0.0)
                 .include_y(app.doc.scenario.space.ceiling_km)
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    p.hline(
-                        HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
-                            .color(Color32::LIGHT_RED),
-                    );
-                    for (k, (c, b)) in profiles.iter().enumerate() {
-                        let ground = along_path(world, &b.nodes, |n| world.terrain_km(n));
-                        // The first path's terrain filled, the second's as a dashed line.
-                        let terrain = Line::new(
-                            if profiles.len() == 1 {
-                                "terrain".to_owned()
-                            } else {
-                                format!("terrain under {}", c.name)
-                            },
-                            PlotPoints::from(ground),
-                        )
-                        .color(TERRAIN);
-                        p.line(if k == 0 {
-                            terrain.fill(0.0)
+                .allow_scroll(false);
+            show_plot(app, ui, plot, |p| {
+                p.hline(
+                    HLine::new("ceiling", app.doc.scenario.space.ceiling_km)
+                        .color(Color32::LIGHT_RED),
+                );
+                for (k, (c, b)) in profiles.iter().enumerate() {
+                    let ground = along_path(world, &b.nodes, |n| world.terrain_km(n));
+                    // The first path's terrain filled, the second's as a dashed line.
+                    let terrain = Line::new(
+                        if profiles.len() == 1 {
+                            "terrain".to_owned()
                         } else {
-                            terrain.style(egui_plot::LineStyle::dashed_loose())
-                        });
-                    }
-                    for (name, color, flight) in profile_series(app) {
+                            format!("terrain under {}", c.name)
+                        },
+                        PlotPoints::from(ground),
+                    )
+                    .color(TERRAIN);
+                    p.line(if k == 0 {
+                        terrain.fill(0.0)
+                    } else {
+                        terrain.style(egui_plot::LineStyle::dashed_loose())
+                    });
+                }
+                for (name, color, flight) in profile_series(app) {
+                    p.line(
+                        Line::new(name, PlotPoints::from(flight))
+                            .color(color)
+                            .width(2.0),
+                    );
+                }
+                // The first track's terrain and terrain + clearance (dashed), the
+                // tracks over the grid paths' altitudes.
+                let clearance = app.doc.scenario.aircraft.clearance_km;
+                for (k, (name, color, t)) in tracks.iter().enumerate() {
+                    let along = |f: &dyn Fn(&[f64; 3]) -> f64| {
+                        PlotPoints::from(t.profile.iter().map(|q| [q[0], f(q)]).collect::<Vec<_>>())
+                    };
+                    if k == 0 {
                         p.line(
-                            Line::new(name, PlotPoints::from(flight))
-                                .color(color)
-                                .width(2.0),
+                            Line::new("terrain under the track", along(&|q| q[2]))
+                                .color(TERRAIN)
+                                .width(1.0),
+                        );
+                        p.line(
+                            Line::new("clearance", along(&|q| q[2] + clearance))
+                                .color(CLEARANCE)
+                                .style(egui_plot::LineStyle::dashed_dense()),
                         );
                     }
-                    // The first track's terrain and terrain + clearance (dashed), the
-                    // tracks over the grid paths' altitudes.
-                    let clearance = app.doc.scenario.aircraft.clearance_km;
-                    for (k, (name, color, t)) in tracks.iter().enumerate() {
-                        let along = |f: &dyn Fn(&[f64; 3]) -> f64| {
-                            PlotPoints::from(
-                                t.profile.iter().map(|q| [q[0], f(q)]).collect::<Vec<_>>(),
-                            )
-                        };
-                        if k == 0 {
-                            p.line(
-                                Line::new("terrain under the track", along(&|q| q[2]))
-                                    .color(TERRAIN)
-                                    .width(1.0),
-                            );
-                            p.line(
-                                Line::new("clearance", along(&|q| q[2] + clearance))
-                                    .color(CLEARANCE)
-                                    .style(egui_plot::LineStyle::dashed_dense()),
-                            );
-                        }
-                        let line = Line::new(name.as_str(), along(&|q| q[1]))
-                            .color(*color)
-                            .width(1.2);
-                        p.line(if k == 0 {
-                            line
-                        } else {
-                            line.style(egui_plot::LineStyle::dashed_dense())
-                        });
-                    }
-                });
+                    let line = Line::new(name.as_str(), along(&|q| q[1]))
+                        .color(*color)
+                        .width(1.2);
+                    p.line(if k == 0 {
+                        line
+                    } else {
+                        line.style(egui_plot::LineStyle::dashed_dense())
+                    });
+                }
+            });
         });
     lengths_rect
 }
