@@ -91,7 +91,7 @@ pub struct FrameReport {
     pub backend: String,
     /// The adapter's type (`Cpu`, `DiscreteGpu`, `IntegratedGpu`, …).
     pub device_type: String,
-    /// How the 3D view draws on this adapter, e.g. `4× MSAA, full resolution`.
+    /// How the 3D view draws on this adapter, e.g. `4× MSAA` or `no MSAA, 70 % resolution, no feathering`.
     pub quality: String,
     /// The colony was paused for the measured frames (`--still`).
     pub still: bool,

@@ -460,7 +460,7 @@ pub fn top_view_ui(
             Color32::WHITE,
         );
     }
-    scale_bar_ui(&painter, &tf);
+    scale_bar_ui(&painter, &tf, app.has_wgpu);
     let title = if app.rival.on() {
         let titles = super::rival::pane_titles(app);
         let t = if pane == Pane::Main {
@@ -515,7 +515,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, painter: &egui::Painter, rect: Rect, pane: 
     let font = FontId::proportional(12.0);
     let origin = rect.left_top() + vec2(10.0, 28.0);
     let panel = Rect::from_min_size(origin, vec2(170.0, 8.0 + 16.0 * keys.len() as f32));
-    painter.rect_filled(panel, 4.0, Color32::from_black_alpha(150));
+    crate::widgets::fill_rect(painter, panel, Color32::from_black_alpha(150), app.has_wgpu);
     for (k, (color, label, width)) in keys.iter().enumerate() {
         let y = panel.top() + 4.0 + 16.0 * k as f32;
         let x = panel.left() + 6.0;
@@ -777,12 +777,12 @@ pub fn scale_bar(tf: &TopTransform) -> (Pos2, f64) {
 }
 
 /// The km scale bar at the pane's bottom left: a 1-2-5 length that follows the zoom.
-fn scale_bar_ui(painter: &egui::Painter, tf: &TopTransform) {
+fn scale_bar_ui(painter: &egui::Painter, tf: &TopTransform, gpu: bool) {
     let (at, km) = scale_bar(tf);
     let len = tf.len(km);
     let stroke = Stroke::new(2.0, Color32::WHITE);
     let back = Rect::from_min_max(at + vec2(-6.0, -22.0), at + vec2(len + 6.0, 6.0));
-    painter.rect_filled(back, 3.0, Color32::from_black_alpha(150));
+    crate::widgets::fill_rect(painter, back, Color32::from_black_alpha(150), gpu);
     painter.line_segment([at, at + vec2(len, 0.0)], stroke);
     for x in [0.0, len] {
         painter.line_segment([at + vec2(x, -4.0), at + vec2(x, 0.0)], stroke);

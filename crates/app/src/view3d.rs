@@ -224,7 +224,7 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
             width,
         );
         let bg = Rect::from_center_size(at, galley.size() + vec2(24.0, 12.0));
-        p.rect_filled(bg, 8.0, Color32::from_black_alpha(170));
+        crate::widgets::fill_rect(&p, bg, Color32::from_black_alpha(170), app.has_wgpu);
         p.galley(bg.min + vec2(12.0, 6.0), galley, Color32::WHITE);
     }
     if !presenting
@@ -566,7 +566,7 @@ fn pane_title_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
         rect.left_top() + vec2(12.0, 8.0),
         galley.size() + vec2(20.0, 8.0),
     );
-    p.rect_filled(bg, 6.0, Color32::from_black_alpha(170));
+    crate::widgets::fill_rect(&p, bg, Color32::from_black_alpha(170), app.has_wgpu);
     p.rect_filled(
         Rect::from_min_size(bg.min, vec2(5.0, bg.height())),
         2.0,
@@ -585,7 +585,7 @@ fn pane_title_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
 fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
     let p = ui.painter_at(rect);
     let panel = legend_rect(app, rect, pane);
-    p.rect_filled(panel, 6.0, Color32::from_black_alpha(150));
+    crate::widgets::fill_rect(&p, panel, Color32::from_black_alpha(150), app.has_wgpu);
     let font = FontId::proportional(13.0);
     let mut y = panel.top() + 10.0;
     let x = panel.left() + 10.0;

@@ -2,10 +2,10 @@
 //!
 //! * [`SceneRenderer`] draws a [`World`] plus per-iteration [`Overlays`] seen by an
 //!   [`OrbitCamera`] into its own offscreen `Rgba8Unorm` + `Depth32Float` target (4× MSAA
-//!   on GPUs, none on a software rasteriser: [`Quality`]).
+//!   on GPUs; on a software rasteriser none, at 70 % resolution: [`Quality`]).
 //! * [`install`] / [`paint_view`]: the egui integration (offscreen render in `prepare()`,
 //!   blit in `paint()`), usable in eframe and egui_kittest alike; [`fill`] and
-//!   [`picture`]: opaque solid fills and CPU-made pictures in egui's pass, which a
+//!   [`picture`]: solid fills and CPU-made pictures in egui's pass, which a
 //!   software rasteriser draws far more cheaply than egui's own shapes.
 //! * [`headless_device`] / [`render_image`]: the same renderer without a window
 //!   (`iaca render`, the tests).

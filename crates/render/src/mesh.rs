@@ -83,14 +83,14 @@ impl<V> Geometry<V> {
     }
 }
 
+/// Fewest terrain segments along one axis (a coarse grid's peaks still look round).
+pub const TERRAIN_MIN_SEGMENTS: u32 = 64;
+
 /// Terrain mesh resolution (segments) along x and y for a world, `refine` segments per
-/// grid cell (at most [`TERRAIN_MAX_SEGMENTS`]).
+/// grid cell, at least [`TERRAIN_MIN_SEGMENTS`] and at most [`TERRAIN_MAX_SEGMENTS`].
 pub fn terrain_segments(world: &World, refine: u32) -> [u32; 2] {
     let refine = refine.max(1);
-    [
-        (world.nx() * refine).clamp(2, TERRAIN_MAX_SEGMENTS),
-        (world.ny() * refine).clamp(2, TERRAIN_MAX_SEGMENTS),
-    ]
+    [world.nx(), world.ny()].map(|n| (n * refine).clamp(TERRAIN_MIN_SEGMENTS, TERRAIN_MAX_SEGMENTS))
 }
 
 /// The height field of eq. (1) over the whole extent, finer than the planning grid.

@@ -46,15 +46,15 @@ impl Quality {
     };
     /// For a software rasteriser (lavapipe, llvmpipe, WARP), where every sample and
     /// every triangle is CPU time: no MSAA and 70 % of the view's resolution per side
-    /// (half its pixels; the 3D scene is softer and its edges show steps), half the
-    /// terrain mesh's segments per side (a quarter of its triangles; the peaks' shading
-    /// is the same, their outlines a little coarser), and no feathering of egui's
-    /// shapes (their edges show steps).
+    /// (half its pixels; the 3D scene is softer and its edges show steps), one terrain
+    /// segment per grid cell instead of four (at least 64 a side; the shading is the
+    /// same, the peaks' tips a little blunter), and no feathering of egui's shapes
+    /// (their edges show steps).
     pub const SOFTWARE: Self = Self {
         samples: 1,
         scale: 0.7,
         feathering: false,
-        terrain_refine: 2,
+        terrain_refine: 1,
     };
 
     /// The quality named `name`: `full` ([`Quality::FULL`]) or `software`

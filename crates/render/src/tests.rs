@@ -1251,7 +1251,7 @@ fn the_view_quality_follows_the_adapter_type() {
     assert_eq!(Quality::FULL.to_string(), "4× MSAA");
     assert_eq!(cpu.to_string(), "no MSAA, 70 % resolution, no feathering");
     assert!(Quality::FULL.feathering && !cpu.feathering);
-    assert_eq!((Quality::FULL.terrain_refine, cpu.terrain_refine), (4, 2));
+    assert_eq!((Quality::FULL.terrain_refine, cpu.terrain_refine), (4, 1));
     assert_eq!(Quality::named("full"), Some(Quality::FULL));
     assert_eq!(Quality::named("software"), Some(Quality::SOFTWARE));
     assert_eq!(Quality::named("best"), None);
@@ -1440,4 +1440,21 @@ fn the_flyable_track_is_drawn_in_its_colour() {
     );
     let (absent, _) = coverage(&Overlays::default(), palette::rgb(palette::TRACK));
     assert!(absent < 0.1, "without the track: {:.1} %", absent * 100.0);
+}
+
+/// The terrain mesh has `refine` segments per grid cell, never fewer than
+/// `TERRAIN_MIN_SEGMENTS` nor more than `TERRAIN_MAX_SEGMENTS` a side.
+#[test]
+fn terrain_segments_follow_the_refinement_within_their_bounds() {
+    use crate::mesh::{TERRAIN_MAX_SEGMENTS, TERRAIN_MIN_SEGMENTS, terrain, terrain_segments};
+    let world = World::new(&Scenario::paper()).expect("world");
+    let n = world.nx();
+    assert_eq!(
+        terrain_segments(&world, 4)[0],
+        (4 * n).min(TERRAIN_MAX_SEGMENTS)
+    );
+    assert_eq!(terrain_segments(&world, 1)[0], n.max(TERRAIN_MIN_SEGMENTS));
+    assert_eq!(terrain_segments(&world, 0), terrain_segments(&world, 1));
+    let [sx, sy] = terrain_segments(&world, 1);
+    assert_eq!(terrain(&world, 1).indices.len() as u32, sx * sy * 6);
 }
