@@ -126,3 +126,126 @@ fn check_prints_the_minimum_turn_radius() {
         "{stdout}"
     );
 }
+
+/// The paper scenario flown by a fast aircraft with a shallow bank (R ≈ 3.8 km), with
+/// `plan_for_track` as given, written to `dir`.
+fn fast_scenario(dir: &std::path::Path, plan_for_track: u32) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(scenario("paper")).expect("the paper scenario");
+    assert!(!text.contains("airspeed_m_s") && !text.contains("max_bank_deg"));
+    let text = text.replace(
+        "[aircraft]",
+        &format!(
+            "[aircraft]\nplan_for_track = {plan_for_track}\nairspeed_m_s = 100.0\nmax_bank_deg = 15.0"
+        ),
+    );
+    let path = dir.join(format!("fast-{plan_for_track}.toml"));
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
+/// Guards `aircraft.plan_for_track` from the command line: the fast aircraft's optimum
+/// cannot be flown under the paper's turn rule (no track file, exit 1), and under the
+/// rule it can; `iaca check` says which rule the planners follow.
+#[test]
+fn plan_for_track_makes_the_optimum_flyable() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let csv = dir.path().join("t.csv");
+    let paper_rule = fast_scenario(dir.path(), 0);
+    let out = iaca()
+        .args(["plan", "-a", "optimal", "--track"])
+        .arg(&csv)
+        .arg(&paper_rule)
+        .output()
+        .expect("iaca runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("cannot be flown"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!csv.exists());
+
+    let ruled = fast_scenario(dir.path(), 1);
+    let out = iaca()
+        .args(["plan", "-a", "optimal", "--track"])
+        .arg(&csv)
+        .arg(&ruled)
+        .output()
+        .expect("iaca runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("track      flyable"));
+    assert!(csv.exists());
+
+    let out = iaca().arg("check").arg(&ruled).output().expect("iaca runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("plan_for_track = 1"), "{stdout}");
+}
+
+/// Guards `--track-figure`: a 1800 × 600 PNG of the track over the grid path; no path,
+/// no picture (exit 1); `-` is refused.
+#[test]
+fn plan_draws_the_track_over_the_grid_path() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let png = dir.path().join("track.png");
+    let out = iaca()
+        .args([
+            "plan",
+            &scenario("paper"),
+            "-a",
+            "optimal",
+            "--track-figure",
+        ])
+        .arg(&png)
+        .output()
+        .expect("iaca runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&png).expect("the figure");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let (w, h) = (
+        u32::from_be_bytes(bytes[16..20].try_into().expect("width")),
+        u32::from_be_bytes(bytes[20..24].try_into().expect("height")),
+    );
+    assert_eq!((w, h), (1800, 600));
+    assert!(
+        bytes.len() > 20_000,
+        "a drawn picture, {} bytes",
+        bytes.len()
+    );
+
+    let none = dir.path().join("none.png");
+    let out = iaca()
+        .args([
+            "plan",
+            &scenario("paper"),
+            "--iterations",
+            "1",
+            "--ants",
+            "1",
+            "--seed",
+            "3",
+            "-a",
+            "aca",
+            "--track-figure",
+        ])
+        .arg(&none)
+        .output()
+        .expect("iaca runs");
+    if !out.status.success() {
+        assert_eq!(out.status.code(), Some(1));
+        assert!(!none.exists());
+    }
+    let out = iaca()
+        .args(["plan", &scenario("paper"), "--track-figure", "-"])
+        .output()
+        .expect("iaca runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--track-figure"));
+}

@@ -101,10 +101,15 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         f(s.aircraft.max_range_km)
     );
     outln!(
-        "flying     {} m/s, bank ≤ {}°: minimum turn radius {:.0} m (R = v² / (g · tan φ))",
+        "flying     {} m/s, bank ≤ {}°: minimum turn radius {:.0} m (R = v² / (g · tan φ)); {}",
         f(s.aircraft.airspeed_m_s),
         f(s.aircraft.max_bank_deg),
-        s.aircraft.min_turn_radius_km() * 1000.0
+        s.aircraft.min_turn_radius_km() * 1000.0,
+        if s.aircraft.plan_for_track != 0 {
+            "planners turn only where the fillets fit (plan_for_track = 1)"
+        } else {
+            "planners follow the paper's turn rule (plan_for_track = 0)"
+        }
     );
     outln!(
         "threats    {} peaks, {} wind-shear areas",

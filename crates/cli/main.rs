@@ -29,6 +29,7 @@ mod plan;
 mod render;
 mod study;
 mod sweep;
+mod track_figure;
 
 use std::path::Path;
 use std::process::ExitCode;

@@ -45,6 +45,11 @@ pub struct PlanArgs {
     /// cannot be flown is not written: the command says why and exits with status 1.
     #[arg(long, value_name = "FILE.csv")]
     track: Option<PathBuf>,
+    /// Draw the track over the grid path into this PNG file: the plan view, a close-up
+    /// of the sharpest turn and the altitude profiles (a track that cannot be flown is
+    /// drawn too, and labelled so).
+    #[arg(long, value_name = "FILE.png")]
+    track_figure: Option<PathBuf>,
     /// The geo reference LAT,LON[,AMSL_M] (WGS84 degrees of x = 0, y = 0; metres
     /// above mean sea level of z = 0, else the scenario's or 0): supplies or
     /// overrides the scenario's [geo].
@@ -86,7 +91,19 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         .map(|p| ("--json", p.as_path()))
         .chain(args.export.iter().map(|p| ("--export", p.as_path())))
         .chain(args.track.iter().map(|p| ("--track", p.as_path())))
+        .chain(
+            args.track_figure
+                .iter()
+                .map(|p| ("--track-figure", p.as_path())),
+        )
         .collect();
+    if args
+        .track_figure
+        .as_ref()
+        .is_some_and(|p| p.as_os_str() == "-")
+    {
+        bail!("--track-figure writes a PNG file: give a file name, not -");
+    }
     super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
     let params = args.params.apply(&scenario.colony)?;
@@ -177,6 +194,19 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
                 path.display()
             ),
             _ => bail!(
+                "no path was found, so there is no track: {} was not written ({})",
+                path.display(),
+                no_path_reason(&out, params.iterations)
+            ),
+        }
+    }
+
+    if let Some(path) = &args.track_figure {
+        match &flown {
+            Some(f) => {
+                crate::track_figure::write(&world, &out.nodes, &f.track, f.verdict.is_ok(), path)?
+            }
+            None => bail!(
                 "no path was found, so there is no track: {} was not written ({})",
                 path.display(),
                 no_path_reason(&out, params.iterations)

@@ -17,7 +17,7 @@
 //! `docs/reproduce.sh` runs every sweep and then `layouts` and `report`.
 
 mod ablation;
-mod figures;
+pub(crate) mod figures;
 mod report;
 
 use std::path::{Path, PathBuf};

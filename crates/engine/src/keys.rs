@@ -320,6 +320,11 @@ keys! {
         /// Steepest bank angle of a turn (with the airspeed, the minimum turn radius).
         MaxBankDeg = max_bank_deg => row("Max bank", "°", "Steepest bank angle of a level turn: sets the minimum turn radius",
             Interval::closed(1.0, 80.0), (5.0, 60.0), Linear, 30.0, None, false, Wd),
+        /// 1: the planners take a turn only where its fillet fits (a flyable track
+        /// exists whenever they find a path); 0: the paper's turn rule only.
+        PlanForTrack = plan_for_track => row("Plan for the track", "",
+            "1: planners take a turn only where its fillet of the minimum turn radius fits beside the previous one (0: the paper's turn rule only)",
+            Interval::closed(0.0, 1.0), (0.0, 1.0), Linear, 0.0, None, true, Wd),
     }
     space(Space): Space {
         /// z0 of eq. (1).

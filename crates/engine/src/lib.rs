@@ -53,4 +53,4 @@ pub use params::ColonyParams;
 pub use plan::{PlanOutcome, plan, plan_with};
 pub use scenario::Scenario;
 pub use terrain::Terrain;
-pub use world::{BlockReason, NodeId, World};
+pub use world::{BlockReason, Fillet, NodeId, World};

@@ -171,9 +171,17 @@ struct Conflicts {
 
 const NOT_A_CONFLICT: u8 = u8::MAX;
 
-/// A search state: node, incoming heading ([`NO_HEADING`] at the start), and the
-/// conflict nodes visited so far.
-type State = (NodeId, u8, u128);
+/// A search state: node, incoming heading ([`NO_HEADING`] at the start), the fillet
+/// state under `plan_for_track` ([`FilletKey`]; always 0 without), and the conflict
+/// nodes visited so far.
+type State = (NodeId, u8, FilletKey, u128);
+
+/// Under `aircraft.plan_for_track`, what a state needs of the turns behind it: the
+/// heading before its last turn ([`NO_HEADING`]: none yet) in the high byte, and the
+/// legs flown straight since (saturated once they hold any two fillets) in the low
+/// byte. With the state's own heading that gives [`World::fillet_step`]'s `Fillet`
+/// exactly, so the search over these states is still exact.
+type FilletKey = u16;
 
 /// The shortest simple feasible path within `budget`.
 pub fn shortest_path_with(world: &World, budget: &Budget) -> Answer {
@@ -265,11 +273,13 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
             }
         }
     };
-    if conflicts.count == 0 && exact.is_none() {
+    let fillets = world.plans_for_track();
+    let caps = fillet_legs_caps(world);
+    if conflicts.count == 0 && exact.is_none() && !fillets {
         // The relaxed round (always the first): no visited set, dense state ids.
         return relaxed_astar(world);
     }
-    if conflicts.count == 0 {
+    if conflicts.count == 0 && !fillets {
         let found = astar(
             &(world.start(), NO_HEADING),
             |&(node, heading): &(NodeId, u8)| {
@@ -291,9 +301,10 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
         &(
             world.start(),
             NO_HEADING,
+            FILLET_START,
             start_mask(world.start(), conflicts),
         ),
-        |&(node, heading, mask): &State| {
+        |&(node, heading, fillet, mask): &State| {
             expanded += 1;
             if expanded > limit {
                 over = true;
@@ -302,6 +313,11 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
             legs(world, node, heading)
                 .filter(move |_| open)
                 .filter_map(move |(next, d)| {
+                    let fillet = if fillets {
+                        fillet_step(world, &caps, heading, d, fillet, next == goal)?
+                    } else {
+                        fillet
+                    };
                     let mut mask = mask;
                     let b = conflicts.bit[next as usize];
                     if b != NOT_A_CONFLICT {
@@ -312,15 +328,15 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
                     }
                     h(next, d)
                         .is_finite()
-                        .then(|| ((next, d, mask), OrderedFloat(world.leg_len_km(d))))
+                        .then(|| ((next, d, fillet, mask), OrderedFloat(world.leg_len_km(d))))
                 })
         },
-        |&(node, heading, _)| OrderedFloat(h(node, heading)),
-        |&(node, _, _)| node == goal,
+        |&(node, heading, _, _)| OrderedFloat(h(node, heading)),
+        |&(node, _, _, _)| node == goal,
     );
     match found {
         _ if over => Search::Exhausted,
-        Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _, _)| n).collect()),
+        Some((states, _)) => Search::Walk(states.into_iter().map(|(n, _, _, _)| n).collect()),
         None => Search::None,
     }
 }
@@ -489,6 +505,53 @@ fn legs(world: &World, node: NodeId, heading: u8) -> impl Iterator<Item = (NodeI
     (0..8u8)
         .filter(move |d| mask >> d & 1 == 1)
         .filter_map(move |d| Some((world.neighbor(node, d)?, d)))
+}
+
+/// The fillet state at the start: no turn behind, nothing flown.
+const FILLET_START: FilletKey = (NO_HEADING as FilletKey) << 8;
+
+/// [`World::fillet_step`] on a [`FilletKey`]: the key after stepping from a state that
+/// came in on `heading` into `dir`, or `None` when the turn's fillet does not fit.
+fn fillet_step(
+    world: &World,
+    caps: &[u8; 8],
+    heading: u8,
+    dir: u8,
+    key: FilletKey,
+    into_goal: bool,
+) -> Option<FilletKey> {
+    let (before, legs) = ((key >> 8) as u8, (key & 0xff) as u8);
+    let state = crate::world::Fillet {
+        run_km: if heading == NO_HEADING {
+            0.0
+        } else {
+            f64::from(legs) * world.leg_len_km(heading)
+        },
+        tangent_km: world.fillet_tangent_km(before, heading),
+    };
+    world.fillet_step(heading, dir, state, into_goal)?;
+    let straight = heading == NO_HEADING || heading == dir;
+    let (before, legs) = if straight {
+        (before, legs.saturating_add(1).min(caps[usize::from(dir)]))
+    } else {
+        (heading, 1)
+    };
+    Some(FilletKey::from(before) << 8 | FilletKey::from(legs))
+}
+
+/// Per direction, the straight legs after which a run holds any two fillets of the
+/// world: more change nothing, so a state's count saturates there and the search stays
+/// exact. (At most 255: a turn radius over about 60 legs' length would make the search
+/// refuse some turns that fit; the shipped scenarios need 2 to 4.)
+fn fillet_legs_caps(world: &World) -> [u8; 8] {
+    let most = (0..=NO_HEADING)
+        .flat_map(|h| (0..8).map(move |d| (h, d)))
+        .map(|(h, d)| world.fillet_tangent_km(h, d))
+        .fold(0.0_f64, f64::max);
+    std::array::from_fn(|d| {
+        let legs = (2.0 * most / world.leg_len_km(d as u8)).ceil() + 1.0;
+        legs.clamp(1.0, 255.0) as u8
+    })
 }
 
 fn start_mask(start: NodeId, conflicts: &Conflicts) -> u128 {

@@ -95,6 +95,11 @@ pub struct Aircraft {
     /// track's minimum turn radius.
     #[serde(default = "default_max_bank_deg")]
     pub max_bank_deg: f64,
+    /// 1: the planners plan for the flyable track, taking a turn only where its fillet
+    /// of the minimum turn radius fits beside the previous turn's; 0 (the default):
+    /// the paper's turn rule only.
+    #[serde(default)]
+    pub plan_for_track: u32,
 }
 
 /// The airspeed of a file that gives none, m/s.

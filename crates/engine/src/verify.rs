@@ -164,6 +164,21 @@ pub enum Violation {
         /// The limit.
         limit_deg: f64,
     },
+    /// Under `aircraft.plan_for_track`: a straight stretch between two turns (or from
+    /// the start to the first turn, or from the last turn to the goal) is shorter than
+    /// the fillets of the minimum turn radius at its ends need, R·tan(Δψ/2) each.
+    FilletsDoNotFit {
+        /// The path's number of the node where the stretch ends.
+        index: usize,
+        /// That node.
+        node: [i64; 2],
+        /// The stretch's length.
+        stretch_km: f64,
+        /// What its fillets need.
+        needed_km: f64,
+        /// The minimum turn radius.
+        radius_km: f64,
+    },
     /// The path is longer than `max_range_km` (reported at the first leg past it).
     Range {
         /// The leg where the range is exceeded.
@@ -294,6 +309,19 @@ impl fmt::Display for Violation {
             } => write!(
                 f,
                 "turn of {angle_deg:.3}° at node {index} {}, above max_turn_deg = {limit_deg}°",
+                ij(*node)
+            ),
+            Self::FilletsDoNotFit {
+                index,
+                node,
+                stretch_km,
+                needed_km,
+                radius_km,
+            } => write!(
+                f,
+                "the straight stretch ending at node {index} {} is {stretch_km:.4} km, \
+                 its fillets of radius {radius_km:.4} km need {needed_km:.4} km \
+                 (aircraft.plan_for_track = 1)",
                 ij(*node)
             ),
             Self::Range {
@@ -543,7 +571,62 @@ pub fn violations(world: &World, nodes: &[[i64; 2]]) -> Vec<Violation> {
             });
         }
     }
+    if a.plan_for_track != 0 && out.is_empty() {
+        out.extend(fillet_violations(
+            nodes,
+            |n| r.pos_km(n),
+            a.min_turn_radius_km(),
+        ));
+    }
     out
+}
+
+/// The stretches of a path (of neighbouring, distinct nodes) too short for their
+/// fillets: the path's corners are where its direction changes; on each stretch between
+/// two corners (the start and the goal count as corners without a turn) the tangent
+/// lengths R·tan(Δψ/2) of the turns at its ends must fit.
+fn fillet_violations(
+    nodes: &[[i64; 2]],
+    pos_km: impl Fn([i64; 2]) -> [f64; 2],
+    radius_km: f64,
+) -> Vec<Violation> {
+    let p: Vec<[f64; 2]> = nodes.iter().map(|&n| pos_km(n)).collect();
+    let step = |k: usize| [nodes[k + 1][0] - nodes[k][0], nodes[k + 1][1] - nodes[k][1]];
+    // Corners: the start, every node where the grid step changes, the goal.
+    let mut corners = vec![0];
+    for k in 1..nodes.len().saturating_sub(1) {
+        if step(k - 1) != step(k) {
+            corners.push(k);
+        }
+    }
+    corners.push(nodes.len() - 1);
+    let tangent = |c: usize| -> f64 {
+        if c == 0 || c + 1 >= nodes.len() {
+            return 0.0;
+        }
+        let (u, v) = (
+            [p[c][0] - p[c - 1][0], p[c][1] - p[c - 1][1]],
+            [p[c + 1][0] - p[c][0], p[c + 1][1] - p[c][1]],
+        );
+        let cos =
+            ((u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]))).clamp(-1.0, 1.0);
+        radius_km * (0.5 * cos.acos()).tan()
+    };
+    corners
+        .windows(2)
+        .filter_map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let stretch_km = (p[b][0] - p[a][0]).hypot(p[b][1] - p[a][1]);
+            let needed_km = tangent(a) + tangent(b);
+            (!within_km(needed_km, stretch_km)).then_some(Violation::FilletsDoNotFit {
+                index: b,
+                node: nodes[b],
+                stretch_km,
+                needed_km,
+                radius_km,
+            })
+        })
+        .collect()
 }
 
 /// The first broken rule of a path of node ids, or `Ok(())` when it is feasible.

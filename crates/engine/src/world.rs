@@ -103,6 +103,25 @@ pub enum LegStatus {
     },
 }
 
+/// A walk's state for `aircraft.plan_for_track` ([`World::fillet_step`]): the
+/// straight distance since its last turn (or the start) and that turn's fillet tangent
+/// length R·tan(Δψ/2), km.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fillet {
+    /// Straight distance flown since the last turn, km.
+    pub run_km: f64,
+    /// The last turn's tangent length, km (0 at the start).
+    pub tangent_km: f64,
+}
+
+impl Fillet {
+    /// At the start: no run, no turn.
+    pub const START: Self = Self {
+        run_km: 0.0,
+        tangent_km: 0.0,
+    };
+}
+
 /// The immutable planning problem built from a [`Scenario`].
 #[derive(Debug, Clone)]
 pub struct World {
@@ -120,6 +139,9 @@ pub struct World {
     legal: Vec<u8>,
     leg_len_km: [f64; 8],
     turn_ok: [u8; 9],
+    /// With `aircraft.plan_for_track`: per incoming heading (`NO_HEADING` included) and
+    /// outgoing direction, the fillet's tangent length R·tan(Δψ/2), km (0 straight on).
+    fillet_tangent_km: Option<[[f64; 8]; 9]>,
     /// Ground position of the goal node (d_jG and hf_j are computed on demand).
     goal_pos_km: [f64; 2],
     start: NodeId,
@@ -246,6 +268,18 @@ impl World {
                 }
             })
         });
+        let radius_km = s.aircraft.min_turn_radius_km();
+        let fillet_tangent_km = (s.aircraft.plan_for_track != 0).then(|| {
+            std::array::from_fn(|h| {
+                std::array::from_fn(|d| {
+                    if h == usize::from(NO_HEADING) || h == d {
+                        0.0
+                    } else {
+                        radius_km * (0.5 * turn_angle_rad(pitch_km, h, d).abs()).tan()
+                    }
+                })
+            })
+        });
         let climb = ClimbCheck::new(
             s.aircraft.max_climb_deg,
             s.aircraft.max_dive_deg,
@@ -303,6 +337,7 @@ impl World {
             legal,
             leg_len_km,
             turn_ok,
+            fillet_tangent_km,
             goal_pos_km,
             start,
             goal,
@@ -458,6 +493,80 @@ impl World {
     /// Horizontal length of a leg in direction `dir`, km.
     pub fn leg_len_km(&self, dir: u8) -> f64 {
         self.leg_len_km[usize::from(dir)]
+    }
+
+    /// Whether the planners plan for the flyable track (`aircraft.plan_for_track`):
+    /// then a turn is taken only where its fillet fits ([`World::fillet_step`]).
+    pub fn plans_for_track(&self) -> bool {
+        self.fillet_tangent_km.is_some()
+    }
+
+    /// The fillet tangent length R·tan(Δψ/2) of turning from `heading` into `dir`, km
+    /// (0 straight on, from or into no heading, or without `plan_for_track`).
+    pub fn fillet_tangent_km(&self, heading: u8, dir: u8) -> f64 {
+        match &self.fillet_tangent_km {
+            Some(t) if heading <= NO_HEADING && dir < NO_HEADING => {
+                t[usize::from(heading)][usize::from(dir)]
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// One step of a walk under `plan_for_track`, the track's own rule
+    /// ([`crate::track::horizontal`]: on every leg between two corners, the two fillets'
+    /// tangent lengths fit): a walk that came in on `heading` has run `fillet.run_km`
+    /// straight since its last turn, whose tangent length is `fillet.tangent_km`.
+    /// Stepping into `dir` (onto the goal when `into_goal`) is allowed when a turn
+    /// there leaves room for both fillets on the leg it ends (`run ≥ t_last + t`) and,
+    /// onto the goal, the last leg holds its fillet; returns the state after the step.
+    /// Without `plan_for_track` every step is allowed.
+    pub fn fillet_step(
+        &self,
+        heading: u8,
+        dir: u8,
+        fillet: Fillet,
+        into_goal: bool,
+    ) -> Option<Fillet> {
+        let Some(table) = &self.fillet_tangent_km else {
+            return Some(fillet);
+        };
+        let len = self.leg_len_km[usize::from(dir)];
+        let tol = tolerance::LENGTH_TOL_KM;
+        if heading == NO_HEADING || heading == dir {
+            let run_km = fillet.run_km + len;
+            return (!into_goal || run_km + tol >= fillet.tangent_km).then_some(Fillet {
+                run_km,
+                tangent_km: fillet.tangent_km,
+            });
+        }
+        let t = table[usize::from(heading)][usize::from(dir)];
+        let fits = fillet.run_km + tol >= fillet.tangent_km + t && (!into_goal || len + tol >= t);
+        fits.then_some(Fillet {
+            run_km: len,
+            tangent_km: t,
+        })
+    }
+
+    /// Whether every fillet of `path` fits under `plan_for_track` (always true without
+    /// it): [`World::fillet_step`] along the whole path.
+    pub fn fillets_fit(&self, path: &[NodeId]) -> bool {
+        if !self.plans_for_track() {
+            return true;
+        }
+        let mut heading = NO_HEADING;
+        let mut fillet = Fillet::START;
+        for (k, w) in path.windows(2).enumerate() {
+            let Some(d) = self.dir_between(w[0], w[1]) else {
+                return false;
+            };
+            let into_goal = k + 2 == path.len();
+            match self.fillet_step(heading, d, fillet, into_goal) {
+                Some(f) => fillet = f,
+                None => return false,
+            }
+            heading = d;
+        }
+        true
     }
     /// 3D length of the leg from `a` to `b` at flight altitude, km.
     pub fn leg_len_3d_km(&self, a: NodeId, b: NodeId) -> f64 {

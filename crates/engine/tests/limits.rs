@@ -33,6 +33,7 @@ fn corridor(max_range_km: f64) -> Scenario {
             max_range_km,
             airspeed_m_s: 25.0,
             max_bank_deg: 30.0,
+            plan_for_track: 0,
         },
         peaks: Vec::new(),
         wind_shears: Vec::new(),

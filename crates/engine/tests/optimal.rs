@@ -40,6 +40,7 @@ fn flat(
             max_range_km: 1000.0,
             airspeed_m_s: 25.0,
             max_bank_deg: 30.0,
+            plan_for_track: 0,
         },
         peaks: Vec::new(),
         wind_shears: shears,

@@ -31,6 +31,7 @@ fn scenario() -> Scenario {
             max_range_km: 12.0,
             airspeed_m_s: 25.0,
             max_bank_deg: 30.0,
+            plan_for_track: 0,
         },
         peaks: vec![Peak {
             center_km: [5.0, 8.0],

@@ -40,7 +40,7 @@ use rand::{RngExt, SeedableRng};
 use crate::error::ParamError;
 use crate::params::ColonyParams;
 use crate::tolerance::within_km;
-use crate::world::{DIRS, NO_HEADING, NodeId, World};
+use crate::world::{DIRS, Fillet, NO_HEADING, NodeId, World};
 pub use heuristic::{Heuristic, HeuristicKind, Table, eta};
 use pheromone::Pheromone;
 pub use rules::{Rules, Variant};
@@ -171,6 +171,8 @@ pub struct Colony {
     reports: Vec<IterationReport>,
     /// `iaca-plus`: (heading, length) before each step of the walking ant, for backtracking.
     back: Vec<(u8, f64)>,
+    /// `iaca-plus` under `plan_for_track`: the fillet state before each step, likewise.
+    back_fillet: Vec<Fillet>,
     /// `iaca-plus`: the local search's buffers (built on first use).
     local_search: Option<Box<plus::LocalSearch>>,
     /// `iaca-plus`: the MAX–MIN bounds derived from the best-so-far path, once there is one.
@@ -251,6 +253,7 @@ impl Colony {
             touched: Vec::new(),
             reports: Vec::with_capacity(params.iterations as usize),
             back: Vec::new(),
+            back_fillet: Vec::new(),
             local_search: None,
             plus_bounds: None,
             ls_cache: (Vec::new(), Vec::new()),
@@ -363,20 +366,25 @@ impl Colony {
         let sparse = SMALL && few.is_some_and(|n| n <= SPARSE_CANDIDATES);
         #[cfg(test)]
         let sparse = self.sparse_override.unwrap_or(sparse);
+        let fillet = self.world.plans_for_track();
         for _ in 0..self.params.ants {
-            if backtrack && sparse {
-                self.walk_backtracking::<true>(eta);
-            } else if backtrack {
-                self.walk_backtracking::<false>(eta);
-            } else if sparse {
-                self.walk::<true>(eta);
-            } else {
-                self.walk::<false>(eta);
+            match (backtrack, sparse, fillet) {
+                (true, true, false) => self.walk_backtracking::<true, false>(eta),
+                (true, false, false) => self.walk_backtracking::<false, false>(eta),
+                (false, true, false) => self.walk::<true, false>(eta),
+                (false, false, false) => self.walk::<false, false>(eta),
+                (true, true, true) => self.walk_backtracking::<true, true>(eta),
+                (true, false, true) => self.walk_backtracking::<false, true>(eta),
+                (false, true, true) => self.walk::<true, true>(eta),
+                (false, false, true) => self.walk::<false, true>(eta),
             }
         }
     }
 
-    fn walk<const SPARSE: bool>(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
+    fn walk<const SPARSE: bool, const FILLET: bool>(
+        &mut self,
+        eta: impl Fn(NodeId, u8, NodeId) -> f64,
+    ) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -393,6 +401,7 @@ impl Colony {
         let mut cur = world.start();
         let mut heading = NO_HEADING;
         let mut length_km = 0.0;
+        let mut fillet = Fillet::START;
         self.visited[cur as usize] = stamp;
         self.tour_nodes.push(cur);
         // The step's candidates (only the first n of each are read).
@@ -411,6 +420,10 @@ impl Colony {
                 let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
                 if self.visited[next] == stamp
                     || !within_km(length_km + world.leg_len_km(d), max_range)
+                    || (FILLET
+                        && world
+                            .fillet_step(heading, d, fillet, next == goal as usize)
+                            .is_none())
                 {
                     continue;
                 }
@@ -440,6 +453,11 @@ impl Colony {
                 (dirs[k], nexts[k])
             };
             length_km += world.leg_len_km(d);
+            if FILLET {
+                fillet = world
+                    .fillet_step(heading, d, fillet, next == goal)
+                    .unwrap_or(fillet);
+            }
             if local {
                 self.pheromone
                     .local_update(next as usize, self.keep, self.keep_pow);
@@ -475,7 +493,10 @@ impl Colony {
     /// 3–25 % slower per paper run (the loop is a chain of dependent loads, and the
     /// compiler's register use is fragile), and even a shared stamp helper moved
     /// `World::new` at 1000² from 38.4 to 40.6 ms through the crate's code layout.
-    fn walk_backtracking<const SPARSE: bool>(&mut self, eta: impl Fn(NodeId, u8, NodeId) -> f64) {
+    fn walk_backtracking<const SPARSE: bool, const FILLET: bool>(
+        &mut self,
+        eta: impl Fn(NodeId, u8, NodeId) -> f64,
+    ) {
         let world = &*self.world;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -499,6 +520,8 @@ impl Colony {
         let mut cur = world.start();
         let mut heading = NO_HEADING;
         let mut length_km = 0.0;
+        let mut fillet = Fillet::START;
+        self.back_fillet.clear();
         self.visited[cur as usize] = stamp;
         self.tour_nodes.push(cur);
         let mut dirs = [0u8; 8];
@@ -514,6 +537,10 @@ impl Colony {
                 let next = (i64::from(cur) + self.dir_offset[usize::from(d)]) as usize;
                 if self.visited[next] == stamp
                     || !within_km(length_km + world.leg_len_km(d), max_range)
+                    || (FILLET
+                        && world
+                            .fillet_step(heading, d, fillet, next == goal as usize)
+                            .is_none())
                 {
                     continue;
                 }
@@ -535,6 +562,9 @@ impl Colony {
                 cur = *self.tour_nodes.last().expect("the start stays");
                 heading = h;
                 length_km = l;
+                if FILLET {
+                    fillet = self.back_fillet.pop().unwrap_or(Fillet::START);
+                }
                 continue;
             }
             let pick = if exploit >= 0.0 && self.rng.random::<f64>() <= exploit {
@@ -547,6 +577,12 @@ impl Colony {
             self.back.push((heading, length_km));
             moves_left -= 1;
             length_km += world.leg_len_km(d);
+            if FILLET {
+                self.back_fillet.push(fillet);
+                fillet = world
+                    .fillet_step(heading, d, fillet, next == goal)
+                    .unwrap_or(fillet);
+            }
             if local {
                 self.pheromone
                     .local_update(next as usize, self.keep, self.keep_pow);
@@ -599,7 +635,14 @@ impl Colony {
                 });
                 self.ls_cache.0.clone_from(&path);
                 let good = self.best.as_ref().map(|b| b.length_km);
-                let changed = ls.improve_towards(&self.world, &mut path, detour, shortcut, good);
+                let mut changed =
+                    ls.improve_towards(&self.world, &mut path, detour, shortcut, good);
+                if changed && !self.world.fillets_fit(&path) {
+                    // Under `plan_for_track` an improvement whose turns leave no room
+                    // for their fillets is not taken: the tour stays as walked.
+                    path.clone_from(&self.ls_cache.0);
+                    changed = false;
+                }
                 self.ls_cache.1.clone_from(&path);
                 changed
             };

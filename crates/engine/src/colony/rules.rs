@@ -252,6 +252,7 @@ impl Variant {
             | Key::MaxRangeKm
             | Key::AirspeedMS
             | Key::MaxBankDeg
+            | Key::PlanForTrack
             | Key::BaseAltitudeKm
             | Key::CeilingKm => (false, ""),
         };

@@ -64,6 +64,7 @@ prop_compose! {
                 max_range_km: d * range_factor + 1.0,
                 airspeed_m_s: 25.0,
                 max_bank_deg: 30.0,
+                plan_for_track: 0,
             },
             peaks: peaks.into_iter().map(|(c, h, sx, sy)| Peak { center_km: c, height_km: h, spread_km: [sx, sy] }).collect(),
             wind_shears: shears.into_iter().map(|(c, r, h)| WindShear { center_km: c, radius_km: r, height_km: h }).collect(),
