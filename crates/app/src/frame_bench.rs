@@ -479,6 +479,9 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
         }
         let mut textures = output.textures_delta;
         let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        // Counting egui's triangles and their area is the benchmark's own work: kept
+        // out of the frame's CPU time.
+        let counting = Instant::now();
         if measured {
             for p in &primitives {
                 match &p.primitive {
@@ -491,6 +494,7 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
                 }
             }
         }
+        let counted = counting.elapsed();
         let mut renderer = rs.renderer.write();
         for (id, deltas) in textures.set.drain() {
             for delta in &deltas {
@@ -588,9 +592,9 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
 
         if measured {
             ui_ms.push(ms(t1 - t0));
-            prep_ms.push(ms(t2 - t1));
+            prep_ms.push(ms(t2 - t1 - counted));
             render_ms.push(ms(t3 - t2));
-            total_ms.push(ms(t3 - t0));
+            total_ms.push(ms(t3 - t0 - counted));
             wait_ms.push(ms(t4 - t3));
             if let Some([scene, egui]) = gpu {
                 gpu_ms.push(scene + egui);

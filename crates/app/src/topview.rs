@@ -209,17 +209,12 @@ pub fn node_image(
         for i in 0..nx {
             let node = (j * nx + i) as NodeId;
             let mut c = terrain_color(world, node);
-            if let Some(t) = tau.as_ref().and_then(|t| t.get(node as usize)) {
-                let (heat, wgt) = (heat::color(*t), heat::weight(*t));
-                c = [heat.r(), heat.g(), heat.b()]
-                    .map(f32::from)
-                    .map(|v| v / 255.0)
-                    .iter()
-                    .zip(c)
-                    .map(|(h, base)| base + (h - base) * wgt)
-                    .collect::<Vec<_>>()
-                    .try_into()
-                    .unwrap_or(c);
+            if let Some(&t) = tau.as_ref().and_then(|t| t.get(node as usize))
+                && t > 0.0
+            {
+                let (heat, wgt) = (heat::color(t), heat::weight(t));
+                let h = [heat.r(), heat.g(), heat.b()].map(|v| f32::from(v) / 255.0);
+                c = [0, 1, 2].map(|k| c[k] + (h[k] - c[k]) * wgt);
             }
             if layers.blocked && world.is_blocked(node) {
                 c = [
