@@ -109,6 +109,12 @@ pub enum ViewCommand {
     CameraPreset(crate::camera_presets::CameraPreset),
     /// The 3D camera follows the best path (`true`), or stops where it is.
     FollowPath(bool),
+    /// Fly the shown best path's track (`true`: from the start), or end the flight.
+    Fly(bool),
+    /// The chase camera follows the flying aircraft (`true`), or stays where it is.
+    SetFlyChase(bool),
+    /// Flight time per second of wall-clock time while flying (×10 to ×600).
+    SetFlyTimeScale(f32),
     /// Show a message (a panel found something to say, e.g. an invalid field).
     Tell(Message),
 }

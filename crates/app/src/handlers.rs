@@ -296,8 +296,10 @@ impl IacaApp {
             }
             ViewCommand::SetCamera(cam) => {
                 self.stale(Stale::Keeps);
-                // The user moved the camera: it stops following the path.
+                // The user moved the camera: it stops following the path or the aircraft
+                // (the flight goes on).
                 self.follow = None;
+                self.stop_chase();
                 self.state.camera = cam;
             }
             ViewCommand::SetTopZoom(z) => {
@@ -307,6 +309,7 @@ impl IacaApp {
             ViewCommand::CameraTopDown => {
                 self.stale(Stale::Keeps);
                 self.follow = None;
+                self.stop_chase();
                 // Fitted to the 3D pane's own size, so a narrow pane shows the whole map.
                 let vp = self
                     .view
@@ -324,11 +327,13 @@ impl IacaApp {
             ViewCommand::CameraReset => {
                 self.stale(Stale::Keeps);
                 self.follow = None;
+                self.stop_chase();
                 self.state.camera = None;
             }
             ViewCommand::CameraPreset(preset) => {
                 self.stale(Stale::Keeps);
                 self.follow = None;
+                self.stop_chase();
                 self.present.auto_orbit = false;
                 let rect = self.view.view3d_rect.unwrap_or_else(|| {
                     egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1500.0, 1000.0))
@@ -341,6 +346,7 @@ impl IacaApp {
                     self.follow = None;
                 } else if super::camera_presets::start_follow(self) {
                     self.present.auto_orbit = false;
+                    self.stop_chase();
                 } else {
                     self.message = Some(Message::new(
                         MessageKind::Warning,
@@ -348,10 +354,45 @@ impl IacaApp {
                     ));
                 }
             }
+            ViewCommand::Fly(on) => {
+                self.stale(Stale::Keeps);
+                if !on {
+                    self.fly = None;
+                } else if !super::fly::start(self) {
+                    self.message = Some(Message::new(
+                        MessageKind::Warning,
+                        "No track to fly yet: run the colony first",
+                    ));
+                }
+            }
+            ViewCommand::SetFlyChase(on) => {
+                self.stale(Stale::Keeps);
+                self.state.fly_chase = on;
+                if let Some(f) = &mut self.fly {
+                    f.chase = on;
+                }
+                if on && self.fly.is_some() {
+                    self.follow = None;
+                    self.present.auto_orbit = false;
+                }
+            }
+            ViewCommand::SetFlyTimeScale(x) => {
+                self.stale(Stale::Keeps);
+                let r = super::fly::TIME_SCALE_RANGE;
+                self.state.fly_time_scale = x.clamp(*r.start(), *r.end());
+            }
             ViewCommand::Tell(m) => {
                 self.stale(Stale::Keeps);
                 self.message = Some(m);
             }
+        }
+    }
+
+    /// The camera was moved by other means: the chase camera lets go of the aircraft
+    /// (the flight goes on).
+    fn stop_chase(&mut self) {
+        if let Some(f) = &mut self.fly {
+            f.chase = false;
         }
     }
 
@@ -367,6 +408,7 @@ impl IacaApp {
                 self.present.auto_orbit = on && self.present.on;
                 if self.present.auto_orbit {
                     self.follow = None;
+                    self.stop_chase();
                 }
             }
         }

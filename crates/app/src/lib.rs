@@ -17,6 +17,7 @@ mod edit_state;
 pub mod experiments;
 mod export;
 mod files;
+pub mod fly;
 pub mod format;
 pub mod frame_bench;
 mod handlers;
@@ -145,6 +146,8 @@ pub struct IacaApp {
     present: present::Presentation,
     /// The chase camera along the best path, while it follows it.
     follow: Option<camera_presets::Follow>,
+    /// The flight along the shown best path's track, while one is under way.
+    fly: Option<fly::Flight>,
     /// GIF recording / image export under way.
     record: record::Recorder,
     /// File → Export path… and Scenario properties….
@@ -309,6 +312,7 @@ impl IacaApp {
             allow_close: false,
             present: present::Presentation::default(),
             follow: None,
+            fly: None,
             record: record::Recorder::default(),
             export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
@@ -561,6 +565,11 @@ impl IacaApp {
         self.follow.is_some()
     }
 
+    /// The flight along the track under way (*Fly*), if any.
+    pub fn flight(&self) -> Option<fly::Flight> {
+        self.fly
+    }
+
     /// Whether the Record GIF window (size, pace, iterations) is open.
     pub fn record_window_open(&self) -> bool {
         self.record.record_open()
@@ -691,12 +700,16 @@ impl IacaApp {
             self.refresh_rival_pane(&ctx);
             present::advance_orbit(self, &ctx);
             camera_presets::advance_follow(self, &ctx);
+            fly::advance(self, &ctx);
+            fly::show(self);
             let rect = present::presentation_ui(self, &mut sink, ui);
             self.view.view3d_rect = Some(rect);
             panels::windows_ui(self, &mut sink, &ctx);
             self.commands = sink;
             return;
         }
+        // The flight's clock moves before the status line shows it.
+        fly::advance(self, &ctx);
         panels::menu_bar_ui(self, &mut sink, ui);
         panels::bottom_bar_ui(self, &mut sink, ui);
         panels::controls_ui(self, &mut sink, ui);
@@ -717,6 +730,7 @@ impl IacaApp {
             .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
         self.refresh_rival_pane(&ctx);
         camera_presets::advance_follow(self, &ctx);
+        fly::show(self);
         if self.state.view_mode != ViewMode::ThreeD {
             self.view.refresh_top_texture(
                 &ctx,
@@ -775,6 +789,14 @@ impl eframe::App for IacaApp {
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        // Esc ends a flight first (in presentation mode, a second Esc leaves it).
+        if self.fly.is_some()
+            && !ctx.egui_wants_keyboard_input()
+            && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape))
+        {
+            self.commands
+                .push(AppCommand::View(ViewCommand::Fly(false)));
+        }
         present::shortcuts(&self.present, &mut self.commands, &ctx);
         self.shortcuts(&ctx);
         record::poll(self, &ctx);

@@ -216,6 +216,7 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         {
             sink.push(AppCommand::Run(RunCommand::Step));
         }
+        crate::panels::fly_button_ui(app, sink, ui);
         let mut orbit = app.present.auto_orbit;
         if ui
             .checkbox(&mut orbit, "Auto-orbit")
@@ -232,6 +233,14 @@ fn overlay_contents_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
             sink.push(AppCommand::Present(PresentCommand::SetOn(false)));
         }
     });
+    if let Some(text) = crate::fly::status_text(app) {
+        ui.label(
+            RichText::new(text)
+                .size(16.0)
+                .strong()
+                .color(iaca_render::palette::AIRCRAFT),
+        );
+    }
     // The timeline: any iteration of the run so far, as the bottom bar's slider.
     ui.horizontal(|ui| {
         let label = ui.label(RichText::new("Replay").color(Color32::WHITE));

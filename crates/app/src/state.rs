@@ -124,6 +124,10 @@ pub struct AppState {
     pub keep_pheromone: bool,
     /// The "How it works" paragraph is open.
     pub show_help: bool,
+    /// *Fly*: flight time per second of wall-clock time (×10 to ×600).
+    pub fly_time_scale: f32,
+    /// *Fly*: the chase camera follows the aircraft (presentation mode always chases).
+    pub fly_chase: bool,
 }
 
 /// Recent files kept.
@@ -154,6 +158,8 @@ impl Default for AppState {
             recent_files: Vec::new(),
             keep_pheromone: false,
             show_help: true,
+            fly_time_scale: crate::fly::DEFAULT_TIME_SCALE,
+            fly_chase: false,
         }
     }
 }

@@ -442,6 +442,25 @@ pub fn top_view_ui(
             );
         }
     }
+    // The flying aircraft: a small arrowhead along its heading, a fixed size on screen.
+    if let Some(aircraft) = &overlays.aircraft {
+        let length_km = AIRCRAFT_PX / tf.len(1.0).max(1e-6);
+        let outline: Vec<Pos2> = iaca_render::aircraft_outline_km(aircraft, length_km)
+            .iter()
+            .map(|p| tf.screen_from_km([f64::from(p[0]), f64::from(p[1])]))
+            .collect();
+        // Nose, right tip, notch and left tip: two convex halves, one outline.
+        for half in [[0, 1, 2], [0, 2, 3]] {
+            painter.add(Shape::convex_polygon(
+                half.iter().map(|&k| outline[k]).collect(),
+                iaca_render::palette::AIRCRAFT,
+                Stroke::NONE,
+            ));
+        }
+        let mut closed = outline.clone();
+        closed.push(outline[0]);
+        painter.add(Shape::line(closed, Stroke::new(1.5, palette::HALO)));
+    }
     let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
     for ((node, color), (r, name)) in [
         (world.start(), rgb(START_COLOR)),
@@ -775,6 +794,9 @@ pub fn scale_bar(tf: &TopTransform) -> (Pos2, f64) {
     let ppk = tf.area.width() / tf.extent_km[0];
     (tf.pane.left_bottom() + vec2(12.0, -14.0), scale_bar_km(ppk))
 }
+
+/// The flying aircraft's glyph in the top view, px from nose to wing tips.
+const AIRCRAFT_PX: f32 = 22.0;
 
 /// The km scale bar at the pane's bottom left: a 1-2-5 length that follows the zoom.
 fn scale_bar_ui(painter: &egui::Painter, tf: &TopTransform, gpu: bool) {

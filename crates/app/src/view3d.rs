@@ -34,7 +34,10 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
     let pane_id = egui::Id::unique("iaca 3d view pane").with(pane);
     let last_pane: Option<Rect> = ui.data(|d| d.get_temp(pane_id));
     ui.data_mut(|d| d.insert_temp(pane_id, rect));
+    // A chase camera (the best path's, the aircraft's) frames itself.
+    let chasing = app.follow.is_some() || app.fly.is_some_and(|f| f.chase);
     if let (Some(old), Some(_)) = (last_pane, app.state.camera)
+        && !chasing
         && (old.size() - rect.size()).length() > 0.5
     {
         cam = refit_to_pane(app, cam, old, rect);

@@ -199,6 +199,15 @@ impl ViewCache {
         }
     }
 
+    /// Put the flying aircraft's glyph into the main pane's overlays (`None`: none);
+    /// the overlays are copied only when they are shared and the glyph moved.
+    pub fn set_aircraft(&mut self, aircraft: Option<iaca_render::AircraftMarker>) {
+        if self.overlays.aircraft != aircraft {
+            Arc::make_mut(&mut self.overlays).aircraft = aircraft;
+            self.overlays_generation += 1;
+        }
+    }
+
     /// A pane's top view picture, as last made.
     pub fn top_texture(&self, pane: Pane) -> Option<&TopPicture> {
         match pane {

@@ -71,6 +71,8 @@ pub mod palette {
     /// The flyable track where it cannot be flown (a turn tightened below the minimum
     /// radius, or a check that fails).
     pub const TRACK_WARNING: Color32 = Color32::from_rgb(255, 60, 90);
+    /// The aircraft flying the track (an arrowhead pointing along its heading).
+    pub const AIRCRAFT: Color32 = Color32::from_rgb(255, 70, 200);
 
     /// `c` as the renderer's `[r, g, b, a]` in 0..=1 (gamma-encoded, as egui's), with `alpha`.
     pub fn rgba(c: Color32, alpha: f32) -> [f32; 4] {
@@ -127,6 +129,41 @@ pub struct Overlays {
     pub best_rgb: Option<[u8; 3]>,
     /// The side-by-side run's colour (`None`: [`palette::RIVAL`]).
     pub rival_rgb: Option<[u8; 3]>,
+    /// The aircraft flying the track (an arrowhead, [`palette::AIRCRAFT`]); `None`: no
+    /// flight is shown.
+    pub aircraft: Option<AircraftMarker>,
+}
+
+/// Where the aircraft flying the track is and where it points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AircraftMarker {
+    /// Its position, km (x east, y north, z the flight altitude).
+    pub position_km: [f32; 3],
+    /// Its direction of travel, counter-clockwise from east (+x), rad.
+    pub heading_rad: f32,
+}
+
+/// The aircraft glyph's outline, km: nose, right wing tip, tail notch, left wing tip
+/// (horizontal, at the aircraft's altitude), `length_km` from nose to wing tips,
+/// centred on the aircraft and pointing along its heading.
+pub fn aircraft_outline_km(aircraft: &AircraftMarker, length_km: f32) -> [[f32; 3]; 4] {
+    let [x, y, z] = aircraft.position_km;
+    let (s, c) = aircraft.heading_rad.sin_cos();
+    // In the aircraft's frame: forward u, left v.
+    let at = |u: f32, v: f32| [x + u * c - v * s, y + u * s + v * c, z];
+    let l = length_km;
+    [
+        at(0.6 * l, 0.0),
+        at(-0.4 * l, -0.45 * l),
+        at(-0.15 * l, 0.0),
+        at(-0.4 * l, 0.45 * l),
+    ]
+}
+
+/// The aircraft glyph's length in a world whose larger side is `side_km`: large enough
+/// to read over the whole map, small beside the track's turns.
+pub fn aircraft_length_km(side_km: f32) -> f32 {
+    0.08 * side_km
 }
 
 /// How the view is drawn.

@@ -132,6 +132,9 @@ pub const RIVAL_LIFT_KM: f32 = 0.1;
 /// How far the flyable track is lifted towards the camera: over the best path.
 pub const TRACK_LIFT_KM: f32 = 0.14;
 
+/// Lift of the aircraft glyph above its position, km: over the track and the paths.
+const AIRCRAFT_LIFT_KM: f32 = 1.0;
+
 /// A GPU buffer kept across frames and rewritten in place with `queue.write_buffer`; it is
 /// recreated, with the next power-of-two capacity, only when the data outgrows it.
 struct GrowBuffer {
@@ -687,8 +690,68 @@ impl SceneRenderer {
                 }
             }
         }
+        if let Some(aircraft) = &overlays.aircraft {
+            self.push_aircraft(&mut over, aircraft);
+        }
         self.buffers_created += self.lines_under.set(device, queue, &under);
         self.buffers_created += self.lines_over.set(device, queue, &over);
+    }
+
+    /// The aircraft glyph: a square at the aircraft and an arrowhead filled with a fan of
+    /// lines from its nose over its back edge, on a dark outline, above every other
+    /// overlay.
+    fn push_aircraft(&self, over: &mut Geometry<LineVertex>, aircraft: &super::AircraftMarker) {
+        let i = &self.info;
+        let side_km = (i.pitch_km[0] * i.nx.saturating_sub(1) as f32)
+            .max(i.pitch_km[1] * i.ny.saturating_sub(1) as f32);
+        let [nose, right, notch, left] =
+            super::aircraft_outline_km(aircraft, super::aircraft_length_km(side_km));
+        let style = |width_px, color, lift_km| LineStyle {
+            width_px,
+            color: palette::rgba(color, 1.0),
+            dash_km: 0.0,
+            lift_km,
+        };
+        // A square under the arrow, a fixed size on screen: the aircraft reads from any
+        // distance and from low views that foreshorten the arrow.
+        for (width_px, color, lift_km) in [
+            (30.0, palette::HALO, AIRCRAFT_LIFT_KM),
+            (20.0, palette::AIRCRAFT, AIRCRAFT_LIFT_KM + 0.01),
+        ] {
+            mesh::push_point(over, aircraft.position_km, style(width_px, color, lift_km));
+        }
+        mesh::push_polyline(
+            over,
+            &[nose, right, notch, left, nose],
+            style(10.0, palette::HALO, AIRCRAFT_LIFT_KM),
+        );
+        let lerp = |a: [f32; 3], b: [f32; 3], t: f32| {
+            [
+                a[0] + (b[0] - a[0]) * t,
+                a[1] + (b[1] - a[1]) * t,
+                a[2] + (b[2] - a[2]) * t,
+            ]
+        };
+        // The fan: from the nose to points along right → notch → left.
+        const FAN: usize = 16;
+        for k in 0..=FAN {
+            let t = k as f32 / FAN as f32;
+            let back = if t <= 0.5 {
+                lerp(right, notch, 2.0 * t)
+            } else {
+                lerp(notch, left, 2.0 * t - 1.0)
+            };
+            mesh::push_polyline(
+                over,
+                &[nose, back],
+                style(3.0, palette::AIRCRAFT, AIRCRAFT_LIFT_KM + 0.01),
+            );
+        }
+        mesh::push_polyline(
+            over,
+            &[nose, right, notch, left, nose],
+            style(2.5, palette::AIRCRAFT, AIRCRAFT_LIFT_KM + 0.01),
+        );
     }
 
     fn upload_nodes(&mut self, queue: &wgpu::Queue, pheromone: Option<&[f32]>) {

@@ -172,6 +172,15 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
             RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
         );
     }
+    // A flight under way: its clock first.
+    if let Some(text) = crate::fly::status_text(app) {
+        parts.insert(
+            0,
+            RichText::new(text)
+                .strong()
+                .color(iaca_render::palette::AIRCRAFT),
+        );
+    }
     for (k, p) in parts.into_iter().enumerate() {
         if k > 0 {
             ui.label(RichText::new("·").weak());

@@ -77,10 +77,58 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 ui.close();
             }
         });
+        fly_button_ui(app, sink, ui);
+    });
+    ui.horizontal(|ui| {
+        let mut chase = app.flight().map_or(app.state.fly_chase, |f| f.chase);
+        if ui
+            .checkbox(&mut chase, "Chase camera")
+            .on_hover_text(
+                "While flying, the camera follows behind the aircraft until you move the view",
+            )
+            .changed()
+        {
+            sink.push(AppCommand::View(ViewCommand::SetFlyChase(chase)));
+        }
+        let label = ui.label("Time scale");
+        let mut x = app.state.fly_time_scale;
+        if ui
+            .add(
+                egui::Slider::new(&mut x, crate::fly::TIME_SCALE_RANGE)
+                    .logarithmic(true)
+                    .fixed_decimals(0)
+                    .prefix("×"),
+            )
+            .labelled_by(label.id)
+            .on_hover_text("Seconds of flight per second while flying")
+            .changed()
+        {
+            sink.push(AppCommand::View(ViewCommand::SetFlyTimeScale(x)));
+        }
     });
     ui.label(
         RichText::new("3D: drag to orbit, right/middle drag to pan, wheel to zoom.")
             .weak()
             .small(),
     );
+}
+
+/// *Fly*: plays the shown best path's track (again: ends the flight); greyed out until
+/// there is a track. The View section and presentation mode's overlay both show it.
+pub(crate) fn fly_button_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    let flying = app.flight().is_some();
+    let r = ui
+        .add_enabled(
+            crate::fly::can_fly(app),
+            egui::Button::new("Fly").selected(flying),
+        )
+        .on_hover_text(if flying {
+            "End the flight (Esc)"
+        } else {
+            "An aircraft flies the best path's track at its airspeed, time-scaled"
+        })
+        .on_disabled_hover_text("Run the colony first: there is no best path to fly");
+    if r.clicked() {
+        sink.push(AppCommand::View(ViewCommand::Fly(!flying)));
+    }
 }

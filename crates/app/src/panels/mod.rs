@@ -18,6 +18,7 @@ mod windows;
 
 pub use bottom_bar::bottom_bar_ui;
 pub use controls::controls_ui;
+pub(crate) use layers::fly_button_ui;
 pub use menu_bar::menu_bar_ui;
 pub use plots::{
     plots_ui, profile_series, success_series, track_profile_series, viewed_iteration_marked,

@@ -1,0 +1,299 @@
+//! *Fly*: the flyable track of the shown best path played back in time. An aircraft
+//! glyph moves along the track at the airspeed, time-scaled (×10 to ×600), in the 3D
+//! view and the top view; the status line shows the flight clock; the chase camera
+//! (optional, on in presentation mode) follows behind the aircraft until the user
+//! moves the view. The flight ends at the goal, on *Fly* again, or on Esc.
+
+use iaca::track::Track;
+use iaca_render::AircraftMarker;
+
+use super::{IacaApp, Message, MessageKind, Pane, camera_presets};
+
+/// The time scale a flight starts with: the paper's flight of about 74 min plays in
+/// about 30 s.
+pub const DEFAULT_TIME_SCALE: f32 = 150.0;
+
+/// The time scales the slider offers.
+pub const TIME_SCALE_RANGE: std::ops::RangeInclusive<f32> = 10.0..=600.0;
+
+/// The longest step of flight time one frame may take, s of wall-clock time (a frame
+/// after a long idle does not jump).
+const MAX_FRAME_DT_S: f32 = 0.25;
+
+/// A flight under way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flight {
+    /// Flight time from the start, s.
+    pub t_s: f64,
+    /// The chase camera follows the aircraft.
+    pub chase: bool,
+}
+
+/// Where the aircraft is at a moment of its flight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlyState {
+    /// Position, km (x east, y north, z the flight altitude).
+    pub position_km: [f64; 3],
+    /// Horizontal distance flown from the start, km.
+    pub s_km: f64,
+    /// Direction of travel, counter-clockwise from east (+x), rad.
+    pub heading_rad: f64,
+}
+
+impl FlyState {
+    /// The renderer's glyph of this state.
+    pub fn marker(&self) -> AircraftMarker {
+        AircraftMarker {
+            position_km: self.position_km.map(|v| v as f32),
+            heading_rad: self.heading_rad as f32,
+        }
+    }
+}
+
+/// The aircraft on `track` at flight time `t_s` (clamped to the flight), interpolated
+/// between the two samples around it; the heading turns the short way between them.
+/// `None`: the track has no samples.
+pub fn state_at(track: &Track, t_s: f64) -> Option<FlyState> {
+    let samples = &track.samples;
+    let first = samples.first()?;
+    let k = samples.partition_point(|s| s.t_s <= t_s);
+    let (a, b) = match k {
+        0 => (first, first),
+        k if k >= samples.len() => {
+            let last = samples.last()?;
+            (last, last)
+        }
+        k => (&samples[k - 1], &samples[k]),
+    };
+    let span = b.t_s - a.t_s;
+    let f = if span > 0.0 {
+        ((t_s - a.t_s) / span).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let lerp = |p: f64, q: f64| p + (q - p) * f;
+    // The shortest turn from a's compass heading to b's, degrees.
+    let turn_deg = (b.heading_deg - a.heading_deg + 540.0).rem_euclid(360.0) - 180.0;
+    let compass_deg = a.heading_deg + turn_deg * f;
+    Some(FlyState {
+        position_km: [
+            lerp(a.x_km, b.x_km),
+            lerp(a.y_km, b.y_km),
+            lerp(a.z_km, b.z_km),
+        ],
+        s_km: lerp(a.s_km, b.s_km),
+        // Compass degrees clockwise from north → counter-clockwise from east, in
+        // (-180°, 180°].
+        heading_rad: {
+            let ccw_deg = (90.0 - compass_deg).rem_euclid(360.0);
+            if ccw_deg > 180.0 {
+                ccw_deg - 360.0
+            } else {
+                ccw_deg
+            }
+            .to_radians()
+        },
+    })
+}
+
+/// `t_s` as minutes and seconds, "74:24".
+pub fn clock(t_s: f64) -> String {
+    let whole = t_s.max(0.0).floor() as u64;
+    format!("{}:{:02}", whole / 60, whole % 60)
+}
+
+/// "Flying 12:34 / 74:24 (×150)": the flight clock at `t_s` of `duration_s`.
+pub fn clock_text(t_s: f64, duration_s: f64, time_scale: f32) -> String {
+    format!(
+        "Flying {} / {} (×{time_scale:.0})",
+        clock(t_s),
+        clock(duration_s),
+    )
+}
+
+/// The status line's flight clock, while a flight is under way.
+pub fn status_text(app: &IacaApp) -> Option<String> {
+    let flight = app.fly?;
+    let track = app.view.track(Pane::Main)?;
+    Some(clock_text(
+        flight.t_s,
+        track.track.duration_s,
+        app.state.fly_time_scale,
+    ))
+}
+
+/// Whether there is a track to fly: the shown best path's.
+pub fn can_fly(app: &IacaApp) -> bool {
+    app.view
+        .track(Pane::Main)
+        .is_some_and(|t| !t.track.samples.is_empty())
+}
+
+/// Start a flight at the start of the track (`false`: there is none); the chase camera
+/// as set, always on in presentation mode.
+pub fn start(app: &mut IacaApp) -> bool {
+    if !can_fly(app) {
+        return false;
+    }
+    let chase = app.state.fly_chase || app.present.on;
+    app.fly = Some(Flight { t_s: 0.0, chase });
+    if chase {
+        app.follow = None;
+        app.present.auto_orbit = false;
+        chase_camera(app);
+    }
+    true
+}
+
+/// The chase camera behind the aircraft, when a chased flight is under way.
+fn chase_camera(app: &mut IacaApp) {
+    let Some(flight) = app.fly.filter(|f| f.chase) else {
+        return;
+    };
+    let Some(track) = app.view.track(Pane::Main) else {
+        return;
+    };
+    let Some(at) = state_at(&track.track, flight.t_s) else {
+        return;
+    };
+    let points: Vec<[f64; 3]> = track.polyline.iter().map(|p| p.map(f64::from)).collect();
+    if let Some(cam) =
+        camera_presets::follow_camera(&app.doc.world, &points, at.s_km, app.state.exaggeration)
+    {
+        app.state.camera = Some(cam);
+    }
+}
+
+/// Move the flight by this frame's share of time (the app calls it before drawing, as
+/// the auto-orbit), the chase camera with it. At the goal the flight ends; a track that
+/// went away ends it too. Frames are asked for only while a flight is under way.
+pub fn advance(app: &mut IacaApp, ctx: &egui::Context) {
+    if let Some(flight) = app.fly {
+        match app.view.track(Pane::Main).map(|t| t.track.duration_s) {
+            None => app.fly = None,
+            Some(duration_s) => {
+                let dt_s = f64::from(ctx.input(|i| i.stable_dt).clamp(0.0, MAX_FRAME_DT_S));
+                let t_s = flight.t_s + dt_s * f64::from(app.state.fly_time_scale);
+                if t_s >= duration_s {
+                    app.fly = None;
+                    app.message = Some(Message::new(
+                        MessageKind::Info,
+                        format!("Landed at the goal after {} of flight", clock(duration_s)),
+                    ));
+                } else {
+                    app.fly = Some(Flight { t_s, ..flight });
+                    chase_camera(app);
+                    ctx.request_repaint();
+                }
+            }
+        }
+    }
+}
+
+/// Put the aircraft's glyph into the main pane's overlays (after they were refreshed
+/// for this frame), or take it away when no flight is under way.
+pub fn show(app: &mut IacaApp) {
+    let marker = app.fly.and_then(|f| {
+        let track = app.view.track(Pane::Main)?;
+        state_at(&track.track, f.t_s).map(|s| s.marker())
+    });
+    app.view.set_aircraft(marker);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper_track() -> Track {
+        let world = iaca::World::new(&iaca::Scenario::paper()).expect("the paper's world");
+        let nodes = match iaca::optimal::shortest_path(&world) {
+            iaca::optimal::Answer::Found(p) => p.nodes,
+            other => panic!("no optimum: {other:?}"),
+        };
+        iaca::track::build(&world, &nodes, &iaca::track::TrackOptions::default())
+    }
+
+    #[test]
+    fn the_flight_starts_at_the_start_and_ends_at_the_goal() {
+        let track = paper_track();
+        let first = track.samples.first().expect("samples");
+        let last = track.samples.last().expect("samples");
+        let at0 = state_at(&track, 0.0).expect("a state");
+        assert_eq!(at0.position_km, [first.x_km, first.y_km, first.z_km]);
+        assert_eq!(at0.s_km, 0.0);
+        let end = state_at(&track, track.duration_s).expect("a state");
+        for (got, want) in end
+            .position_km
+            .iter()
+            .zip([last.x_km, last.y_km, last.z_km])
+        {
+            assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+        }
+        assert!((end.s_km - track.horizontal_km).abs() < 1e-6);
+        // Before the start and after the goal: clamped.
+        assert_eq!(state_at(&track, -5.0), Some(at0));
+        assert_eq!(state_at(&track, track.duration_s + 100.0), Some(end));
+    }
+
+    #[test]
+    fn the_aircraft_moves_forward_and_turns_smoothly() {
+        let track = paper_track();
+        // Steps of about 0.1 s of flight.
+        let n = 50_000;
+        let mut last: Option<FlyState> = None;
+        for k in 0..=n {
+            let t_s = track.duration_s * f64::from(k) / f64::from(n);
+            let s = state_at(&track, t_s).expect("a state");
+            if let Some(prev) = last {
+                assert!(s.s_km >= prev.s_km - 1e-12, "backwards at {t_s} s");
+                let turn = (s.heading_rad - prev.heading_rad + std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                // A 30° bank at 25 m/s turns 13°/s: about 1.3° a step.
+                assert!(
+                    turn.abs() < 3f64.to_radians(),
+                    "a jump of {turn} rad at {t_s} s"
+                );
+                let d = (s.position_km[0] - prev.position_km[0])
+                    .hypot(s.position_km[1] - prev.position_km[1]);
+                assert!(d < 0.1, "a jump of {d} km at {t_s} s");
+            }
+            last = Some(s);
+        }
+    }
+
+    #[test]
+    fn headings_are_counter_clockwise_from_east_and_turn_the_short_way() {
+        let mut track = paper_track();
+        track.samples.truncate(2);
+        track.samples[0].t_s = 0.0;
+        track.samples[1].t_s = 10.0;
+        // Compass 350° → 10°: through north, not through south.
+        track.samples[0].heading_deg = 350.0;
+        track.samples[1].heading_deg = 10.0;
+        let mid = state_at(&track, 5.0).expect("a state");
+        assert!((mid.heading_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+        // Compass 90° (east) is 0 rad.
+        track.samples[0].heading_deg = 90.0;
+        let start = state_at(&track, 0.0).expect("a state");
+        assert!(start.heading_rad.abs() < 1e-12);
+        // Compass 270° (west) is π, south-west (225°) is -3π/4: within (-π, π].
+        track.samples[0].heading_deg = 270.0;
+        let west = state_at(&track, 0.0).expect("a state");
+        assert!((west.heading_rad - std::f64::consts::PI).abs() < 1e-12);
+        track.samples[0].heading_deg = 225.0;
+        let sw = state_at(&track, 0.0).expect("a state");
+        assert!((sw.heading_rad + 0.75 * std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_clock_reads_minutes_and_seconds() {
+        assert_eq!(clock(0.0), "0:00");
+        assert_eq!(clock(754.9), "12:34");
+        assert_eq!(clock(4464.0), "74:24");
+        assert_eq!(
+            clock_text(754.0, 4464.0, 150.0),
+            "Flying 12:34 / 74:24 (×150)"
+        );
+    }
+}
