@@ -341,3 +341,35 @@ fn the_aircraft_is_drawn_in_both_views() {
         count(&mut h, "flying_3d_chase");
     }
 }
+
+/// Run frames until one asks for no next frame (the background threads quiet);
+/// whether that happened within `limit` frames.
+fn idles_within(h: &mut Harness<'static, IacaApp>, limit: usize) -> bool {
+    for _ in 0..limit {
+        h.step();
+        if !h.ctx.has_requested_repaint() {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    false
+}
+
+/// Guards the frame budget: a flight asks for the next frame every frame, and nothing
+/// does once it has ended (the app idles again).
+#[test]
+fn frames_are_asked_for_only_while_flying() {
+    let mut h = finished();
+    assert!(idles_within(&mut h, 40), "idle before Fly");
+    h.get_by_label("Fly").click();
+    h.run_steps(2);
+    for _ in 0..8 {
+        h.step();
+        assert!(h.ctx.has_requested_repaint(), "flying asks for frames");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    h.get_by_label("Fly").click();
+    h.run_steps(1);
+    assert!(h.state().flight().is_none());
+    assert!(idles_within(&mut h, 40), "idle after the flight");
+}

@@ -1458,3 +1458,75 @@ fn terrain_segments_follow_the_refinement_within_their_bounds() {
     let [sx, sy] = terrain_segments(&world, 1);
     assert_eq!(terrain(&world, 1).indices.len() as u32, sx * sy * 6);
 }
+
+/// The aircraft glyph's outline points along the heading: the nose ahead of the
+/// aircraft, the wing tips behind it either side, all at its altitude.
+#[test]
+fn the_aircraft_outline_points_along_its_heading() {
+    let a = AircraftMarker {
+        position_km: [10.0, 20.0, 1.5],
+        heading_rad: std::f32::consts::FRAC_PI_2,
+    };
+    let [nose, right, notch, left] = aircraft_outline_km(&a, 4.0);
+    // Heading north: the nose is north, the right wing tip east, the left one west.
+    assert!((nose[0] - 10.0).abs() < 1e-5 && nose[1] > 21.0, "{nose:?}");
+    assert!(right[0] > 10.0 && right[1] < 20.0, "{right:?}");
+    assert!(left[0] < 10.0 && left[1] < 20.0, "{left:?}");
+    assert!(notch[1] < 20.0 && notch[1] > right[1], "{notch:?}");
+    assert!([nose, right, notch, left].iter().all(|p| p[2] == 1.5));
+}
+
+/// The aircraft overlay draws its colour at the aircraft (seen from above), with its
+/// nose further along the heading than its tail, and nothing of it without one.
+#[test]
+fn the_aircraft_overlay_is_drawn_along_its_heading() {
+    let Some(gpu) = gpu() else { return };
+    let world = World::new(&Scenario::paper()).expect("world");
+    let cam = OrbitCamera::top_down(&world);
+    let size = [600, 600];
+    let vp = [size[0] as f32, size[1] as f32];
+    let z = world.scenario().space.ceiling_km as f32;
+    let a = AircraftMarker {
+        position_km: [50.0, 50.0, z],
+        heading_rad: 0.0,
+    };
+    let with = render(
+        gpu,
+        &world,
+        &Overlays {
+            aircraft: Some(a),
+            ..Overlays::default()
+        },
+        &cam,
+        size,
+    );
+    let without = render(gpu, &world, &Overlays::default(), &cam, size);
+    let pink = palette::rgb(palette::AIRCRAFT);
+    let px = |p: [f32; 3]| cam.project_km(p.map(f64::from), vp, 8.0).expect("in view");
+    let count = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| close([p.0[0], p.0[1], p.0[2]], pink, 24))
+            .count()
+    };
+    assert_eq!(count(&without), 0, "no aircraft, no glyph");
+    assert!(
+        count(&with) > 200,
+        "the glyph is drawn ({} pixels)",
+        count(&with)
+    );
+    // Heading east: ahead of the aircraft (towards the nose) is the glyph's colour,
+    // far behind it (past the tail notch) is not.
+    let length = aircraft_length_km(100.0);
+    let ahead = px([50.0 + 0.45 * length, 50.0, z]);
+    let behind = px([50.0 - 0.7 * length, 50.0, z]);
+    assert!(
+        close(pixel_at(&with, ahead), pink, 40),
+        "the nose: {:?}",
+        pixel_at(&with, ahead)
+    );
+    assert!(
+        !close(pixel_at(&with, behind), pink, 40),
+        "behind the tail: {:?}",
+        pixel_at(&with, behind)
+    );
+}
