@@ -682,14 +682,21 @@ impl IacaApp {
     /// shortcuts' commands of this frame).
     fn draw(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        // The panels' background, under everything, in one opaque fill; the panels
-        // themselves then fill nothing (see `widgets::fill_rect`).
+        // The panels' background, under everything, in opaque fills; the panels
+        // themselves then fill nothing (see `widgets::fill_rect`). The central area
+        // fills its own background beside the views, so once it is laid out the fills
+        // cover only the four bands around it (slots reserved under everything now).
+        let screen = ctx.content_rect();
+        let gpu = self.has_wgpu;
         let background = if self.present.on {
             ui.visuals().extreme_bg_color
         } else {
             ui.visuals().panel_fill
         };
-        widgets::fill_rect(ui.painter(), ctx.content_rect(), background, self.has_wgpu);
+        let slots: [egui::layers::ShapeIdx; 4] =
+            std::array::from_fn(|_| ui.painter().add(egui::Shape::Noop));
+        ui.painter()
+            .set(slots[0], widgets::fill_shape(screen, background, gpu));
         ui.visuals_mut().panel_fill = egui::Color32::TRANSPARENT;
         let mut sink = std::mem::take(&mut self.commands);
         self.refresh_tracks();
@@ -742,13 +749,34 @@ impl IacaApp {
         }
         let app: &Self = self;
         let fill = ui.visuals().extreme_bg_color;
-        let (rect3d, top_tf) = egui::CentralPanel::default()
+        let central = egui::CentralPanel::default()
             .frame(egui::Frame::new())
             .show(ui, |ui| {
                 let rect = ui.available_rect_before_wrap();
-                panes::central_ui(app, &mut sink, ui, rect, fill)
+                (rect, panes::central_ui(app, &mut sink, ui, rect, fill))
             })
             .inner;
+        let (c, (rect3d, top_tf)) = central;
+        let bands = [
+            egui::Rect::from_min_max(screen.min, egui::pos2(screen.max.x, c.min.y)),
+            egui::Rect::from_min_max(egui::pos2(screen.min.x, c.max.y), screen.max),
+            egui::Rect::from_min_max(
+                egui::pos2(screen.min.x, c.min.y),
+                egui::pos2(c.min.x, c.max.y),
+            ),
+            egui::Rect::from_min_max(
+                egui::pos2(c.max.x, c.min.y),
+                egui::pos2(screen.max.x, c.max.y),
+            ),
+        ];
+        for (slot, band) in slots.into_iter().zip(bands) {
+            let shape = if band.is_positive() {
+                widgets::fill_shape(band, background, gpu)
+            } else {
+                egui::Shape::Noop
+            };
+            ui.painter().set(slot, shape);
+        }
         if rect3d.is_some() {
             self.view.view3d_rect = rect3d;
         }
