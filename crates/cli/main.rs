@@ -23,6 +23,7 @@ macro_rules! out {
 mod bench_frames;
 mod check;
 mod compare;
+mod fly;
 mod memory;
 mod merge;
 mod plan;
@@ -59,6 +60,8 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// Fly the plan while the wind-shear cells drift, replanning in flight.
+    Fly(fly::FlyArgs),
     /// The reproduction study: random layouts, and the report from `iaca sweep` output.
     Study(study::StudyArgs),
     /// Open the desktop app on a scenario file.
@@ -315,6 +318,7 @@ pub fn run() -> Result<ExitCode> {
         Some(Command::Plan(a)) => plan::run(&a),
         Some(Command::Compare(a)) => compare::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Fly(a)) => fly::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),
         Some(Command::Study(a)) => study::run(&a),

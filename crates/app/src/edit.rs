@@ -485,7 +485,8 @@ mod tests {
             (point, 1.0f64..8.0, 1.0f64..4.0).prop_map(|(c, r, h)| Edit::AddWindShear(WindShear {
                 center_km: c,
                 radius_km: r,
-                height_km: h
+                height_km: h,
+                velocity_km_h: [0.0, 0.0],
             })),
             sel.prop_map(Edit::Delete),
         ]

@@ -458,6 +458,7 @@ pub fn edit_input(
                     center_km: p,
                     radius_km: 4.0,
                     height_km: 3.0,
+                    velocity_km_h: [0.0, 0.0],
                 },
             ))));
         } else {
@@ -566,6 +567,7 @@ pub fn edit_input(
                     center_km: p,
                     radius_km: 4.0,
                     height_km: 3.0,
+                    velocity_km_h: [0.0, 0.0],
                 },
             ))));
             ui.close();

@@ -187,6 +187,7 @@ spread_km = [3.0, 3.0]
             center_km: [30.0, 10.0],
             radius_km: 2.0,
             height_km: 3.0,
+            velocity_km_h: [0.0, 0.0],
         });
         let text = s.to_toml_over(HAND_WRITTEN);
         assert!(
@@ -228,6 +229,7 @@ spread_km = [3.0, 3.0]
             center_km: [87.5, 12.5],
             radius_km: 3.0,
             height_km: 2.0,
+            velocity_km_h: [0.0, 0.0],
         });
         let text = s.to_toml_over(original);
         assert_eq!(

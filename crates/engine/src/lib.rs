@@ -26,6 +26,7 @@ pub mod algorithm;
 pub mod colony;
 pub mod error;
 pub mod export;
+pub mod fly;
 pub mod geo;
 pub mod keys;
 pub mod layout;

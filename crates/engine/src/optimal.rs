@@ -281,7 +281,7 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
     }
     if conflicts.count == 0 && !fillets {
         let found = astar(
-            &(world.start(), NO_HEADING),
+            &(world.start(), world.start_heading()),
             |&(node, heading): &(NodeId, u8)| {
                 legs(world, node, heading)
                     .filter(|&(next, d)| h(next, d).is_finite())
@@ -300,7 +300,7 @@ fn search(world: &World, conflicts: &Conflicts, exact: Option<&[f64]>, limit: u6
     let found = astar(
         &(
             world.start(),
-            NO_HEADING,
+            world.start_heading(),
             FILLET_START,
             start_mask(world.start(), conflicts),
         ),
@@ -446,11 +446,11 @@ fn relaxed_astar(world: &World) -> Search {
     };
     let start = world.start();
     let b = block_of(&mut slot, &mut blocks, start);
-    blocks[b].cost[usize::from(NO_HEADING)] = 0.0;
+    blocks[b].cost[usize::from(world.start_heading())] = 0.0;
     open.push(Open {
         estimate_bits: 0.0f64.to_bits(),
         cost_bits: 0.0f64.to_bits(),
-        state: start * 9 + u32::from(NO_HEADING),
+        state: start * 9 + u32::from(world.start_heading()),
     });
     while let Some(Open {
         cost_bits, state, ..

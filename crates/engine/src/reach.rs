@@ -110,6 +110,7 @@ mod tests {
                 center_km: [f64::from(i), 1.0],
                 radius_km: 0.1,
                 height_km: 10.0,
+                velocity_km_h: [0.0, 0.0],
             });
         }
         let w = World::new(&s).unwrap();

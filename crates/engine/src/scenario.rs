@@ -157,6 +157,33 @@ pub struct WindShear {
     pub radius_km: f64,
     /// h'_m, the top of the cylinder, in km.
     pub height_km: f64,
+    /// The cell's drift `[vx, vy]`, km/h (ours; default still): its centre at time t
+    /// (seconds after take-off) is `center_km + velocity_km_h · t / 3600`. Only
+    /// `iaca fly` moves cells; planning at take-off sees them where they are.
+    #[serde(default, skip_serializing_if = "is_still")]
+    pub velocity_km_h: [f64; 2],
+}
+
+/// The fastest drift a wind-shear cell may have, km/h (faster than any storm cell).
+pub const MAX_DRIFT_KM_H: f64 = 1000.0;
+
+fn is_still(v: &[f64; 2]) -> bool {
+    *v == [0.0, 0.0]
+}
+
+impl WindShear {
+    /// The centre at `t_s` seconds after take-off, km.
+    pub fn center_at_km(&self, t_s: f64) -> [f64; 2] {
+        [
+            self.center_km[0] + self.velocity_km_h[0] * t_s / 3600.0,
+            self.center_km[1] + self.velocity_km_h[1] * t_s / 3600.0,
+        ]
+    }
+
+    /// Whether it drifts.
+    pub fn moves(&self) -> bool {
+        !is_still(&self.velocity_km_h)
+    }
 }
 
 /// The largest grid side we accept (a 4000 × 4000 grid already needs ~1 GB).
@@ -394,7 +421,19 @@ impl WindShear {
         let key = |k| KeyPath::indexed("wind_shear", index, k);
         check_point(key("center_km"), self.center_km)?;
         Interval::POSITIVE.check(key("radius_km"), self.radius_km)?;
-        Interval::closed(0.0, 1.0e3).check(key("height_km"), self.height_km)
+        Interval::closed(0.0, 1.0e3).check(key("height_km"), self.height_km)?;
+        check_point(key("velocity_km_h"), self.velocity_km_h)?;
+        let speed = self.velocity_km_h[0].hypot(self.velocity_km_h[1]);
+        if speed > MAX_DRIFT_KM_H {
+            return Err(Invalid {
+                key: key("velocity_km_h"),
+                value: fmt_pair(self.velocity_km_h),
+                reason: format!(
+                    "its speed {speed} km/h is above the allowed {MAX_DRIFT_KM_H} km/h"
+                ),
+            });
+        }
+        Ok(())
     }
 }
 

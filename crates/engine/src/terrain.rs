@@ -167,6 +167,7 @@ mod tests {
                 center_km: [0.0, 0.0],
                 radius_km: 3.0,
                 height_km: 1.5,
+                velocity_km_h: [0.0, 0.0],
             }],
         }
     }

@@ -142,6 +142,9 @@ pub struct World {
     /// With `aircraft.plan_for_track`: per incoming heading (`NO_HEADING` included) and
     /// outgoing direction, the fillet's tangent length R·tan(Δψ/2), km (0 straight on).
     fillet_tangent_km: Option<[[f64; 8]; 9]>,
+    /// The heading the aircraft arrives at the start with ([`NO_HEADING`]: none, at
+    /// take-off): the first leg's turn is limited from it ([`World::with_start_heading`]).
+    start_heading: u8,
     /// Ground position of the goal node (d_jG and hf_j are computed on demand).
     goal_pos_km: [f64; 2],
     start: NodeId,
@@ -338,6 +341,7 @@ impl World {
             leg_len_km,
             turn_ok,
             fillet_tangent_km,
+            start_heading: NO_HEADING,
             goal_pos_km,
             start,
             goal,
@@ -493,6 +497,21 @@ impl World {
     /// Horizontal length of a leg in direction `dir`, km.
     pub fn leg_len_km(&self, dir: u8) -> f64 {
         self.leg_len_km[usize::from(dir)]
+    }
+
+    /// The same world, entered at the start with heading `dir` (a replan in flight: the
+    /// aircraft is at the start node flying in direction `dir`): every planner then
+    /// limits the first leg's turn from it (the turn mask of `dir`) and, under
+    /// `plan_for_track`, counts it as a turn needing its fillet, so a replan goes on
+    /// straight at its start. `NO_HEADING` (or any value ≥ 8) is the take-off.
+    pub fn with_start_heading(mut self, dir: u8) -> Self {
+        self.start_heading = dir.min(NO_HEADING);
+        self
+    }
+
+    /// The heading at the start ([`NO_HEADING`] at take-off).
+    pub fn start_heading(&self) -> u8 {
+        self.start_heading
     }
 
     /// Whether the planners plan for the flyable track (`aircraft.plan_for_track`):

@@ -91,6 +91,7 @@ fn low(ceiling_km: f64, shear_top_km: Option<f64>) -> Scenario {
             center_km: [1.0, 1.0],
             radius_km: 0.3,
             height_km: top,
+            velocity_km_h: [0.0, 0.0],
         })
         .into_iter()
         .collect();

@@ -54,6 +54,7 @@ fn shear(x: f64, y: f64, r: f64) -> WindShear {
         center_km: [x, y],
         radius_km: r,
         height_km: 5.0,
+        velocity_km_h: [0.0, 0.0],
     }
 }
 

@@ -313,6 +313,7 @@ fn check_track_reports_each_broken_rule() {
         center_km: [mid.x_km + 0.3, mid.y_km],
         radius_km: 0.5,
         height_km: moved.space.ceiling_km,
+        velocity_km_h: [0.0, 0.0],
     });
     assert!(matches!(
         verify::check_track(&moved, &t),

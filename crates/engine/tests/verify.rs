@@ -43,11 +43,13 @@ fn scenario() -> Scenario {
                 center_km: [2.0, 5.0],
                 radius_km: 0.6,
                 height_km: 5.0,
+                velocity_km_h: [0.0, 0.0],
             },
             WindShear {
                 center_km: [7.5, 4.5],
                 radius_km: 0.3,
                 height_km: 5.0,
+                velocity_km_h: [0.0, 0.0],
             },
         ],
         colony: ColonyParams::paper_defaults(),

@@ -40,7 +40,7 @@ use rand::{RngExt, SeedableRng};
 use crate::error::ParamError;
 use crate::params::ColonyParams;
 use crate::tolerance::within_km;
-use crate::world::{DIRS, Fillet, NO_HEADING, NodeId, World};
+use crate::world::{DIRS, Fillet, NodeId, World};
 pub use heuristic::{Heuristic, HeuristicKind, Table, eta};
 use pheromone::Pheromone;
 pub use rules::{Rules, Variant};
@@ -399,7 +399,7 @@ impl Colony {
         let local = self.rules.local_update;
 
         let mut cur = world.start();
-        let mut heading = NO_HEADING;
+        let mut heading = world.start_heading();
         let mut length_km = 0.0;
         let mut fillet = Fillet::START;
         self.visited[cur as usize] = stamp;
@@ -518,7 +518,7 @@ impl Colony {
         };
 
         let mut cur = world.start();
-        let mut heading = NO_HEADING;
+        let mut heading = world.start_heading();
         let mut length_km = 0.0;
         let mut fillet = Fillet::START;
         self.back_fillet.clear();

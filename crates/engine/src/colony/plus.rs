@@ -29,7 +29,7 @@
 //! once a shortcut pass has brought the tour down to it, the search stops (the
 //! detour is what costs; a tour as short as the best is left to the pheromone).
 
-use crate::world::{DIRS, NO_HEADING, NodeId, World};
+use crate::world::{DIRS, NodeId, World};
 
 /// Most alternations of the two moves per call.
 pub const MAX_ROUNDS: usize = 8;
@@ -163,7 +163,7 @@ impl LocalSearch {
         for (k, &n) in path.iter().enumerate() {
             self.pos[n as usize] = k as u32 + 1;
             let h = if k == 0 {
-                NO_HEADING
+                world.start_heading()
             } else {
                 let d = step_dir(world, path[k - 1], n);
                 len += world.leg_len_km(d);

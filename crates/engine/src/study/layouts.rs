@@ -65,6 +65,7 @@ pub fn random_layout(base: &Scenario, seed: u64) -> Option<(Scenario, u32)> {
                 center_km: [round(uniform([0.0, x_max])), round(uniform([0.0, y_max]))],
                 radius_km: round(uniform(CYLINDER_RADIUS_KM)),
                 height_km: round(uniform(CYLINDER_HEIGHT_KM)),
+                velocity_km_h: [0.0, 0.0],
             })
             .collect();
         if accepts(&s) {
@@ -156,6 +157,7 @@ mod tests {
             center_km: s.mission.start_km,
             radius_km: 5.0,
             height_km: 4.0,
+            velocity_km_h: [0.0, 0.0],
         };
         assert!(!accepts(&s));
     }

@@ -27,6 +27,7 @@ pub fn tiny() -> Scenario {
         center_km: [2.0, 8.0],
         radius_km: 1.0,
         height_km: 1.0,
+        velocity_km_h: [0.0, 0.0],
     }];
     s
 }
@@ -67,7 +68,7 @@ prop_compose! {
                 plan_for_track: 0,
             },
             peaks: peaks.into_iter().map(|(c, h, sx, sy)| Peak { center_km: c, height_km: h, spread_km: [sx, sy] }).collect(),
-            wind_shears: shears.into_iter().map(|(c, r, h)| WindShear { center_km: c, radius_km: r, height_km: h }).collect(),
+            wind_shears: shears.into_iter().map(|(c, r, h)| WindShear { center_km: c, radius_km: r, height_km: h, velocity_km_h: [0.0, 0.0] }).collect(),
             colony: ColonyParams { iterations: 12, ants: 10, ..ColonyParams::paper_defaults() },
             geo: None,
         }
