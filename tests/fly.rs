@@ -93,3 +93,67 @@ fn a_bad_replan_interval_is_refused() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--replan-every"));
 }
+
+/// `iaca check` counts the drifting cells.
+#[test]
+fn check_counts_the_drifting_cells() {
+    let out = iaca()
+        .args(["check", &crossing()])
+        .output()
+        .expect("iaca runs");
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("9 wind-shear areas (1 drifting"),
+        "{stdout}"
+    );
+}
+
+/// Guards `--runs`: one summary per planner, with the rate's interval, in the table
+/// and the JSON; `--log` does not combine with it.
+#[test]
+fn runs_summarize_each_planner() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let json = dir.path().join("runs.json");
+    let out = iaca()
+        .args([
+            "fly",
+            &crossing(),
+            "--runs",
+            "3",
+            "--algorithms",
+            "optimal,iaca",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .expect("iaca runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("optimal") && stdout.contains("iaca"),
+        "{stdout}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("JSON");
+    let planners = v["planners"].as_array().expect("planners");
+    assert_eq!(planners.len(), 2);
+    for p in planners {
+        assert_eq!(p["runs"], 3);
+        let ci = p["clear_rate_ci95"].as_array().expect("interval");
+        let rate = p["clear_rate"].as_f64().expect("rate");
+        assert!(ci[0].as_f64().expect("lo") <= rate && rate <= ci[1].as_f64().expect("hi"));
+    }
+    assert_eq!(v["seeds"], serde_json::json!([1, 3]));
+    let out = iaca()
+        .args(["fly", &crossing(), "--runs", "2", "--log"])
+        .arg(dir.path().join("log.csv"))
+        .output()
+        .expect("iaca runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--log"));
+}

@@ -111,10 +111,16 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
             "planners follow the paper's turn rule (plan_for_track = 0)"
         }
     );
+    let drifting = s.wind_shears.iter().filter(|w| w.moves()).count();
     outln!(
-        "threats    {} peaks, {} wind-shear areas",
+        "threats    {} peaks, {} wind-shear areas{}",
         s.peaks.len(),
-        s.wind_shears.len()
+        s.wind_shears.len(),
+        if drifting > 0 {
+            format!(" ({drifting} drifting: see `iaca fly`)")
+        } else {
+            String::new()
+        }
     );
     match s.geo {
         Some(g) => outln!(

@@ -43,8 +43,102 @@ pub struct FlyArgs {
     /// intrusions, replans, reason.
     #[arg(long, value_name = "FLY.json")]
     json: Option<PathBuf>,
+    /// Fly seeds S..S+N−1 (in parallel) and print, per planner, the share of flights
+    /// that reached the goal clear of every cell (with its 95 % interval), the mean
+    /// flight time and the planner time per replan; `--json` then holds the summaries.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    runs: u32,
+    /// With `--runs`: the planners to compare (comma-separated; default `-a`'s).
+    #[arg(long, value_delimiter = ',', value_name = "A,B,...")]
+    algorithms: Vec<Algorithm>,
     #[command(flatten)]
     params: ParamOverrides,
+}
+
+/// The JSON of `--runs`: one summary per planner.
+#[derive(Serialize)]
+struct RunsRecord {
+    scenario: String,
+    seeds: [u64; 2],
+    replan_every_s: Option<f64>,
+    horizon_s: f64,
+    planners: Vec<PlannerSummary>,
+}
+
+#[derive(Serialize)]
+struct PlannerSummary {
+    algorithm: String,
+    #[serde(flatten)]
+    summary: fly::FlySummary,
+}
+
+/// `--runs N`: every planner over the seeds, in parallel, one summary each.
+fn run_many(args: &FlyArgs, scenario: &iaca::Scenario, opts: &FlyOptions) -> Result<ExitCode> {
+    use rayon::prelude::*;
+    if args.log.is_some() {
+        bail!(
+            "--log writes one flight: it does not combine with --runs {}",
+            args.runs
+        );
+    }
+    let algorithms = if args.algorithms.is_empty() {
+        vec![args.algorithm]
+    } else {
+        args.algorithms.clone()
+    };
+    let seeds = [args.seed, args.seed + u64::from(args.runs) - 1];
+    let mut planners = Vec::new();
+    println!(
+        "{:<14} {:>5} {:>22} {:>20} {:>16}",
+        "planner", "runs", "clear of every cell", "mean flight", "planner ms/plan"
+    );
+    for a in algorithms {
+        let flights: Vec<fly::Flight> = (seeds[0]..=seeds[1])
+            .into_par_iter()
+            .map(|seed| {
+                let o = FlyOptions {
+                    algorithm: a,
+                    seed,
+                    ..opts.clone()
+                };
+                fly::fly(scenario, &o)
+            })
+            .collect::<Result<_, _>>()?;
+        let s = fly::summarize(&flights);
+        let flight = match (s.mean_duration_s, s.duration_ci95_half_s) {
+            (Some(m), Some(h)) => format!("{:.1} ± {:.1} min", m / 60.0, h / 60.0),
+            (Some(m), None) => format!("{:.1} min", m / 60.0),
+            _ => "-".into(),
+        };
+        println!(
+            "{:<14} {:>5} {:>22} {:>20} {:>16}",
+            a.to_string(),
+            s.runs,
+            format!(
+                "{:.0} % [{:.0}, {:.0}]",
+                100.0 * s.clear_rate,
+                100.0 * s.clear_rate_ci95[0],
+                100.0 * s.clear_rate_ci95[1]
+            ),
+            flight,
+            format!("{:.2} (max {:.1})", s.mean_planner_ms, s.max_planner_ms)
+        );
+        planners.push(PlannerSummary {
+            algorithm: a.to_string(),
+            summary: s,
+        });
+    }
+    if let Some(path) = &args.json {
+        let record = RunsRecord {
+            scenario: args.scenario.display().to_string(),
+            seeds,
+            replan_every_s: opts.replan_every_s,
+            horizon_s: opts.horizon_s,
+            planners,
+        };
+        write_output(path, &serde_json::to_string_pretty(&record)?)?;
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The JSON of a flight.
@@ -82,6 +176,12 @@ pub fn run(args: &FlyArgs) -> Result<ExitCode> {
     args.params.note_unused_plus(&[args.algorithm]);
     opts.replan_every_s = (!args.no_replan).then_some(args.replan_every);
     opts.horizon_s = args.horizon;
+    if args.runs == 0 {
+        bail!("--runs 0: fly at least one run");
+    }
+    if args.runs > 1 || !args.algorithms.is_empty() {
+        return run_many(args, &scenario, &opts);
+    }
     let flight = fly::fly(&scenario, &opts)?;
 
     if let Some(path) = &args.log {

@@ -442,3 +442,101 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
         track,
     })
 }
+
+/// What flights of one planner over several seeds did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlySummary {
+    /// Flights.
+    pub runs: usize,
+    /// Flights that reached the goal with no intrusion.
+    pub clear: usize,
+    /// `clear / runs`.
+    pub clear_rate: f64,
+    /// The 95 % Wilson interval of `clear_rate`.
+    pub clear_rate_ci95: [f64; 2],
+    /// Mean flight time of the flights that reached the goal, s (`None`: none did).
+    pub mean_duration_s: Option<f64>,
+    /// Half the width of its 95 % interval (normal approximation, 1.96 standard
+    /// errors; `None` below two flights).
+    pub duration_ci95_half_s: Option<f64>,
+    /// Replans in flight (the take-off's plans not counted), all flights.
+    pub replans: usize,
+    /// Mean planner time per planning (take-off's included), ms.
+    pub mean_planner_ms: f64,
+    /// The longest planning, ms.
+    pub max_planner_ms: f64,
+}
+
+/// The summary of `flights`.
+pub fn summarize(flights: &[Flight]) -> FlySummary {
+    let runs = flights.len();
+    let clear = flights
+        .iter()
+        .filter(|f| f.reached_goal && f.intrusions.is_empty())
+        .count();
+    let (rate, ci) = wilson_95(clear, runs);
+    let durations: Vec<f64> = flights
+        .iter()
+        .filter(|f| f.reached_goal)
+        .map(|f| f.duration_s)
+        .collect();
+    let n = durations.len() as f64;
+    let mean = (n > 0.0).then(|| durations.iter().sum::<f64>() / n);
+    let half = mean.filter(|_| n >= 2.0).map(|m| {
+        let var = durations.iter().map(|d| (d - m).powi(2)).sum::<f64>() / (n - 1.0);
+        1.96 * (var / n).sqrt()
+    });
+    let ms: Vec<f64> = flights
+        .iter()
+        .flat_map(|f| f.replans.iter().map(|r| r.ms))
+        .collect();
+    FlySummary {
+        runs,
+        clear,
+        clear_rate: rate,
+        clear_rate_ci95: ci,
+        mean_duration_s: mean,
+        duration_ci95_half_s: half,
+        replans: flights
+            .iter()
+            .map(|f| f.replans.len().saturating_sub(1))
+            .sum(),
+        mean_planner_ms: if ms.is_empty() {
+            0.0
+        } else {
+            ms.iter().sum::<f64>() / ms.len() as f64
+        },
+        max_planner_ms: ms.iter().copied().fold(0.0, f64::max),
+    }
+}
+
+/// A proportion `k / n` and its 95 % Wilson score interval.
+fn wilson_95(k: usize, n: usize) -> (f64, [f64; 2]) {
+    if n == 0 {
+        return (0.0, [0.0, 1.0]);
+    }
+    let (k, n, z) = (k as f64, n as f64, 1.96f64);
+    let p = k / n;
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / (1.0 + z * z / n);
+    (p, [(centre - half).max(0.0), (centre + half).min(1.0)])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_wilson_interval_matches_its_formula() {
+        // 8 of 10: the textbook interval [0.490, 0.943].
+        let (p, [lo, hi]) = wilson_95(8, 10);
+        assert!((p - 0.8).abs() < 1e-12);
+        assert!(
+            (lo - 0.4902).abs() < 1e-3 && (hi - 0.9433).abs() < 1e-3,
+            "{lo} {hi}"
+        );
+        let (_, [lo, hi]) = wilson_95(10, 10);
+        assert!(hi == 1.0 && (lo - 0.7225).abs() < 1e-3, "{lo}");
+        assert_eq!(wilson_95(0, 0), (0.0, [0.0, 1.0]));
+    }
+}
