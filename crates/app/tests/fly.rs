@@ -9,7 +9,6 @@ mod common;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
-use iaca::Scenario;
 use iaca_app::{AppCommand, IacaApp, Pane, PresentCommand, ViewCommand, ViewMode};
 
 use common::*;
@@ -282,19 +281,7 @@ fn aircraft_pixels(img: &image::RgbaImage, rect: egui::Rect, ppp: f32) -> usize 
 /// also written there.
 #[test]
 fn the_aircraft_is_drawn_in_both_views() {
-    if let Err(e) = iaca_render::shared_headless_device() {
-        assert!(
-            !std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
-            "{e}\nCI=true: the app's 3D view needs a wgpu adapter; install the Debian packages \
-             `mesa-vulkan-drivers libvulkan1` and run with WGPU_BACKEND=vulkan"
-        );
-        eprintln!("SKIPPED: {e}");
-        return;
-    }
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1500.0, 920.0))
-        .wgpu()
-        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None).with_blocking_background());
+    let Some(mut h) = wgpu_harness() else { return };
     h.run_steps(2);
     run_to_end(&mut h);
     settle(&mut h);

@@ -6,26 +6,13 @@
 mod common;
 
 use egui_kittest::Harness;
-use iaca::Scenario;
 use iaca_app::{AppCommand, IacaApp, Pane, ViewCommand, ViewMode};
 
 use common::*;
 
-/// A harness drawn by wgpu, or `None` (SKIPPED; a failure under `CI=true`).
-fn wgpu_harness() -> Option<Harness<'static, IacaApp>> {
-    if let Err(e) = iaca_render::shared_headless_device() {
-        assert!(
-            !std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
-            "{e}\nCI=true: drawing the app needs a wgpu adapter; install the Debian packages \
-             `mesa-vulkan-drivers libvulkan1` and run with WGPU_BACKEND=vulkan"
-        );
-        eprintln!("SKIPPED: {e}");
-        return None;
-    }
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1500.0, 920.0))
-        .wgpu()
-        .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None).with_blocking_background());
+/// [`common::wgpu_harness`], a few frames in.
+fn drawn_harness() -> Option<Harness<'static, IacaApp>> {
+    let mut h = wgpu_harness()?;
     h.run_steps(4);
     Some(h)
 }
@@ -34,7 +21,7 @@ fn wgpu_harness() -> Option<Harness<'static, IacaApp>> {
 /// a panel egui no longer fills would show through), in the panel colour, opaque.
 #[test]
 fn the_panels_background_is_one_opaque_fill_in_the_panel_colour() {
-    let Some(mut h) = wgpu_harness() else { return };
+    let Some(mut h) = drawn_harness() else { return };
     let fill = h.ctx.global_style().visuals.panel_fill;
     let img = h.render().expect("render the whole app");
     let ppp = img.width() as f32 / 1500.0;
@@ -56,7 +43,7 @@ fn the_panels_background_is_one_opaque_fill_in_the_panel_colour() {
 /// node's colour at the node's place (the right way up, not stretched).
 #[test]
 fn the_top_view_draws_its_node_picture_at_the_nodes() {
-    let Some(mut h) = wgpu_harness() else { return };
+    let Some(mut h) = drawn_harness() else { return };
     h.state_mut()
         .push(AppCommand::View(ViewCommand::SetViewMode(ViewMode::Split)));
     h.run_steps(3);
@@ -134,7 +121,7 @@ fn the_quality_follows_the_adapter_type_unless_the_environment_names_one() {
     );
 
     // The app applies its quality to egui's tessellation.
-    let Some(h) = wgpu_harness() else { return };
+    let Some(h) = drawn_harness() else { return };
     let feathering = h.ctx.tessellation_options(|o| o.feathering);
     let env = std::env::var(iaca_app::QUALITY_ENV).ok();
     let adapter = iaca_render::shared_headless_device()

@@ -1260,19 +1260,18 @@ fn the_view_quality_follows_the_adapter_type() {
     assert_eq!(cpu.target_size_px([1, 1]), [1, 1], "never an empty target");
 }
 
-/// At [`Quality::SOFTWARE`](crate::Quality::SOFTWARE) a pane's scene is drawn into a
-/// target of 70 % of the pane's pixels per side, which the blit scales up to the pane.
-#[test]
-fn a_software_pane_draws_at_its_reduced_resolution() {
-    let Some(gpu) = gpu() else { return };
-    let (device, queue) = (&gpu.0, &gpu.1);
+/// The view's resources over the paper world at `quality`, and pane 0's first input.
+fn paper_view(
+    gpu: &crate::HeadlessGpu,
+    quality: crate::Quality,
+) -> (crate::egui_view::ViewResources, FrameInput) {
     let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
-    let mut res = crate::egui_view::ViewResources::new(
-        device,
-        queue,
+    let res = crate::egui_view::ViewResources::new(
+        &gpu.0,
+        &gpu.1,
         crate::scene::COLOR_FORMAT,
         &world,
-        crate::Quality::SOFTWARE,
+        quality,
     );
     let input = FrameInput {
         pane: 0,
@@ -1283,6 +1282,16 @@ fn a_software_pane_draws_at_its_reduced_resolution() {
         camera: OrbitCamera::default_for(&world),
         settings: ViewSettings::default(),
     };
+    (res, input)
+}
+
+/// At [`Quality::SOFTWARE`](crate::Quality::SOFTWARE) a pane's scene is drawn into a
+/// target of 70 % of the pane's pixels per side, which the blit scales up to the pane.
+#[test]
+fn a_software_pane_draws_at_its_reduced_resolution() {
+    let Some(gpu) = gpu() else { return };
+    let (device, queue) = (&gpu.0, &gpu.1);
+    let (mut res, input) = paper_view(gpu, crate::Quality::SOFTWARE);
     let mut encoder = device.create_command_encoder(&Default::default());
     res.prepare(device, queue, &mut encoder, &input, [400, 300]);
     queue.submit([encoder.finish()]);
@@ -1296,23 +1305,7 @@ fn a_software_pane_draws_at_its_reduced_resolution() {
 fn an_unchanged_pane_is_not_drawn_again() {
     let Some(gpu) = gpu() else { return };
     let (device, queue) = (&gpu.0, &gpu.1);
-    let world = Arc::new(World::new(&Scenario::paper()).expect("world"));
-    let mut res = crate::egui_view::ViewResources::new(
-        device,
-        queue,
-        crate::scene::COLOR_FORMAT,
-        &world,
-        crate::Quality::FULL,
-    );
-    let input = FrameInput {
-        pane: 0,
-        world: world.clone(),
-        world_generation: 1,
-        overlays: Arc::new(Overlays::default()),
-        overlays_generation: 1,
-        camera: OrbitCamera::default_for(&world),
-        settings: ViewSettings::default(),
-    };
+    let (mut res, input) = paper_view(gpu, crate::Quality::FULL);
     let frame = |res: &mut crate::egui_view::ViewResources, input: &FrameInput, size| {
         let mut encoder = device.create_command_encoder(&Default::default());
         res.prepare(device, queue, &mut encoder, input, size);

@@ -18,6 +18,28 @@ pub fn harness() -> Harness<'static, IacaApp> {
         .build_eframe(|cc| IacaApp::new(cc, Scenario::paper(), None).with_blocking_background())
 }
 
+/// The real app drawn by wgpu (the 3D view included), or `None` without an adapter:
+/// SKIPPED, and a failure under `CI=true` naming the packages to install.
+pub fn wgpu_harness() -> Option<Harness<'static, IacaApp>> {
+    if let Err(e) = iaca_render::shared_headless_device() {
+        assert!(
+            !std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
+            "{e}\nCI=true: the app's 3D view needs a wgpu adapter; install the Debian packages \
+             `mesa-vulkan-drivers libvulkan1` and run with WGPU_BACKEND=vulkan"
+        );
+        eprintln!("SKIPPED: {e}");
+        return None;
+    }
+    Some(
+        Harness::builder()
+            .with_size(egui::vec2(1500.0, 920.0))
+            .wgpu()
+            .build_eframe(|cc| {
+                IacaApp::new(cc, Scenario::paper(), None).with_blocking_background()
+            }),
+    )
+}
+
 /// Click "Run to end" and wait (bounded) until all 50 iterations are on the timeline.
 pub fn run_to_end(h: &mut Harness<'static, IacaApp>) {
     h.get_by_label("Run to end").click();
