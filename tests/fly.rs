@@ -71,7 +71,11 @@ fn replanning_avoids_the_crossing_cell() {
     let duration = v["duration_s"].as_f64().expect("duration");
     let text = std::fs::read_to_string(&log).expect("the log");
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("t_s,x_km,y_km,z_km,heading_deg"));
+    // The crossing scenario has the paper's [geo]: the WGS84 columns come too.
+    assert_eq!(
+        lines.next(),
+        Some("t_s,x_km,y_km,z_km,heading_deg,lat_deg,lon_deg,alt_amsl_m")
+    );
     let t: Vec<f64> = lines
         .map(|l| l.split(',').next().expect("t").parse().expect("a number"))
         .collect();

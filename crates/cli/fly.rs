@@ -35,8 +35,12 @@ pub struct FlyArgs {
     /// How far ahead the prediction and the threat check look, seconds.
     #[arg(long, value_name = "SECONDS", default_value_t = fly::DEFAULT_HORIZON_S)]
     horizon: f64,
-    /// Write the flight log: one row at most every second of flight (t_s, x_km, y_km,
-    /// z_km, heading_deg).
+    /// A colony's iterations at each replan in flight (default: as many as at
+    /// take-off); each replan starts from the pheromone the previous one ended with.
+    #[arg(long, value_name = "N")]
+    replan_iterations: Option<u32>,
+    /// Write the flight log: a row every second of flight (t_s, x_km, y_km, z_km,
+    /// heading_deg, and lat_deg, lon_deg, alt_amsl_m with the scenario's [geo]).
     #[arg(long, value_name = "LOG.csv")]
     log: Option<PathBuf>,
     /// Write the flight as JSON (`-` for stdout): reached_goal, duration_s, length_km,
@@ -176,6 +180,10 @@ pub fn run(args: &FlyArgs) -> Result<ExitCode> {
     args.params.note_unused_plus(&[args.algorithm]);
     opts.replan_every_s = (!args.no_replan).then_some(args.replan_every);
     opts.horizon_s = args.horizon;
+    if args.replan_iterations == Some(0) {
+        bail!("--replan-iterations 0: a replan needs at least one iteration");
+    }
+    opts.replan_iterations = args.replan_iterations;
     if args.runs == 0 {
         bail!("--runs 0: fly at least one run");
     }
@@ -185,13 +193,26 @@ pub fn run(args: &FlyArgs) -> Result<ExitCode> {
     let flight = fly::fly(&scenario, &opts)?;
 
     if let Some(path) = &args.log {
+        // With the scenario's [geo], the WGS84 position too (the exports' conversion).
+        let geo = iaca::export::PathExport::geo_of(&scenario, None).ok();
         let mut text = String::from("t_s,x_km,y_km,z_km,heading_deg");
+        if geo.is_some() {
+            text.push_str(",lat_deg,lon_deg,alt_amsl_m");
+        }
         for r in flight.log(1.0) {
             let _ = write!(
                 text,
                 "\n{:.3},{:.6},{:.6},{:.6},{:.3}",
                 r.t_s, r.x_km, r.y_km, r.z_km, r.heading_deg
             );
+            if let Some(g) = &geo {
+                let q = g.to_geo([r.x_km, r.y_km, r.z_km]);
+                let _ = write!(
+                    text,
+                    ",{:.9},{:.9},{:.3}",
+                    q.lat_deg, q.lon_deg, q.alt_amsl_m
+                );
+            }
         }
         write_output(path, &text)?;
     }

@@ -13,7 +13,9 @@
 //! whenever the aircraft would get there). When no replan is possible (the node is
 //! inside the predicted cells, or no path is found) the aircraft keeps its plan.
 //! `replan_every_s = None` flies the first plan as it is, planned on the world at
-//! take-off: the baseline.
+//! take-off: the baseline. A colony starts each replan from the pheromone its previous
+//! planning ended with (the grid is the same; only the cells moved), with
+//! `replan_iterations` iterations; the exact search replans from scratch.
 //!
 //! The times at nodes are the 3D length flown over the airspeed. When the goal is
 //! reached (or the flight gives up), the track of the nodes flown is built once
@@ -55,6 +57,9 @@ pub struct FlyOptions {
     pub horizon_s: f64,
     /// The time step of a drifting cell's swept copies, s.
     pub sweep_step_s: f64,
+    /// A colony's iterations at each replan in flight (`None`: as many as at take-off).
+    /// A colony starts each replan from the pheromone its previous planning ended with.
+    pub replan_iterations: Option<u32>,
 }
 
 impl FlyOptions {
@@ -68,6 +73,7 @@ impl FlyOptions {
             replan_every_s: Some(DEFAULT_REPLAN_EVERY_S),
             horizon_s: DEFAULT_HORIZON_S,
             sweep_step_s: DEFAULT_SWEEP_STEP_S,
+            replan_iterations: None,
         }
     }
 }
@@ -309,23 +315,48 @@ fn threat_ahead(
     None
 }
 
-/// Plan in `scenario` from its start entered with `heading`; the path and the planner's
-/// wall time, or why not.
+/// Plan in `scenario` from its start entered with `heading`: the path, the planner's
+/// wall time and, for a colony, the pheromone it ended with (its next planning starts
+/// from it), or why not. `pheromone`: the field to start a colony from; `iterations`:
+/// a colony's iterations (`None`: the parameters').
 fn plan_from(
     scenario: &Scenario,
     heading: u8,
     opts: &FlyOptions,
-) -> Result<(Vec<NodeId>, f64), String> {
+    pheromone: Option<&[f64]>,
+    iterations: Option<u32>,
+) -> Result<(Vec<NodeId>, f64, Option<Vec<f64>>), String> {
     let world = World::new(scenario).map_err(|e| e.to_string())?;
     let world = Arc::new(world.with_start_heading(heading));
     let t0 = Instant::now();
-    let out = plan(&world, opts.algorithm, &opts.params, opts.seed, None)
-        .map_err(|e: PlanError| e.to_string())?;
+    let (nodes, field) = match opts.algorithm {
+        Algorithm::Colony(variant) if world.goal_reachable() => {
+            let mut params = opts.params.clone();
+            if let Some(n) = iterations {
+                params.iterations = n.max(1);
+            }
+            let mut colony = crate::colony::Colony::new(world, variant, params, opts.seed)
+                .map_err(|e| e.to_string())?;
+            if let Some(p) = pheromone {
+                colony.set_pheromone(p);
+            }
+            let nodes = colony
+                .run_to_end()
+                .map(|b| b.nodes.clone())
+                .unwrap_or_default();
+            (nodes, Some(colony.pheromone()))
+        }
+        _ => {
+            let out = plan(&world, opts.algorithm, &opts.params, opts.seed, None)
+                .map_err(|e: PlanError| e.to_string())?;
+            (out.nodes, None)
+        }
+    };
     let ms = t0.elapsed().as_secs_f64() * 1e3;
-    if out.nodes.is_empty() {
+    if nodes.is_empty() {
         Err("no path found".into())
     } else {
-        Ok((out.nodes, ms))
+        Ok((nodes, ms, field))
     }
 }
 
@@ -343,8 +374,11 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
     };
     let mut replans = Vec::new();
     let mut flown = vec![base.start()];
-    let mut remaining: Vec<NodeId> = match plan_from(&first_world, crate::world::NO_HEADING, opts) {
-        Ok((nodes, ms)) => {
+    let mut field: Option<Vec<f64>>;
+    let take_off = plan_from(&first_world, crate::world::NO_HEADING, opts, None, None);
+    let mut remaining: Vec<NodeId> = match take_off {
+        Ok((nodes, ms, f)) => {
+            field = f;
             replans.push(Replan {
                 t_s: 0.0,
                 ms,
@@ -398,9 +432,10 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
             .unwrap_or(crate::world::NO_HEADING);
         let mut s = predicted(scenario, t_s, horizon_s, opts.sweep_step_s);
         s.mission.start_km = base.node_pos_km(next);
-        match plan_from(&s, heading, opts) {
-            Ok((nodes, ms)) => {
+        match plan_from(&s, heading, opts, field.as_deref(), opts.replan_iterations) {
+            Ok((nodes, ms, f)) => {
                 remaining = nodes[1..].to_vec();
+                field = f.or(field);
                 replans.push(Replan {
                     t_s,
                     ms,

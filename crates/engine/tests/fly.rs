@@ -197,3 +197,21 @@ fn a_cells_velocity_is_validated_and_saved() {
     s.wind_shears[0].velocity_km_h = [f64::NAN, 0.0];
     assert!(s.validate().is_err());
 }
+
+/// A colony replanning with few iterations, from the pheromone of its previous
+/// planning, still flies clear of the crossing cell; the same seed, the same flight.
+#[test]
+fn a_colony_replans_from_its_pheromone_with_few_iterations() {
+    let s = crossing(18.0, 10.0);
+    let mut o = opts(&s, "iaca-plus", true);
+    o.replan_iterations = Some(5);
+    let f = fly::fly(&s, &o).expect("flies");
+    assert!(
+        f.reached_goal && f.intrusions.is_empty(),
+        "{:?}",
+        f.intrusions
+    );
+    let g = fly::fly(&s, &o).expect("flies");
+    assert_eq!(f.nodes, g.nodes);
+    assert!(f.replans.len() > 1, "it replanned");
+}
