@@ -325,7 +325,7 @@ fn plan_from(
     opts: &FlyOptions,
     pheromone: Option<&[f64]>,
     iterations: Option<u32>,
-) -> Result<(Vec<NodeId>, f64, Option<Vec<f64>>), String> {
+) -> Result<Planned, String> {
     let world = World::new(scenario).map_err(|e| e.to_string())?;
     let world = Arc::new(world.with_start_heading(heading));
     let t0 = Instant::now();
@@ -356,8 +356,19 @@ fn plan_from(
     if nodes.is_empty() {
         Err("no path found".into())
     } else {
-        Ok((nodes, ms, field))
+        Ok(Planned {
+            nodes,
+            ms,
+            pheromone: field,
+        })
     }
+}
+
+/// A planning's path, its wall time and a colony's final pheromone.
+struct Planned {
+    nodes: Vec<NodeId>,
+    ms: f64,
+    pheromone: Option<Vec<f64>>,
 }
 
 /// Fly `scenario` (see the module docs). An error only for parameters a planner
@@ -377,7 +388,11 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
     let mut field: Option<Vec<f64>>;
     let take_off = plan_from(&first_world, crate::world::NO_HEADING, opts, None, None);
     let mut remaining: Vec<NodeId> = match take_off {
-        Ok((nodes, ms, f)) => {
+        Ok(Planned {
+            nodes,
+            ms,
+            pheromone: f,
+        }) => {
             field = f;
             replans.push(Replan {
                 t_s: 0.0,
@@ -433,7 +448,11 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
         let mut s = predicted(scenario, t_s, horizon_s, opts.sweep_step_s);
         s.mission.start_km = base.node_pos_km(next);
         match plan_from(&s, heading, opts, field.as_deref(), opts.replan_iterations) {
-            Ok((nodes, ms, f)) => {
+            Ok(Planned {
+                nodes,
+                ms,
+                pheromone: f,
+            }) => {
                 remaining = nodes[1..].to_vec();
                 field = f.or(field);
                 replans.push(Replan {
