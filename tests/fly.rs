@@ -161,3 +161,41 @@ fn runs_summarize_each_planner() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--log"));
 }
+
+/// Every shipped moving scenario shows what it is for: the exact search's take-off
+/// plan, flown as it is, enters a drifting cell; replanning, it reaches the goal clear.
+#[test]
+fn every_shipped_moving_scenario_needs_replanning() {
+    let dir = format!("{}/scenarios/moving", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .expect("the moving scenarios")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 3, "{names:?}");
+    for path in names {
+        let plain = iaca()
+            .args(["fly", "-a", "optimal", "--no-replan"])
+            .arg(&path)
+            .output()
+            .expect("iaca runs");
+        assert_eq!(plain.status.code(), Some(1), "{}", path.display());
+        assert!(
+            String::from_utf8_lossy(&plain.stderr).contains("entered wind shear"),
+            "{}",
+            path.display()
+        );
+        let replanned = iaca()
+            .args(["fly", "-a", "optimal"])
+            .arg(&path)
+            .output()
+            .expect("iaca runs");
+        assert!(
+            replanned.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&replanned.stderr)
+        );
+    }
+}
