@@ -1,9 +1,11 @@
-// Blit of the offscreen 3D view into egui's render pass (a fullscreen triangle;
-// egui has already set the viewport to the callback's rectangle).
+// Blit of a texture (the offscreen 3D view, a picture) into egui's render pass (a
+// fullscreen triangle; egui has already set the viewport to the callback's rectangle).
 
 struct BlitParams {
     // x = 1 when the egui target is an sRGB format (decode our gamma-encoded texels).
     flags: vec4<f32>,
+    // The texture-coordinate window drawn over the viewport: min x, min y, max x, max y.
+    uv: vec4<f32>,
 };
 
 @group(0) @binding(0) var src: texture_2d<f32>;
@@ -20,7 +22,7 @@ fn vs_main(@builtin(vertex_index) i: u32) -> Out {
     let xy = fullscreen_xy(i);
     var o: Out;
     o.pos = vec4<f32>(xy, 0.0, 1.0);
-    o.uv = fullscreen_uv(xy);
+    o.uv = mix(params.uv.xy, params.uv.zw, fullscreen_uv(xy));
     return o;
 }
 

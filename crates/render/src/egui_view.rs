@@ -48,12 +48,64 @@ pub struct FrameInput {
     pub settings: ViewSettings,
 }
 
-/// The blit from the offscreen target into egui's pass.
-struct Blit {
-    pipeline: wgpu::RenderPipeline,
+/// The blit of a texture into egui's pass (`blit.wgsl`): the 3D view's offscreen
+/// target, and the [`picture`](crate::picture)s' textures.
+pub(crate) struct Blit {
+    pub(crate) pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
+    /// Linear: the 3D view's target, scaled to its pane.
     sampler: wgpu::Sampler,
+    /// [`BlitParams`] of the whole texture, for the 3D view.
     params: wgpu::Buffer,
+    target_srgb: bool,
+}
+
+/// `blit.wgsl`'s uniform: `flags.x` = 1 when egui's target is an sRGB format (decode the
+/// gamma-encoded texels), `uv` the texture-coordinate window drawn (min x, min y,
+/// max x, max y).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct BlitParams {
+    flags: [f32; 4],
+    uv: [f32; 4],
+}
+
+/// A pipeline drawing the fullscreen triangle of `shader`'s `vs_main` and `fs_main`
+/// into one single-sampled `target` colour attachment, no depth: the passes our paint
+/// callbacks add to egui's (the blit, the fills).
+pub(crate) fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    shader: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    target: wgpu::TextureFormat,
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some("fs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// What a pane's target shows besides the world and the overlays: the scene is drawn
@@ -280,7 +332,7 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
 }
 
 impl Blit {
-    fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> Self {
+    pub(crate) fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> Self {
         use wgpu::util::DeviceExt as _;
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("iaca blit.wgsl"),
@@ -309,7 +361,7 @@ impl Blit {
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
@@ -324,41 +376,17 @@ impl Blit {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("iaca blit"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = fullscreen_pipeline(device, "iaca blit", &shader, &pl, target, None);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("iaca blit"),
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let flags: [f32; 4] = [if target.is_srgb() { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0];
+        let target_srgb = target.is_srgb();
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("iaca blit params"),
-            contents: bytemuck::cast_slice(&flags),
+            contents: bytemuck::bytes_of(&BlitParams::window(target_srgb, [0.0, 0.0, 1.0, 1.0])),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         Self {
@@ -366,10 +394,27 @@ impl Blit {
             layout,
             sampler,
             params,
+            target_srgb,
         }
     }
 
+    /// The uniform that draws the window `uv` of a texture into this blit's target.
+    pub(crate) fn params(&self, uv: [f32; 4]) -> BlitParams {
+        BlitParams::window(self.target_srgb, uv)
+    }
+
     fn bind_group_for(&self, device: &wgpu::Device, view: &wgpu::TextureView) -> wgpu::BindGroup {
+        self.bind_group(device, view, &self.sampler, &self.params)
+    }
+
+    /// A bind group drawing `view` through `sampler` with the [`BlitParams`] in `params`.
+    pub(crate) fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        view: &wgpu::TextureView,
+        sampler: &wgpu::Sampler,
+        params: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("iaca blit"),
             layout: &self.layout,
@@ -380,13 +425,22 @@ impl Blit {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    resource: wgpu::BindingResource::Sampler(sampler),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: self.params.as_entire_binding(),
+                    resource: params.as_entire_binding(),
                 },
             ],
         })
+    }
+}
+
+impl BlitParams {
+    fn window(target_srgb: bool, uv: [f32; 4]) -> Self {
+        Self {
+            flags: [f32::from(u8::from(target_srgb)), 0.0, 0.0, 0.0],
+            uv,
+        }
     }
 }

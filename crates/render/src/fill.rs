@@ -57,34 +57,18 @@ impl FillResources {
             operation: wgpu::BlendOperation::Add,
         };
         let make = |label, blend: wgpu::BlendComponent| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: target,
-                        blend: Some(wgpu::BlendState {
-                            color: blend,
-                            alpha: blend,
-                        }),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            let blend = wgpu::BlendState {
+                color: blend,
+                alpha: blend,
+            };
+            super::egui_view::fullscreen_pipeline(
+                device,
+                label,
+                &shader,
+                &layout,
+                target,
+                Some(blend),
+            )
         };
         use wgpu::BlendFactor::{Constant, One, Zero};
         // The shader writes 1, so `src · Constant` is the blend constant itself.

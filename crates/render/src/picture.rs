@@ -1,7 +1,7 @@
 //! Opaque pictures inside egui's pass (an image the app made on the CPU, such as the top
-//! view's node colours), drawn by a pipeline of their own for the reason [`fill`] gives:
-//! egui's blended, textured shader costs a software rasteriser about twenty times what
-//! a plain opaque texture copy does.
+//! view's node colours), drawn by the 3D view's blit pipeline (a window of the texture,
+//! nearest-sampled) for the reason [`fill`] gives: egui's blended, textured shader costs
+//! a software rasteriser about twenty times what a plain opaque texture copy does.
 //!
 //! A picture lives in a *slot* (one per place that shows one, e.g. each top view pane)
 //! whose texture is uploaded again only when the picture's generation changes; every
@@ -14,16 +14,18 @@ use std::sync::Arc;
 
 use egui_wgpu::wgpu;
 
-/// The picture pipeline and its slots, kept in egui's `callback_resources`.
+use crate::egui_view::{Blit, BlitParams};
+
+/// The pictures' blit and their slots, kept in egui's `callback_resources`.
 pub(crate) struct PictureResources {
-    pipeline: wgpu::RenderPipeline,
-    layout: wgpu::BindGroupLayout,
+    /// The 3D view's blit pipeline (`blit.wgsl`), with a texture-coordinate window.
+    blit: Blit,
+    /// Nearest: one picture texel is one planning-grid node, drawn as a square.
     sampler: wgpu::Sampler,
-    srgb_target: bool,
     slots: HashMap<u64, Slot>,
 }
 
-/// One slot's texture, the generation it holds and its texture-coordinate uniform.
+/// One slot's texture, the generation it holds and its [`BlitParams`] uniform.
 struct Slot {
     size: [usize; 2],
     generation: u64,
@@ -32,129 +34,14 @@ struct Slot {
     bind_group: wgpu::BindGroup,
 }
 
-/// `uv`: the shown part's texture coordinates (min x, min y, max x, max y); `flags.x`
-/// = 1 when egui's target is an sRGB format (decode the picture's gamma bytes).
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Params {
-    uv: [f32; 4],
-    flags: [f32; 4],
-}
-
-const SHADER: &str = r"
-struct Params {
-    uv: vec4<f32>,
-    flags: vec4<f32>,
-};
-
-@group(0) @binding(0) var picture: texture_2d<f32>;
-@group(0) @binding(1) var picture_sampler: sampler;
-@group(0) @binding(2) var<uniform> params: Params;
-
-struct Out {
-    @builtin(position) pos: vec4<f32>,
-    @location(0) uv: vec2<f32>,
-};
-
-@vertex
-fn vs_main(@builtin(vertex_index) i: u32) -> Out {
-    let xy = vec2<f32>(f32(i32(i & 1u) * 4 - 1), f32(i32(i >> 1u) * 4 - 1));
-    let t = vec2<f32>(xy.x * 0.5 + 0.5, 0.5 - xy.y * 0.5);
-    var o: Out;
-    o.pos = vec4<f32>(xy, 0.0, 1.0);
-    o.uv = mix(params.uv.xy, params.uv.zw, t);
-    return o;
-}
-
-@fragment
-fn fs_main(in: Out) -> @location(0) vec4<f32> {
-    let c = textureSample(picture, picture_sampler, in.uv).rgb;
-    if (params.flags.x > 0.5) {
-        let lo = c / 12.92;
-        let hi = pow((c + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
-        return vec4<f32>(select(hi, lo, c <= vec3<f32>(0.04045)), 1.0);
-    }
-    return vec4<f32>(c, 1.0);
-}
-";
-
 impl PictureResources {
     pub(crate) fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> Self {
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("iaca picture"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
-        });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("iaca picture"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-            ],
-        });
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("iaca picture"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("iaca picture"),
-            layout: Some(&pl),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        // Nearest: one picture texel is one planning-grid node, drawn as a square.
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("iaca picture"),
-            ..Default::default()
-        });
         Self {
-            pipeline,
-            layout,
-            sampler,
-            srgb_target: target.is_srgb(),
+            blit: Blit::new(device, target),
+            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("iaca picture"),
+                ..Default::default()
+            }),
             slots: HashMap::new(),
         }
     }
@@ -196,29 +83,12 @@ impl PictureResources {
             });
             let params = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("iaca picture params"),
-                size: std::mem::size_of::<Params>() as u64,
+                size: std::mem::size_of::<BlitParams>() as u64,
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("iaca picture"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: params.as_entire_binding(),
-                    },
-                ],
-            });
+            let bind_group = self.blit.bind_group(device, &view, &self.sampler, &params);
             self.slots.insert(
                 slot,
                 Slot {
@@ -256,10 +126,7 @@ impl PictureResources {
             );
             s.generation = generation;
         }
-        let params = Params {
-            uv,
-            flags: [f32::from(u8::from(self.srgb_target)), 0.0, 0.0, 0.0],
-        };
+        let params = self.blit.params(uv);
         queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&params));
     }
 }
@@ -338,7 +205,7 @@ impl egui_wgpu::CallbackTrait for PictureCallback {
         let Some(slot) = res.slots.get(&self.slot) else {
             return;
         };
-        pass.set_pipeline(&res.pipeline);
+        pass.set_pipeline(&res.blit.pipeline);
         pass.set_bind_group(0, &slot.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
