@@ -50,42 +50,17 @@ impl FlyState {
     }
 }
 
-/// The aircraft on `track` at flight time `t_s` (clamped to the flight), interpolated
-/// between the two samples around it; the heading turns the short way between them.
-/// `None`: the track has no samples.
+/// The aircraft on `track` at flight time `t_s` ([`Track::sample_at`]: clamped to the
+/// flight, interpolated, the heading turning the short way). `None`: no samples.
 pub fn state_at(track: &Track, t_s: f64) -> Option<FlyState> {
-    let samples = &track.samples;
-    let first = samples.first()?;
-    let k = samples.partition_point(|s| s.t_s <= t_s);
-    let (a, b) = match k {
-        0 => (first, first),
-        k if k >= samples.len() => {
-            let last = samples.last()?;
-            (last, last)
-        }
-        k => (&samples[k - 1], &samples[k]),
-    };
-    let span = b.t_s - a.t_s;
-    let f = if span > 0.0 {
-        ((t_s - a.t_s) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let lerp = |p: f64, q: f64| p + (q - p) * f;
-    // The shortest turn from a's compass heading to b's, degrees.
-    let turn_deg = (b.heading_deg - a.heading_deg + 540.0).rem_euclid(360.0) - 180.0;
-    let compass_deg = a.heading_deg + turn_deg * f;
+    let p = track.sample_at(t_s)?;
     Some(FlyState {
-        position_km: [
-            lerp(a.x_km, b.x_km),
-            lerp(a.y_km, b.y_km),
-            lerp(a.z_km, b.z_km),
-        ],
-        s_km: lerp(a.s_km, b.s_km),
+        position_km: [p.x_km, p.y_km, p.z_km],
+        s_km: p.s_km,
         // Compass degrees clockwise from north → counter-clockwise from east, in
         // (-180°, 180°].
         heading_rad: {
-            let ccw_deg = (90.0 - compass_deg).rem_euclid(360.0);
+            let ccw_deg = (90.0 - p.heading_deg).rem_euclid(360.0);
             if ccw_deg > 180.0 {
                 ccw_deg - 360.0
             } else {

@@ -148,8 +148,7 @@ pub struct Flight {
 
 impl Flight {
     /// The log: a row every `step_s` of flight from take-off, and one at landing,
-    /// interpolated along the track's samples (linearly in position, the short way
-    /// round in heading).
+    /// interpolated along the track ([`Track::sample_at`]).
     pub fn log(&self, step_s: f64) -> Vec<LogRow> {
         let Some(t) = &self.track else {
             return Vec::new();
@@ -162,42 +161,20 @@ impl Flight {
         } else {
             1.0
         };
-        let row = |p: &crate::track::TrackSample| LogRow {
+        let row = |p: crate::track::TrackSample| LogRow {
             t_s: p.t_s,
             x_km: p.x_km,
             y_km: p.y_km,
             z_km: p.z_km,
             heading_deg: p.heading_deg,
         };
-        let mut rows = vec![row(first)];
-        let mut k = 0;
-        let mut tick = 1u64;
-        loop {
-            let at = tick as f64 * step_s + first.t_s;
-            if at >= last.t_s - 1e-9 {
-                break;
-            }
-            while k + 1 < t.samples.len() && t.samples[k + 1].t_s < at {
-                k += 1;
-            }
-            let (a, b) = (&t.samples[k], &t.samples[(k + 1).min(t.samples.len() - 1)]);
-            let f = if b.t_s > a.t_s {
-                ((at - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let turn = (b.heading_deg - a.heading_deg + 540.0).rem_euclid(360.0) - 180.0;
-            rows.push(LogRow {
-                t_s: at,
-                x_km: a.x_km + f * (b.x_km - a.x_km),
-                y_km: a.y_km + f * (b.y_km - a.y_km),
-                z_km: a.z_km + f * (b.z_km - a.z_km),
-                heading_deg: (a.heading_deg + f * turn).rem_euclid(360.0),
-            });
-            tick += 1;
-        }
+        let ticks = (1u64..)
+            .map(|k| first.t_s + k as f64 * step_s)
+            .take_while(|&at| at < last.t_s - 1e-9)
+            .filter_map(|at| t.sample_at(at));
+        let mut rows: Vec<LogRow> = std::iter::once(*first).chain(ticks).map(row).collect();
         if last.t_s > first.t_s {
-            rows.push(row(last));
+            rows.push(row(*last));
         }
         rows
     }

@@ -250,6 +250,42 @@ pub struct Track {
 }
 
 impl Track {
+    /// The aircraft at flight time `t_s` (clamped to the flight): interpolated linearly
+    /// between the two samples around it (time, distance, position, terrain), the
+    /// heading turning the short way between theirs; bank, climb and piece are the
+    /// earlier sample's. `None`: no samples.
+    pub fn sample_at(&self, t_s: f64) -> Option<TrackSample> {
+        let samples = &self.samples;
+        let first = samples.first()?;
+        let k = samples.partition_point(|s| s.t_s <= t_s);
+        let (a, b) = match k {
+            0 => (first, first),
+            k if k >= samples.len() => {
+                let last = samples.last()?;
+                (last, last)
+            }
+            k => (&samples[k - 1], &samples[k]),
+        };
+        let span = b.t_s - a.t_s;
+        let f = if span > 0.0 {
+            ((t_s - a.t_s) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let lerp = |p: f64, q: f64| p + (q - p) * f;
+        let turn_deg = (b.heading_deg - a.heading_deg + 540.0).rem_euclid(360.0) - 180.0;
+        Some(TrackSample {
+            t_s: lerp(a.t_s, b.t_s),
+            s_km: lerp(a.s_km, b.s_km),
+            x_km: lerp(a.x_km, b.x_km),
+            y_km: lerp(a.y_km, b.y_km),
+            z_km: lerp(a.z_km, b.z_km),
+            heading_deg: (a.heading_deg + turn_deg * f).rem_euclid(360.0),
+            terrain_km: lerp(a.terrain_km, b.terrain_km),
+            ..*a
+        })
+    }
+
     /// Whether it can be flown: no problem arose in building it and it passes
     /// [`crate::verify::check_track`] on `scenario`.
     pub fn check(&self, scenario: &Scenario) -> Result<(), String> {
