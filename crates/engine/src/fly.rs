@@ -364,7 +364,9 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
     let mut flown = vec![base.start()];
     let mut field: Option<Vec<f64>>;
     let take_off = plan_from(&first_world, crate::world::NO_HEADING, opts, None, None);
-    let mut remaining: Vec<NodeId> = match take_off {
+    // The plan in force, from the node the aircraft is at (`plan[at]`) to the goal.
+    let mut at = 0;
+    let mut plan: Vec<NodeId> = match take_off {
         Ok(Planned {
             nodes,
             ms,
@@ -378,7 +380,7 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                 reason: "take-off".into(),
                 kept: None,
             });
-            nodes[1..].to_vec()
+            nodes
         }
         Err(why) => {
             return Ok(Flight {
@@ -397,11 +399,11 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
     let mut last_replan_s = 0.0;
     let mut reason = None;
     let most_steps = 4 * base.node_count();
-    while let Some(&next) = remaining.first() {
-        let here = *flown.last().expect("the start");
+    while let Some(&next) = plan.get(at + 1) {
+        let here = plan[at];
         t_s += base.leg_len_3d_km(here, next) / v_km_s;
         flown.push(next);
-        remaining.remove(0);
+        at += 1;
         if next == goal {
             break;
         }
@@ -412,9 +414,8 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
         let Some(every_s) = opts.replan_every_s else {
             continue;
         };
-        let mut rest = vec![next];
-        rest.extend_from_slice(&remaining);
-        let why = threat_ahead(&base, scenario, &rest, t_s, horizon_s)
+        let rest = &plan[at..];
+        let why = threat_ahead(&base, scenario, rest, t_s, horizon_s)
             .map(|(k, at)| format!("wind shear {} predicted on the plan at {at:.0} s", k + 1))
             .or_else(|| (t_s - last_replan_s >= every_s).then(|| format!("every {every_s} s")));
         let Some(why) = why else { continue };
@@ -430,7 +431,6 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                 ms,
                 pheromone: f,
             }) => {
-                remaining = nodes[1..].to_vec();
                 field = f.or(field);
                 replans.push(Replan {
                     t_s,
@@ -439,11 +439,12 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                     reason: why,
                     kept: None,
                 });
+                (plan, at) = (nodes, 0);
             }
             Err(e) => replans.push(Replan {
                 t_s,
                 ms: 0.0,
-                remaining_km: base.path_length_km(&rest),
+                remaining_km: base.path_length_km(&plan[at..]),
                 reason: why,
                 kept: Some(format!("kept the plan: {e}")),
             }),
