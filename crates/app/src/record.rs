@@ -231,19 +231,19 @@ impl GifFields {
 
 /// Carry out one [`RecordCommand`].
 /// A recorded frame's flyable track: that of the frame's best path with the track
-/// layer on, from `cache` while the best path stays (built again when it changed).
+/// layer on ([`crate::ShownTrack::of_snapshot`]), from `cache` while the best path stays.
 fn frame_track(
     overlays: &mut Overlays,
     world: &std::sync::Arc<iaca::World>,
     snap: &IterSnapshot,
     layers: crate::Layers,
-    cache: &mut Option<crate::ShownTrack>,
+    cache: &mut Option<std::sync::Arc<crate::ShownTrack>>,
 ) {
     let Some(b) = snap.best.as_ref().filter(|_| layers.track) else {
         return;
     };
     if cache.as_ref().is_none_or(|t| t.nodes != b.nodes) {
-        *cache = Some(crate::ShownTrack::build(world, &b.nodes));
+        *cache = crate::ShownTrack::of_snapshot(world, snap);
     }
     if let Some(t) = cache {
         overlays.track = Some(t.polyline.clone());
@@ -414,8 +414,8 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
             let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
             let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
             let mut scene = render::SceneRenderer::new(&device, &queue, &world);
-            // The flyable track of each frame's best path, built again only when the
-            // best path changed.
+            // The flyable track of each frame's best path, looked up again only when
+            // the best path changed.
             let mut track = None;
             for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
                 if c.load(Ordering::Relaxed) {

@@ -90,6 +90,22 @@ pub struct ShownTrack {
 }
 
 impl ShownTrack {
+    /// The track of `snap`'s best path in `world` (`None`: no best path): the one the
+    /// colony's worker built with the snapshot, unless the snapshot is of another world
+    /// (the scenario was just edited), then built here.
+    pub fn of_snapshot(world: &Arc<World>, snap: &IterSnapshot) -> Option<Arc<Self>> {
+        let built = snap
+            .track
+            .as_ref()
+            .filter(|t| Arc::ptr_eq(&t.world, world))
+            .cloned();
+        built.or_else(|| {
+            snap.best
+                .as_ref()
+                .map(|b| Arc::new(Self::build(world, &b.nodes)))
+        })
+    }
+
     /// The track of `nodes` in `world`, checked against the world's scenario.
     pub fn build(world: &Arc<World>, nodes: &[NodeId]) -> Self {
         let track = iaca::track::build(world, nodes, &iaca::track::TrackOptions::default());
@@ -265,18 +281,7 @@ impl ViewCache {
                     && snap.best.as_ref().is_some_and(|b| b.nodes == t.nodes)
             })
         });
-        // The colony's worker built it, unless the snapshot is of another world (the
-        // scenario was just edited).
-        let built = snap
-            .track
-            .as_ref()
-            .filter(|t| Arc::ptr_eq(&t.world, &doc.world))
-            .cloned();
-        let track = kept.or(built).or_else(|| {
-            snap.best
-                .as_ref()
-                .map(|b| Arc::new(ShownTrack::build(&doc.world, &b.nodes)))
-        });
+        let track = kept.or_else(|| ShownTrack::of_snapshot(&doc.world, snap));
         *slot = Some((key, track));
     }
 
