@@ -109,8 +109,13 @@ pub enum ViewCommand {
     CameraPreset(crate::camera_presets::CameraPreset),
     /// The 3D camera follows the best path (`true`), or stops where it is.
     FollowPath(bool),
-    /// Fly the shown best path's track (`true`: from the start), or end the flight.
+    /// Fly (`true`: from the start; over drifting cells, planned first), or end the
+    /// flight.
     Fly(bool),
+    /// Over drifting cells, replan in flight (`true`) or fly the first plan as it is.
+    SetFlyReplan(bool),
+    /// Move the flight's clock to this time, s (the timeline dragged).
+    SeekFlight(f64),
     /// The chase camera follows the flying aircraft (`true`), or stays where it is.
     SetFlyChase(bool),
     /// Flight time per second of wall-clock time while flying (×10 to ×600).
@@ -231,6 +236,12 @@ pub enum RecordCommand {
     RecordDialog(GifSettings),
     /// Record the run's iterations these settings name into this GIF.
     RecordTo(PathBuf, GifSettings),
+    /// Ask where to write a GIF of the flight over drifting cells (the settings' size
+    /// and pace; the iterations are not used).
+    FlightDialog(GifSettings),
+    /// Record the flight over drifting cells, take-off to landing at the flight's time
+    /// scale, into this GIF.
+    FlightTo(PathBuf, GifSettings),
     /// Show the export window (size fields).
     ExportWindow,
     /// Ask where to write the PNG of this size.

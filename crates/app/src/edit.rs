@@ -34,13 +34,14 @@ impl Selection {
 /// The inspector's label of each field of a peak and a wind-shear area, by its table
 /// and key in the file: the inspector's rows and the app's messages about an edit both
 /// read it (the command line keeps the file's keys).
-pub const FIELD_LABELS: [(&str, &str, &str); 6] = [
+pub const FIELD_LABELS: [(&str, &str, &str); 7] = [
     ("peak", "center_km", "centre"),
     ("peak", "height_km", "height h"),
     ("peak", "spread_km", "spread"),
     ("wind_shear", "center_km", "centre"),
     ("wind_shear", "radius_km", "radius"),
     ("wind_shear", "height_km", "top height"),
+    ("wind_shear", "velocity_km_h", "drift"),
 ];
 
 /// The inspector's label of `key` of `table` (`wind_shear`, `height_km` → `top
@@ -442,6 +443,8 @@ pub enum DragKind {
     },
     /// Resize by the handle on the rim.
     Resize,
+    /// Set a wind-shear cell's drift by its velocity arrow's tip.
+    Drift,
 }
 
 /// A drag of an object.

@@ -27,6 +27,9 @@ pub struct Flight {
     pub t_s: f64,
     /// The chase camera follows the aircraft.
     pub chase: bool,
+    /// It flies the flight planned over drifting cells ([`crate::drift`]), not the
+    /// shown best path's track.
+    pub over_drift: bool,
 }
 
 /// Where the aircraft is at a moment of its flight.
@@ -86,38 +89,88 @@ pub fn clock_text(t_s: f64, duration_s: f64, time_scale: f32) -> String {
     )
 }
 
-/// The status line's flight clock, while a flight is under way.
-pub fn status_text(app: &IacaApp) -> Option<String> {
-    let flight = app.fly?;
-    let track = app.view.track(Pane::Main)?;
-    Some(clock_text(
-        flight.t_s,
-        track.track.duration_s,
-        app.state.fly_time_scale,
-    ))
+/// The track a flight flies: the drifting-cell flight's, or the shown best path's.
+pub fn flown_track(app: &IacaApp, over_drift: bool) -> Option<&Track> {
+    if over_drift {
+        app.drift_flight().map(|d| &d.track)
+    } else {
+        app.view.track(Pane::Main).map(|t| &t.track)
+    }
 }
 
-/// Whether there is a track to fly: the shown best path's.
+/// The status line's flight clock, while a flight is under way (over drifting cells,
+/// with the latest replan and any cell the aircraft is in).
+pub fn status_text(app: &IacaApp) -> Option<String> {
+    if app.planning_flight() {
+        return Some("Planning the flight over the drifting cells…".into());
+    }
+    let flight = app.fly?;
+    let track = flown_track(app, flight.over_drift)?;
+    let clock = clock_text(flight.t_s, track.duration_s, app.state.fly_time_scale);
+    match app.drift_flight().filter(|_| flight.over_drift) {
+        Some(d) => Some(format!("{clock} · {}", d.status_at(flight.t_s))),
+        None => Some(clock),
+    }
+}
+
+/// Whether there is something to fly: with drifting cells, always (the flight plans
+/// itself) unless it is being planned; else the shown best path's track.
 pub fn can_fly(app: &IacaApp) -> bool {
+    if crate::drift::drifts(&app.doc.scenario) {
+        return !app.planning_flight();
+    }
     app.view
         .track(Pane::Main)
         .is_some_and(|t| !t.track.samples.is_empty())
 }
 
-/// Start a flight at the start of the track (`false`: there is none); the chase camera
-/// as set, always on in presentation mode.
+/// Start a flight (`false`: there is nothing to fly). With drifting cells the flight is
+/// planned first, on its own thread ([`crate::drift::start`]), and begins when it is
+/// flown; else it flies the shown best path's track from its start.
 pub fn start(app: &mut IacaApp) -> bool {
     if !can_fly(app) {
         return false;
     }
+    app.fly = None;
+    if crate::drift::drifts(&app.doc.scenario) {
+        crate::drift::start(app);
+        return true;
+    }
+    app.drift = None;
+    play(app, false);
+    true
+}
+
+/// The drifting-cell flight has been flown: play it from take-off.
+pub fn begin(app: &mut IacaApp) {
+    play(app, true);
+}
+
+/// Play a flight from its start, the chase camera as set (always on in presentation
+/// mode).
+fn play(app: &mut IacaApp, over_drift: bool) {
     let chase = app.state.fly_chase || app.present.on;
-    app.fly = Some(Flight { t_s: 0.0, chase });
+    app.fly = Some(Flight {
+        t_s: 0.0,
+        chase,
+        over_drift,
+    });
     if chase {
         app.follow = None;
         app.present.auto_orbit = false;
         chase_camera(app);
     }
-    true
+}
+
+/// Set the flight's clock (the timeline dragged), within the flight.
+pub fn seek(app: &mut IacaApp, t_s: f64) {
+    if let Some(f) = app.fly
+        && let Some(track) = flown_track(app, f.over_drift)
+    {
+        let t_s = t_s.clamp(0.0, track.duration_s);
+        app.fly = Some(Flight { t_s, ..f });
+        chase_camera(app);
+    }
 }
 
 /// The chase camera behind the aircraft, when a chased flight is under way.
@@ -125,13 +178,24 @@ fn chase_camera(app: &mut IacaApp) {
     let Some(flight) = app.fly.filter(|f| f.chase) else {
         return;
     };
-    let Some(track) = app.view.track(Pane::Main) else {
+    let Some(track) = flown_track(app, flight.over_drift) else {
         return;
     };
-    let Some(at) = state_at(&track.track, flight.t_s) else {
+    let Some(at) = state_at(track, flight.t_s) else {
         return;
     };
-    let points: Vec<[f64; 3]> = track.polyline.iter().map(|p| p.map(f64::from)).collect();
+    let points: Vec<[f64; 3]> = if flight.over_drift {
+        track
+            .samples
+            .iter()
+            .map(|s| [s.x_km, s.y_km, s.z_km])
+            .collect()
+    } else {
+        app.view
+            .track(Pane::Main)
+            .map(|t| t.polyline.iter().map(|p| p.map(f64::from)).collect())
+            .unwrap_or_default()
+    };
     if let Some(cam) =
         camera_presets::follow_camera(&app.doc.world, &points, at.s_km, app.state.exaggeration)
     {
@@ -141,38 +205,57 @@ fn chase_camera(app: &mut IacaApp) {
 
 /// Move the flight by this frame's share of time (the app calls it before drawing, as
 /// the auto-orbit), the chase camera with it. At the goal the flight ends; a track that
-/// went away ends it too. Frames are asked for only while a flight is under way.
+/// went away (an edit) ends it too. Frames are asked for only while a flight is under
+/// way.
 pub fn advance(app: &mut IacaApp, ctx: &egui::Context) {
-    if let Some(flight) = app.fly {
-        match app.view.track(Pane::Main).map(|t| t.track.duration_s) {
-            None => app.fly = None,
-            Some(duration_s) => {
-                let dt_s = f64::from(ctx.input(|i| i.stable_dt).clamp(0.0, MAX_FRAME_DT_S));
-                let t_s = flight.t_s + dt_s * f64::from(app.state.fly_time_scale);
-                if t_s >= duration_s {
-                    app.fly = None;
-                    app.message = Some(Message::new(
-                        MessageKind::Info,
-                        format!("Landed at the goal after {} of flight", clock(duration_s)),
-                    ));
-                } else {
-                    app.fly = Some(Flight { t_s, ..flight });
-                    chase_camera(app);
-                    ctx.request_repaint();
-                }
-            }
-        }
+    let Some(flight) = app.fly else {
+        return;
+    };
+    let Some(duration_s) = flown_track(app, flight.over_drift).map(|t| t.duration_s) else {
+        app.fly = None;
+        return;
+    };
+    let dt_s = f64::from(ctx.input(|i| i.stable_dt).clamp(0.0, MAX_FRAME_DT_S));
+    let t_s = flight.t_s + dt_s * f64::from(app.state.fly_time_scale);
+    if t_s >= duration_s {
+        app.fly = None;
+        app.message = Some(match app.drift_flight().filter(|_| flight.over_drift) {
+            Some(d) => d.end_message(),
+            None => Message::new(
+                MessageKind::Info,
+                format!("Landed at the goal after {} of flight", clock(duration_s)),
+            ),
+        });
+    } else {
+        app.fly = Some(Flight { t_s, ..flight });
+        chase_camera(app);
+        ctx.request_repaint();
     }
 }
 
-/// Put the aircraft's glyph into the main pane's overlays (after they were refreshed
-/// for this frame), or take it away when no flight is under way.
-pub fn show(app: &mut IacaApp) {
-    let marker = app.fly.and_then(|f| {
-        let track = app.view.track(Pane::Main)?;
-        state_at(&track.track, f.t_s).map(|s| s.marker())
+/// Put the flight into the main pane's overlays (after they were refreshed for this
+/// frame): the aircraft's glyph, and over drifting cells the flight's whole picture at
+/// its moment ([`crate::drift::DriftFlight::overlays_at`]); or take them away when no
+/// flight is under way.
+pub fn show(app: &mut IacaApp, ctx: &egui::Context) {
+    let flight = app.fly;
+    let marker = flight.and_then(|f| {
+        let track = flown_track(app, f.over_drift)?;
+        state_at(track, f.t_s).map(|s| s.marker())
     });
     app.view.set_aircraft(marker);
+    let drifting = flight
+        .filter(|f| f.over_drift)
+        .and_then(|f| app.drift_flight().map(|d| (d.clone(), f.t_s)));
+    let overlays = drifting.map(|(d, t_s)| {
+        let (base, _) = app.view.pane_overlays(Pane::Main);
+        d.overlays_at(base, t_s, app.state.layers)
+    });
+    if overlays.is_none() && app.view.flight_shown() {
+        // The colony's overlays come back on the next frame.
+        ctx.request_repaint();
+    }
+    app.view.set_flight(overlays);
 }
 
 #[cfg(test)]

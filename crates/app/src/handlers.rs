@@ -358,6 +358,9 @@ impl IacaApp {
                 self.stale(Stale::Keeps);
                 if !on {
                     self.fly = None;
+                    if self.planning_flight() {
+                        self.drift = None;
+                    }
                 } else if !super::fly::start(self) {
                     self.message = Some(Message::new(
                         MessageKind::Warning,
@@ -375,6 +378,14 @@ impl IacaApp {
                     self.follow = None;
                     self.present.auto_orbit = false;
                 }
+            }
+            ViewCommand::SetFlyReplan(on) => {
+                self.stale(Stale::Keeps);
+                self.state.fly_replan = on;
+            }
+            ViewCommand::SeekFlight(t_s) => {
+                self.stale(Stale::Keeps);
+                super::fly::seek(self, t_s);
             }
             ViewCommand::SetFlyTimeScale(x) => {
                 self.stale(Stale::Keeps);

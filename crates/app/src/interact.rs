@@ -170,6 +170,71 @@ pub fn handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
     Some([c[0] + size_km(app, sel)?, c[1]])
 }
 
+/// How long a drifting cell's velocity arrow reaches, s: the arrow is as long as the
+/// cell drifts in this time (30 km/h: 7.5 km).
+pub const DRIFT_ARROW_S: f64 = 900.0;
+
+/// A drifting cell's velocity arrow when its centre is at `center_km`: from its rim, in
+/// the direction it drifts, as long as it drifts in [`DRIFT_ARROW_S`] (`None`: it is
+/// still).
+pub fn drift_arrow_km(w: &WindShear, center_km: [f64; 2]) -> Option<[[f64; 2]; 2]> {
+    let [vx, vy] = w.velocity_km_h;
+    let speed = vx.hypot(vy);
+    if !w.moves() || speed <= 0.0 {
+        return None;
+    }
+    let (ux, uy) = (vx / speed, vy / speed);
+    let tail = [
+        center_km[0] + w.radius_km * ux,
+        center_km[1] + w.radius_km * uy,
+    ];
+    let reach_km = speed * DRIFT_ARROW_S / 3600.0;
+    Some([tail, [tail[0] + reach_km * ux, tail[1] + reach_km * uy]])
+}
+
+/// The drift handle of a wind-shear cell: its velocity arrow's tip, or for a still
+/// cell the north point of its rim (dragging it out sets a drift).
+pub fn drift_handle_km(app: &IacaApp, sel: Selection) -> Option<[f64; 2]> {
+    let Selection::WindShear(i) = sel else {
+        return None;
+    };
+    let w = app.doc.scenario.wind_shears.get(i)?;
+    Some(drift_arrow_km(w, w.center_km).map_or(
+        [w.center_km[0], w.center_km[1] + w.radius_km],
+        |[_, tip]| tip,
+    ))
+}
+
+/// The velocity, km/h, that puts `w`'s arrow tip at the ground point `g` (km): along
+/// the centre-to-`g` direction, the distance past the rim drifted in
+/// [`DRIFT_ARROW_S`]; still inside the rim. Rounded to 0.1 km/h, capped at
+/// [`iaca::scenario::MAX_DRIFT_KM_H`].
+pub fn drift_velocity_for(w: &WindShear, g: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (g[0] - w.center_km[0], g[1] - w.center_km[1]);
+    let d = dx.hypot(dy);
+    if d <= w.radius_km || d <= 0.0 {
+        return [0.0, 0.0];
+    }
+    let speed = ((d - w.radius_km) * 3600.0 / DRIFT_ARROW_S).min(iaca::scenario::MAX_DRIFT_KM_H);
+    let round = |v: f64| {
+        let r = (v * 10.0).round() / 10.0;
+        if r == 0.0 { 0.0 } else { r }
+    };
+    [round(speed * dx / d), round(speed * dy / d)]
+}
+
+/// Start setting wind-shear cell `sel`'s drift by its velocity arrow's tip: selects it
+/// and opens one undo step.
+pub fn begin_drift(edit: &mut PointerEdit, sink: &mut CommandSink, sel: Selection) {
+    edit.grab(
+        sink,
+        Drag {
+            selection: sel,
+            kind: DragKind::Drift,
+        },
+    );
+}
+
 /// Start moving `sel` by a drag that went down over ground point `g` (km; `None`: the
 /// pointer is over no ground, the object's centre stands in): selects it and opens one
 /// undo step.
@@ -363,14 +428,33 @@ pub fn edit_input(
             .and_then(ground_at)
             .or(ground)
     {
-        let on_handle = edit
-            .selection
-            .and_then(|sel| handle_km(app, sel).map(|h| (sel, h)))
-            .filter(|(_, h)| (g[0] - h[0]).hypot(g[1] - h[1]) <= tol_km * 1.2);
-        let drag = if let Some((sel, _)) = on_handle {
+        let near = |h: [f64; 2]| (g[0] - h[0]).hypot(g[1] - h[1]);
+        // The nearest handle within reach: the selection's resize handle and drift
+        // handle, and every drifting cell's arrow tip.
+        let on_handle =
+            edit.selection
+                .and_then(|sel| handle_km(app, sel).map(|h| (sel, DragKind::Resize, near(h))))
+                .into_iter()
+                .chain(edit.selection.and_then(|sel| {
+                    drift_handle_km(app, sel).map(|h| (sel, DragKind::Drift, near(h)))
+                }))
+                .chain(
+                    app.doc
+                        .scenario
+                        .wind_shears
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, w)| {
+                            let [_, tip] = drift_arrow_km(w, w.center_km)?;
+                            Some((Selection::WindShear(i), DragKind::Drift, near(tip)))
+                        }),
+                )
+                .filter(|&(_, _, d)| d <= tol_km * 1.2)
+                .min_by(|a, b| a.2.total_cmp(&b.2));
+        let drag = if let Some((sel, kind, _)) = on_handle {
             Some(Drag {
                 selection: sel,
-                kind: DragKind::Resize,
+                kind,
             })
         } else {
             hit_test(app, g, tol_km).and_then(|sel| {
@@ -407,6 +491,17 @@ pub fn edit_input(
                     (center_km(app, d.selection) != Some(target))
                         .then(|| moved_together(app, edit, d.selection, target))
                 }
+                DragKind::Drift => match d.selection {
+                    Selection::WindShear(i) => app.doc.scenario.wind_shears.get(i).and_then(|w| {
+                        let v = drift_velocity_for(w, g);
+                        (v != w.velocity_km_h).then(|| {
+                            let mut new = w.clone();
+                            new.velocity_km_h = v;
+                            Edit::SetWindShear(i, new)
+                        })
+                    }),
+                    _ => None,
+                },
                 DragKind::Resize => {
                     let c = center_km(app, d.selection).unwrap_or(g);
                     let new = tidy((g[0] - c[0]).hypot(g[1] - c[1]).max(0.2));

@@ -12,6 +12,7 @@
 mod camera_presets;
 mod command;
 mod document;
+pub mod drift;
 pub mod edit;
 mod edit_state;
 pub mod experiments;
@@ -55,6 +56,7 @@ pub use command::{
 };
 pub use document::Document;
 pub use edit_state::{EditState, Tool};
+pub use interact::{DRIFT_ARROW_S, drift_arrow_km, drift_velocity_for};
 pub use message::{Message, MessageKind, Topic};
 pub use rival::{Ghost, Rival, RivalChoice};
 pub use run::RunState;
@@ -101,13 +103,25 @@ pub fn title_of(scenario: &Scenario, path: Option<&Path>, dirty: bool) -> String
 }
 
 /// The scenarios shipped in `scenarios/`, embedded in the binary.
-pub const BUNDLED: [(&str, &str); 4] = [
+pub const BUNDLED: [(&str, &str); 7] = [
     ("paper", include_str!("../../../scenarios/paper.toml")),
     ("easy", include_str!("../../../scenarios/easy.toml")),
     ("maze", include_str!("../../../scenarios/maze.toml")),
     (
         "infeasible",
         include_str!("../../../scenarios/infeasible.toml"),
+    ),
+    (
+        "moving/crossing",
+        include_str!("../../../scenarios/moving/crossing.toml"),
+    ),
+    (
+        "moving/closing",
+        include_str!("../../../scenarios/moving/closing.toml"),
+    ),
+    (
+        "moving/goal-approach",
+        include_str!("../../../scenarios/moving/goal-approach.toml"),
     ),
 ];
 
@@ -148,6 +162,8 @@ pub struct IacaApp {
     follow: Option<camera_presets::Follow>,
     /// The flight along the shown best path's track, while one is under way.
     fly: Option<fly::Flight>,
+    /// *Fly* over drifting cells: the flight being planned, or planned and played.
+    drift: Option<drift::Drift>,
     /// GIF recording / image export under way.
     record: record::Recorder,
     /// File → Export path… and Scenario properties….
@@ -313,6 +329,7 @@ impl IacaApp {
             present: present::Presentation::default(),
             follow: None,
             fly: None,
+            drift: None,
             record: record::Recorder::default(),
             export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
@@ -570,6 +587,17 @@ impl IacaApp {
         self.fly
     }
 
+    /// The flight over drifting cells being played (or last played), if it is of the
+    /// current document.
+    pub fn drift_flight(&self) -> Option<&std::sync::Arc<drift::DriftFlight>> {
+        drift::ready(self)
+    }
+
+    /// Whether a flight over drifting cells is being planned.
+    pub fn planning_flight(&self) -> bool {
+        drift::planning(self)
+    }
+
     /// Whether the Record GIF window (size, pace, iterations) is open.
     pub fn record_window_open(&self) -> bool {
         self.record.record_open()
@@ -708,7 +736,7 @@ impl IacaApp {
             present::advance_orbit(self, &ctx);
             camera_presets::advance_follow(self, &ctx);
             fly::advance(self, &ctx);
-            fly::show(self);
+            fly::show(self, &ctx);
             let rect = present::presentation_ui(self, &mut sink, ui);
             self.view.view3d_rect = Some(rect);
             panels::windows_ui(self, &mut sink, &ctx);
@@ -737,7 +765,7 @@ impl IacaApp {
             .refresh_overlays(&self.doc, &mut self.run, &self.state, &extras);
         self.refresh_rival_pane(&ctx);
         camera_presets::advance_follow(self, &ctx);
-        fly::show(self);
+        fly::show(self, &ctx);
         if self.state.view_mode != ViewMode::ThreeD {
             self.view.refresh_top_texture(
                 &ctx,
@@ -828,6 +856,7 @@ impl eframe::App for IacaApp {
         present::shortcuts(&self.present, &mut self.commands, &ctx);
         self.shortcuts(&ctx);
         record::poll(self, &ctx);
+        drift::poll(self, &ctx);
         if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.doc.dirty() {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.pending = Some(AppCommand::File(FileCommand::Quit));

@@ -12,7 +12,8 @@ pub use crate::panels::{
 pub use crate::panes::layout as pane_layout;
 pub use crate::present::{best_text, orbit_framed, orbit_step};
 pub use crate::record::{
-    GIF_FPS, GIF_SIDE_PX, GIF_SIZE, annotation_for, camera_for, default_gif_settings, parse_size,
+    GIF_FPS, GIF_SIDE_PX, GIF_SIZE, MAX_FLIGHT_FRAMES, annotation_for, camera_for,
+    default_gif_settings, flight_frame_times, parse_size,
 };
 pub use crate::rival::{GHOST_LABEL, length_curves, pane_titles};
 pub use crate::topview::{

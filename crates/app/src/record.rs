@@ -53,6 +53,8 @@ struct Job {
 enum Target {
     /// A GIF of these settings.
     Gif(GifSettings),
+    /// A GIF of the flight over drifting cells at these settings' size and pace.
+    Flight(GifSettings),
     /// A PNG of this size, px.
     Png([u32; 2]),
 }
@@ -306,7 +308,27 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
                 });
             }
         },
+        RecordCommand::FlightDialog(settings) => match files::pick_save_file(
+            app.no_dialog.as_deref(),
+            "Record the flight",
+            "Animated GIF",
+            "gif",
+            &file_name(app, "flight.gif"),
+        ) {
+            Picked::Path(p) => app
+                .commands
+                .push(AppCommand::Record(RecordCommand::FlightTo(p, settings))),
+            Picked::Cancelled => {}
+            Picked::Unavailable(why) => {
+                app.record.prompt = Some(Prompt {
+                    why,
+                    text: file_name(app, "flight.gif"),
+                    target: Target::Flight(settings),
+                });
+            }
+        },
         RecordCommand::RecordTo(path, settings) => start_gif(app, path, settings),
+        RecordCommand::FlightTo(path, settings) => start_flight_gif(app, path, settings),
         RecordCommand::ExportTo(path, size) => start_png(app, path, size),
         RecordCommand::Cancel => {
             if let Some(job) = &app.record.job {
@@ -440,6 +462,119 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
                 );
                 gif.push(&image)?;
                 d.fetch_add(1, Ordering::Relaxed);
+            }
+            let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
+            gif.commit()
+                .with_context(|| format!("writing {}", p.display()))?;
+            Ok(frames)
+        });
+    launch(app, (true, size), path, done, total, cancel, handle);
+}
+
+/// The most frames a flight's GIF has (a longer flight takes longer steps of time).
+pub const MAX_FLIGHT_FRAMES: usize = 900;
+
+/// The flight times of a flight GIF's frames: from take-off, `time_scale / fps` s of
+/// flight apart (the pace on screen), the landing last; at most [`MAX_FLIGHT_FRAMES`].
+pub fn flight_frame_times(duration_s: f64, time_scale: f32, fps: u32) -> Vec<f64> {
+    let duration_s = duration_s.max(0.0);
+    let step_s = (f64::from(time_scale) / f64::from(fps.max(1)))
+        .max(duration_s / (MAX_FLIGHT_FRAMES - 1) as f64)
+        .max(1e-3);
+    let mut times: Vec<f64> = (0..)
+        .map(|k| f64::from(k) * step_s)
+        .take_while(|&t| t < duration_s - 1e-9)
+        .collect();
+    times.push(duration_s);
+    times
+}
+
+/// Record the flight over drifting cells: each frame the scene at its flight time, as
+/// the views draw it ([`crate::drift::DriftFlight::overlays_at`]), captioned with the
+/// flight's clock and its latest replan.
+fn start_flight_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
+    if refuse_if_busy(app) {
+        return;
+    }
+    let Some(d) = app.drift_flight().cloned() else {
+        app.message = Some(Message::new(
+            MessageKind::Warning,
+            "Nothing to record yet: press Fly to fly over the drifting cells first",
+        ));
+        return;
+    };
+    let size = settings.size_px;
+    let frame_ms = settings.frame_ms();
+    let scale = app.state.fly_time_scale;
+    let times = flight_frame_times(d.duration_s(), scale, settings.fps);
+    let world = app.doc.world.clone();
+    let layers = app.state.layers;
+    let best_rgb = super::rival::colors_rgb(app).map(|c| c[0]);
+    let name = app.doc.scenario.name.clone();
+    let caption = move |d: &crate::drift::DriftFlight, t: f64| {
+        format!(
+            "{name} · {} · {}",
+            crate::fly::clock_text(t, d.duration_s(), scale),
+            d.status_at(t)
+        )
+    };
+    let end = d.overlays_at(&Overlays::default(), d.duration_s(), layers);
+    let legend = super::view3d::flight_picture_legend(&end, layers);
+    let captions: Vec<String> = times.iter().map(|&t| caption(&d, t)).collect();
+    let longest = captions
+        .iter()
+        .max_by_key(|c| c.chars().count())
+        .cloned()
+        .unwrap_or_default();
+    // The whole map, looking the way the view looks (a chase camera's view of one
+    // moment would hide the drift).
+    let chasing = app.fly.is_some_and(|f| f.chase);
+    let annotation = Annotation {
+        legend: legend.clone(),
+        caption: longest,
+    };
+    let camera = if chasing {
+        let vp = [size[0] as f32, size[1] as f32];
+        let mut cam = OrbitCamera::default_fitted(&world, vp);
+        let region = Layout::of(&annotation, size).scene_region_px(size);
+        cam.fit_in(&world, vp, region, app.state.exaggeration);
+        cam
+    } else {
+        camera_for(app, size, &annotation)
+    };
+    let view = settings_of(app);
+    let total = u32::try_from(times.len()).unwrap_or(u32::MAX);
+    let done = Arc::new(AtomicU32::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (dn, c, p) = (done.clone(), cancel.clone(), path.clone());
+    let handle = std::thread::Builder::new()
+        .name("iaca record flight".into())
+        .spawn(move || {
+            let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
+            let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
+            let mut scene = render::SceneRenderer::new(&device, &queue, &world);
+            for (&t, caption) in times.iter().zip(captions) {
+                if c.load(Ordering::Relaxed) {
+                    break;
+                }
+                let base = Overlays {
+                    aircraft: crate::fly::state_at(&d.track, t).map(|s| s.marker()),
+                    best_rgb,
+                    ..Overlays::default()
+                };
+                let overlays = d.overlays_at(&base, t, layers);
+                let mut image = render::render_scene_on(
+                    &device, &queue, &mut scene, &overlays, &camera, &view, size,
+                )?;
+                render::annotate::annotate(
+                    &mut image,
+                    &Annotation {
+                        legend: legend.clone(),
+                        caption,
+                    },
+                );
+                gif.push(&image)?;
+                dn.fetch_add(1, Ordering::Relaxed);
             }
             let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
             gif.commit()
@@ -595,7 +730,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     if let Some(prompt) = &app.record.prompt {
         let (title, ok) = match prompt.target {
             Target::Png(_) => ("Export image", "Export"),
-            Target::Gif(_) => ("Record GIF", "Record"),
+            Target::Gif(_) | Target::Flight(_) => ("Record GIF", "Record"),
         };
         let mut text = prompt.text.clone();
         match files::path_field_window(ctx, title, ok, &prompt.why, &mut text) {
@@ -609,6 +744,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
                 sink.push(AppCommand::Record(match prompt.target {
                     Target::Png(size) => RecordCommand::ExportTo(path, size),
                     Target::Gif(settings) => RecordCommand::RecordTo(path, settings),
+                    Target::Flight(settings) => RecordCommand::FlightTo(path, settings),
                 }));
             }
             files::PathField::Cancelled => {
@@ -739,6 +875,25 @@ fn record_window_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) 
                     close = true;
                 }
             });
+            if let Some(d) = app.drift_flight() {
+                ui.separator();
+                let fps = settings.as_ref().map_or(GIF_DEFAULT_FPS, |s| s.fps);
+                let frames =
+                    flight_frame_times(d.duration_s(), app.state.fly_time_scale, fps).len();
+                ui.label(format!(
+                    "The flight over the drifting cells: {frames} frames, take-off to landing \
+                     at ×{:.0} (the iterations are not used).",
+                    app.state.fly_time_scale
+                ));
+                if ui
+                    .add_enabled(settings.is_ok(), egui::Button::new("Record the flight…"))
+                    .clicked()
+                    && let Ok(s) = settings
+                {
+                    sink.push(AppCommand::Record(RecordCommand::FlightDialog(s)));
+                    close = true;
+                }
+            }
         });
     if f != *fields {
         sink.push(AppCommand::Record(RecordCommand::RecordFields(f)));

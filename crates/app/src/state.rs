@@ -128,6 +128,9 @@ pub struct AppState {
     pub fly_time_scale: f32,
     /// *Fly*: the chase camera follows the aircraft (presentation mode always chases).
     pub fly_chase: bool,
+    /// *Fly* over drifting wind-shear cells: replan in flight (`false`: the first plan
+    /// is flown as it is, the baseline).
+    pub fly_replan: bool,
 }
 
 /// Recent files kept.
@@ -160,6 +163,7 @@ impl Default for AppState {
             show_help: true,
             fly_time_scale: crate::fly::DEFAULT_TIME_SCALE,
             fly_chase: false,
+            fly_replan: true,
         }
     }
 }

@@ -304,17 +304,32 @@ pub fn top_view_ui(
         egui::StrokeKind::Outside,
     );
 
-    // Threats.
+    // Threats: where a flight over drifting cells has them at its moment, each
+    // drifting cell with its velocity arrow.
     let s = world.scenario();
+    let (overlays, _) = app.view.pane_overlays(pane);
     if app.state.layers.cylinders {
-        for w in &s.wind_shears {
-            let c = tf.screen_from_km(w.center_km);
+        for (i, w) in s.wind_shears.iter().enumerate() {
+            let center_km = overlays
+                .wind_shear_centers_km
+                .as_ref()
+                .and_then(|c| c.get(i))
+                .map_or(w.center_km, |c| c.map(f64::from));
+            let c = tf.screen_from_km(center_km);
             painter.circle(
                 c,
                 tf.len(w.radius_km),
                 Color32::from_rgba_unmultiplied(90, 130, 255, 40),
                 Stroke::new(1.5, Color32::from_rgb(130, 170, 255)),
             );
+            if let Some([tail, tip]) = interact::drift_arrow_km(w, center_km) {
+                arrow_ui(
+                    &painter,
+                    tf.screen_from_km(tail),
+                    tf.screen_from_km(tip),
+                    palette::DRIFT,
+                );
+            }
         }
     }
     let labels = top_labels(ui.ctx(), app, &tf);
@@ -341,8 +356,9 @@ pub fn top_view_ui(
         highlight_ui(app, &painter, &tf, sel, edit.selection == Some(sel));
     }
 
-    // Paths.
-    let snap = app.pane_snapshot(pane).cloned();
+    // Paths (a flight over drifting cells draws its own, from the overlays).
+    let flight = pane == Pane::Main && app.view.flight_shown();
+    let snap = app.pane_snapshot(pane).cloned().filter(|_| !flight);
     let line = |nodes: &[NodeId]| {
         nodes
             .iter()
@@ -409,7 +425,30 @@ pub fn top_view_ui(
             ));
         }
     }
-    let (overlays, _) = app.view.pane_overlays(pane);
+    let to_screen = |line: &[[f32; 3]]| -> Vec<Pos2> {
+        line.iter()
+            .map(|p| tf.screen_from_km([f64::from(p[0]), f64::from(p[1])]))
+            .collect()
+    };
+    if flight {
+        for a in &overlays.abandoned {
+            painter.add(Shape::line(
+                to_screen(a),
+                Stroke::new(2.0, palette::GHOST.gamma_multiply(0.5)),
+            ));
+        }
+        if let Some(b) = &overlays.best {
+            let pts = to_screen(b);
+            painter.add(Shape::line(
+                pts.clone(),
+                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
+            ));
+            painter.add(Shape::line(
+                pts,
+                Stroke::new(3.0, super::rival::colors(app)[0]),
+            ));
+        }
+    }
     // The flyable track: thin, over the best path.
     if let Some(track) = &overlays.track {
         let color = if overlays.track_warning {
@@ -423,6 +462,12 @@ pub fn top_view_ui(
                 .map(|p| tf.screen_from_km([f64::from(p[0]), f64::from(p[1])]))
                 .collect(),
             Stroke::new(1.2, color),
+        ));
+    }
+    for i in &overlays.intrusions {
+        painter.add(Shape::line(
+            to_screen(i),
+            Stroke::new(4.0, iaca_render::palette::INTRUSION),
         ));
     }
     for (ants, color) in [
@@ -596,6 +641,18 @@ fn highlight_ui(
                 return;
             };
             painter.circle_stroke(centre, tf.len(w.radius_km), Stroke::new(2.5, accent));
+            // A still cell's drift handle: drag it out to set a drift.
+            if primary
+                && !w.moves()
+                && let Some(h) = interact::drift_handle_km(app, sel)
+            {
+                painter.circle(
+                    tf.screen_from_km(h),
+                    4.5,
+                    Color32::from_black_alpha(120),
+                    Stroke::new(1.5, palette::DRIFT),
+                );
+            }
         }
         Selection::Start | Selection::Goal => {
             painter.circle_stroke(centre, 11.0, Stroke::new(2.5, accent));
@@ -789,6 +846,29 @@ pub fn scale_bar(tf: &TopTransform) -> (Pos2, f64) {
     let ppk = tf.area.width() / tf.extent_km[0];
     (tf.pane.left_bottom() + vec2(12.0, -14.0), scale_bar_km(ppk))
 }
+
+/// An arrow from `tail` to `tip` (screen), its head a fixed size on screen.
+pub fn arrow_ui(painter: &egui::Painter, tail: Pos2, tip: Pos2, color: Color32) {
+    let d = tip - tail;
+    let len = d.length();
+    if len < 1.0 {
+        return;
+    }
+    let u = d / len;
+    let n = vec2(-u.y, u.x);
+    let head = ARROW_HEAD_PX.min(0.6 * len);
+    let base = tip - u * head;
+    painter.line_segment([tail, base], Stroke::new(4.0, palette::HALO));
+    painter.line_segment([tail, base], Stroke::new(2.0, color));
+    painter.add(Shape::convex_polygon(
+        vec![tip, base + n * 0.5 * head, base - n * 0.5 * head],
+        color,
+        Stroke::new(1.0, palette::HALO),
+    ));
+}
+
+/// A velocity arrow's head, px.
+const ARROW_HEAD_PX: f32 = 11.0;
 
 /// The flying aircraft's glyph in the top view, px from nose to wing tips.
 const AIRCRAFT_PX: f32 = 22.0;

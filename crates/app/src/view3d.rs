@@ -93,6 +93,14 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
         && let Some(press) = ui.input(|i| i.pointer.press_origin())
     {
         let g = terrain_at(press);
+        // A drift handle (a velocity arrow's tip, on the cylinder's top) sets the
+        // cell's drift, in the level plane of that top.
+        let drift = drift_handles(app, rect, &pick_cam, edit.selection)
+            .into_iter()
+            .map(|h| (h, h.pos.distance(press)))
+            .filter(|&(_, d)| d <= HANDLE_PICK_PX)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(h, _)| h);
         let handle = grab_handles(app, rect, &pick_cam)
             .into_iter()
             .map(|h| (h, h.pos.distance(press)))
@@ -109,7 +117,10 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
             }
             _ => None,
         };
-        if let Some((sel, z)) = handle.or(body) {
+        if let Some(h) = drift {
+            ui.data_mut(|d| d.insert_temp(plane_id, h.altitude_km));
+            interact::begin_drift(&mut edit, sink, h.selection);
+        } else if let Some((sel, z)) = handle.or(body) {
             ui.data_mut(|d| d.insert_temp(plane_id, z));
             interact::begin_move(app, &mut edit, sink, sel, on_plane(press, z).or(g));
         }
@@ -193,6 +204,9 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
             Color32::GRAY,
         );
     }
+    if app.state.layers.cylinders {
+        drift_arrows_ui(app, ui, rect, &cam, pane);
+    }
     if !presenting {
         handles_ui(app, edit.selection, ui, rect, &cam);
         for sel in edit.selected() {
@@ -215,7 +229,12 @@ pub fn view3d_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui, rect: Rect,
         cam = fitted_clear_of_legend(app, rect, cam);
         sink.push(AppCommand::View(ViewCommand::SetCamera(Some(cam))));
     }
-    if pane == Pane::Main && app.iterations_done() == 0 && !app.run.playing {
+    if pane == Pane::Main
+        && app.iterations_done() == 0
+        && !app.run.playing
+        && app.flight().is_none()
+        && !app.planning_flight()
+    {
         let p = ui.painter_at(rect);
         let at = rect.center_bottom() - vec2(0.0, 40.0);
         let text = "Press Play (Space) to start the colony";
@@ -368,6 +387,83 @@ pub fn grab_handles(app: &IacaApp, rect: Rect, cam: &render::OrbitCamera) -> Vec
     out
 }
 
+/// The drift handles of the 3D view, on the cylinders' tops: every drifting cell's
+/// velocity arrow tip, and the `selected` still cell's north rim point.
+pub fn drift_handles(
+    app: &IacaApp,
+    rect: Rect,
+    cam: &render::OrbitCamera,
+    selected: Option<Selection>,
+) -> Vec<GrabHandle> {
+    if !app.state.layers.cylinders {
+        return Vec::new();
+    }
+    let vp = [rect.width(), rect.height()];
+    let exag = app.state.exaggeration;
+    app.doc
+        .scenario
+        .wind_shears
+        .iter()
+        .enumerate()
+        .filter_map(|(i, w)| {
+            let sel = Selection::WindShear(i);
+            let tip = if w.moves() || selected == Some(sel) {
+                interact::drift_handle_km(app, sel)?
+            } else {
+                return None;
+            };
+            let q = cam.project_km([tip[0], tip[1], w.height_km], vp, exag)?;
+            let pos = pos2(rect.left() + q[0], rect.top() + q[1]);
+            Some(GrabHandle {
+                selection: sel,
+                top: pos,
+                pos,
+                height_km: w.height_km,
+                altitude_km: w.height_km,
+            })
+        })
+        .filter(|h| rect.contains(h.pos))
+        .collect()
+}
+
+/// The drifting cells' velocity arrows on their tops (where a flight over them has
+/// them at its moment), and the selected still cell's drift handle.
+fn drift_arrows_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera, pane: Pane) {
+    let vp = [rect.width(), rect.height()];
+    let exag = app.state.exaggeration;
+    let at = |p: [f64; 2], z: f64| {
+        cam.project_km([p[0], p[1], z], vp, exag)
+            .map(|q| pos2(rect.left() + q[0], rect.top() + q[1]))
+    };
+    let painter = ui.painter_at(rect);
+    let (overlays, _) = app.view.pane_overlays(pane);
+    for (i, w) in app.doc.scenario.wind_shears.iter().enumerate() {
+        let center_km = overlays
+            .wind_shear_centers_km
+            .as_ref()
+            .and_then(|c| c.get(i))
+            .map_or(w.center_km, |c| c.map(f64::from));
+        if let Some([tail, tip]) = interact::drift_arrow_km(w, center_km)
+            && let (Some(a), Some(b)) = (at(tail, w.height_km), at(tip, w.height_km))
+        {
+            crate::topview::arrow_ui(&painter, a, b, render::palette::DRIFT);
+        }
+    }
+    if !app.present.on
+        && let Some(sel @ Selection::WindShear(i)) = app.edit.selection
+        && let Some(w) = app.doc.scenario.wind_shears.get(i)
+        && !w.moves()
+        && let Some(h) = interact::drift_handle_km(app, sel).and_then(|h| at(h, w.height_km))
+    {
+        painter.circle(
+            h,
+            4.5,
+            Color32::from_black_alpha(120),
+            Stroke::new(1.5, render::palette::DRIFT),
+        );
+    }
+}
+
 /// The grab handles, with the height label of the selected or hovered one.
 fn handles_ui(
     app: &IacaApp,
@@ -515,11 +611,17 @@ fn tau_label(tau: f32) -> String {
     crate::format::number(f64::from(tau))
 }
 
+/// Whether `pane` draws the pheromone heatmap (not while it shows a flight over
+/// drifting cells).
+fn heat_shown(app: &IacaApp, pane: Pane) -> bool {
+    app.state.layers.heatmap && !(pane == Pane::Main && app.view.flight_shown())
+}
+
 /// Where the legend sits in the 3D view `rect` of `pane` (its top-left corner, under
 /// the pane's title side by side).
 pub fn legend_rect(app: &IacaApp, rect: Rect, pane: Pane) -> Rect {
     let origin = rect.left_top() + vec2(12.0, 12.0 + pane_title_height(app));
-    let heat = if app.state.layers.heatmap { 46.0 } else { 0.0 };
+    let heat = if heat_shown(app, pane) { 46.0 } else { 0.0 };
     let rows = legend_keys(app, Some(pane)).len() as f32;
     Rect::from_min_size(origin, vec2(210.0, 16.0 + heat + rows * 18.0))
 }
@@ -592,7 +694,7 @@ fn legend_ui(app: &IacaApp, ui: &Ui, rect: Rect, pane: Pane) {
     let font = FontId::proportional(13.0);
     let mut y = panel.top() + 10.0;
     let x = panel.left() + 10.0;
-    if app.state.layers.heatmap {
+    if heat_shown(app, pane) {
         let scale = app.pane_snapshot(pane).map(|snap| snap.heat_scale);
         p.text(
             pos2(x, y),
@@ -715,6 +817,61 @@ pub fn picture_legend(app: &IacaApp) -> Vec<render::annotate::LegendKey> {
         .collect()
 }
 
+/// The legend keys of a flight over drifting cells beside the start and the goal:
+/// what `o` (its overlays at a moment) draws.
+fn flight_keys(o: &render::Overlays, l: crate::Layers) -> Vec<(Color32, String, Key)> {
+    let mut keys = Vec::new();
+    if o.best.is_some() {
+        keys.push((palette::BEST, "Plan in force".into(), Key::Line(4.0)));
+    }
+    if !o.abandoned.is_empty() {
+        keys.push((
+            palette::GHOST,
+            "Given up at a replan".into(),
+            Key::Line(2.0),
+        ));
+    }
+    if o.track.is_some() {
+        keys.push((palette::TRACK, "Track flown".into(), Key::Line(2.0)));
+    }
+    if !o.intrusions.is_empty() {
+        keys.push((
+            palette::INTRUSION,
+            "Inside a wind shear".into(),
+            Key::Line(4.0),
+        ));
+    }
+    if l.cylinders {
+        keys.push((
+            Color32::from_rgba_unmultiplied(130, 160, 255, 170),
+            "Wind-shear area".into(),
+            Key::Swatch,
+        ));
+    }
+    keys
+}
+
+/// A flight picture's legend: start, goal and what `o` (the flight's overlays at its
+/// landing) draws.
+pub fn flight_picture_legend(
+    o: &render::Overlays,
+    l: crate::Layers,
+) -> Vec<render::annotate::LegendKey> {
+    let rgb = |c: [u8; 3]| Color32::from_rgb(c[0], c[1], c[2]);
+    [
+        (rgb(START_COLOR), "Start".to_owned(), Key::Swatch),
+        (rgb(GOAL_COLOR), "Goal".to_owned(), Key::Swatch),
+    ]
+    .into_iter()
+    .chain(flight_keys(o, l))
+    .map(|(c, label, kind)| render::annotate::LegendKey {
+        label,
+        rgb: [c.r(), c.g(), c.b()],
+        line: matches!(kind, Key::Line(_) | Key::Dashed),
+    })
+    .collect()
+}
+
 /// How a legend key is drawn.
 #[derive(Clone, Copy)]
 enum Key {
@@ -738,6 +895,14 @@ fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)>
         (rgb(START_COLOR), "Start".into(), Key::Swatch),
         (rgb(GOAL_COLOR), "Goal".into(), Key::Swatch),
     ];
+    let l = &app.state.layers;
+    if pane != Some(Pane::Rival) && app.view.flight_shown() {
+        keys.extend(flight_keys(app.view.overlays(), *l));
+        if l.cylinders {
+            keys.push((palette::DRIFT, "Drift in 15 min".into(), Key::Line(2.0)));
+        }
+        return keys;
+    }
     match super::rival::rival_label(app) {
         Some(rival) => {
             if pane != Some(Pane::Rival) {
@@ -762,7 +927,6 @@ fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)>
     }
     // Only what the view draws now: a key for a hidden layer or an absent object
     // explains nothing.
-    let l = &app.state.layers;
     if l.track
         && let Some(t) = app.view.track(pane.unwrap_or(Pane::Main))
     {
@@ -792,6 +956,9 @@ fn legend_keys(app: &IacaApp, pane: Option<Pane>) -> Vec<(Color32, String, Key)>
             "Wind-shear area".into(),
             Key::Swatch,
         ));
+        if crate::drift::drifts(&app.doc.scenario) {
+            keys.push((palette::DRIFT, "Drift in 15 min".into(), Key::Line(2.0)));
+        }
     }
     if l.blocked && app.doc.world.blocked_count() > 0 {
         keys.push((

@@ -54,6 +54,9 @@ pub struct ViewCache {
     /// iteration and world it is shown for (built again only when the best path or the
     /// world changed, never per frame).
     tracks: [Option<(TrackKey, Option<Arc<ShownTrack>>)>; 2],
+    /// The main pane's overlays show a flight over drifting cells ([`Self::set_flight`]),
+    /// not the colony.
+    flight_shown: bool,
 }
 
 /// What a pane's track was built from: the run, the iteration, the world's generation.
@@ -197,6 +200,7 @@ impl Default for ViewCache {
             default_camera: std::cell::Cell::new(None),
             rival: PaneOverlays::default(),
             tracks: [None, None],
+            flight_shown: false,
         }
     }
 }
@@ -222,6 +226,30 @@ impl ViewCache {
             Arc::make_mut(&mut self.overlays).aircraft = aircraft;
             self.overlays_generation += 1;
         }
+    }
+
+    /// Show a flight over drifting cells in the main pane (its overlays at this frame's
+    /// moment), or, with `None`, the colony again (rebuilt on the next refresh).
+    pub fn set_flight(&mut self, overlays: Option<Overlays>) {
+        match overlays {
+            Some(o) => {
+                if *self.overlays != o {
+                    self.overlays = Arc::new(o);
+                    self.overlays_generation += 1;
+                }
+                self.flight_shown = true;
+            }
+            None if self.flight_shown => {
+                self.flight_shown = false;
+                self.overlays_key = None;
+            }
+            None => {}
+        }
+    }
+
+    /// Whether the main pane shows a flight over drifting cells.
+    pub fn flight_shown(&self) -> bool {
+        self.flight_shown
     }
 
     /// A pane's top view picture, as last made.

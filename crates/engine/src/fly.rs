@@ -92,6 +92,21 @@ pub struct Replan {
     /// What came of it when the plan was kept (no path, start inside a predicted cell).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kept: Option<String>,
+    /// The plan in force after it, from the node it was made at to the goal (the kept
+    /// plan's rest when it failed).
+    #[serde(skip)]
+    pub plan: Vec<NodeId>,
+    /// The rest of the plan it replaced, from the same node (empty at take-off, and
+    /// when the plan was kept).
+    #[serde(skip)]
+    pub abandoned: Vec<NodeId>,
+}
+
+impl Replan {
+    /// Whether it changed the route: a new plan that differs from the rest of the old.
+    pub fn changed_route(&self) -> bool {
+        self.kept.is_none() && !self.abandoned.is_empty() && self.abandoned != self.plan
+    }
 }
 
 /// A time interval the aircraft spent inside a cell.
@@ -379,6 +394,8 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                 remaining_km: base.path_length_km(&nodes),
                 reason: "take-off".into(),
                 kept: None,
+                plan: nodes.clone(),
+                abandoned: Vec::new(),
             });
             nodes
         }
@@ -438,6 +455,8 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                     remaining_km: base.path_length_km(&nodes),
                     reason: why,
                     kept: None,
+                    plan: nodes.clone(),
+                    abandoned: plan[at..].to_vec(),
                 });
                 (plan, at) = (nodes, 0);
             }
@@ -447,6 +466,8 @@ pub fn fly(scenario: &Scenario, opts: &FlyOptions) -> Result<Flight, PlanError> 
                 remaining_km: base.path_length_km(&plan[at..]),
                 reason: why,
                 kept: Some(format!("kept the plan: {e}")),
+                plan: plan[at..].to_vec(),
+                abandoned: Vec::new(),
             }),
         }
     }

@@ -215,3 +215,41 @@ fn a_colony_replans_from_its_pheromone_with_few_iterations() {
     assert_eq!(f.nodes, g.nodes);
     assert!(f.replans.len() > 1, "it replanned");
 }
+
+/// Guards the replans' record, which the app draws: each replan's plan starts at the
+/// node it was made at and ends at the goal; the flight follows it until the next
+/// replan; a replan that changed the route keeps the rest of the plan it gave up, from
+/// the same node; the take-off's planning gave up nothing.
+#[test]
+fn each_replan_records_its_plan_and_the_plan_it_gave_up() {
+    let s = crossing(18.0, 10.0);
+    let flight = fly::fly(&s, &opts(&s, "iaca-plus", true)).expect("a flight");
+    assert!(flight.reached_goal);
+    let goal = *flight.nodes.last().expect("nodes");
+    assert!(flight.replans[0].abandoned.is_empty());
+    assert!(!flight.replans[0].changed_route());
+    let mut changed = 0;
+    for (k, r) in flight.replans.iter().enumerate() {
+        assert_eq!(r.plan.last(), Some(&goal), "replan {k} plans to the goal");
+        let at = flight
+            .nodes
+            .iter()
+            .position(|n| *n == r.plan[0])
+            .expect("the plan starts on the flown route");
+        // Until the next replan's node, the flight follows this plan.
+        let next_start = flight.replans.get(k + 1).map(|n| n.plan[0]);
+        for (flown, planned) in flight.nodes[at..].iter().zip(&r.plan) {
+            assert_eq!(flown, planned, "replan {k} is flown as planned");
+            if Some(*flown) == next_start {
+                break;
+            }
+        }
+        if r.changed_route() {
+            changed += 1;
+            assert_eq!(r.abandoned[0], r.plan[0], "given up from the same node");
+            assert_eq!(r.abandoned.last(), Some(&goal));
+            assert_ne!(r.abandoned, r.plan);
+        }
+    }
+    assert!(changed >= 1, "the crossing cell changes the route");
+}

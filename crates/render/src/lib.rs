@@ -73,6 +73,10 @@ pub mod palette {
     pub const TRACK_WARNING: Color32 = Color32::from_rgb(255, 60, 90);
     /// The aircraft flying the track (an arrowhead pointing along its heading).
     pub const AIRCRAFT: Color32 = Color32::from_rgb(255, 70, 200);
+    /// The flown track where it was inside a wind-shear cell (a thick line).
+    pub const INTRUSION: Color32 = Color32::from_rgb(255, 40, 40);
+    /// A drifting wind-shear cell's velocity arrow.
+    pub const DRIFT: Color32 = Color32::from_rgb(150, 205, 255);
 
     /// `c` as the renderer's `[r, g, b, a]` in 0..=1 (gamma-encoded, as egui's), with `alpha`.
     pub fn rgba(c: Color32, alpha: f32) -> [f32; 4] {
@@ -132,6 +136,16 @@ pub struct Overlays {
     /// The aircraft flying the track (an arrowhead, [`palette::AIRCRAFT`]); `None`: no
     /// flight is shown.
     pub aircraft: Option<AircraftMarker>,
+    /// Where the wind-shear cylinders are drawn, km, one centre per cylinder in the
+    /// scenario's order (a flight with drifting cells: their positions at its moment);
+    /// `None`: at the scenario's centres.
+    pub wind_shear_centers_km: Option<Vec<[f32; 2]>>,
+    /// Plans given up in flight, from where each replan was made (thin translucent lines,
+    /// [`palette::GHOST`]).
+    pub abandoned: Vec<Vec<[f32; 3]>>,
+    /// The parts of the flown track inside a wind-shear cell at that time (thick,
+    /// [`palette::INTRUSION`]).
+    pub intrusions: Vec<Vec<[f32; 3]>>,
 }
 
 /// Where the aircraft flying the track is and where it points.

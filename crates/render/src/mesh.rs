@@ -139,11 +139,19 @@ const CYL_SEGMENTS: u32 = 72;
 
 /// Every wind-shear cylinder from the base altitude to its top h'_m.
 pub fn cylinders(world: &World) -> Geometry<CylVertex> {
-    let s = world.scenario();
+    cylinders_at(world.scenario(), None)
+}
+
+/// Every wind-shear cylinder of `s` from the base altitude to its top h'_m, centred at
+/// `centers_km` (one per cylinder, in order: where drifting cells are at a moment of a
+/// flight), or at their own centres (`None`, or past the list's end).
+pub fn cylinders_at(s: &iaca::Scenario, centers_km: Option<&[[f32; 2]]>) -> Geometry<CylVertex> {
     let z0 = s.space.base_altitude_km as f32;
     let mut g = Geometry::default();
-    for w in &s.wind_shears {
-        let [cx, cy] = [w.center_km[0] as f32, w.center_km[1] as f32];
+    for (i, w) in s.wind_shears.iter().enumerate() {
+        let [cx, cy] = centers_km
+            .and_then(|c| c.get(i).copied())
+            .unwrap_or([w.center_km[0] as f32, w.center_km[1] as f32]);
         let (r, top) = (w.radius_km as f32, w.height_km as f32);
         let wall = g.base();
         for k in 0..=CYL_SEGMENTS {

@@ -364,6 +364,10 @@ pub struct SceneRenderer {
     info: WorldInfo,
     terrain: Option<GpuMesh>,
     cylinders: Option<GpuMesh>,
+    /// The scenario the cylinders are of (they are rebuilt where a flight moves them).
+    scenario: iaca::Scenario,
+    /// Where the cylinders were last built (`None`: at the scenario's centres).
+    cylinder_centers_km: Option<Vec<[f32; 2]>>,
     markers: Option<GpuMesh>,
     frame: Option<GpuMesh>,
     /// Translucent overlay lines (tours, dead tours), rewritten in place every update.
@@ -468,6 +472,8 @@ impl SceneRenderer {
             },
             terrain: None,
             cylinders: None,
+            scenario: world.scenario().clone(),
+            cylinder_centers_km: None,
             markers: None,
             frame: None,
             lines_under: DynMesh::new("iaca lines (translucent)"),
@@ -519,6 +525,8 @@ impl SceneRenderer {
             n,
         );
         self.cylinders = GpuMesh::new(device, "iaca cylinders", &mesh::cylinders(world), n);
+        self.scenario = s.clone();
+        self.cylinder_centers_km = None;
         self.markers = GpuMesh::new(
             device,
             "iaca markers",
@@ -553,6 +561,18 @@ impl SceneRenderer {
         overlays: &Overlays,
     ) {
         self.heat_on = overlays.pheromone.is_some();
+        // Drifting cells: the cylinders are rebuilt where the flight has them (a few
+        // hundred vertices each), and back at their own centres after it.
+        if overlays.wind_shear_centers_km != self.cylinder_centers_km {
+            self.cylinders = GpuMesh::new(
+                device,
+                "iaca cylinders",
+                &mesh::cylinders_at(&self.scenario, overlays.wind_shear_centers_km.as_deref()),
+                &mut self.buffers_created,
+            );
+            self.cylinder_centers_km
+                .clone_from(&overlays.wind_shear_centers_km);
+        }
         // The texture is written in place (it is recreated only by `set_world`), and only
         // when the pheromone changed: animated frames of one iteration share it.
         if let Some(p) = overlays.pheromone.as_deref()
@@ -575,6 +595,18 @@ impl SceneRenderer {
         }
         for t in &overlays.dead_tours {
             mesh::push_polyline(&mut under, t, tour_style(palette::DEAD_ANT));
+        }
+        for a in &overlays.abandoned {
+            mesh::push_polyline(
+                &mut under,
+                a,
+                LineStyle {
+                    width_px: 3.0,
+                    color: palette::rgba(palette::GHOST, 0.4),
+                    dash_km: 0.0,
+                    lift_km: 0.08,
+                },
+            );
         }
         if let Some(ghost) = &overlays.ghost {
             mesh::push_polyline(
@@ -653,6 +685,18 @@ impl SceneRenderer {
                     ),
                     dash_km: 0.0,
                     lift_km: TRACK_LIFT_KM,
+                },
+            );
+        }
+        for i in &overlays.intrusions {
+            mesh::push_polyline(
+                &mut over,
+                i,
+                LineStyle {
+                    width_px: 7.0,
+                    color: palette::rgba(palette::INTRUSION, 1.0),
+                    dash_km: 0.0,
+                    lift_km: TRACK_LIFT_KM + 0.01,
                 },
             );
         }

@@ -1523,3 +1523,79 @@ fn the_aircraft_overlay_is_drawn_along_its_heading() {
         pixel_at(&with, behind)
     );
 }
+
+/// A flight over drifting cells draws each cylinder where `wind_shear_centers_km` puts
+/// it; without the centres the cylinders are back at the scenario's, drawn as before.
+#[test]
+fn cylinders_are_drawn_where_the_flight_has_them() {
+    let mut s = Scenario::paper();
+    s.peaks.clear();
+    s.wind_shears = vec![iaca::scenario::WindShear {
+        center_km: [30.0, 50.0],
+        radius_km: 8.0,
+        height_km: 4.0,
+        velocity_km_h: [20.0, 0.0],
+    }];
+    let world = World::new(&s).expect("world");
+    let moved = crate::mesh::cylinders_at(&s, Some(&[[70.0, 50.0]]));
+    let own = crate::mesh::cylinders(&world);
+    assert_eq!(moved.vertices.len(), own.vertices.len());
+    for (m, o) in moved.vertices.iter().zip(&own.vertices) {
+        assert!((m.pos[0] - o.pos[0] - 40.0).abs() < 1e-4 && (m.pos[1] - o.pos[1]).abs() < 1e-4);
+    }
+    let Some(gpu) = gpu() else { return };
+    let size = [640, 640];
+    let cam = OrbitCamera::top_down(&world);
+    let mut scene = SceneRenderer::new(&gpu.0, &gpu.1, &world);
+    let shot = |scene: &mut SceneRenderer, o: &Overlays| {
+        headless::render_scene_on(
+            &gpu.0,
+            &gpu.1,
+            scene,
+            o,
+            &cam,
+            &ViewSettings::default(),
+            size,
+        )
+        .expect("render")
+    };
+    let px = |img: &image::RgbaImage, p: [f64; 2]| {
+        let q = cam
+            .project_km([p[0], p[1], 0.0], [size[0] as f32, size[1] as f32], 1.0)
+            .expect("in view");
+        pixel_at(img, q)
+    };
+    let before = shot(&mut scene, &Overlays::default());
+    let flying = shot(
+        &mut scene,
+        &Overlays {
+            wind_shear_centers_km: Some(vec![[70.0, 50.0]]),
+            ..Overlays::default()
+        },
+    );
+    let after = shot(&mut scene, &Overlays::default());
+    let bare = headless::render_scene_on(
+        &gpu.0,
+        &gpu.1,
+        &mut scene,
+        &Overlays::default(),
+        &cam,
+        &ViewSettings {
+            show_cylinders: false,
+            ..ViewSettings::default()
+        },
+        size,
+    )
+    .expect("render");
+    let (west, east) = ([30.0, 50.0], [70.0, 50.0]);
+    let tinted = |img: &image::RgbaImage, p| !close(px(img, p), px(&bare, p), 6);
+    assert!(
+        tinted(&before, west) && !tinted(&before, east),
+        "at its own place"
+    );
+    assert!(
+        tinted(&flying, east) && !tinted(&flying, west),
+        "where the flight has it"
+    );
+    assert_eq!(after, before, "back at its own centre");
+}

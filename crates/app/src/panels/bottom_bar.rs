@@ -12,6 +12,12 @@ pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     egui::Panel::bottom("status").show(ui, |ui| {
         ui.add_space(4.0);
         ui.horizontal(|ui| {
+            if let Some(f) = app.flight()
+                && let Some(track) = crate::fly::flown_track(app, f.over_drift)
+            {
+                flight_timeline_ui(sink, ui, f.t_s, track.duration_s);
+                return;
+            }
             let label = ui.label("Timeline");
             let last = app.run.history.len().saturating_sub(1);
             // The slider takes what is left once its value and "Latest" have their room.
@@ -32,6 +38,30 @@ pub fn bottom_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         ui.horizontal(|ui| status_line_ui(app, ui));
         ui.add_space(2.0);
     });
+}
+
+/// The timeline while flying: the flight's clock from take-off to landing, dragged to
+/// move the aircraft.
+fn flight_timeline_ui(sink: &mut CommandSink, ui: &mut Ui, t_s: f64, duration_s: f64) {
+    let label = ui.label("Flight time");
+    let gap = ui.spacing().item_spacing.x;
+    let value = value_width(ui, &crate::fly::clock(duration_s.max(600.0)));
+    ui.spacing_mut().slider_width = (ui.available_width() - value - gap - 4.0).max(60.0);
+    let mut t = t_s;
+    let r = ui
+        .add(
+            egui::Slider::new(&mut t, 0.0..=duration_s.max(1.0))
+                .custom_formatter(|v, _| crate::fly::clock(v))
+                .custom_parser(|s| {
+                    let (m, sec) = s.trim().split_once(':')?;
+                    Some(m.trim().parse::<f64>().ok()? * 60.0 + sec.trim().parse::<f64>().ok()?)
+                }),
+        )
+        .labelled_by(label.id)
+        .on_hover_text("Flight time: drag to move the aircraft");
+    if r.changed() {
+        sink.push(AppCommand::View(crate::command::ViewCommand::SeekFlight(t)));
+    }
 }
 
 /// The status line: one line; the message is cut with an ellipsis when it does not fit.
@@ -73,6 +103,13 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         ui.label("Building the edited world…");
     }
     let Some(snap) = app.shown_snapshot() else {
+        if let Some(text) = crate::fly::status_text(app) {
+            ui.label(
+                RichText::new(text)
+                    .strong()
+                    .color(iaca_render::palette::AIRCRAFT),
+            );
+        }
         message(ui);
         return;
     };
@@ -171,6 +208,10 @@ fn status_parts_ui(app: &IacaApp, ui: &mut Ui) {
         parts.push(
             RichText::new("Run finished — Play starts a new run").color(MessageKind::Info.color()),
         );
+    }
+    // A flight over drifting cells is not the colony's: its words alone.
+    if app.view.flight_shown() || app.planning_flight() {
+        parts.clear();
     }
     // A flight under way: its clock first.
     if let Some(text) = crate::fly::status_text(app) {

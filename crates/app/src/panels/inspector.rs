@@ -22,6 +22,11 @@ struct FieldEvents {
 impl FieldEvents {
     /// One labelled number field in km.
     fn row(&mut self, ui: &mut Ui, label: &str, v: &mut f64, speed: f64) {
+        self.row_in(ui, label, v, speed, " km");
+    }
+
+    /// One labelled number field in `unit` (its suffix, " km/h").
+    fn row_in(&mut self, ui: &mut Ui, label: &str, v: &mut f64, speed: f64, unit: &str) {
         let l = ui.label(label);
         let bad = std::cell::RefCell::new(None::<String>);
         let r = ui
@@ -29,7 +34,7 @@ impl FieldEvents {
                 egui::DragValue::new(v)
                     .speed(speed)
                     .custom_formatter(|v, _| format::km_field(v))
-                    .suffix(" km")
+                    .suffix(unit)
                     .custom_parser(|t| {
                         let n = parse_number(t);
                         if n.is_none() {
@@ -137,6 +142,15 @@ pub(super) fn inspector_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 );
                 ev.row(ui, l("radius_km"), &mut w.radius_km, 0.05);
                 ev.row(ui, l("height_km"), &mut w.height_km, 0.02);
+                for (k, axis) in [(0, "x"), (1, "y")] {
+                    ev.row_in(
+                        ui,
+                        &format!("{} {axis}", l("velocity_km_h")),
+                        &mut w.velocity_km_h[k],
+                        0.5,
+                        " km/h",
+                    );
+                }
                 Some(Edit::SetWindShear(i, w))
             }
             Selection::Start | Selection::Goal => {

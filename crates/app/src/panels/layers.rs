@@ -79,6 +79,9 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         });
         fly_button_ui(app, sink, ui);
     });
+    // Over drifting cells the replanning switch joins the chase camera, and the time
+    // scale takes a row of its own.
+    let drifting = crate::drift::drifts(&app.doc.scenario);
     ui.horizontal(|ui| {
         let mut chase = app.flight().map_or(app.state.fly_chase, |f| f.chase);
         if ui
@@ -90,22 +93,25 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         {
             sink.push(AppCommand::View(ViewCommand::SetFlyChase(chase)));
         }
-        let label = ui.label("Time scale");
-        let mut x = app.state.fly_time_scale;
-        if ui
-            .add(
-                egui::Slider::new(&mut x, crate::fly::TIME_SCALE_RANGE)
-                    .logarithmic(true)
-                    .fixed_decimals(0)
-                    .prefix("×"),
-            )
-            .labelled_by(label.id)
-            .on_hover_text("Seconds of flight per second while flying")
-            .changed()
-        {
-            sink.push(AppCommand::View(ViewCommand::SetFlyTimeScale(x)));
+        if drifting {
+            let mut replan = app.state.fly_replan;
+            if ui
+                .checkbox(&mut replan, "Replan in flight")
+                .on_hover_text(
+                    "The wind-shear cells drift: Fly replans every 30 s of flight and when a \
+                     cell is predicted on the plan (off: the first plan is flown as it is)",
+                )
+                .changed()
+            {
+                sink.push(AppCommand::View(ViewCommand::SetFlyReplan(replan)));
+            }
+        } else {
+            time_scale_ui(app, sink, ui);
         }
     });
+    if drifting {
+        ui.horizontal(|ui| time_scale_ui(app, sink, ui));
+    }
     ui.label(
         RichText::new("3D: drag to orbit, right/middle drag to pan, wheel to zoom.")
             .weak()
@@ -113,21 +119,47 @@ pub(super) fn layers_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
     );
 }
 
+/// The flight's time scale: seconds of flight per second.
+fn time_scale_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
+    let label = ui.label("Time scale");
+    let mut x = app.state.fly_time_scale;
+    if ui
+        .add(
+            egui::Slider::new(&mut x, crate::fly::TIME_SCALE_RANGE)
+                .logarithmic(true)
+                .fixed_decimals(0)
+                .prefix("×"),
+        )
+        .labelled_by(label.id)
+        .on_hover_text("Seconds of flight per second while flying")
+        .changed()
+    {
+        sink.push(AppCommand::View(ViewCommand::SetFlyTimeScale(x)));
+    }
+}
+
 /// *Fly*: plays the shown best path's track (again: ends the flight); greyed out until
 /// there is a track. The View section and presentation mode's overlay both show it.
 pub(crate) fn fly_button_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
-    let flying = app.flight().is_some();
+    let flying = app.flight().is_some() || app.planning_flight();
     let r = ui
         .add_enabled(
-            crate::fly::can_fly(app),
+            flying || crate::fly::can_fly(app),
             egui::Button::new("Fly").selected(flying),
         )
         .on_hover_text(if flying {
             "End the flight (Esc)"
+        } else if crate::drift::drifts(&app.doc.scenario) {
+            "The cells drift: the algorithm plans the flight, replanning in flight, and an \
+             aircraft flies it at its airspeed, time-scaled"
         } else {
             "An aircraft flies the best path's track at its airspeed, time-scaled"
         })
-        .on_disabled_hover_text("Run the colony first: there is no best path to fly");
+        .on_disabled_hover_text(if app.planning_flight() {
+            "Planning the flight…"
+        } else {
+            "Run the colony first: there is no best path to fly"
+        });
     if r.clicked() {
         sink.push(AppCommand::View(ViewCommand::Fly(!flying)));
     }
