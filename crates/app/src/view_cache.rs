@@ -237,11 +237,16 @@ impl ViewCache {
                     self.overlays = Arc::new(o);
                     self.overlays_generation += 1;
                 }
+                if !self.flight_shown {
+                    // The top view's picture drops the colony's heatmap.
+                    self.top_texture = None;
+                }
                 self.flight_shown = true;
             }
             None if self.flight_shown => {
                 self.flight_shown = false;
                 self.overlays_key = None;
+                self.top_texture = None;
             }
             None => {}
         }
@@ -431,6 +436,11 @@ impl ViewCache {
     ) {
         let key = self.overlays_key;
         if self.top_texture.as_ref().is_none_or(|(k, _)| *k != key) {
+            // A flight over drifting cells is not the colony's: no heatmap under it.
+            let layers = Layers {
+                heatmap: layers.heatmap && !self.flight_shown,
+                ..layers
+            };
             let image = topview::node_image(&doc.world, run.shown_snapshot(), layers);
             self.top_texture = Some((key, TopPicture::new(ctx, "top-view", image, gpu)));
         }

@@ -1,7 +1,8 @@
 //! The README's and the guide's screenshots, made by the app itself: the real app
 //! driven headless at 1500 × 920 (the paper scenario, Run to end) and drawn by its own
 //! wgpu renderer, 3D views included, into `assets/`. Ignored (it writes files):
-//! `WGPU_BACKEND=vulkan cargo test -p iaca-app --test screenshots -- --ignored`.
+//! `WGPU_BACKEND=vulkan cargo test --release -p iaca-app --test screenshots -- --ignored`
+//! (release: the flight's status line shows the planner's time).
 
 mod common;
 
@@ -73,4 +74,43 @@ fn readme_screenshots() {
         .push(AppCommand::Present(PresentCommand::SetOn(true)));
     h.run_steps(4);
     save(&mut h, "screenshot_presentation.png");
+}
+
+#[test]
+#[ignore = "writes the README's flight screenshot into assets/"]
+fn readme_flight_screenshot() {
+    if let Err(e) = iaca_render::shared_headless_device() {
+        panic!("{e}\nthe screenshots need a wgpu adapter: `mesa-vulkan-drivers libvulkan1`");
+    }
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1500.0, 920.0))
+        .wgpu()
+        .build_eframe(|cc| {
+            IacaApp::new(cc, Scenario::paper(), None)
+                .with_quality(cc, iaca_render::Quality::FULL)
+                .with_blocking_background()
+        });
+    h.run_steps(2);
+    h.state_mut()
+        .push(AppCommand::File(iaca_app::FileCommand::OpenBundled(
+            "moving/crossing",
+        )));
+    h.run_steps(3);
+    settle(&mut h);
+    h.state_mut().push(AppCommand::Run(RunCommand::SetAlgorithm(
+        iaca_app::AlgorithmChoice::IacaPlus,
+    )));
+    h.run_steps(2);
+    // The colony's run on the world at take-off fills the plots; then the flight.
+    run_to_end(&mut h);
+    settle(&mut h);
+    h.state_mut()
+        .push(AppCommand::View(iaca_app::ViewCommand::Fly(true)));
+    h.run_steps(3);
+    // 35 minutes in: the cell has drifted onto the take-off route, and the plan in
+    // force goes round it.
+    h.state_mut()
+        .push(AppCommand::View(iaca_app::ViewCommand::SeekFlight(2100.0)));
+    h.run_steps(3);
+    save(&mut h, "screenshot_fly_drift.png");
 }
