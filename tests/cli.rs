@@ -155,7 +155,8 @@ fn compare_gives_the_gap_to_the_optimum_even_without_optimal_in_the_list() {
         .success()
         .stdout(
             predicate::str::is_match(
-                r"iaca\s+3/3\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+\+[0-9]+\.[0-9]{2} %",
+                // mean, ± 95 %, sd, max, min, ms, gap.
+                r"iaca\s+3/3\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+\+[0-9]+\.[0-9]{2} %",
             )
             .expect("regex"),
         );

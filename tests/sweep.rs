@@ -213,12 +213,22 @@ fn shards_merged_equal_the_unsharded_sweep() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
-        "colony.alpha,aircraft.clearance_km,algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct"
+        "colony.alpha,aircraft.clearance_km,algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct,sd_km,mean_ci95_km"
     );
     assert_eq!(lines.len(), 1 + 4 * 3);
     assert!(lines[1].starts_with("1,0.3,iaca,3,3,"), "{}", lines[1]);
     assert!(lines[3].starts_with("1,0.3,optimal,3,3,"), "{}", lines[3]);
-    assert!(lines[3].ends_with(','), "optimal has no ants: {}", lines[3]);
+    assert_eq!(
+        lines[3].split(',').nth(9),
+        Some(""),
+        "optimal has no ants: {}",
+        lines[3]
+    );
+    assert!(
+        lines[3].ends_with(",0,0"),
+        "optimal's lengths are all one: no spread: {}",
+        lines[3]
+    );
 }
 
 #[test]

@@ -7,7 +7,9 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use clap::Args;
-use iaca::stats::{self, AlgorithmStats, ResultRecord, Statistic, percent_longer};
+use iaca::stats::{
+    self, AlgorithmStats, PairedGain, ResultRecord, RunSummary, Statistic, percent_longer,
+};
 use iaca::{Algorithm, Variant};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -38,9 +40,13 @@ pub struct CompareArgs {
     /// Write the statistics as JSON to this file (`-` for stdout).
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Which length of each run counts: `best`, the best path so far (the paper's
-    /// Table 1), or `last`, the best path of the final iteration (a run whose final
-    /// iteration has no successful ant counts as not found).
+    /// Write one CSV row per run to this file (`-` for stdout): `seed, algorithm,
+    /// found, length_km, last_km, ms`, so that every statistic can be recomputed.
+    #[arg(long, value_name = "FILE.csv")]
+    per_run: Option<PathBuf>,
+    /// Which length of each run counts (two readings: the paper does not say): `best`,
+    /// the best path so far, or `last`, the best path of the final iteration (a run
+    /// whose final iteration has no successful ant counts as not found).
     #[arg(long, default_value_t = Statistic::Best)]
     statistic: Statistic,
     /// Set any numeric key of [aircraft], [colony] or [space] (not grid), named by
@@ -63,17 +69,52 @@ struct CompareJson<'a> {
     seed: u64,
     statistic: Statistic,
     results: Vec<ResultRecord>,
+    /// Every pair of algorithms, seed by seed.
+    paired: Vec<PairedGain>,
 }
+
+/// The per-run CSV: a header, then one row per run of each algorithm, in the order
+/// run: `seed, algorithm, found, length_km, last_km, ms` (`length_km` the best path
+/// so far, `last_km` the final iteration's; empty where there is none).
+pub fn per_run_csv(seed: u64, runs: &[(Algorithm, Vec<RunSummary>)], prefix: &str) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for (a, rs) in runs {
+        for (k, r) in rs.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{prefix}{},{},{},{},{},{}",
+                seed.wrapping_add(k as u64),
+                a.name(),
+                u8::from(r.best_km.is_some()),
+                opt(r.best_km),
+                opt(r.last_km),
+                r.elapsed_s * 1e3
+            );
+        }
+    }
+    s
+}
+
+/// The per-run CSV's header.
+pub const PER_RUN_HEADER: &str = "seed,algorithm,found,length_km,last_km,ms";
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     super::check_seeds(args.seed, u64::from(args.runs), "runs")?;
-    if let Some(json) = &args.json {
-        super::check_distinct_outputs(&[("the scenario", &args.scenario)], &[("--json", json)])?;
+    let outputs: Vec<(&str, &std::path::Path)> =
+        [("--json", &args.json), ("--per-run", &args.per_run)]
+            .into_iter()
+            .filter_map(|(n, p)| p.as_deref().map(|p| (n, p)))
+            .collect();
+    if !outputs.is_empty() {
+        super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     }
     let mut scenario = load_scenario(&args.scenario)?;
     apply_set(&mut scenario, &args.set)?;
     // Opened now: an output that cannot be written fails before the runs.
-    let [json_out] = Output::open_all([args.json.as_deref()])?;
+    let [json_out, per_run_out] =
+        Output::open_all([args.json.as_deref(), args.per_run.as_deref()])?;
     let params = args.params.apply(&scenario.colony)?;
     args.params.note_unused_plus(&args.algorithms);
     scenario.colony = params.clone();
@@ -102,6 +143,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     let budget = args.budget.budget();
     let t0 = Instant::now();
     let mut table: Vec<AlgorithmStats> = Vec::new();
+    let mut all_runs: Vec<(Algorithm, Vec<RunSummary>)> = Vec::new();
     for &alg in &args.algorithms {
         bar.set_message(alg.name());
         let runs = if alg == Algorithm::Optimal {
@@ -115,9 +157,28 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             })?
         };
         table.push(stats::summarize_with(alg, &runs, args.statistic));
+        all_runs.push((alg, runs.iter().map(RunSummary::of).collect()));
     }
     bar.finish_and_clear();
     let wall_s = t0.elapsed().as_secs_f64();
+    let paired = stats::all_paired(
+        &all_runs
+            .iter()
+            .map(|(a, r)| (*a, r.as_slice()))
+            .collect::<Vec<_>>(),
+        args.statistic,
+    );
+    let mut quiet = false;
+    if let Some(out) = per_run_out {
+        quiet |= matches!(out, Output::Stdout);
+        out.write(
+            format!(
+                "{PER_RUN_HEADER}\n{}",
+                per_run_csv(args.seed, &all_runs, "")
+            )
+            .trim_end(),
+        )?;
+    }
 
     if let Some(out) = json_out {
         let to_stdout = matches!(out, Output::Stdout);
@@ -127,11 +188,13 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             seed: args.seed,
             statistic: args.statistic,
             results: table.iter().map(ResultRecord::new).collect(),
+            paired: paired.clone(),
         };
         out.write(&serde_json::to_string_pretty(&json)?)?;
-        if to_stdout {
-            return Ok(ExitCode::SUCCESS);
-        }
+        quiet |= to_stdout;
+    }
+    if quiet {
+        return Ok(ExitCode::SUCCESS);
     }
     // The gap column always refers to the exact optimum, computed here if it was not compared.
     let (optimum_km, optimum_unknown) =
@@ -155,6 +218,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             threads
         )
     );
+    out!("{}", format_paired(&paired));
     if optimum_unknown {
         outln!(
             "optimum    unknown: the exact search's budget ran out before it proved an answer, \
@@ -195,8 +259,16 @@ fn format_table(
     );
     let _ = writeln!(
         s,
-        "{:<12} {:>9} {:>10} {:>10} {:>10} {:>12} {:>14}",
-        "algorithm", "success", "mean km", "max km", "min km", "ms per run", "mean vs opt."
+        "{:<12} {:>9} {:>10} {:>8} {:>8} {:>10} {:>10} {:>12} {:>14}",
+        "algorithm",
+        "success",
+        "mean km",
+        "± 95 %",
+        "sd km",
+        "max km",
+        "min km",
+        "ms per run",
+        "mean vs opt."
     );
     for t in table {
         let gap = match (t.mean_km, opt) {
@@ -214,10 +286,12 @@ fn format_table(
         };
         let _ = writeln!(
             s,
-            "{:<12} {:>9} {:>10} {:>10} {:>10} {:>12.3} {:>14}",
+            "{:<12} {:>9} {:>10} {:>8} {:>8} {:>10} {:>10} {:>12.3} {:>14}",
             t.algorithm.name(),
             success,
             km(t.mean_km),
+            km(t.mean_ci95_km),
+            km(t.sd_km),
             km(t.max_km),
             km(t.min_km),
             t.mean_ms,
@@ -239,5 +313,22 @@ fn format_table(
         );
     }
     let _ = writeln!(s, "wall time {:.3} s on {threads} thread(s)", wall_s);
+    s
+}
+
+/// The paired gains under the table.
+fn format_paired(paired: &[PairedGain]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    if !paired.is_empty() {
+        let _ = writeln!(
+            s,
+            "paired, seed by seed over the seeds where both found a path: how much shorter \
+             the second is (95 % interval)"
+        );
+    }
+    for p in paired {
+        let _ = writeln!(s, "  {p}");
+    }
     s
 }

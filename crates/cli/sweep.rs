@@ -57,6 +57,10 @@ pub struct SweepArgs {
     /// Write the results as CSV to this file (`-` for stdout).
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Write one CSV row per run to this file (`-` for stdout): the varied keys, then
+    /// `seed, algorithm, found, length_km, last_km, ms`.
+    #[arg(long, value_name = "FILE.csv")]
+    per_run: Option<PathBuf>,
     /// Run only the points p with p mod N = K − 1 (join the shards with `iaca merge`).
     #[arg(long, value_name = "K/N", value_parser = parse_shard, allow_hyphen_values = true)]
     shard: Option<Shard>,
@@ -73,10 +77,14 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 
 pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     super::check_seeds(args.seed, u64::from(args.runs), "runs")?;
-    let outputs: Vec<(&str, &std::path::Path)> = [("--json", &args.json), ("--csv", &args.csv)]
-        .into_iter()
-        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
-        .collect();
+    let outputs: Vec<(&str, &std::path::Path)> = [
+        ("--json", &args.json),
+        ("--csv", &args.csv),
+        ("--per-run", &args.per_run),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+    .collect();
     super::check_distinct_outputs(&[("the scenario", &args.scenario)], &outputs)?;
     let scenario = load_scenario(&args.scenario)?;
     if args.vary.len() > 2 {
@@ -115,7 +123,11 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         &crate::memory::job_name(&experiment.scenario, &args.algorithms),
     )?;
     // Every output is opened now: one that cannot be written fails before the runs.
-    let [json_out, csv_out] = Output::open_all([args.json.as_deref(), args.csv.as_deref()])?;
+    let [json_out, csv_out, per_run_out] = Output::open_all([
+        args.json.as_deref(),
+        args.csv.as_deref(),
+        args.per_run.as_deref(),
+    ])?;
 
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -166,6 +178,10 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         to_stdout |= matches!(out, Output::Stdout);
         out.write(result.to_csv().trim_end())?;
     }
+    if let Some(out) = per_run_out {
+        to_stdout |= matches!(out, Output::Stdout);
+        out.write(per_run_csv(&result, &args.algorithms).trim_end())?;
+    }
     if !to_stdout {
         out!("{}", format_table(&result));
         outln!(
@@ -188,6 +204,36 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The per-run CSV of a sweep: the varied keys, then `compare --per-run`'s columns.
+fn per_run_csv(r: &SweepResult, algorithms: &[Algorithm]) -> String {
+    let mut s = String::new();
+    for v in &r.vary {
+        s.push_str(&v.key);
+        s.push(',');
+    }
+    s.push_str(crate::compare::PER_RUN_HEADER);
+    s.push('\n');
+    for p in &r.points {
+        let prefix: String = r
+            .vary
+            .iter()
+            .map(|v| {
+                format!(
+                    "{},",
+                    p.set.get(&v.key).map(f64::to_string).unwrap_or_default()
+                )
+            })
+            .collect();
+        let runs: Vec<(Algorithm, Vec<iaca::stats::RunSummary>)> = algorithms
+            .iter()
+            .copied()
+            .zip(p.runs.iter().cloned())
+            .collect();
+        s.push_str(&crate::compare::per_run_csv(r.seed, &runs, &prefix));
+    }
+    s
+}
+
 fn format_table(r: &SweepResult) -> String {
     use std::fmt::Write as _;
     let km = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), |v| format!("{v:.2}"));
@@ -206,8 +252,8 @@ fn format_table(r: &SweepResult) -> String {
     }
     let _ = writeln!(
         s,
-        "{:<12} {:>9} {:>10} {:>10} {:>10} {:>8}",
-        "algorithm", "success", "mean km", "max km", "min km", "ants %"
+        "{:<12} {:>9} {:>10} {:>8} {:>10} {:>10} {:>8}",
+        "algorithm", "success", "mean km", "± 95 %", "max km", "min km", "ants %"
     );
     for p in &r.points {
         for x in &p.results {
@@ -220,10 +266,11 @@ fn format_table(r: &SweepResult) -> String {
             }
             let _ = writeln!(
                 s,
-                "{:<12} {:>9} {:>10} {:>10} {:>10} {:>8}",
+                "{:<12} {:>9} {:>10} {:>8} {:>10} {:>10} {:>8}",
                 x.algorithm,
                 format!("{}/{}", x.found, r.runs),
                 km(x.mean_km),
+                km(x.mean_ci95_km),
                 km(x.max_km),
                 km(x.min_km),
                 x.ants_reached_pct

@@ -199,6 +199,33 @@ impl TableRun {
             .then(|| summarize_runs(self.setup.algorithms[i], &runs, self.setup.statistic))
     }
 
+    /// Every pair of algorithms compared seed by seed over the seeds both finished
+    /// ([`iaca::stats::all_paired`]): `compare`'s `paired` once all have finished.
+    pub fn paired(&self) -> Vec<iaca::stats::PairedGain> {
+        // Seeds that every algorithm finished, so the pairs share their seeds.
+        let runs = self.slots.iter().map(Vec::len).min().unwrap_or(0);
+        let done: Vec<usize> = (0..runs)
+            .filter(|&k| self.slots.iter().all(|s| s[k].is_some()))
+            .collect();
+        let per: Vec<Vec<RunSummary>> = self
+            .slots
+            .iter()
+            .map(|s| {
+                done.iter()
+                    .filter_map(|&k| s[k].as_ref().map(|r| r.summary))
+                    .collect()
+            })
+            .collect();
+        let of: Vec<(iaca::Algorithm, &[RunSummary])> = self
+            .setup
+            .algorithms
+            .iter()
+            .copied()
+            .zip(per.iter().map(Vec::as_slice))
+            .collect();
+        iaca::stats::all_paired(&of, self.setup.statistic)
+    }
+
     /// The lengths of algorithm `i`'s finished runs that found a path, in run order.
     pub fn lengths(&self, i: usize) -> Vec<f64> {
         self.finished(i)

@@ -147,6 +147,21 @@ fn table1_equals_the_monte_carlo_of_compare() {
         .collect();
     assert_eq!(rows, want);
     assert_eq!(rows[1].algorithm, "aca");
+    assert!(rows[0].mean_ci95_km.is_some() && rows[0].sd_km.is_some());
+    // The paired gains: `compare`'s, seed by seed.
+    let runs: Vec<(Algorithm, Vec<stats::RunSummary>)> = [IACA, ACA]
+        .into_iter()
+        .map(|alg| {
+            let r = stats::monte_carlo(&world, alg, &params, 20, 1, &|| {}).expect("runs");
+            (alg, r.iter().map(stats::RunSummary::of).collect())
+        })
+        .collect();
+    let want = stats::paired_gain(IACA, &runs[0].1, ACA, &runs[1].1, Statistic::Best);
+    assert_eq!(t.paired()[0], want);
+    let paired: Vec<stats::PairedGain> =
+        serde_json::from_value(json["paired"].clone()).expect("paired entries");
+    assert_eq!(paired.len(), 3);
+    assert_eq!(paired[0], want);
 }
 
 #[test]
@@ -629,7 +644,7 @@ fn a_cancelled_table1_exports_its_finished_runs_marked_partial() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
         lines[0],
-        "algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct"
+        "algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct,sd_km,mean_ci95_km"
     );
     assert!(
         lines[1].starts_with(&format!("aca,{},{done},", row.found)),

@@ -19,7 +19,8 @@ use crate::world::World;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Statistic {
-    /// The run's best path so far after its last iteration (the paper's Table 1).
+    /// The run's best path so far after its last iteration (a reading: the paper
+    /// does not say which length its Table 1 reports).
     #[default]
     Best,
     /// The best path of the run's final iteration; a run whose final iteration
@@ -110,6 +111,11 @@ pub struct AlgorithmStats {
     pub max_km: Option<f64>,
     /// Shortest, km.
     pub min_km: Option<f64>,
+    /// Sample standard deviation of the lengths, km (`None` below two paths).
+    pub sd_km: Option<f64>,
+    /// Half-width of the 95 % Student-t interval of the mean, km (`None` below two
+    /// paths): `t(0.975, n − 1) · sd / √n`.
+    pub mean_ci95_km: Option<f64>,
     /// Mean wall time per run, ms (measured, so not deterministic).
     pub mean_ms: f64,
     /// Percentage of the ants that reached the goal, over every iteration of
@@ -133,6 +139,14 @@ pub struct ResultRecord {
     pub max_km: Option<f64>,
     /// Shortest, km.
     pub min_km: Option<f64>,
+    /// Sample standard deviation of the lengths, km (`null` below two paths; absent
+    /// in files written before it existed).
+    #[serde(default)]
+    pub sd_km: Option<f64>,
+    /// Half-width of the 95 % Student-t interval of the mean, km (`null` below two
+    /// paths; absent in files written before it existed).
+    #[serde(default)]
+    pub mean_ci95_km: Option<f64>,
     /// Mean wall time per run, ms.
     pub mean_ms: f64,
     /// Percentage of the ants that reached the goal (`null` for `optimal`).
@@ -213,10 +227,113 @@ impl ResultRecord {
             mean_km: s.mean_km,
             max_km: s.max_km,
             min_km: s.min_km,
+            sd_km: s.sd_km,
+            mean_ci95_km: s.mean_ci95_km,
             mean_ms: s.mean_ms,
             ants_reached_pct: s.ants_reached_pct,
         }
     }
+}
+
+/// Two planners run on the same seeds, compared seed by seed: `a`'s length minus
+/// `b`'s over the seeds where both found a path, as a percentage of `a`'s mean there
+/// (positive: `b` is shorter), with its 95 % paired Student-t interval.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairedGain {
+    /// The first planner's name (the reference).
+    pub a: String,
+    /// The second planner's name.
+    pub b: String,
+    /// Seeds where both found a path.
+    pub n: u32,
+    /// `100 · mean(L_a − L_b) / mean(L_a)` over those seeds (`null` for none).
+    pub gain_pct: Option<f64>,
+    /// Half-width of its 95 % interval, `100 · t(0.975, n − 1) · sd(L_a − L_b) / √n /
+    /// mean(L_a)` (`null` below two seeds).
+    pub gain_ci95_pct: Option<f64>,
+}
+
+/// "iaca vs former-iaca: +0.15 % ± 0.13 (n = 876)": how much shorter `b` is than `a`.
+impl fmt::Display for PairedGain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} vs {}: ", self.b, self.a)?;
+        match (self.gain_pct, self.gain_ci95_pct) {
+            (Some(g), Some(h)) => write!(f, "{g:+.2} % ± {h:.2}")?,
+            (Some(g), None) => write!(f, "{g:+.2} %")?,
+            _ => f.write_str("—")?,
+        }
+        write!(f, " (n = {})", self.n)
+    }
+}
+
+/// The paired gain of `b` over `a`, from their runs on the same seeds in the same order
+/// (`a_runs[k]` and `b_runs[k]` share a seed), the lengths chosen by `statistic`.
+pub fn paired_gain(
+    a: Algorithm,
+    a_runs: &[RunSummary],
+    b: Algorithm,
+    b_runs: &[RunSummary],
+    statistic: Statistic,
+) -> PairedGain {
+    let pairs: Vec<(f64, f64)> = a_runs
+        .iter()
+        .zip(b_runs)
+        .filter_map(|(x, y)| Some((x.length_km(statistic)?, y.length_km(statistic)?)))
+        .collect();
+    let la: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+    let diff: Vec<f64> = pairs.iter().map(|p| p.0 - p.1).collect();
+    let mean_a = mean(&la);
+    let gain_pct = mean_a.zip(mean(&diff)).map(|(ma, md)| 100.0 * md / ma);
+    let gain_ci95_pct = mean_a
+        .zip(ci95_half_width(&diff))
+        .map(|(ma, h)| 100.0 * h / ma);
+    PairedGain {
+        a: a.name().to_owned(),
+        b: b.name().to_owned(),
+        n: pairs.len() as u32,
+        gain_pct,
+        gain_ci95_pct,
+    }
+}
+
+/// Every pair of `algorithms` (each with its runs on the same seeds), the earlier one
+/// as `a`, in the order given.
+pub fn all_paired(runs: &[(Algorithm, &[RunSummary])], statistic: Statistic) -> Vec<PairedGain> {
+    let mut out = Vec::new();
+    for (i, &(a, ra)) in runs.iter().enumerate() {
+        for &(b, rb) in &runs[i + 1..] {
+            out.push(paired_gain(a, ra, b, rb, statistic));
+        }
+    }
+    out
+}
+
+/// The sample standard deviation of `values` (`None` below two), by two passes
+/// around the compensated mean.
+pub fn sample_sd(values: &[f64]) -> Option<f64> {
+    if values.len() < 2 {
+        return None;
+    }
+    let m = mean(values)?;
+    let squares: Vec<f64> = values.iter().map(|v| (v - m) * (v - m)).collect();
+    let n = values.len() as f64;
+    Some((mean(&squares)? * n / (n - 1.0)).sqrt())
+}
+
+/// The two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
+pub fn t_975(df: u32) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    StudentsT::new(0.0, 1.0, f64::from(df.max(1)))
+        .map(|t| t.inverse_cdf(0.975))
+        .unwrap_or(f64::NAN)
+}
+
+/// Half-width of the 95 % Student-t interval of the mean of `values`: `t(0.975, n −
+/// 1) · sd / √n` (`None` below two values).
+pub fn ci95_half_width(values: &[f64]) -> Option<f64> {
+    let sd = sample_sd(values)?;
+    let n = values.len();
+    Some(t_975(n as u32 - 1) * sd / (n as f64).sqrt())
 }
 
 /// The seed of the last of `runs` runs from `seed` (`seed + runs − 1`, for display;
@@ -303,6 +420,8 @@ pub fn summarize_runs(
         mean_km,
         max_km: lengths.iter().copied().reduce(f64::max),
         min_km: lengths.iter().copied().reduce(f64::min),
+        sd_km: sample_sd(&lengths),
+        mean_ci95_km: ci95_half_width(&lengths),
         mean_ms: mean(&runs.iter().map(|r| r.elapsed_s * 1e3).collect::<Vec<_>>()).unwrap_or(0.0),
         ants_reached_pct: (algorithm != Algorithm::Optimal && walked > 0)
             .then(|| reached as f64 * 100.0 / walked as f64),
@@ -383,6 +502,82 @@ mod tests {
             let (mean, min, max) = (s.mean_km.unwrap(), s.min_km.unwrap(), s.max_km.unwrap());
             proptest::prop_assert!(min <= mean && mean <= max, "{min} {mean} {max}");
         }
+    }
+
+    /// Student's t quantiles as the tables give them.
+    #[test]
+    fn t_quantiles_match_the_tables() {
+        for (df, want) in [
+            (1, 12.7062),
+            (2, 4.3027),
+            (10, 2.2281),
+            (19, 2.0930),
+            (999, 1.9623),
+        ] {
+            assert!(
+                (t_975(df) - want).abs() < 1e-4,
+                "t(0.975, {df}) = {}",
+                t_975(df)
+            );
+        }
+    }
+
+    /// SD and interval by hand: 1, 2, 3, 4 has mean 2.5, SD √(5/3), and the interval's
+    /// half-width t(0.975, 3) · SD / 2.
+    #[test]
+    fn sd_and_interval_by_hand() {
+        let runs: Vec<RunSummary> = [1.0, 2.0, 3.0, 4.0].iter().map(|&k| run(k)).collect();
+        let s = summarize_runs(Algorithm::Optimal, &runs, Statistic::Best);
+        let sd = (5.0f64 / 3.0).sqrt();
+        assert!((s.sd_km.unwrap() - sd).abs() < 1e-12);
+        assert!((s.mean_ci95_km.unwrap() - 3.182_446_305 * sd / 2.0).abs() < 1e-8);
+        let one = summarize_runs(Algorithm::Optimal, &runs[..1], Statistic::Best);
+        assert_eq!(
+            (one.sd_km, one.mean_ci95_km),
+            (None, None),
+            "one path: no spread"
+        );
+    }
+
+    /// The paired gain over the seeds where both found a path, by hand: a = 10, 20,
+    /// (none), 30; b = 9, 19, 5, 27: pairs (10, 9), (20, 19), (30, 27), differences 1, 1,
+    /// 3, mean 5/3 over a's mean 20 → 8.33 %; SD of the differences 2/√3.
+    #[test]
+    fn the_paired_gain_uses_the_seeds_both_found() {
+        let a: Vec<RunSummary> = [Some(10.0), Some(20.0), None, Some(30.0)]
+            .iter()
+            .map(|&k| RunSummary {
+                best_km: k,
+                ..run(1.0)
+            })
+            .collect();
+        let b: Vec<RunSummary> = [9.0, 19.0, 5.0, 27.0].iter().map(|&k| run(k)).collect();
+        let ia = Algorithm::Colony(crate::Variant::FormerIaca);
+        let ib = Algorithm::Colony(crate::Variant::Iaca);
+        let p = paired_gain(ia, &a, ib, &b, Statistic::Best);
+        assert_eq!(p.n, 3);
+        assert!((p.gain_pct.unwrap() - 100.0 * (5.0 / 3.0) / 20.0).abs() < 1e-12);
+        let sd = 2.0 / 3f64.sqrt();
+        let want = 100.0 * t_975(2) * sd / 3f64.sqrt() / 20.0;
+        assert!((p.gain_ci95_pct.unwrap() - want).abs() < 1e-9);
+        assert_eq!(
+            p.to_string(),
+            format!("iaca vs former-iaca: +8.33 % ± {want:.2} (n = 3)")
+        );
+        let all = all_paired(
+            &[(ia, &a), (ib, &b), (Algorithm::Optimal, &b)],
+            Statistic::Best,
+        );
+        let names: Vec<(&str, &str)> = all.iter().map(|p| (p.a.as_str(), p.b.as_str())).collect();
+        assert_eq!(
+            names,
+            [
+                ("former-iaca", "iaca"),
+                ("former-iaca", "optimal"),
+                ("iaca", "optimal")
+            ]
+        );
+        assert_eq!(all[2].gain_pct, Some(0.0));
     }
 
     #[test]

@@ -40,7 +40,7 @@ use crate::optimal::Budget;
 use crate::params::ColonyParams;
 use crate::plan::{Algorithm, plan_with};
 use crate::scenario::Scenario;
-use crate::stats::{ResultRecord, RunSummary, Statistic, summarize_runs};
+use crate::stats::{PairedGain, ResultRecord, RunSummary, Statistic, all_paired, summarize_runs};
 use crate::world::World;
 
 /// The most points a grid may have.
@@ -657,6 +657,7 @@ impl Prepared {
         let mut points = Vec::with_capacity(selected.len());
         for p in &selected {
             let mut results = Vec::with_capacity(exp.algorithms.len());
+            let mut per_run: Vec<Vec<RunSummary>> = Vec::with_capacity(exp.algorithms.len());
             let mut finished = true;
             for &a in &exp.algorithms {
                 let summaries: Option<Vec<RunSummary>> = match a {
@@ -671,12 +672,20 @@ impl Prepared {
                 };
                 match summaries {
                     Some(s) => {
-                        results.push(ResultRecord::new(&summarize_runs(a, &s, exp.statistic)))
+                        results.push(ResultRecord::new(&summarize_runs(a, &s, exp.statistic)));
+                        per_run.push(s);
                     }
                     None => finished = false,
                 }
             }
             if finished {
+                let runs_of: Vec<(Algorithm, &[RunSummary])> = exp
+                    .algorithms
+                    .iter()
+                    .copied()
+                    .zip(per_run.iter().map(Vec::as_slice))
+                    .collect();
+                let paired = all_paired(&runs_of, exp.statistic);
                 points.push(PointRecord {
                     set: p
                         .set
@@ -684,6 +693,8 @@ impl Prepared {
                         .map(|(k, v)| (k.path().to_owned(), *v))
                         .collect(),
                     results,
+                    paired,
+                    runs: per_run,
                 });
             }
         }
@@ -717,14 +728,29 @@ pub struct VaryRecord {
     pub values: Vec<f64>,
 }
 
-/// One point's results.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One point's results. Two points are equal when what the JSON holds is (the
+/// in-memory per-run summaries are left out: a merged sweep has none).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointRecord {
     /// The varied keys' values.
     pub set: BTreeMap<String, f64>,
     /// One row per algorithm, in the experiment's order.
     pub results: Vec<ResultRecord>,
+    /// Every pair of algorithms compared seed by seed (absent in files written before
+    /// it existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paired: Vec<PairedGain>,
+    /// Per algorithm (the experiment's order), each run's summary, seed by seed: kept
+    /// in memory for `sweep --per-run`, not written to the JSON.
+    #[serde(skip)]
+    pub runs: Vec<Vec<RunSummary>>,
+}
+
+impl PartialEq for PointRecord {
+    fn eq(&self, other: &Self) -> bool {
+        self.set == other.set && self.results == other.results && self.paired == other.paired
+    }
 }
 
 /// What `iaca sweep --json` writes and `iaca merge` reads.
@@ -773,14 +799,16 @@ impl SweepResult {
     }
 
     /// CSV: a header, then one row per point and algorithm: the varied keys,
-    /// `algorithm, found, runs, mean_km, max_km, min_km, mean_ms, ants_reached_pct`
-    /// (an empty cell where a value is null).
+    /// `algorithm, found, runs, mean_km, max_km, min_km, mean_ms, ants_reached_pct,
+    /// sd_km, mean_ci95_km` (an empty cell where a value is null).
     pub fn to_csv(&self) -> String {
         let mut s = String::new();
         for v in &self.vary {
             let _ = write!(s, "{},", v.key);
         }
-        s.push_str("algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct\n");
+        s.push_str(
+            "algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct,sd_km,mean_ci95_km\n",
+        );
         let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
         for p in &self.points {
             for r in &p.results {
@@ -793,7 +821,7 @@ impl SweepResult {
                 }
                 let _ = writeln!(
                     s,
-                    "{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{}",
                     r.algorithm,
                     r.found,
                     self.runs,
@@ -801,7 +829,9 @@ impl SweepResult {
                     opt(r.max_km),
                     opt(r.min_km),
                     r.mean_ms,
-                    opt(r.ants_reached_pct)
+                    opt(r.ants_reached_pct),
+                    opt(r.sd_km),
+                    opt(r.mean_ci95_km)
                 );
             }
         }

@@ -24,6 +24,8 @@ struct CompareRecord<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     runs_finished: Option<Vec<RunsFinished<'a>>>,
     results: Vec<ResultRecord>,
+    /// Every pair of algorithms, seed by seed (over the seeds all finished).
+    paired: Vec<iaca::stats::PairedGain>,
 }
 
 /// How many runs of one algorithm a partial Table 1 holds.
@@ -46,13 +48,14 @@ pub fn table_exportable(t: &TableRun) -> bool {
 /// Table 1 as CSV: the columns of `sweep --csv` without key columns, `runs` the
 /// algorithm's finished runs (all of them once finished).
 fn table_csv(t: &TableRun, results: &[(usize, ResultRecord)]) -> String {
-    let mut s =
-        String::from("algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct\n");
+    let mut s = String::from(
+        "algorithm,found,runs,mean_km,max_km,min_km,mean_ms,ants_reached_pct,sd_km,mean_ci95_km\n",
+    );
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (i, r) in results {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             r.algorithm,
             r.found,
             t.finished(*i).count(),
@@ -60,7 +63,9 @@ fn table_csv(t: &TableRun, results: &[(usize, ResultRecord)]) -> String {
             opt(r.max_km),
             opt(r.min_km),
             r.mean_ms,
-            opt(r.ants_reached_pct)
+            opt(r.ants_reached_pct),
+            opt(r.sd_km),
+            opt(r.mean_ci95_km)
         );
     }
     s
@@ -111,6 +116,7 @@ pub fn export_text(ex: &Experiments, what: What, format: Format) -> Result<Strin
                             .collect()
                     }),
                     results: results.into_iter().map(|(_, r)| r).collect(),
+                    paired: t.paired(),
                 })
                 .map_err(|e| e.to_string())?,
                 Format::Csv => table_csv(t, &results).trim_end().to_owned(),

@@ -74,13 +74,15 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
         .or(t.optimum_km);
     egui::Grid::new("table1")
         .striped(true)
-        .num_columns(7)
-        .min_col_width(70.0)
+        .num_columns(9)
+        .min_col_width(64.0)
         .show(ui, |ui| {
             for h in [
                 "algorithm",
                 "success",
                 "mean km",
+                "± 95 %",
+                "sd km",
                 "max km",
                 "min km",
                 "ms per run",
@@ -103,13 +105,18 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                             format!("{}/{}", s.found, s.runs)
                         });
                         ui.label(km(s.mean_km));
+                        ui.label(km(s.mean_ci95_km))
+                            .on_hover_text("Half-width of the 95 % Student-t interval of the mean");
+                        ui.label(km(s.sd_km)).on_hover_text(
+                            "Sample standard deviation over the runs that found a path",
+                        );
                         ui.label(km(s.max_km));
                         ui.label(km(s.min_km));
                         ui.label(format!("{:.3}", s.mean_ms));
                         ui.label(gap(s.mean_km, opt));
                     }
                     None => {
-                        for _ in 0..6 {
+                        for _ in 0..8 {
                             ui.label("…");
                         }
                     }
@@ -117,6 +124,21 @@ pub(super) fn table_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                 ui.end_row();
             }
         });
+    if t.state == JobState::Finished {
+        let paired = t.paired();
+        if !paired.is_empty() {
+            ui.label(
+                RichText::new(
+                    "Paired, seed by seed over the seeds where both found a path: how much \
+                     shorter the second is, with its 95 % interval",
+                )
+                .weak(),
+            );
+            for p in &paired {
+                ui.label(p.to_string());
+            }
+        }
+    }
     if table_exportable(t) {
         ui.horizontal(|ui| {
             if ui.button("Export JSON…").clicked() {
