@@ -463,3 +463,40 @@ fn record_the_flight_writes_the_flight_from_take_off_to_landing() {
         "the intrusion shows by landing: {reds:?}"
     );
 }
+
+/// Guards the 3D view's velocity arrow: a drifting cell's arrow tip, on the cylinder's
+/// top, drags its drift in the level plane of that top (one undo step), and the 3D
+/// view does not orbit meanwhile.
+#[test]
+fn the_velocity_arrow_drags_in_the_3d_view() {
+    let mut h = opened(harness(), "moving/crossing");
+    h.state_mut().state.view_mode = ViewMode::ThreeD;
+    h.run_steps(3);
+    let s = h.state().doc.scenario.clone();
+    let (i, w) = s
+        .wind_shears
+        .iter()
+        .enumerate()
+        .find(|(_, w)| w.moves())
+        .expect("a drifting cell");
+    let [_, tip] = iaca_app::drift_arrow_km(w, w.center_km).expect("its arrow");
+    let from = screen_of_3d(&h, [tip[0], tip[1], w.height_km]);
+    // Drag the tip 4 km further east, on the top's plane.
+    let to = screen_of_3d(&h, [tip[0] + 4.0, tip[1], w.height_km]);
+    let camera = h.state().state.camera;
+    drag(&mut h, from, to);
+    let moved = h.state().doc.scenario.wind_shears[i].clone();
+    let want = iaca_app::drift_velocity_for(w, [tip[0] + 4.0, tip[1]]);
+    assert!(
+        (moved.velocity_km_h[0] - want[0]).abs() < 1.5
+            && (moved.velocity_km_h[1] - want[1]).abs() < 1.5,
+        "{:?} vs {want:?}",
+        moved.velocity_km_h
+    );
+    assert!(moved.velocity_km_h[0] > 5.0, "now drifting east too: {:?}", moved.velocity_km_h);
+    assert_eq!(moved.center_km, w.center_km, "the cell did not move");
+    assert_eq!(h.state().state.camera, camera, "no orbit");
+    h.state_mut().push(AppCommand::Edit(EditCommand::Undo));
+    h.run_steps(2);
+    assert_eq!(&h.state().doc.scenario.wind_shears[i], w, "one undo step");
+}
