@@ -493,7 +493,11 @@ fn the_velocity_arrow_drags_in_the_3d_view() {
         "{:?} vs {want:?}",
         moved.velocity_km_h
     );
-    assert!(moved.velocity_km_h[0] > 5.0, "now drifting east too: {:?}", moved.velocity_km_h);
+    assert!(
+        moved.velocity_km_h[0] > 5.0,
+        "now drifting east too: {:?}",
+        moved.velocity_km_h
+    );
     assert_eq!(moved.center_km, w.center_km, "the cell did not move");
     assert_eq!(h.state().state.camera, camera, "no orbit");
     h.state_mut().push(AppCommand::Edit(EditCommand::Undo));

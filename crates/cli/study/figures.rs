@@ -296,13 +296,16 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> Result<(), Box<dyn std::error::Erro
             }
         };
         let dashed = s.stroke == Stroke::Dashed;
-        anno.label(&s.label).legend(move |(x, y)| {
-            if dashed {
-                PathElement::new(vec![(x, y), (x + 9, y)], legend_style)
-            } else {
-                PathElement::new(vec![(x, y), (x + 22, y)], legend_style)
-            }
-        });
+        // A series with no label has no legend entry.
+        if !s.label.is_empty() {
+            anno.label(&s.label).legend(move |(x, y)| {
+                if dashed {
+                    PathElement::new(vec![(x, y), (x + 9, y)], legend_style)
+                } else {
+                    PathElement::new(vec![(x, y), (x + 22, y)], legend_style)
+                }
+            });
+        }
         if s.stroke != Stroke::Points && s.points.len() < 40 {
             chart.draw_series(s.points.iter().map(|&q| Circle::new(q, 3, c.filled())))?;
         }

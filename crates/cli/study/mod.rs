@@ -94,6 +94,10 @@ struct ReportArgs {
     /// Wall time of the sweeps in seconds, to state in the document (0 to 10⁷).
     #[arg(long, value_parser = parse_seconds)]
     sweep_seconds: Option<f64>,
+    /// Blocks of 100 runs per algorithm and turn limit for the paper's protocol
+    /// (seeds 1..=100·N; 0 leaves the section out).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    protocol_blocks: u32,
 }
 
 pub fn run(args: &StudyArgs) -> Result<ExitCode> {
@@ -106,6 +110,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode> {
                 trace_runs: a.trace_runs,
                 sweep_seconds: a.sweep_seconds,
                 base_path: a.base.display().to_string(),
+                protocol_blocks: a.protocol_blocks,
             };
             let written = render(&a.data, &a.out, &base, &opts)?;
             for p in written {
@@ -128,7 +133,8 @@ pub fn render(
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let data = StudyData::load(data_dir, &base.name)?;
-    let analysis = Analysis::run(&data, data_dir, base, opts.trace_runs)?;
+    let analysis = Analysis::run(&data, data_dir, base, opts.trace_runs)?
+        .with_protocol(base, opts.protocol_blocks)?;
     report::write(&data, &analysis, out, base, opts)
 }
 

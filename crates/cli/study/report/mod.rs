@@ -6,6 +6,7 @@
 
 mod layouts;
 mod pheromone;
+mod protocol;
 mod sensitivity;
 mod table1;
 #[cfg(test)]
@@ -31,6 +32,8 @@ pub struct Options {
     pub sweep_seconds: Option<f64>,
     /// How the base scenario's file is named in the text.
     pub base_path: String,
+    /// Blocks of 100 runs of the paper's protocol (0: the section is left out).
+    pub protocol_blocks: u32,
 }
 
 /// Write `out/reproduction.md` and `out/figures/*.png` from the sweeps `data` and
@@ -94,6 +97,7 @@ fn write_into(
         traces,
         layout_optima,
         bound_km,
+        protocol,
     } = analysis;
     let mut written = Vec::new();
     let mut md = String::new();
@@ -105,6 +109,19 @@ fn write_into(
         table1::table1_figure(data, stats, turns, optima),
     )?);
     table1::aca_section(&mut md, data, stats, turns);
+    if let Some(p) = protocol {
+        protocol::protocol_section(&mut md, p);
+        written.push(figure(
+            &fig_dir,
+            "protocol.png",
+            protocol::protocol_figure(p),
+        )?);
+        written.push(figure(
+            &fig_dir,
+            "figures_1_2.png",
+            protocol::figures_1_2(p, base),
+        )?);
+    }
     pheromone::pheromone_section(&mut md, data, turns, traces, &base.colony, opts);
     written.push(figure(
         &fig_dir,

@@ -67,6 +67,7 @@ fn renders_the_fixture() {
         trace_runs: 2,
         sweep_seconds: Some(12.0),
         base_path: "scenarios/paper.toml".into(),
+        protocol_blocks: 1,
     };
     let written = render(&data, &out, &Scenario::paper(), &opts).unwrap();
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
@@ -84,6 +85,19 @@ fn renders_the_fixture() {
     assert!(md.contains("| 0.5 | +5.00 % | +5.00 % |"), "{md}");
     assert!(md.contains("| 0.1 | +1.00 % | +1.00 % |"), "{md}");
     assert!(md.contains("The sweeps took 12 s"), "{md}");
+    // The paper's protocol: one block of 100 runs at each turn limit, both statistics.
+    assert!(
+        md.contains("## The paper's protocol: 1 tables of 100 runs"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| 45° | `best` |") && md.contains("| 45° | `last` |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("**Timing.**") && md.contains("**Figures 1–2.**"),
+        "{md}"
+    );
     assert!(md.contains("other.json"), "the unused file is named: {md}");
     // Figures: the stated size, non-empty PNGs.
     for (name, size) in [
@@ -92,6 +106,8 @@ fn renders_the_fixture() {
         ("pheromone_45.png", (1500, 440)),
         ("pheromone_135.png", (1500, 440)),
         ("sensitivity.png", (520, 520)),
+        ("protocol.png", (1500, 520)),
+        ("figures_1_2.png", (1400, 700)),
     ] {
         let path = out.join("figures").join(name);
         assert!(written.contains(&path), "{name} not reported");
@@ -108,6 +124,7 @@ fn without_table1_it_refuses() {
         trace_runs: 1,
         sweep_seconds: None,
         base_path: "p".into(),
+        protocol_blocks: 0,
     };
     let err = render(dir.path(), dir.path(), &Scenario::paper(), &opts).unwrap_err();
     assert!(err.to_string().contains("no Table 1 sweep"), "{err}");

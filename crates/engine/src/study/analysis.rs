@@ -32,6 +32,9 @@ pub struct Analysis {
     /// The base scenario's shortest path with no threat at all, km ([`octile_bound_km`]);
     /// computed only when there are random layouts.
     pub bound_km: Option<f64>,
+    /// Table 1 as the paper ran it ([`super::protocol`]); `None` until
+    /// [`Analysis::with_protocol`] computes it.
+    pub protocol: Option<super::protocol::Protocol>,
 }
 
 impl Analysis {
@@ -72,7 +75,17 @@ impl Analysis {
             traces,
             layout_optima,
             bound_km,
+            protocol: None,
         })
+    }
+
+    /// Add Table 1 as the paper ran it: `blocks` blocks of 100 runs at every turn limit
+    /// (none for 0).
+    pub fn with_protocol(mut self, base: &Scenario, blocks: u32) -> Result<Self, StudyError> {
+        if blocks > 0 {
+            self.protocol = Some(super::protocol::Protocol::run(base, &self.turns, blocks)?);
+        }
+        Ok(self)
     }
 }
 

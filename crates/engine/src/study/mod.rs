@@ -10,6 +10,8 @@
 //! * [`layouts`]: seeded random threat layouts; [`plus_layouts`]: the iaca-plus
 //!   layouts of `scenarios/plus/` (with [`python_random`], the generator they
 //!   were first drawn with).
+//! * [`protocol`]: Table 1 as the paper ran it, 100-run blocks over many seeds, its
+//!   timing claim and its Figures 1–2.
 //! * [`ablation`]: the iaca-plus ablation table.
 //! * [`error`]: the errors, [`StudyError`].
 //!
@@ -23,6 +25,7 @@ pub mod error;
 pub mod gains;
 pub mod layouts;
 pub mod plus_layouts;
+pub mod protocol;
 pub mod python_random;
 pub mod trace;
 
