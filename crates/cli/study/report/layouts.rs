@@ -203,24 +203,34 @@ pub(super) fn layouts_figure(data: &StudyData, stats: &[String], turns: &[f64]) 
                 .enumerate()
                 .map(|(k, &t)| {
                     let at = [(TURN_KEY, t)];
-                    let mut pts = Vec::new();
-                    if let Some(g) = data.table1.get(stat).and_then(|f| mean_gain(f, &at)) {
-                        pts.push((0.0, g));
+                    let dx = (k as f64 - (turns.len() as f64 - 1.0) / 2.0) * 0.15;
+                    let mut s =
+                        Series::new(format!("{t}°"), turn_color(k), Stroke::Points, Vec::new());
+                    // The gain on the means, with the paired gain's 95 % interval.
+                    let mut add = |x: f64, f: &iaca::study::data::SweepFile| {
+                        if let Some(g) = mean_gain(f, &at) {
+                            s.points.push((x + dx, g));
+                            if let Some(h) = f
+                                .paired(&at, iaca::study::data::FORMER, iaca::study::data::IACA)
+                                .and_then(|p| p.gain_ci95_pct)
+                            {
+                                s.whiskers.push((x + dx, g - h, g + h));
+                            }
+                        }
+                    };
+                    if let Some(f) = data.table1.get(stat) {
+                        add(0.0, f);
                     }
                     for (i, n) in names.iter().enumerate() {
-                        if let Some(g) = data
-                            .layouts
-                            .get(&(n.clone(), stat.clone()))
-                            .and_then(|f| mean_gain(f, &at))
-                        {
-                            pts.push((i as f64 + 1.0, g));
+                        if let Some(f) = data.layouts.get(&(n.clone(), stat.clone())) {
+                            add(i as f64 + 1.0, f);
                         }
                     }
-                    Series::new(format!("{t}°"), turn_color(k), Stroke::Points, pts)
+                    s
                 })
                 .collect();
             Panel {
-                title: format!("gain per layout, statistic `{stat}`"),
+                title: format!("gain per layout, statistic {stat}"),
                 x_label: "layout (random-N)".into(),
                 y_label: "gain on the mean (%)".into(),
                 series,

@@ -202,10 +202,27 @@ fn fmt_value(v: f64) -> String {
     if s.len() > 8 { format!("{v:.3}") } else { s }
 }
 
+/// "mean ± 95 % / max / min" (the interval where the file has it).
 fn triple(f: &SweepFile, at: &[(&str, f64)], alg: &str) -> String {
     match f.result(at, alg) {
-        Some(r) => format!("{} / {} / {}", km(r.mean_km), km(r.max_km), km(r.min_km)),
+        Some(r) => format!(
+            "{}{} / {} / {}",
+            km(r.mean_km),
+            r.mean_ci95_km
+                .map_or_else(String::new, |h| format!(" ± {h:.2}")),
+            km(r.max_km),
+            km(r.min_km)
+        ),
         None => "not run".to_owned(),
+    }
+}
+
+/// A paired gain with its interval, "+0.15 ± 0.13 % (n = 876)" (`—` without one).
+fn paired_pct(p: Option<&iaca::stats::PairedGain>) -> String {
+    match p.and_then(|p| Some((p.gain_pct?, p.gain_ci95_pct, p.n))) {
+        Some((g, Some(h), n)) => format!("{g:+.2} ± {h:.2} % (n = {n})"),
+        Some((g, None, n)) => format!("{g:+.2} % (n = {n})"),
+        None => "—".to_owned(),
     }
 }
 

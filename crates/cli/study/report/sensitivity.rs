@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use iaca::ColonyParams;
-use iaca::study::data::{StudyData, SweepFile, TURN_KEY};
+use iaca::study::data::{FORMER, IACA, StudyData, SweepFile, TURN_KEY};
 use iaca::study::gains::mean_gain;
 
 use super::super::figures::{Figure, GREY, Panel, Rule, Series, Stroke};
@@ -150,11 +150,26 @@ pub(super) fn sensitivity_figure(data: &StudyData, stats: &[String], turns: &[f6
                     values.iter().map(|&v| fmt_value(v)).collect::<Vec<_>>()
                 });
                 for (k, &t) in turns.iter().enumerate() {
+                    // Each turn limit a little aside, so the bars do not overlap.
+                    let dx = (k as f64 - (turns.len() as f64 - 1.0) / 2.0) * 0.08
+                        + if si == 0 { -0.02 } else { 0.02 };
                     let pts = values
                         .iter()
                         .enumerate()
                         .filter_map(|(i, &v)| {
-                            mean_gain(f, &[(key.as_str(), v), (TURN_KEY, t)]).map(|g| (i as f64, g))
+                            mean_gain(f, &[(key.as_str(), v), (TURN_KEY, t)])
+                                .map(|g| (i as f64 + dx, g))
+                        })
+                        .collect();
+                    // The paired gain's 95 % interval, around the gain on the means.
+                    let whiskers = values
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, &v)| {
+                            let at = [(key.as_str(), v), (TURN_KEY, t)];
+                            let g = mean_gain(f, &at)?;
+                            let h = f.paired(&at, FORMER, IACA)?.gain_ci95_pct?;
+                            Some((i as f64 + dx, g - h, g + h))
                         })
                         .collect();
                     let stroke = if si == 0 {
@@ -162,12 +177,9 @@ pub(super) fn sensitivity_figure(data: &StudyData, stats: &[String], turns: &[f6
                     } else {
                         Stroke::Dashed
                     };
-                    series.push(Series::new(
-                        format!("{t}° `{stat}`"),
-                        turn_color(k),
-                        stroke,
-                        pts,
-                    ));
+                    let mut s = Series::new(format!("{t}° {stat}"), turn_color(k), stroke, pts);
+                    s.whiskers = whiskers;
+                    series.push(s);
                 }
             }
             Some(Panel {

@@ -6,8 +6,8 @@ use std::fmt::Write as _;
 use iaca::study::data::{ACA, FORMER, IACA, StudyData, TURN_KEY};
 use iaca::study::gains::{PAPER_FORMER, PAPER_IACA, gain_pct, gains};
 
-use super::super::figures::{Figure, Panel, Series, Stroke, algorithm_color};
-use super::{km, pct, triple};
+use super::super::figures::{Figure, Panel, Rule, Series, Stroke, algorithm_color};
+use super::{km, paired_pct, pct, triple};
 use iaca::{Algorithm, Variant};
 
 // ---------------------------------------------------------------- Table 1
@@ -23,8 +23,11 @@ pub(super) fn table1_section(
         md,
         "## 1. Table 1 at turn limits {}\n\n\
          The paper does not give its turn limit (its flight-performance constraints are those \
-         of its reference [16]); the shipped scenario uses 45°. Lengths are mean / max / min \
-         in km over the runs that found a path.\n",
+         of its reference [16]); the shipped scenario uses 45°. Lengths are mean (± the \
+         half-width of its 95 % Student-t interval) / max / min in km over the runs that \
+         found a path. The paper's gains compare means, longest and shortest paths of the \
+         two colonies' runs; the paired gain compares them seed by seed over the seeds where \
+         both found a path, with its 95 % interval, so that signal can be told from noise.\n",
         turns
             .iter()
             .map(|t| format!("{t}°"))
@@ -42,7 +45,7 @@ pub(super) fn table1_section(
         );
         let _ = writeln!(
             md,
-            "| turn limit | former IACA (found) | IACA (found) | gain mean / max / min | ACA found | exact optimum |\n|---|---|---|---|---|---|"
+            "| turn limit | former IACA (found) | IACA (found) | gain mean / max / min | paired gain | ACA found | exact optimum |\n|---|---|---|---|---|---|---|"
         );
         for (k, &t) in turns.iter().enumerate() {
             let at = [(TURN_KEY, t)];
@@ -53,7 +56,7 @@ pub(super) fn table1_section(
             let g = gains(f, &at);
             let _ = writeln!(
                 md,
-                "| {t}° | {} ({}) | {} ({}) | {} / {} / {} | {} | {} |",
+                "| {t}° | {} ({}) | {} ({}) | {} / {} / {} | {} | {} | {} |",
                 triple(f, &at, FORMER),
                 found(FORMER),
                 triple(f, &at, IACA),
@@ -61,13 +64,14 @@ pub(super) fn table1_section(
                 pct(g[0]),
                 pct(g[1]),
                 pct(g[2]),
+                paired_pct(f.paired(&at, FORMER, IACA)),
                 found(ACA),
                 km(optima.get(k).copied().flatten()),
             );
         }
         let _ = writeln!(
             md,
-            "| paper (limit not given) | {:.2} / {:.2} / {:.2} | {:.2} / {:.2} / {:.2} | {} / {} / {} | none | — |\n",
+            "| paper (limit not given, 100 runs) | {:.2} / {:.2} / {:.2} | {:.2} / {:.2} / {:.2} | {} / {} / {} | not given | none | — |\n",
             PAPER_FORMER[0],
             PAPER_FORMER[1],
             PAPER_FORMER[2],
@@ -82,8 +86,10 @@ pub(super) fn table1_section(
     let _ = writeln!(
         md,
         "![Table 1 at three turn limits](figures/table1.png)\n\n\
-         *Mean length (dots and lines) with the longest and shortest run (whiskers), per \
-         turn limit; the dashed line is the exact optimum.*\n"
+         *Mean length per turn limit with its 95 % interval (bars), the longest and \
+         shortest run (small dots), the exact optimum at each turn limit (diamonds, not \
+         joined: there is no optimum between the turn limits run), and the paper's means \
+         (dashed lines: its turn limit is not given). Both panels share one length axis.*\n"
     );
 }
 
@@ -93,46 +99,95 @@ pub(super) fn table1_figure(
     turns: &[f64],
     optima: &[Option<f64>],
 ) -> Figure {
+    let former = Algorithm::Colony(Variant::FormerIaca);
+    let iaca = Algorithm::Colony(Variant::Iaca);
+    let panel_series = |stat: &String| {
+        let f = &data.table1[stat];
+        let of = |alg: Algorithm, dx: f64| {
+            let mut mean = Series::new(
+                format!("{} mean ± 95 %", alg.short_label()),
+                algorithm_color(alg),
+                Stroke::Solid,
+                Vec::new(),
+            );
+            let mut ends = Series::new(
+                format!("{} max, min", alg.short_label()),
+                algorithm_color(alg),
+                Stroke::Points,
+                Vec::new(),
+            );
+            for &t in turns {
+                if let Some(r) = f.result(&[(TURN_KEY, t)], alg.name())
+                    && let (Some(m), Some(lo), Some(hi)) = (r.mean_km, r.min_km, r.max_km)
+                {
+                    mean.points.push((t + dx, m));
+                    let h = r.mean_ci95_km.unwrap_or(0.0);
+                    mean.whiskers.push((t + dx, m - h, m + h));
+                    ends.points.extend([(t + dx, lo), (t + dx, hi)]);
+                }
+            }
+            [mean, ends]
+        };
+        let opt: Vec<(f64, f64)> = turns
+            .iter()
+            .zip(optima)
+            .filter_map(|(&t, o)| o.map(|o| (t, o)))
+            .collect();
+        let mut series: Vec<Series> = Vec::new();
+        series.extend(of(former, -3.0));
+        series.extend(of(iaca, 3.0));
+        series.push(Series::new(
+            "exact optimum",
+            algorithm_color(Algorithm::Optimal),
+            Stroke::Points,
+            opt,
+        ));
+        series
+    };
+    // One length axis for every panel: all points, whiskers and the paper's means.
+    let all: Vec<Vec<Series>> = stats.iter().map(panel_series).collect();
+    let values = all
+        .iter()
+        .flatten()
+        .flat_map(|s| {
+            s.points
+                .iter()
+                .map(|p| p.1)
+                .chain(s.whiskers.iter().flat_map(|w| [w.1, w.2]))
+                .collect::<Vec<_>>()
+        })
+        .chain([PAPER_FORMER[0], PAPER_IACA[0]]);
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let span = (hi - lo).max(1.0);
+    // Room at the top for the legend.
+    let y_range = (lo - 0.05 * span, hi + 0.6 * span);
     let panels = stats
         .iter()
-        .map(|stat| {
+        .zip(all)
+        .map(|(stat, series)| {
             let f = &data.table1[stat];
-            let series_of = |alg: Algorithm, dx: f64| {
-                let mut s = Series::new(
-                    alg.short_label(),
-                    algorithm_color(alg),
-                    Stroke::Solid,
-                    Vec::new(),
-                );
-                for &t in turns {
-                    if let Some(r) = f.result(&[(TURN_KEY, t)], alg.name())
-                        && let (Some(m), Some(lo), Some(hi)) = (r.mean_km, r.min_km, r.max_km)
-                    {
-                        s.points.push((t + dx, m));
-                        s.whiskers.push((t + dx, lo, hi));
-                    }
-                }
-                s
-            };
-            let opt: Vec<(f64, f64)> = turns
-                .iter()
-                .zip(optima)
-                .filter_map(|(&t, o)| o.map(|o| (t, o)))
-                .collect();
             Panel {
-                title: format!("statistic `{stat}`, {} runs", f.runs),
+                title: format!("statistic {stat}, {} runs per point", f.runs),
                 x_label: "turn limit (°)".into(),
                 y_label: "path length (km)".into(),
-                series: vec![
-                    series_of(Algorithm::Colony(Variant::FormerIaca), -3.0),
-                    series_of(Algorithm::Colony(Variant::Iaca), 3.0),
-                    Series::new(
-                        "exact optimum",
-                        algorithm_color(Algorithm::Optimal),
-                        Stroke::Dashed,
-                        opt,
-                    ),
+                series,
+                rules: vec![
+                    Rule {
+                        label: format!("paper, former IACA mean {:.2}", PAPER_FORMER[0]),
+                        at: PAPER_FORMER[0],
+                        vertical: false,
+                        color: algorithm_color(former),
+                    },
+                    Rule {
+                        label: format!("paper, IACA mean {:.2}", PAPER_IACA[0]),
+                        at: PAPER_IACA[0],
+                        vertical: false,
+                        color: algorithm_color(iaca),
+                    },
                 ],
+                y_range: Some(y_range),
                 ..Panel::default()
             }
         })

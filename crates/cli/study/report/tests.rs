@@ -73,7 +73,7 @@ fn renders_the_fixture() {
     let md = std::fs::read_to_string(out.join("reproduction.md")).unwrap();
     // The table's values and the gains computed from them: (140 − 133)/140 = 5.00 %,
     // (150 − 147)/150 = 2.00 %, (130 − 117)/130 = 10.00 %; at 135°: 12.50 %.
-    assert!(md.contains("| 45° | 140.00 / 150.00 / 130.00 (10/10) | 133.00 / 147.00 / 117.00 (10/10) | +5.00 % / +2.00 % / +10.00 % | 7/10 |"), "{md}");
+    assert!(md.contains("| 45° | 140.00 / 150.00 / 130.00 (10/10) | 133.00 / 147.00 / 117.00 (10/10) | +5.00 % / +2.00 % / +10.00 % | — | 7/10 |"), "{md}");
     assert!(md.contains("+12.50 % / +11.76 % / +20.00 %"), "{md}");
     // A null row prints as a dash, and the ACA statement follows the data.
     assert!(md.contains("| 135° | 0/10 | — |"), "{md}");

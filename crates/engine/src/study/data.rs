@@ -62,6 +62,9 @@ pub struct Point {
     pub set: BTreeMap<String, f64>,
     /// One row per algorithm.
     pub results: Vec<AlgorithmResult>,
+    /// Every pair of algorithms compared seed by seed (absent in older files).
+    #[serde(default)]
+    pub paired: Vec<crate::stats::PairedGain>,
 }
 
 /// One row of Table 1.
@@ -77,6 +80,12 @@ pub struct AlgorithmResult {
     pub max_km: Option<f64>,
     /// Shortest, km.
     pub min_km: Option<f64>,
+    /// Sample standard deviation of the lengths, km (absent in older files).
+    #[serde(default)]
+    pub sd_km: Option<f64>,
+    /// Half-width of the 95 % interval of the mean, km (absent in older files).
+    #[serde(default)]
+    pub mean_ci95_km: Option<f64>,
     /// Mean wall time per run, ms.
     #[serde(default)]
     pub mean_ms: Option<f64>,
@@ -187,14 +196,27 @@ impl SweepFile {
             .unwrap_or_default()
     }
 
+    /// The paired gain of `b` over `a` at the point `at`, if the file has it.
+    pub fn paired(
+        &self,
+        at: &[(&str, f64)],
+        a: &str,
+        b: &str,
+    ) -> Option<&crate::stats::PairedGain> {
+        self.point(at)?.paired.iter().find(|p| p.a == a && p.b == b)
+    }
+
+    /// The point where every `(key, value)` of `at` holds.
+    fn point(&self, at: &[(&str, f64)]) -> Option<&Point> {
+        self.points.iter().find(|p| {
+            at.iter()
+                .all(|(k, v)| p.set.get(*k).is_some_and(|x| (x - v).abs() < 1e-9))
+        })
+    }
+
     /// The row of `algorithm` at the point where every `(key, value)` of `at` holds.
     pub fn result(&self, at: &[(&str, f64)], algorithm: &str) -> Option<&AlgorithmResult> {
-        self.points
-            .iter()
-            .find(|p| {
-                at.iter()
-                    .all(|(k, v)| p.set.get(*k).is_some_and(|x| (x - v).abs() < 1e-9))
-            })?
+        self.point(at)?
             .results
             .iter()
             .find(|r| r.algorithm == algorithm)
