@@ -24,6 +24,7 @@
 
 pub mod algorithm;
 pub mod colony;
+pub mod dem;
 pub mod error;
 pub mod export;
 pub mod fly;

@@ -1,17 +1,20 @@
 //! Scenario files: the TOML schema (in kilometres and degrees), parsing with
 //! line/column errors, validation with allowed ranges, and atomic saving.
 //!
-//! This is the only engine module that touches the file system.
+//! This and [`crate::dem`] (the DEM a scenario names) are the engine modules that read
+//! the file system; [`crate::output`] writes it.
 
 use std::fmt::{self, Write as _};
 use std::io::Read;
 use std::marker::PhantomData;
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde::de::{self, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
+use crate::dem::{Dem, DemFill};
 use crate::error::{Invalid, KeyPath, KeySeg, Location, SaveError, ScenarioError};
 use crate::geo::GeoRef;
 use crate::keys::{Key, Section};
@@ -20,12 +23,15 @@ use crate::params::{ColonyParams, Interval, fmt_num};
 use crate::world::World;
 
 /// A complete planning problem: space, mission, aircraft, threats and colony parameters.
+///
+/// In the file, the space's DEM ([`Space::terrain`]) is the top-level `[terrain]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "ScenarioFile", into = "ScenarioFile")]
 pub struct Scenario {
     /// Human-readable name.
     pub name: String,
-    /// Where the scenario lies on the Earth (`[geo]`, optional): used by the exports only.
+    /// Where the scenario lies on the Earth (`[geo]`, optional): used by the exports,
+    /// and to place a DEM.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub geo: Option<GeoRef>,
     /// The task space and its grid.
@@ -60,7 +66,132 @@ pub struct Space {
     /// z0 of eq. (1).
     #[serde(default)]
     pub base_altitude_km: f64,
+    /// The ground from a digital elevation model (the file's `[terrain]` table,
+    /// optional; needs `[geo]`).
+    #[serde(skip)]
+    pub terrain: Option<TerrainSource>,
 }
+
+/// A scenario as written in a file: [`Scenario`] with the space's `[terrain]` as a
+/// top-level table.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    geo: Option<GeoRef>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    terrain: Option<TerrainSource>,
+    space: Space,
+    mission: Mission,
+    aircraft: Aircraft,
+    #[serde(default, rename = "peak")]
+    peaks: Vec<Peak>,
+    #[serde(default, rename = "wind_shear")]
+    wind_shears: Vec<WindShear>,
+    #[serde(default)]
+    colony: ColonyParams,
+}
+
+impl From<ScenarioFile> for Scenario {
+    fn from(f: ScenarioFile) -> Self {
+        let mut space = f.space;
+        space.terrain = f.terrain;
+        Self {
+            name: f.name,
+            geo: f.geo,
+            space,
+            mission: f.mission,
+            aircraft: f.aircraft,
+            peaks: f.peaks,
+            wind_shears: f.wind_shears,
+            colony: f.colony,
+        }
+    }
+}
+
+impl From<Scenario> for ScenarioFile {
+    fn from(s: Scenario) -> Self {
+        let mut space = s.space;
+        let terrain = space.terrain.take();
+        Self {
+            name: s.name,
+            geo: s.geo,
+            terrain,
+            space,
+            mission: s.mission,
+            aircraft: s.aircraft,
+            peaks: s.peaks,
+            wind_shears: s.wind_shears,
+            colony: s.colony,
+        }
+    }
+}
+
+impl Space {
+    /// Node spacing `[X/nx, Y/ny]`, km (the [`World`]'s).
+    pub fn pitch_km(&self) -> [f64; 2] {
+        [
+            self.extent_km[0] / f64::from(self.grid[0]),
+            self.extent_km[1] / f64::from(self.grid[1]),
+        ]
+    }
+}
+
+/// `[terrain]`: the ground from a digital elevation model ([`crate::dem`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainSource {
+    /// The DEM file as written: relative to the scenario file's folder, or absolute.
+    pub dem: String,
+    /// What to do with void samples (`"none"`, the default, or `"nearest"`).
+    #[serde(default, skip_serializing_if = "DemFill::is_none")]
+    pub dem_fill: DemFill,
+    /// The DEM as read ([`Scenario::read_dem`]); not part of the file.
+    #[serde(skip)]
+    pub loaded: LoadedDem,
+}
+
+impl TerrainSource {
+    /// A `[terrain]` naming `dem`, not read yet.
+    pub fn new(dem: impl Into<String>, dem_fill: DemFill) -> Self {
+        Self {
+            dem: dem.into(),
+            dem_fill,
+            loaded: LoadedDem::default(),
+        }
+    }
+}
+
+/// A DEM read for a scenario, shared by its clones. Two are equal when they were read
+/// from the same file (the samples are not compared).
+#[derive(Debug, Clone, Default)]
+pub struct LoadedDem(Option<Arc<Dem>>);
+
+impl LoadedDem {
+    /// The DEM, once read.
+    pub fn dem(&self) -> Option<&Arc<Dem>> {
+        self.0.as_ref()
+    }
+    /// A DEM read elsewhere.
+    pub fn new(dem: Arc<Dem>) -> Self {
+        Self(Some(dem))
+    }
+}
+
+impl PartialEq for LoadedDem {
+    fn eq(&self, other: &Self) -> bool {
+        match (&self.0, &other.0) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b) || a.path() == b.path(),
+            (None, None) => true,
+            _ => false,
+        }
+    }
+}
+
+/// Why a `[terrain]` without `[geo]` is refused.
+pub(crate) const DEM_NEEDS_GEO: &str =
+    "a DEM needs `[geo]` (origin_lat_deg, origin_lon_deg, origin_amsl_m) to place the grid on it";
 
 /// Start and goal on the ground plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -230,7 +361,8 @@ impl Scenario {
                 message: "invalid UTF-8: a scenario file must be UTF-8 text".into(),
             }
         })?;
-        Self::from_toml_str(&text, &file).map(|s| (s, text))
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        Self::from_toml_str_in(&text, &file, dir).map(|s| (s, text))
     }
 
     /// Parse and validate scenario text; `file` names it in error messages.
@@ -242,6 +374,12 @@ impl Scenario {
     /// assert!(err.contains("`colony.rho` = 1.5: must be in (0.0, 1.0)"), "{err}");
     /// ```
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        Self::from_toml_str_in(text, file, Path::new(""))
+    }
+
+    /// [`Scenario::from_toml_str`], a relative `[terrain] dem` read from `dir` (the
+    /// scenario file's folder; the current directory for `""`).
+    pub fn from_toml_str_in(text: &str, file: &str, dir: &Path) -> Result<Self, ScenarioError> {
         // TOML's integers are 64-bit (the spec): the `toml` crate reads larger ones too
         // (as u64, i128 or u128) and hands them to the schema, which took some as a float
         // and refused others with a type error. A plain TOML table, whose integers are
@@ -249,14 +387,38 @@ impl Scenario {
         if has_long_digit_run(text) {
             toml::from_str::<toml::Table>(text).map_err(|e| syntax_error(text, file, &e))?;
         }
-        let scenario: Self = toml::from_str(text).map_err(|e| syntax_error(text, file, &e))?;
-        scenario
-            .validate_all()
-            .map_err(|invalid| ScenarioError::Invalid {
-                location: Location::at(text, file, span_of_key(text, &invalid.key)),
-                invalid,
-            })?;
+        let mut scenario: Self = toml::from_str(text).map_err(|e| syntax_error(text, file, &e))?;
+        let at = |invalid: Invalid| ScenarioError::Invalid {
+            location: Location::at(text, file, span_of_key(text, &invalid.key)),
+            invalid,
+        };
+        scenario.validate().map_err(at)?;
+        scenario.read_dem(dir).map_err(at)?;
+        World::check_endpoints(&scenario).map_err(at)?;
         Ok(scenario)
+    }
+
+    /// Where a `[terrain] dem` is read from: relative to `dir`, or absolute.
+    pub fn dem_path(&self, dir: &Path) -> Option<PathBuf> {
+        self.space.terrain.as_ref().map(|t| dir.join(&t.dem))
+    }
+
+    /// Read the DEM of `[terrain]` (nothing to do without one), relative to `dir`; the
+    /// error names `terrain.dem`, the file and why it cannot be used.
+    pub fn read_dem(&mut self, dir: &Path) -> Result<(), Invalid> {
+        let Some(path) = self.dem_path(dir) else {
+            return Ok(());
+        };
+        let Some(t) = self.space.terrain.as_mut() else {
+            return Ok(());
+        };
+        let dem = Dem::read(&path, t.dem_fill).map_err(|e| Invalid {
+            key: KeyPath::keys(&["terrain", "dem"]),
+            value: format!("{:?}", t.dem),
+            reason: e.to_string(),
+        })?;
+        t.loaded = LoadedDem::new(Arc::new(dem));
+        Ok(())
     }
 
     /// Every rule of the schema plus the world checks (start and goal not blocked), at
@@ -359,6 +521,19 @@ impl Scenario {
         }
         if let Some(geo) = &self.geo {
             geo.validate()?;
+        }
+        if let Some(t) = &s.terrain {
+            let fail = |reason: &str| Invalid {
+                key: k(&["terrain", "dem"]),
+                value: format!("{:?}", t.dem),
+                reason: reason.into(),
+            };
+            if t.dem.trim().is_empty() {
+                return Err(fail("must name a DEM file (GeoTIFF or SRTM .hgt)"));
+            }
+            if self.geo.is_none() {
+                return Err(fail(DEM_NEEDS_GEO));
+            }
         }
         self.colony.validate_blaming(set_by_user).map_err(|e| e.0)
     }

@@ -2,7 +2,13 @@
 //!
 //! Coordinates: x east, y north, z up, all in km; the ground plane spans
 //! `[0, X] × [0, Y]`.
+//!
+//! With a DEM (`[terrain] dem`), the ground under eq. (1)'s peaks comes from data:
+//! z1(x, y) = z0 + (DEM(lat, lon) − origin_amsl_m) / 1000 + Σ peaks, (lat, lon) the
+//! point's WGS84 position by the exports' conversion ([`crate::dem::DemGround`]).
 
+use crate::dem::DemGround;
+use crate::error::{Invalid, KeyPath};
 use crate::scenario::{Peak, Scenario, WindShear};
 
 /// Relative margin around a squared distance within which only the exact `hypot`
@@ -39,19 +45,74 @@ pub struct Terrain {
     pub peaks: Vec<Peak>,
     /// The wind-shear cylinders.
     pub wind_shears: Vec<WindShear>,
+    /// The ground from a DEM (`[terrain] dem`, read and placed by `[geo]`), if any.
+    pub dem: Option<DemGround>,
 }
 
 impl Terrain {
-    /// The terrain of a scenario.
+    /// The terrain of a scenario. A `[terrain] dem` is used when it was read (by
+    /// [`Scenario::load`] or [`Scenario::read_dem`]) and `[geo]` places it;
+    /// [`Terrain::check`] says whether the scenario's grid can be planned over it.
     pub fn new(s: &Scenario) -> Self {
+        let dem = s.space.terrain.as_ref().and_then(|t| {
+            let dem = t.loaded.dem()?;
+            let geo = s.geo?;
+            Some(DemGround::new(
+                dem.clone(),
+                geo,
+                s.space.grid,
+                s.space.pitch_km(),
+            ))
+        });
         Self {
             base_altitude_km: s.space.base_altitude_km,
             peaks: s.peaks.clone(),
             wind_shears: s.wind_shears.clone(),
+            dem,
         }
     }
 
-    /// Eq. (1): z1(x, y) = z0 + Σ h_m exp(−((x−x_m)/x_sm)² − ((y−y_m)/y_sm)²), the
+    /// Whether a scenario's terrain can be planned over: without `[terrain]` always;
+    /// with it, its DEM was read, `[geo]` places it, and every node lies inside the DEM
+    /// with no void among the samples the nodes read ([`DemGround::check`]). The error
+    /// names `terrain.dem`, the file and the reason.
+    pub fn check(s: &Scenario) -> Result<(), Invalid> {
+        let Some(t) = &s.space.terrain else {
+            return Ok(());
+        };
+        let fail = |reason: String| Invalid {
+            key: KeyPath::keys(&["terrain", "dem"]),
+            value: format!("{:?}", t.dem),
+            reason,
+        };
+        let Some(dem) = t.loaded.dem() else {
+            return Err(fail("the DEM file has not been read".into()));
+        };
+        let Some(geo) = s.geo else {
+            return Err(fail(crate::scenario::DEM_NEEDS_GEO.into()));
+        };
+        DemGround::new(dem.clone(), geo, s.space.grid, s.space.pitch_km())
+            .check(s.space.grid, s.space.pitch_km())
+            .map_err(fail)
+    }
+
+    /// z0 plus the DEM's part at `(x, y)` (the ground without eq. (1)'s peaks), km:
+    /// z0 alone without a DEM.
+    #[inline]
+    pub fn ground_km(&self, x_km: f64, y_km: f64) -> f64 {
+        match &self.dem {
+            None => self.base_altitude_km,
+            Some(g) => self.base_altitude_km + g.offset_km(x_km, y_km),
+        }
+    }
+
+    /// A bound on the magnitude of the DEM part's gradient over the grid, km per km
+    /// (0 without a DEM; see [`DemGround::slope_bound`]).
+    pub fn dem_slope_bound(&self) -> f64 {
+        self.dem.as_ref().map_or(0.0, DemGround::slope_bound)
+    }
+
+    /// Eq. (1): z1(x, y) = z0 (+ the DEM's part, [`Terrain::ground_km`]) + Σ h_m exp(−((x−x_m)/x_sm)² − ((y−y_m)/y_sm)²), the
     /// peaks summed in order, leaving out each term whose exponent's magnitude
     /// `q = dx² + dy²` is above [`cutoff_q`]: every term left out is below
     /// [`TERRAIN_TOL_KM`] / peaks, so z1 is within [`TERRAIN_TOL_KM`] (10⁻¹² km) of the
@@ -67,7 +128,7 @@ impl Terrain {
     /// ```
     pub fn altitude_km(&self, x_km: f64, y_km: f64) -> f64 {
         let n = self.peaks.len();
-        self.base_altitude_km
+        self.ground_km(x_km, y_km)
             + self
                 .peaks
                 .iter()
@@ -169,6 +230,7 @@ mod tests {
                 height_km: 1.5,
                 velocity_km_h: [0.0, 0.0],
             }],
+            dem: None,
         }
     }
 

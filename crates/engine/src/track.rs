@@ -46,7 +46,7 @@ use std::f64::consts::PI;
 use std::fmt;
 
 use crate::scenario::Scenario;
-use crate::terrain::TERRAIN_TOL_KM;
+use crate::terrain::{TERRAIN_TOL_KM, Terrain};
 use crate::tolerance::LENGTH_TOL_KM;
 use crate::world::{NodeId, World};
 
@@ -435,16 +435,15 @@ pub fn horizontal(points: &[[f64; 2]], radius_km: f64) -> (Vec<Piece>, Vec<Track
 /// normalised distance, each peak's gradient is at most `(|h| / min σ)·2ρ·e^(−ρ²)` for
 /// ρ in `[r − δ, r + δ]`, δ = radius / min σ, and `e^(−(r − δ)²) ≤ e^(−r²)·e^(2rδ)`,
 /// `e^x ≤ 1 + x + x²` for x ≤ 1.
-pub fn terrain_and_gradient_bound(
-    scenario: &Scenario,
-    p_km: [f64; 2],
-    radius_km: f64,
-) -> (f64, f64) {
+///
+/// With a DEM, the altitude starts from [`Terrain::ground_km`] instead of z0 and the
+/// bound adds the DEM's slope bound over the grid ([`Terrain::dem_slope_bound`]).
+pub fn terrain_and_gradient_bound(terrain: &Terrain, p_km: [f64; 2], radius_km: f64) -> (f64, f64) {
     let phi_peak = std::f64::consts::SQRT_2 * (-0.5f64).exp();
     let r_peak = std::f64::consts::FRAC_1_SQRT_2;
-    let mut z = scenario.space.base_altitude_km;
-    let mut bound = 0.0;
-    for pk in &scenario.peaks {
+    let mut z = terrain.ground_km(p_km[0], p_km[1]);
+    let mut bound = terrain.dem_slope_bound();
+    for pk in &terrain.peaks {
         let u = (p_km[0] - pk.center_km[0]) / pk.spread_km[0];
         let v = (p_km[1] - pk.center_km[1]) / pk.spread_km[1];
         let q = u * u + v * v;
@@ -498,13 +497,30 @@ pub fn build(world: &World, nodes: &[NodeId], options: &TrackOptions) -> Track {
         .first()
         .zip(nodes.last())
         .map(|(&a, &b)| (world.altitude_km(a), world.altitude_km(b)));
-    build_through(s, &points, endpoints, options)
+    build_over(s, world.terrain(), &points, endpoints, options)
 }
 
 /// The track through the horizontal `points` (km) of `scenario`, starting and ending at
 /// the altitudes `endpoints_km` (`None`: terrain + clearance there).
 pub fn build_through(
     scenario: &Scenario,
+    points: &[[f64; 2]],
+    endpoints_km: Option<(f64, f64)>,
+    options: &TrackOptions,
+) -> Track {
+    build_over(
+        scenario,
+        &Terrain::new(scenario),
+        points,
+        endpoints_km,
+        options,
+    )
+}
+
+/// [`build_through`] over `terrain` (the scenario's, [`Terrain::new`]).
+fn build_over(
+    scenario: &Scenario,
+    terrain: &Terrain,
     points: &[[f64; 2]],
     endpoints_km: Option<(f64, f64)>,
     options: &TrackOptions,
@@ -561,7 +577,7 @@ pub fn build_through(
         } else {
             0.0
         };
-        let (t, l) = terrain_and_gradient_bound(scenario, *p, reach);
+        let (t, l) = terrain_and_gradient_bound(terrain, *p, reach);
         ground.push(t);
         lips.push(l);
     }
@@ -754,7 +770,7 @@ mod tests {
             [13.0, 10.0],
             [10.3, 10.2],
         ] {
-            let (z, shared) = terrain_and_gradient_bound(&s, c, 0.5);
+            let (z, shared) = terrain_and_gradient_bound(&Terrain::new(&s), c, 0.5);
             let t = Terrain::new(&s).altitude_km(c[0], c[1]);
             assert!((z - t).abs() < 1e-12 && z >= t, "{z} vs {t}");
             for k in 0..64 {

@@ -1,6 +1,7 @@
 //! An independent feasibility check of a finished path, written from the
-//! scenario's rules alone (eq. (1)'s terrain, the cylinders, the aircraft's
-//! limits; it does not use the [`World`]'s precomputed masks), so that tests can
+//! scenario's rules alone (eq. (1)'s terrain, a DEM's samples interpolated here by
+//! the definition of [`crate::dem`], the cylinders, the aircraft's limits; it does not
+//! use the [`World`]'s precomputed terrain or masks), so that tests can
 //! hold every planner to the rules, and `iaca check --plan` can judge any plan.
 //!
 //! It shares only the [`tolerance`] with the planners: every
@@ -377,10 +378,69 @@ impl fmt::Display for Violation {
     }
 }
 
+/// The ground of a scenario as this module reads it: z0 + the DEM's part (read here,
+/// from the DEM's samples, by the definition in [`crate::dem`]) + eq. (1)'s peaks.
+struct Ground {
+    /// Eq. (1): with z0 without a DEM; its peaks alone (z0 = 0) with one.
+    t: Terrain,
+    base_km: f64,
+    dem: Option<(std::sync::Arc<crate::dem::Dem>, crate::geo::GeoRef)>,
+}
+
+impl Ground {
+    fn new(s: &Scenario) -> Self {
+        let mut t = Terrain::new(s);
+        let dem = t.dem.take().map(|g| (g.dem().clone(), *g.geo()));
+        if dem.is_some() {
+            t.base_altitude_km = 0.0;
+        }
+        Self {
+            t,
+            base_km: s.space.base_altitude_km,
+            dem,
+        }
+    }
+
+    /// Terrain altitude at `(x, y)`, km (NaN where the DEM has no height).
+    fn altitude_km(&self, x: f64, y: f64) -> f64 {
+        match &self.dem {
+            None => self.t.altitude_km(x, y),
+            Some((dem, geo)) => {
+                let (lat, lon) = geo.lat_lon_deg(x, y);
+                let h = dem_bilinear_m(dem, lat, lon).unwrap_or(f64::NAN);
+                (self.base_km + (h - geo.origin_amsl_m) / 1000.0) + self.t.altitude_km(x, y)
+            }
+        }
+    }
+}
+
+/// DEM(lat, lon), metres, from the samples alone: the bilinear interpolation between the
+/// four samples around the position in the DEM's grid (`None` outside, within
+/// [`crate::dem::EDGE_TOL`] of the edge counting as on it, or next to a void).
+fn dem_bilinear_m(dem: &crate::dem::Dem, lat: f64, lon: f64) -> Option<f64> {
+    let [w, h] = dem.size();
+    let [lon0, lat0] = dem.origin_deg();
+    let [dx, dy] = dem.spacing_deg();
+    let (col, row) = ((lon - lon0) / dx, (lat0 - lat) / dy);
+    let tol = crate::dem::EDGE_TOL;
+    let (last_c, last_r) = ((w - 1) as f64, (h - 1) as f64);
+    if !(col >= -tol && col <= last_c + tol && row >= -tol && row <= last_r + tol) {
+        return None;
+    }
+    let (col, row) = (col.clamp(0.0, last_c), row.clamp(0.0, last_r));
+    // The cell: its west column and north row, the last cell on the east and south edges.
+    let c = (col.floor() as usize).min(w - 2);
+    let r = (row.floor() as usize).min(h - 2);
+    let (a, b) = (col - c as f64, row - r as f64);
+    let z = |c: usize, r: usize| dem.sample(c, r).map(f64::from).filter(|v| !v.is_nan());
+    let (nw, ne, sw, se) = (z(c, r)?, z(c + 1, r)?, z(c, r + 1)?, z(c + 1, r + 1)?);
+    Some((1.0 - b) * ((1.0 - a) * nw + a * ne) + b * ((1.0 - a) * sw + a * se))
+}
+
 /// The rules of one scenario, computed from the file's values alone.
 struct Rules<'a> {
     s: &'a Scenario,
-    t: Terrain,
+    t: Ground,
     grid: [u32; 2],
     pitch_km: [f64; 2],
 }
@@ -391,7 +451,7 @@ impl<'a> Rules<'a> {
         let [nx, ny] = s.space.grid;
         Rules {
             s,
-            t: Terrain::new(s),
+            t: Ground::new(s),
             grid: [nx, ny],
             pitch_km: [
                 s.space.extent_km[0] / f64::from(nx),
@@ -978,7 +1038,7 @@ fn piece_distance_km(p: &crate::track::Piece, s0: f64, s1: f64, c: [f64; 2]) -> 
 pub fn check_track(scenario: &Scenario, track: &crate::track::Track) -> Result<(), TrackViolation> {
     use crate::track::Piece;
     let a = &scenario.aircraft;
-    let terrain = Terrain::new(scenario);
+    let terrain = Ground::new(scenario);
     let samples = &track.samples;
     let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
         return Err(TrackViolation::Samples {

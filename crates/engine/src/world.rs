@@ -165,6 +165,7 @@ impl World {
     /// assert_eq!(w.node_ij(w.goal()), (40, 40));
     /// ```
     pub fn new(scenario: &Scenario) -> Result<Self, Invalid> {
+        Terrain::check(scenario)?;
         let s = scenario.clone();
         let terrain = Terrain::new(&s);
         let [nx, ny] = s.space.grid;
@@ -199,18 +200,17 @@ impl World {
                 peaks.row_sums(&active, pitch_km[0], 0.0, z_row);
                 for (i, (z, code)) in z_row.iter_mut().zip(code_row).enumerate() {
                     let [x, y] = pos(j * nxu + i);
-                    // z0 + Σ (addition commutes bit for bit).
-                    *z += terrain.base_altitude_km;
+                    // z0 (+ the DEM's part) + Σ (addition commutes bit for bit).
+                    *z += terrain.ground_km(x, y);
                     *code = block_code_at(&terrain, ceiling_km, x, y, *z + clearance);
                 }
             });
         // Cell centres: the shared midpoint of the four diagonal legs of a grid cell.
-        // The terrain's slope is bounded (see `terrain_slope_bound`), so a centre's
-        // altitude lies within `slack` of each corner's: where that decides the ceiling
-        // test and no cylinder is near, the centre's own eq. (1) is not needed.
-        let slack_km =
-            terrain_slope_bound(&terrain) * 0.5 * pitch_km[0].hypot(pitch_km[1]) * (1.0 + 1e-9)
-                + 1e-9;
+        // The terrain's slope is bounded (see `terrain_slope_bound`, plus the DEM's
+        // `Terrain::dem_slope_bound`), so a centre's altitude lies within `slack` of each
+        // corner's: where that decides the ceiling test and no cylinder is near, the
+        // centre's own terrain is not needed.
+        let slack_km = cell_slack_km(&terrain, pitch_km);
         let cells_x = nxu - 1;
         let mut cell_blocked = vec![false; cells_x * (ny as usize - 1)];
         cell_blocked
@@ -249,7 +249,7 @@ impl World {
                         *blocked = b;
                         continue;
                     }
-                    let z = terrain.base_altitude_km + centre_sum(ci) + clearance;
+                    let z = terrain.ground_km(x, y) + centre_sum(ci) + clearance;
                     *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
                 }
             });
@@ -707,6 +707,7 @@ impl World {
     /// refuse an edit at once and build the edited world of a large grid off the UI thread.
     pub fn check_endpoints(scenario: &Scenario) -> Result<(), Invalid> {
         let s = scenario;
+        Terrain::check(s)?;
         let terrain = Terrain::new(s);
         let [nx, ny] = s.space.grid;
         let pitch_km = [
@@ -912,6 +913,20 @@ fn cell_blocked_from_corners(
     }
 }
 
+/// How far a cell centre's terrain can lie from each of its corners', km: the slope
+/// bound of eq. (1)'s peaks plus the DEM's, times half the cell's diagonal, with margins.
+fn cell_slack_km(terrain: &Terrain, pitch_km: [f64; 2]) -> f64 {
+    let dem = terrain.dem_slope_bound();
+    let peaks = terrain_slope_bound(terrain);
+    // Without a DEM, the paper's expression bit for bit.
+    let slope = if terrain.dem.is_some() {
+        peaks + dem
+    } else {
+        peaks
+    };
+    slope * 0.5 * pitch_km[0].hypot(pitch_km[1]) * (1.0 + 1e-9) + 1e-9
+}
+
 /// A bound on |∇z1| of eq. (1): each peak's slope is at most √(2/e)·|h|/min(x_s, y_s)
 /// (at distance 1/√2 in spread units), and the slopes add up.
 fn terrain_slope_bound(terrain: &Terrain) -> f64 {
@@ -991,9 +1006,7 @@ mod tests {
                 }
             }
             let terrain = Terrain::new(&s);
-            let slack =
-                terrain_slope_bound(&terrain) * 0.5 * pitch[0].hypot(pitch[1]) * (1.0 + 1e-9)
-                    + 1e-9;
+            let slack = cell_slack_km(&terrain, pitch);
             let c = s.aircraft.clearance_km;
             let z = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
             for cj in 0..s.space.grid[1] - 1 {

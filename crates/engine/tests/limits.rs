@@ -20,6 +20,7 @@ fn corridor(max_range_km: f64) -> Scenario {
             ceiling_km: 4.0,
             grid: [31, 2],
             base_altitude_km: 0.0,
+            terrain: None,
         },
         mission: Mission {
             start_km: [0.0, 0.0],

@@ -27,6 +27,7 @@ fn flat(
             ceiling_km: 10.0,
             grid,
             base_altitude_km: 0.0,
+            terrain: None,
         },
         mission: Mission {
             start_km: [0.0, 0.0],

@@ -18,6 +18,7 @@ fn scenario() -> Scenario {
             ceiling_km: 2.0,
             grid: [10, 10],
             base_altitude_km: 0.0,
+            terrain: None,
         },
         mission: Mission {
             start_km: [0.0, 0.0],

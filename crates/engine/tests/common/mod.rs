@@ -55,7 +55,7 @@ prop_compose! {
         let d = (goal[0] - start[0]).hypot(goal[1] - start[1]);
         Scenario {
             name: "random".into(),
-            space: Space { extent_km: [ex, ey], ceiling_km: ceiling, grid: [nx, ny], base_altitude_km: 0.0 },
+            space: Space { extent_km: [ex, ey], ceiling_km: ceiling, grid: [nx, ny], base_altitude_km: 0.0, terrain: None },
             mission: Mission { start_km: start, goal_km: goal },
             aircraft: Aircraft {
                 clearance_km: 0.2,
