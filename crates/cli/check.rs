@@ -131,6 +131,9 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode> {
         ),
         None => outln!("geo        none (path exports need a [geo] section or --origin)"),
     }
+    if let Some(g) = &world.terrain().dem {
+        dem_lines(s.space.terrain.as_ref(), g)?;
+    }
     outln!(
         "blocked    {} of {} nodes ({ceiling} above the ceiling, {shear} in wind shear)",
         ceiling + shear,
@@ -261,4 +264,58 @@ fn verify_length_km(world: &World, plan: &PlanRecord) -> f64 {
         .windows(2)
         .map(|w| ((w[1][0] - w[0][0]) as f64 * px).hypot((w[1][1] - w[0][1]) as f64 * py))
         .sum()
+}
+
+/// The `terrain` lines: the DEM's file, size and resolution, the part the grid reads
+/// with its heights, and its voids.
+fn dem_lines(
+    source: Option<&iaca::scenario::TerrainSource>,
+    g: &iaca::dem::DemGround,
+) -> Result<()> {
+    let dem = g.dem();
+    let [w, h] = dem.size();
+    let [dx, dy] = dem.spacing_deg();
+    let (lat, lon) = g.extent_deg();
+    let mid_lat = 0.5 * (lat[0] + lat[1]);
+    // Metres on a sphere of the mean Earth radius: a readout, not a rule.
+    let m = |deg: f64| deg.to_radians() * 6_371_000.0;
+    outln!(
+        "terrain    DEM {} ({}): {w} × {h} samples of {}″ × {}″ (≈ {:.0} × {:.0} m)",
+        source.map_or_else(|| dem.path().display().to_string(), |t| t.dem.clone()),
+        dem.format(),
+        f(dx * 3600.0),
+        f(dy * 3600.0),
+        m(dx) * mid_lat.to_radians().cos(),
+        m(dy)
+    );
+    let win = g.window();
+    let heights = dem.min_max_in(win).map_or_else(
+        || "no valid height".to_owned(),
+        |[lo, hi]| format!("heights {} to {} m", f(lo), f(hi)),
+    );
+    outln!(
+        "           the grid covers {:.5}° to {:.5}° N, {:.5}° to {:.5}° E: columns {}–{}, rows {}–{} ({} × {} samples), {heights}",
+        lat[0],
+        lat[1],
+        lon[0],
+        lon[1],
+        win.c0,
+        win.c1,
+        win.r0,
+        win.r1,
+        win.c1 - win.c0 + 1,
+        win.r1 - win.r0 + 1
+    );
+    if dem.filled() {
+        outln!(
+            "           {} void samples in the file filled with the nearest valid sample (dem_fill = \"nearest\")",
+            dem.voids()
+        );
+    } else if dem.voids() > 0 {
+        outln!(
+            "           {} void samples in the file, none where the grid reads",
+            dem.voids()
+        );
+    }
+    Ok(())
 }

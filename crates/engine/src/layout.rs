@@ -28,9 +28,10 @@ impl Scenario {
     /// assert_eq!(iaca::Scenario::from_toml_str(&text, "x.toml").unwrap(), s);
     /// ```
     pub fn to_toml_over(&self, original: &str) -> String {
-        let (Ok(mut doc), Ok(before)) = (
+        // The schema alone: a `[terrain] dem` is not read again (see `read_back`).
+        let (Ok(mut doc), Some(before)) = (
             original.parse::<DocumentMut>(),
-            Scenario::from_toml_str(original, "original"),
+            Scenario::parse_schema(original),
         ) else {
             return self.to_toml_string();
         };
@@ -40,9 +41,22 @@ impl Scenario {
         merge(doc.as_table_mut(), old.as_table(), new.as_table());
         let text = doc.to_string();
         // Never write what would not read back as this scenario.
-        match Scenario::from_toml_str(&text, "saved") {
-            Ok(back) if back == *self => text,
-            _ => self.to_toml_string(),
+        match Scenario::parse_schema(&text) {
+            Some(mut back) => {
+                // The same `[terrain]` reads the same DEM: this scenario's, already read.
+                if let (Some(b), Some(t)) = (&mut back.space.terrain, &self.space.terrain)
+                    && b.dem == t.dem
+                    && b.dem_fill == t.dem_fill
+                {
+                    b.loaded = t.loaded.clone();
+                }
+                if back == *self {
+                    text
+                } else {
+                    self.to_toml_string()
+                }
+            }
+            None => self.to_toml_string(),
         }
     }
 }

@@ -398,6 +398,14 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// The text as a scenario that passes the schema's rules ([`Scenario::validate`]),
+    /// without reading its DEM or checking its world; `None` otherwise.
+    pub(crate) fn parse_schema(text: &str) -> Option<Self> {
+        let s: Self = toml::from_str(text).ok()?;
+        s.validate().ok()?;
+        Some(s)
+    }
+
     /// Where a `[terrain] dem` is read from: relative to `dir`, or absolute.
     pub fn dem_path(&self, dir: &Path) -> Option<PathBuf> {
         self.space.terrain.as_ref().map(|t| dir.join(&t.dem))
@@ -803,6 +811,7 @@ fn syntax_error(text: &str, file: &str, e: &toml::de::Error) -> ScenarioError {
     } else if raw.starts_with(LENGTH_RULE)
         || raw.starts_with("invalid type")
         || raw.starts_with("invalid value")
+        || raw.starts_with("unknown variant")
     {
         match span.and_then(|s| key_and_value_at(text, s)) {
             // TOML hands a date-time to the schema as a map: name it for what it is.

@@ -1031,6 +1031,88 @@ mod tests {
         assert!(decided[0] > 10_000 && decided[1] > 500, "{decided:?}");
     }
 
+    /// The same for a DEM: rough random samples (cliffs of up to 600 m between
+    /// neighbours) under grids coarser and finer than the DEM, with peaks on top; the
+    /// DEM's slope bound must hold between the corners and the centre of every cell.
+    #[test]
+    fn cell_shortcut_agrees_with_the_centre_altitude_over_a_dem() {
+        use rand::{RngExt, SeedableRng};
+        use std::sync::Arc;
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(17);
+        let mut decided = [0usize; 2];
+        let mut undecided = 0usize;
+        for round in 0..24 {
+            let (w, h) = (rng.random_range(3..60usize), rng.random_range(3..60usize));
+            let step = 0.002;
+            let heights: Vec<f32> = (0..w * h)
+                .map(|_| rng.random_range(0.0..if round % 2 == 0 { 600.0 } else { 60.0 }))
+                .collect();
+            let dem = crate::dem::Dem::from_samples(
+                "rough".into(),
+                w,
+                h,
+                heights,
+                [8.0, 46.0 + (h - 1) as f64 * step],
+                [step, step],
+            )
+            .unwrap();
+            let mut s = Scenario::paper();
+            s.geo = Some(crate::geo::GeoRef {
+                origin_lat_deg: 46.0 + step * 0.3,
+                origin_lon_deg: 8.0 + step * 0.3,
+                origin_amsl_m: 100.0,
+            });
+            // Within the DEM: its width is w·0.153 km east, h·0.222 km north.
+            s.space.extent_km = [(w as f64 - 1.5) * 0.13, (h as f64 - 1.5) * 0.19];
+            s.space.grid = [rng.random_range(3..90u32), rng.random_range(3..90u32)];
+            s.space.ceiling_km = rng.random_range(0.05..0.8);
+            s.aircraft.clearance_km = rng.random_range(0.0..0.1);
+            s.peaks.truncate(2);
+            for p in &mut s.peaks {
+                p.center_km = [0.5 * s.space.extent_km[0], 0.5 * s.space.extent_km[1]];
+                p.height_km = rng.random_range(0.0..0.3);
+                p.spread_km = [0.3, 0.5];
+            }
+            s.space.terrain = Some(crate::scenario::TerrainSource {
+                dem: "rough".into(),
+                dem_fill: crate::dem::DemFill::None,
+                loaded: crate::scenario::LoadedDem::new(Arc::new(dem)),
+            });
+            Terrain::check(&s).unwrap();
+            let terrain = Terrain::new(&s);
+            let pitch = s.space.pitch_km();
+            let slack = cell_slack_km(&terrain, pitch);
+            let c = s.aircraft.clearance_km;
+            let z = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
+            for cj in 0..s.space.grid[1] - 1 {
+                for ci in 0..s.space.grid[0] - 1 {
+                    let (x0, y0) = (f64::from(ci) * pitch[0], f64::from(cj) * pitch[1]);
+                    let (x1, y1) = (x0 + pitch[0], y0 + pitch[1]);
+                    let (x, y) = (x0 + 0.5 * pitch[0], y0 + 0.5 * pitch[1]);
+                    let corners = [z(x0, y0), z(x1, y0), z(x0, y1), z(x1, y1)];
+                    // The bound itself, against every corner.
+                    for k in corners {
+                        assert!((z(x, y) - k).abs() <= slack, "cell ({ci}, {cj})");
+                    }
+                    let exact = block_code_at(&terrain, s.space.ceiling_km, x, y, z(x, y)) != 0;
+                    match cell_blocked_from_corners(corners, slack, s.space.ceiling_km, || {
+                        terrain.near_wind_shear(x, y)
+                    }) {
+                        Some(b) => {
+                            decided[usize::from(b)] += 1;
+                            assert_eq!(b, exact, "cell ({ci}, {cj}) of {:?}", s.space.grid);
+                        }
+                        None => undecided += 1,
+                    }
+                }
+            }
+        }
+        assert!(
+            decided[0] > 1000 && decided[1] > 100 && undecided > 100,
+            "{decided:?} {undecided}"
+        );
+    }
+
     #[test]
     fn turn_mask_allows_45_degrees_on_a_square_grid() {
         let w = World::new(&Scenario::paper()).unwrap();

@@ -13,6 +13,8 @@
 use std::path::{Path, PathBuf};
 
 use iaca::dem::{Dem, DemError, DemFill, DemFormat, DemMiss, RasterType, SampleType};
+use iaca::track::{self, TrackOptions};
+use iaca::{Scenario, World, verify};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -377,4 +379,172 @@ fn an_srtm_tile_written_by_gdal() {
         dem.height_m(lat, lon),
         Err(DemMiss::Void { col: 600, row: 17 })
     );
+}
+
+// ---- A DEM under a scenario ----------------------------------------------------------
+
+/// A scenario over the fixture grid (37 × 29 samples of 0.0025° from 46.5° N, 7.9° E):
+/// `terrain` is the `[terrain]` table's body, written into `dir` as `s.toml`.
+fn dem_scenario(dir: &Path, terrain: &str, geo: bool) -> String {
+    let geo = if geo {
+        "[geo]\norigin_lat_deg = 46.505\norigin_lon_deg = 7.905\norigin_amsl_m = 500.0\n\n"
+    } else {
+        ""
+    };
+    let text = format!(
+        "name = \"over a DEM\"\n\n{geo}[terrain]\n{terrain}\n\n[space]\nextent_km = [6.0, 6.0]\n\
+         ceiling_km = 1.0\ngrid = [24, 24]\nbase_altitude_km = 0.05\n\n[mission]\nstart_km = [0.5, 0.5]\n\
+         goal_km = [5.0, 5.5]\n\n[aircraft]\nclearance_km = 0.1\nmax_turn_deg = 45.0\nmax_climb_deg = 30.0\n\
+         max_dive_deg = 30.0\nmax_range_km = 60.0\n\n[[peak]]\ncenter_km = [3.0, 2.0]\nheight_km = 0.2\n\
+         spread_km = [0.5, 0.8]\n"
+    );
+    std::fs::write(dir.join("s.toml"), &text).unwrap();
+    text
+}
+
+fn load_error(dir: &Path) -> String {
+    Scenario::load(&dir.join("s.toml")).unwrap_err().to_string()
+}
+
+#[test]
+fn the_world_is_the_definition_at_every_node() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(data("i16_strips_none.tif"), dir.path().join("g.tif")).unwrap();
+    dem_scenario(dir.path(), "dem = \"g.tif\"", true);
+    // Loaded from another directory: the path is the scenario file's folder's.
+    let s = Scenario::load(&dir.path().join("s.toml")).unwrap();
+    let w = World::new(&s).unwrap();
+    let asc = read_asc(&data("grid.asc"));
+    let geo = s.geo.unwrap();
+    let north = asc.yll + asc.nrows as f64 * asc.cell;
+    for node in 0..w.node_count() as u32 {
+        let [x, y] = w.node_pos_km(node);
+        let (lat, lon) = geo.lat_lon_deg(x, y);
+        let c = (lon - (asc.xll + 0.5 * asc.cell)) / asc.cell;
+        let r = (north - 0.5 * asc.cell - lat) / asc.cell;
+        let dem_m = asc.bilinear(c, r).unwrap();
+        let p = &s.peaks[0];
+        let peak = p.height_km
+            * (-((x - p.center_km[0]) / p.spread_km[0]).powi(2)
+                - ((y - p.center_km[1]) / p.spread_km[1]).powi(2))
+            .exp();
+        let want = 0.05 + (dem_m - 500.0) / 1000.0 + peak;
+        assert!(
+            (w.terrain_km(node) - want).abs() < 1e-9,
+            "node {:?}: {} vs {want}",
+            w.node_ij(node),
+            w.terrain_km(node)
+        );
+    }
+    // The planners, the independent check and the flyable track over it.
+    let best = iaca::optimal::shortest_path(&w);
+    let nodes = best.path().expect("a path over the DEM").nodes.clone();
+    assert_eq!(verify::check_path(&w, &nodes), Ok(()));
+    let t = track::build(&w, &nodes, &TrackOptions::default());
+    assert_eq!(t.check(&s), Ok(()));
+    for smp in &t.samples {
+        assert!((smp.terrain_km - w.terrain().altitude_km(smp.x_km, smp.y_km)).abs() < 1e-9);
+    }
+    let run = iaca::plan(
+        &std::sync::Arc::new(w.clone()),
+        "iaca-plus".parse().unwrap(),
+        &s.colony,
+        1,
+        None,
+    )
+    .unwrap();
+    assert!(run.found());
+    assert_eq!(verify::check_path(&w, &run.nodes), Ok(()));
+}
+
+#[test]
+fn terrain_round_trips_and_its_errors_name_file_line_and_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(data("i16_voids.tif"), dir.path().join("v.tif")).unwrap();
+    std::fs::copy(data("i16_strips_none.tif"), dir.path().join("g.tif")).unwrap();
+    let text = dem_scenario(dir.path(), "dem = \"v.tif\"\ndem_fill = \"nearest\"", true);
+    let s = Scenario::load(&dir.path().join("s.toml")).unwrap();
+    let dem = s.space.terrain.as_ref().unwrap();
+    assert_eq!(
+        (dem.dem.as_str(), dem.dem_fill),
+        ("v.tif", DemFill::Nearest)
+    );
+    let saved = s.to_toml_string();
+    assert!(
+        saved.contains("[terrain]\ndem = \"v.tif\"\ndem_fill = \"nearest\""),
+        "{saved}"
+    );
+    let again = Scenario::from_toml_str_in(&saved, "again.toml", dir.path()).unwrap();
+    assert_eq!(again, s);
+    assert_eq!(again.to_toml_string(), saved);
+    // Saved over the text it was read from, the file stays as written.
+    assert_eq!(s.to_toml_over(&text), text);
+
+    // Voids where the grid reads: the count and the first.
+    dem_scenario(dir.path(), "dem = \"v.tif\"", true);
+    let e = load_error(dir.path());
+    assert!(e.contains("s.toml:9:1: `terrain.dem` = \"v.tif\""), "{e}");
+    assert!(
+        e.contains("has 1 void sample among those the grid reads, the first at column 30, row 20"),
+        "{e}"
+    );
+    assert!(e.contains("dem_fill = \"nearest\""), "{e}");
+    // No [geo].
+    dem_scenario(dir.path(), "dem = \"g.tif\"", false);
+    let e = load_error(dir.path());
+    assert!(
+        e.contains("`terrain.dem`") && e.contains("needs `[geo]`"),
+        "{e}"
+    );
+    // An unknown fill.
+    dem_scenario(dir.path(), "dem = \"g.tif\"\ndem_fill = \"linear\"", true);
+    let e = load_error(dir.path());
+    assert!(
+        e.contains("s.toml:10:") && e.contains("unknown variant `linear`"),
+        "{e}"
+    );
+    assert!(
+        e.contains("`terrain.dem_fill` = \"linear\": unknown variant `linear`, expected `none` or `nearest`"),
+        "{e}"
+    );
+    // A missing file.
+    dem_scenario(dir.path(), "dem = \"gone.tif\"", true);
+    let e = load_error(dir.path());
+    assert!(
+        e.contains("s.toml:9:1") && e.contains("gone.tif") && e.contains("cannot read the DEM"),
+        "{e}"
+    );
+    // A projected one.
+    std::fs::copy(data("utm.tif"), dir.path().join("utm.tif")).unwrap();
+    dem_scenario(dir.path(), "dem = \"utm.tif\"", true);
+    let e = load_error(dir.path());
+    assert!(e.contains("gdalwarp -t_srs EPSG:4326"), "{e}");
+    // A grid reaching past the DEM: the node and the corner.
+    let wide = dem_scenario(dir.path(), "dem = \"g.tif\"", true)
+        .replace("extent_km = [6.0, 6.0]", "extent_km = [9.0, 9.0]");
+    std::fs::write(dir.path().join("s.toml"), wide).unwrap();
+    let e = load_error(dir.path());
+    assert!(
+        e.contains("lies outside the DEM") && e.contains("beyond its north-east corner")
+            || e.contains("beyond its east edge")
+            || e.contains("beyond its north edge"),
+        "{e}"
+    );
+}
+
+/// The shipped demo: it loads from its folder, says it is synthetic, and its optimum
+/// passes the independent check.
+#[test]
+fn the_shipped_valley_plans() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/dem/valley.toml");
+    let s = Scenario::load(&path).unwrap();
+    let w = World::new(&s).unwrap();
+    let g = w.terrain().dem.as_ref().expect("a DEM");
+    assert_eq!(g.dem().size(), [241, 241]);
+    let best = iaca::optimal::shortest_path(&w);
+    let nodes = best.path().expect("a path").nodes.clone();
+    assert_eq!(verify::check_path(&w, &nodes), Ok(()));
+    let tif = std::fs::read(path.with_file_name("valley.tif")).unwrap();
+    let says = b"Synthetic demo DEM generated by IACA Studio";
+    assert!(tif.windows(says.len()).any(|w| w == says));
 }
