@@ -93,7 +93,8 @@ pub fn terrain_segments(world: &World, refine: u32) -> [u32; 2] {
     [world.nx(), world.ny()].map(|n| (n * refine).clamp(TERRAIN_MIN_SEGMENTS, TERRAIN_MAX_SEGMENTS))
 }
 
-/// The height field of eq. (1) over the whole extent, finer than the planning grid.
+/// The height field of eq. (1) (over a DEM's ground, where the scenario has one) over
+/// the whole extent, finer than the planning grid.
 /// `refine` segments per grid cell (see [`terrain_segments`]).
 pub fn terrain(world: &World, refine: u32) -> Geometry<TerrainVertex> {
     let [sx, sy] = terrain_segments(world, refine);
@@ -107,8 +108,18 @@ pub fn terrain(world: &World, refine: u32) -> Geometry<TerrainVertex> {
         let y = ext[1] * f64::from(j) / f64::from(sy);
         for i in 0..=sx {
             let x = ext[0] * f64::from(i) / f64::from(sx);
-            let mut z = t.base_altitude_km;
-            let (mut gx, mut gy) = (0.0, 0.0);
+            // z0, plus a DEM's part (its gradient by central differences over a segment).
+            let mut z = t.ground_km(x, y);
+            let (mut gx, mut gy) = match t.dem {
+                None => (0.0, 0.0),
+                Some(_) => {
+                    let (hx, hy) = (0.5 * ext[0] / f64::from(sx), 0.5 * ext[1] / f64::from(sy));
+                    (
+                        (t.ground_km(x + hx, y) - t.ground_km(x - hx, y)) / (2.0 * hx),
+                        (t.ground_km(x, y + hy) - t.ground_km(x, y - hy)) / (2.0 * hy),
+                    )
+                }
+            };
             for p in &t.peaks {
                 let dx = (x - p.center_km[0]) / p.spread_km[0];
                 let dy = (y - p.center_km[1]) / p.spread_km[1];

@@ -77,8 +77,10 @@ pub fn render(e: &PathExport) -> String {
             }),
         ));
     }
+    let ground = crate::terrain::Terrain::new(s);
     for (i, p) in s.peaks.iter().enumerate() {
-        let top_km = s.space.base_altitude_km + p.height_km;
+        // A peak stands on the ground: z0, plus the DEM's part where there is one.
+        let top_km = ground.ground_km(p.center_km[0], p.center_km[1]) + p.height_km;
         let top = g.to_geo([p.center_km[0], p.center_km[1], top_km]);
         features.push(feature(
             Geometry::new_point(lon_lat_alt(top)),

@@ -158,6 +158,11 @@ pub enum ExportError {
         "the scenario has no geo reference: add a [geo] section (origin_lat_deg, origin_lon_deg, origin_amsl_m)"
     )]
     NoGeo,
+    /// An origin other than `[geo]` for a scenario whose ground comes from a DEM.
+    #[error(
+        "--origin cannot move a scenario whose ground comes from a DEM ([terrain] dem): [geo] places the DEM, so the path is exported at [geo]'s origin; drop --origin or change [geo]"
+    )]
+    OriginOverDem,
     /// There is no path to export.
     #[error("no path to export: {reason}")]
     NoPath {
@@ -256,8 +261,16 @@ impl PathExport {
         self.track.as_ref().filter(|_| self.track_problem.is_none())
     }
 
-    /// The geo reference of `scenario`, or `origin` where given (it wins).
+    /// The geo reference of `scenario`, or `origin` where given (it wins), except over
+    /// a DEM: the ground under the path was placed by `[geo]`, so another origin is
+    /// refused.
     pub fn geo_of(scenario: &Scenario, origin: Option<GeoRef>) -> Result<GeoRef, ExportError> {
+        if scenario.space.terrain.is_some()
+            && let Some(o) = origin
+            && Some(o) != scenario.geo
+        {
+            return Err(ExportError::OriginOverDem);
+        }
         origin.or(scenario.geo).ok_or(ExportError::NoGeo)
     }
 
