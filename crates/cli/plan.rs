@@ -122,6 +122,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     }
     let geo = match PathExport::geo_of(&scenario, origin) {
         Ok(g) => Some(g),
+        Err(e @ iaca::export::ExportError::OriginOverDem) => return Err(e.into()),
         Err(_) if exports.is_empty() => None,
         Err(_) => bail!(
             "--export needs a geo reference and {} has none: add a [geo] section \
