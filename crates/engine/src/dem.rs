@@ -507,14 +507,43 @@ impl PartialEq for DemGround {
     }
 }
 
-/// The nodes on the edge of a grid of `[nx, ny]` nodes at `pitch_km`: `(i, j, x, y)`.
+/// The nodes on the edge of a grid of `[nx, ny]` nodes at `pitch_km`, its four corners
+/// first: `(i, j, x, y)`.
 fn edge_nodes(grid: [u32; 2], pitch_km: [f64; 2]) -> impl Iterator<Item = (u32, u32, f64, f64)> {
     let [nx, ny] = grid;
+    let corners = [(0, 0), (nx - 1, 0), (0, ny - 1), (nx - 1, ny - 1)];
     let bottom_top = (0..nx).flat_map(move |i| [(i, 0), (i, ny - 1)]);
     let left_right = (0..ny).flat_map(move |j| [(0, j), (nx - 1, j)]);
-    bottom_top
+    corners
+        .into_iter()
+        .chain(bottom_top)
         .chain(left_right)
         .map(move |(i, j)| (i, j, f64::from(i) * pitch_km[0], f64::from(j) * pitch_km[1]))
+}
+
+/// Where node (i, j) lies on the edge of a grid of `[nx, ny]` nodes: "the grid's
+/// north-east corner", "the grid's west edge".
+fn place_on_grid(i: u32, j: u32, grid: [u32; 2]) -> String {
+    let ns = if j + 1 == grid[1] {
+        "north"
+    } else if j == 0 {
+        "south"
+    } else {
+        ""
+    };
+    let ew = if i + 1 == grid[0] {
+        "east"
+    } else if i == 0 {
+        "west"
+    } else {
+        ""
+    };
+    match (ns.is_empty(), ew.is_empty()) {
+        (false, false) => format!("the grid's {ns}-{ew} corner"),
+        (false, true) => format!("on the grid's {ns} edge"),
+        (true, false) => format!("on the grid's {ew} edge"),
+        (true, true) => "inside the grid".into(),
+    }
 }
 
 impl DemGround {
@@ -591,7 +620,8 @@ impl DemGround {
             let (lat, lon) = self.geo.lat_lon_deg(x, y);
             if let Err(side) = self.dem.grid_position(lat, lon) {
                 return Err(format!(
-                    "node ({i}, {j}) at {lat:.6}°, {lon:.6}° lies outside the DEM {path}, beyond its {side} (its samples span latitudes {s:.6}° to {n:.6}°, longitudes {w:.6}° to {e:.6}°)"
+                    "node ({i}, {j}), {}, at {lat:.6}°, {lon:.6}° lies outside the DEM {path}, beyond its {side} (its samples span latitudes {s:.6}° to {n:.6}°, longitudes {w:.6}° to {e:.6}°)",
+                    place_on_grid(i, j, grid)
                 ));
             }
         }

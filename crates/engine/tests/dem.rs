@@ -525,9 +525,9 @@ fn terrain_round_trips_and_its_errors_name_file_line_and_reason() {
     std::fs::write(dir.path().join("s.toml"), wide).unwrap();
     let e = load_error(dir.path());
     assert!(
-        e.contains("lies outside the DEM") && e.contains("beyond its north-east corner")
-            || e.contains("beyond its east edge")
-            || e.contains("beyond its north edge"),
+        e.contains("node (23, 0), the grid's south-east corner, at ")
+            && e.contains("lies outside the DEM")
+            && e.contains("beyond its east edge"),
         "{e}"
     );
 }
