@@ -10,8 +10,9 @@
 //! Longitudes are in [-180, 180] (a path across the antimeridian wraps), latitudes
 //! in [-90, 90] (a path across a pole comes down the other side).
 //!
-//! The world never depends on the geo reference: adding or changing `[geo]`
-//! changes no path, only where the exports put it.
+//! Without a DEM the world never depends on the geo reference: adding or changing
+//! `[geo]` changes no path, only where the exports put it. With `[terrain] dem` it
+//! places the DEM under the grid ([`crate::dem::DemGround`]).
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -1113,6 +1113,73 @@ mod tests {
         );
     }
 
+    /// Over a DEM too, the grid's terrain is the point-wise terrain bit for bit, and
+    /// the legal masks agree with `leg_status` (which evaluates each midpoint itself).
+    #[test]
+    fn dem_terrain_is_the_point_wise_terrain_bit_for_bit() {
+        use std::sync::Arc;
+        let (w, h, step) = (40usize, 50usize, 0.002);
+        let heights: Vec<f32> = (0..w * h)
+            .map(|k| (300 + (k * 7919) % 400) as f32 * 0.75)
+            .collect();
+        let dem = crate::dem::Dem::from_samples(
+            "ridges".into(),
+            w,
+            h,
+            heights,
+            [8.0, 46.0 + (h - 1) as f64 * step],
+            [step, step],
+        )
+        .unwrap();
+        let mut s = Scenario::paper();
+        s.geo = Some(crate::geo::GeoRef {
+            origin_lat_deg: 46.001,
+            origin_lon_deg: 8.001,
+            origin_amsl_m: 250.0,
+        });
+        s.space.extent_km = [5.5, 10.0];
+        s.space.grid = [37, 61];
+        s.space.ceiling_km = 0.45;
+        s.aircraft.clearance_km = 0.05;
+        s.mission.start_km = [0.0, 0.0];
+        s.mission.goal_km = [5.0, 9.0];
+        for p in &mut s.peaks {
+            p.center_km = [2.0, 5.0];
+            p.spread_km = [0.7, 1.1];
+            p.height_km = 0.05;
+        }
+        s.space.terrain = Some(crate::scenario::TerrainSource {
+            dem: "ridges".into(),
+            dem_fill: crate::dem::DemFill::None,
+            loaded: crate::scenario::LoadedDem::new(Arc::new(dem)),
+        });
+        let Ok(world) = World::new(&s) else {
+            panic!("the start or goal is blocked")
+        };
+        let t = world.terrain();
+        assert!(t.dem.is_some());
+        for node in 0..world.node_count() as NodeId {
+            let [x, y] = world.node_pos_km(node);
+            assert_eq!(
+                world.terrain_km(node).to_bits(),
+                t.altitude_km(x, y).to_bits()
+            );
+        }
+        let mut legs = [0usize; 2];
+        for node in 0..world.node_count() as NodeId {
+            for d in 0..8u8 {
+                let feasible = world.leg_status(node, d) == LegStatus::Feasible;
+                assert_eq!(
+                    world.legal_mask(node) >> d & 1 == 1,
+                    feasible,
+                    "node {node} dir {d}"
+                );
+                legs[usize::from(feasible)] += 1;
+            }
+        }
+        assert!(legs[0] > 1000 && legs[1] > 1000, "{legs:?}");
+    }
+
     #[test]
     fn turn_mask_allows_45_degrees_on_a_square_grid() {
         let w = World::new(&Scenario::paper()).unwrap();
