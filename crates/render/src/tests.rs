@@ -1523,3 +1523,32 @@ fn the_aircraft_overlay_is_drawn_along_its_heading() {
         pixel_at(&with, behind)
     );
 }
+
+/// Over a DEM the mesh stands on the world's terrain: every vertex inside the grid at
+/// the terrain's altitude (z0 + the DEM's part + the peaks).
+#[test]
+fn the_terrain_mesh_follows_a_dem() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/dem/valley.toml");
+    let s = Scenario::load(&path).expect("the shipped DEM scenario");
+    let world = World::new(&s).expect("world");
+    let g = crate::mesh::terrain(&world, 1);
+    let t = world.terrain();
+    let pitch = world.pitch_km();
+    let last = [0, 1].map(|a| f64::from(s.space.grid[a] - 1) * pitch[a]);
+    let mut inside = 0;
+    for v in &g.vertices {
+        let (x, y) = (f64::from(v.pos[0]), f64::from(v.pos[1]));
+        if x <= last[0] && y <= last[1] {
+            let z = t.altitude_km(x, y);
+            assert!(
+                (f64::from(v.pos[2]) - z).abs() < 1e-3,
+                "({x}, {y}): {} vs {z}",
+                v.pos[2]
+            );
+            inside += 1;
+        }
+        assert!(v.grad.iter().all(|g| g.is_finite()));
+    }
+    assert!(inside > 1000, "{inside}");
+}
