@@ -165,6 +165,7 @@ impl World {
     /// assert_eq!(w.node_ij(w.goal()), (40, 40));
     /// ```
     pub fn new(scenario: &Scenario) -> Result<Self, Invalid> {
+        Terrain::check(scenario)?;
         let s = scenario.clone();
         let terrain = Terrain::new(&s);
         let [nx, ny] = s.space.grid;
@@ -199,18 +200,17 @@ impl World {
                 peaks.row_sums(&active, pitch_km[0], 0.0, z_row);
                 for (i, (z, code)) in z_row.iter_mut().zip(code_row).enumerate() {
                     let [x, y] = pos(j * nxu + i);
-                    // z0 + Σ (addition commutes bit for bit).
-                    *z += terrain.base_altitude_km;
+                    // z0 (+ the DEM's part) + Σ (addition commutes bit for bit).
+                    *z += terrain.ground_km(x, y);
                     *code = block_code_at(&terrain, ceiling_km, x, y, *z + clearance);
                 }
             });
         // Cell centres: the shared midpoint of the four diagonal legs of a grid cell.
-        // The terrain's slope is bounded (see `terrain_slope_bound`), so a centre's
-        // altitude lies within `slack` of each corner's: where that decides the ceiling
-        // test and no cylinder is near, the centre's own eq. (1) is not needed.
-        let slack_km =
-            terrain_slope_bound(&terrain) * 0.5 * pitch_km[0].hypot(pitch_km[1]) * (1.0 + 1e-9)
-                + 1e-9;
+        // The terrain's slope is bounded (see `terrain_slope_bound`, plus the DEM's
+        // `Terrain::dem_slope_bound`), so a centre's altitude lies within `slack` of each
+        // corner's: where that decides the ceiling test and no cylinder is near, the
+        // centre's own terrain is not needed.
+        let slack_km = cell_slack_km(&terrain, pitch_km);
         let cells_x = nxu - 1;
         let mut cell_blocked = vec![false; cells_x * (ny as usize - 1)];
         cell_blocked
@@ -249,7 +249,7 @@ impl World {
                         *blocked = b;
                         continue;
                     }
-                    let z = terrain.base_altitude_km + centre_sum(ci) + clearance;
+                    let z = terrain.ground_km(x, y) + centre_sum(ci) + clearance;
                     *blocked = block_code_at(&terrain, ceiling_km, x, y, z) != 0;
                 }
             });
@@ -707,6 +707,7 @@ impl World {
     /// refuse an edit at once and build the edited world of a large grid off the UI thread.
     pub fn check_endpoints(scenario: &Scenario) -> Result<(), Invalid> {
         let s = scenario;
+        Terrain::check(s)?;
         let terrain = Terrain::new(s);
         let [nx, ny] = s.space.grid;
         let pitch_km = [
@@ -912,6 +913,20 @@ fn cell_blocked_from_corners(
     }
 }
 
+/// How far a cell centre's terrain can lie from each of its corners', km: the slope
+/// bound of eq. (1)'s peaks plus the DEM's, times half the cell's diagonal, with margins.
+fn cell_slack_km(terrain: &Terrain, pitch_km: [f64; 2]) -> f64 {
+    let dem = terrain.dem_slope_bound();
+    let peaks = terrain_slope_bound(terrain);
+    // Without a DEM, the paper's expression bit for bit.
+    let slope = if terrain.dem.is_some() {
+        peaks + dem
+    } else {
+        peaks
+    };
+    slope * 0.5 * pitch_km[0].hypot(pitch_km[1]) * (1.0 + 1e-9) + 1e-9
+}
+
 /// A bound on |∇z1| of eq. (1): each peak's slope is at most √(2/e)·|h|/min(x_s, y_s)
 /// (at distance 1/√2 in spread units), and the slopes add up.
 fn terrain_slope_bound(terrain: &Terrain) -> f64 {
@@ -991,9 +1006,7 @@ mod tests {
                 }
             }
             let terrain = Terrain::new(&s);
-            let slack =
-                terrain_slope_bound(&terrain) * 0.5 * pitch[0].hypot(pitch[1]) * (1.0 + 1e-9)
-                    + 1e-9;
+            let slack = cell_slack_km(&terrain, pitch);
             let c = s.aircraft.clearance_km;
             let z = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
             for cj in 0..s.space.grid[1] - 1 {
@@ -1016,6 +1029,155 @@ mod tests {
         }
         // Both shortcuts must be taken, or this tests nothing.
         assert!(decided[0] > 10_000 && decided[1] > 500, "{decided:?}");
+    }
+
+    /// The same for a DEM: rough random samples (cliffs of up to 600 m between
+    /// neighbours) under grids coarser and finer than the DEM, with peaks on top; the
+    /// DEM's slope bound must hold between the corners and the centre of every cell.
+    #[test]
+    fn cell_shortcut_agrees_with_the_centre_altitude_over_a_dem() {
+        use rand::{RngExt, SeedableRng};
+        use std::sync::Arc;
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(17);
+        let mut decided = [0usize; 2];
+        let mut undecided = 0usize;
+        for round in 0..24 {
+            let (w, h) = (rng.random_range(3..60usize), rng.random_range(3..60usize));
+            let step = 0.002;
+            let heights: Vec<f32> = (0..w * h)
+                .map(|_| rng.random_range(0.0..if round % 2 == 0 { 600.0 } else { 60.0 }))
+                .collect();
+            let dem = crate::dem::Dem::from_samples(
+                "rough".into(),
+                w,
+                h,
+                heights,
+                [8.0, 46.0 + (h - 1) as f64 * step],
+                [step, step],
+            )
+            .unwrap();
+            let mut s = Scenario::paper();
+            s.geo = Some(crate::geo::GeoRef {
+                origin_lat_deg: 46.0 + step * 0.3,
+                origin_lon_deg: 8.0 + step * 0.3,
+                origin_amsl_m: 100.0,
+            });
+            // Within the DEM: its width is w·0.153 km east, h·0.222 km north.
+            s.space.extent_km = [(w as f64 - 1.5) * 0.13, (h as f64 - 1.5) * 0.19];
+            s.space.grid = [rng.random_range(3..90u32), rng.random_range(3..90u32)];
+            s.space.ceiling_km = rng.random_range(0.05..0.8);
+            s.aircraft.clearance_km = rng.random_range(0.0..0.1);
+            s.peaks.truncate(2);
+            for p in &mut s.peaks {
+                p.center_km = [0.5 * s.space.extent_km[0], 0.5 * s.space.extent_km[1]];
+                p.height_km = rng.random_range(0.0..0.3);
+                p.spread_km = [0.3, 0.5];
+            }
+            s.space.terrain = Some(crate::scenario::TerrainSource {
+                dem: "rough".into(),
+                dem_fill: crate::dem::DemFill::None,
+                loaded: crate::scenario::LoadedDem::new(Arc::new(dem)),
+            });
+            Terrain::check(&s).unwrap();
+            let terrain = Terrain::new(&s);
+            let pitch = s.space.pitch_km();
+            let slack = cell_slack_km(&terrain, pitch);
+            let c = s.aircraft.clearance_km;
+            let z = |x: f64, y: f64| terrain.altitude_km(x, y) + c;
+            for cj in 0..s.space.grid[1] - 1 {
+                for ci in 0..s.space.grid[0] - 1 {
+                    let (x0, y0) = (f64::from(ci) * pitch[0], f64::from(cj) * pitch[1]);
+                    let (x1, y1) = (x0 + pitch[0], y0 + pitch[1]);
+                    let (x, y) = (x0 + 0.5 * pitch[0], y0 + 0.5 * pitch[1]);
+                    let corners = [z(x0, y0), z(x1, y0), z(x0, y1), z(x1, y1)];
+                    // The bound itself, against every corner.
+                    for k in corners {
+                        assert!((z(x, y) - k).abs() <= slack, "cell ({ci}, {cj})");
+                    }
+                    let exact = block_code_at(&terrain, s.space.ceiling_km, x, y, z(x, y)) != 0;
+                    match cell_blocked_from_corners(corners, slack, s.space.ceiling_km, || {
+                        terrain.near_wind_shear(x, y)
+                    }) {
+                        Some(b) => {
+                            decided[usize::from(b)] += 1;
+                            assert_eq!(b, exact, "cell ({ci}, {cj}) of {:?}", s.space.grid);
+                        }
+                        None => undecided += 1,
+                    }
+                }
+            }
+        }
+        assert!(
+            decided[0] > 1000 && decided[1] > 100 && undecided > 100,
+            "{decided:?} {undecided}"
+        );
+    }
+
+    /// Over a DEM too, the grid's terrain is the point-wise terrain bit for bit, and
+    /// the legal masks agree with `leg_status` (which evaluates each midpoint itself).
+    #[test]
+    fn dem_terrain_is_the_point_wise_terrain_bit_for_bit() {
+        use std::sync::Arc;
+        let (w, h, step) = (40usize, 50usize, 0.002);
+        let heights: Vec<f32> = (0..w * h)
+            .map(|k| (300 + (k * 7919) % 400) as f32 * 0.75)
+            .collect();
+        let dem = crate::dem::Dem::from_samples(
+            "ridges".into(),
+            w,
+            h,
+            heights,
+            [8.0, 46.0 + (h - 1) as f64 * step],
+            [step, step],
+        )
+        .unwrap();
+        let mut s = Scenario::paper();
+        s.geo = Some(crate::geo::GeoRef {
+            origin_lat_deg: 46.001,
+            origin_lon_deg: 8.001,
+            origin_amsl_m: 250.0,
+        });
+        s.space.extent_km = [5.5, 10.0];
+        s.space.grid = [37, 61];
+        s.space.ceiling_km = 0.45;
+        s.aircraft.clearance_km = 0.05;
+        s.mission.start_km = [0.0, 0.0];
+        s.mission.goal_km = [5.0, 9.0];
+        for p in &mut s.peaks {
+            p.center_km = [2.0, 5.0];
+            p.spread_km = [0.7, 1.1];
+            p.height_km = 0.05;
+        }
+        s.space.terrain = Some(crate::scenario::TerrainSource {
+            dem: "ridges".into(),
+            dem_fill: crate::dem::DemFill::None,
+            loaded: crate::scenario::LoadedDem::new(Arc::new(dem)),
+        });
+        let Ok(world) = World::new(&s) else {
+            panic!("the start or goal is blocked")
+        };
+        let t = world.terrain();
+        assert!(t.dem.is_some());
+        for node in 0..world.node_count() as NodeId {
+            let [x, y] = world.node_pos_km(node);
+            assert_eq!(
+                world.terrain_km(node).to_bits(),
+                t.altitude_km(x, y).to_bits()
+            );
+        }
+        let mut legs = [0usize; 2];
+        for node in 0..world.node_count() as NodeId {
+            for d in 0..8u8 {
+                let feasible = world.leg_status(node, d) == LegStatus::Feasible;
+                assert_eq!(
+                    world.legal_mask(node) >> d & 1 == 1,
+                    feasible,
+                    "node {node} dir {d}"
+                );
+                legs[usize::from(feasible)] += 1;
+            }
+        }
+        assert!(legs[0] > 1000 && legs[1] > 1000, "{legs:?}");
     }
 
     #[test]
