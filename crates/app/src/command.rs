@@ -130,6 +130,11 @@ pub enum ViewCommand {
 pub enum FileCommand {
     /// Open a scenario file.
     Open(PathBuf),
+    /// Ask for a DEM to import (dialog, or a path field without one).
+    ImportDemDialog,
+    /// A new scenario over this DEM ([`crate::files::scenario_over_dem`]), as *New*
+    /// does (the unsaved-changes prompt first).
+    ImportDem(PathBuf),
     /// Open a bundled scenario by name.
     OpenBundled(&'static str),
     /// Show the file dialog to open a file.

@@ -64,6 +64,66 @@ pub fn pick_open(blocker: Option<&str>) -> Picked {
     )
 }
 
+/// Ask for a DEM to import (GeoTIFF or SRTM `.hgt`); `blocker` as for [`pick_open`].
+pub fn pick_dem(blocker: Option<&str>) -> Picked {
+    if let Some(why) = blocker {
+        return Picked::Unavailable(why.into());
+    }
+    let t = Instant::now();
+    interpret(
+        rfd::FileDialog::new()
+            .add_filter(
+                "DEM (GeoTIFF in EPSG:4326, SRTM .hgt)",
+                &["tif", "tiff", "hgt"],
+            )
+            .set_title("Import DEM")
+            .pick_file(),
+        t,
+    )
+}
+
+/// The scenario *File → Import DEM…* opens: [`iaca::dem_import::suggest`] over the DEM
+/// at `path` (absolute, so that the scenario finds it wherever it is saved), with the
+/// aircraft and colony of `base`; the message says what was chosen.
+pub fn scenario_over_dem(path: &Path, base: &Scenario) -> Result<(Scenario, String), String> {
+    let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut dem =
+        iaca::dem::Dem::read(&path, iaca::dem::DemFill::None).map_err(|e| e.to_string())?;
+    if dem.voids() > 0 {
+        // Voids: filled with the nearest sample (the file keeps `dem_fill = "nearest"`).
+        dem =
+            iaca::dem::Dem::read(&path, iaca::dem::DemFill::Nearest).map_err(|e| e.to_string())?;
+    }
+    let fill = if dem.filled() {
+        iaca::dem::DemFill::Nearest
+    } else {
+        iaca::dem::DemFill::None
+    };
+    let [c, r] = dem.size();
+    let shown = path.display().to_string();
+    let s = iaca::dem_import::suggest(std::sync::Arc::new(dem), &shown, fill, base)
+        .ok_or_else(|| format!("{shown}: too small a DEM ({c} × {r} samples) to plan over"))?;
+    let sc = &s.scenario;
+    let note = format!(
+        "Imported {shown}: {c} × {r} samples, heights {:.0}–{:.0} m; a {} × {} grid over \
+         {} × {} km from its south-west corner, the ceiling above the highest ground, \
+         start and goal on the lowest ground of opposite corners, no threats yet (add them \
+         with the mouse){}",
+        s.heights_m[0],
+        s.heights_m[1],
+        sc.space.grid[0],
+        sc.space.grid[1],
+        sc.space.extent_km[0],
+        sc.space.extent_km[1],
+        if fill == iaca::dem::DemFill::None {
+            ""
+        } else {
+            "; its voids filled with the nearest sample"
+        }
+    );
+    Ok((s.scenario, note))
+}
+
 /// A file name offered by a save dialog: the scenario's name with every character
 /// but letters, digits and `-` made `_` (`fallback` when it is empty), then `.ext`.
 pub fn file_name_for(scenario_name: &str, fallback: &str, ext: &str) -> String {
@@ -109,6 +169,8 @@ pub fn new_scenario() -> Scenario {
 pub struct PathPrompt {
     /// Open or save.
     pub saving: bool,
+    /// Opening a DEM to import, not a scenario.
+    pub dem: bool,
     /// Why it is shown.
     pub why: String,
     /// The path typed so far.
@@ -124,8 +186,16 @@ impl PathPrompt {
             .unwrap_or_default();
         Self {
             saving: false,
+            dem: false,
             why: why.into(),
             text,
+        }
+    }
+    /// For importing a DEM.
+    pub fn import_dem(why: &str, current: Option<&Path>) -> Self {
+        Self {
+            dem: true,
+            ..Self::open(why, current)
         }
     }
     /// For saving.
@@ -133,6 +203,7 @@ impl PathPrompt {
         let text = current.map_or_else(|| format!("{name}.toml"), |p| p.display().to_string());
         Self {
             saving: true,
+            dem: false,
             why: why.into(),
             text,
         }

@@ -479,6 +479,43 @@ impl IacaApp {
                     }
                 }
             }
+            FileCommand::ImportDemDialog => {
+                self.stale(Stale::Clears);
+                if self.guard(AppCommand::File(cmd.clone())) {
+                    match files::pick_dem(self.no_dialog.as_deref()) {
+                        files::Picked::Path(p) => {
+                            self.commands
+                                .push(AppCommand::File(FileCommand::ImportDem(p)));
+                        }
+                        files::Picked::Cancelled => {}
+                        files::Picked::Unavailable(why) => {
+                            self.path_prompt = Some(files::PathPrompt::import_dem(
+                                &why,
+                                self.doc.path.as_deref(),
+                            ));
+                        }
+                    }
+                }
+            }
+            FileCommand::ImportDem(ref path) => {
+                self.stale(Stale::Clears);
+                if self.guard(AppCommand::File(cmd.clone())) {
+                    let path = path.clone();
+                    let base = self.doc.scenario.clone();
+                    let note = self.import_note.clone();
+                    self.loader.start(
+                        format!("DEM {}", path.display()),
+                        None,
+                        Box::new(move || {
+                            let (s, text) = files::scenario_over_dem(&path, &base)?;
+                            if let Ok(mut n) = note.lock() {
+                                *n = Some(text);
+                            }
+                            Ok((s, None))
+                        }),
+                    );
+                }
+            }
             FileCommand::New => {
                 self.stale(Stale::Clears);
                 if self.guard(AppCommand::File(cmd.clone())) {
@@ -518,6 +555,7 @@ impl IacaApp {
             }
             FileCommand::SaveTo(path) => {
                 self.stale(Stale::Clears);
+                self.keep_dem_found(&path);
                 match self.save_to(&path) {
                     Ok(text) => {
                         self.doc.saved = self.doc.scenario.clone();
@@ -747,6 +785,21 @@ impl IacaApp {
 
     /// Save the document to `path` over the text it came from (comments and layout
     /// kept), or plainly when it has none; returns the text written.
+    /// Before saving into another folder: a `[terrain] dem` relative to the scenario's
+    /// present folder becomes absolute, so that the saved file still finds its DEM.
+    fn keep_dem_found(&mut self, path: &std::path::Path) {
+        let old_dir = self.doc.path.as_deref().and_then(std::path::Path::parent);
+        let new_dir = path.parent();
+        if let (Some(old), Some(t)) = (old_dir, self.doc.scenario.space.terrain.as_mut())
+            && std::path::Path::new(&t.dem).is_relative()
+            && new_dir.map(std::path::absolute).and_then(Result::ok)
+                != std::path::absolute(old).ok()
+        {
+            let abs = std::path::absolute(old.join(&t.dem)).unwrap_or_else(|_| old.join(&t.dem));
+            t.dem = abs.display().to_string();
+        }
+    }
+
     fn save_to(&self, path: &std::path::Path) -> Result<String, iaca::SaveError> {
         let s = &self.doc.scenario;
         match &self.doc.saved_text {
@@ -782,7 +835,13 @@ impl IacaApp {
                 self.start_optimum();
                 self.state.camera = None;
                 self.view.top_texture = None;
-                self.message = None;
+                // An imported DEM says what was chosen for it.
+                self.message = self
+                    .import_note
+                    .lock()
+                    .ok()
+                    .and_then(|mut n| n.take())
+                    .map(|t| Message::new(MessageKind::Info, t));
                 self.edit.opened();
                 self.restart_runs();
             }

@@ -172,6 +172,9 @@ pub struct IacaApp {
     optimum_jobs: OptimumJobs,
     /// The scenario being opened (its world builds off the UI thread).
     loader: LoadJobs,
+    /// What an imported DEM's scenario was made of, for the message once it opens
+    /// (written by the loader's thread).
+    import_note: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     /// The world of an edit of a large grid, building on the "world" thread.
     world_jobs: WorldJobs,
     /// Whether a frame waits for the background jobs ([`Background`]).
@@ -334,6 +337,7 @@ impl IacaApp {
             export: export::Exporter::default(),
             optimum_jobs: OptimumJobs::new(Some(ctx.clone())),
             loader: LoadJobs::new(Some(ctx.clone())),
+            import_note: Default::default(),
             world_jobs: WorldJobs::new(Some(ctx.clone())),
             background: Background::Async,
         };

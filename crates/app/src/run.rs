@@ -30,6 +30,9 @@ pub struct RunState {
     /// (a new run id), the old run's state is not copied back (it would say "finished"
     /// beside "a new run started").
     restart_pending: Option<u64>,
+    /// The nodes of the world of the run last asked for (a reset onto another grid
+    /// drops the history at once).
+    nodes: usize,
     /// Parameters in force in the worker.
     pub(super) engine_params: ColonyParams,
     /// The outcome of the last parameter change.
@@ -64,6 +67,7 @@ impl RunState {
         repaint: Box<dyn Fn() + Send>,
     ) -> std::io::Result<Self> {
         let engine_params = spec.params.clone();
+        let nodes = spec.world.node_count();
         let engine = EngineHandle::spawn(spec, repaint)?;
         engine.send(EngineCommand::SetSpeed(speed_ips));
         let mut run = Self {
@@ -77,6 +81,7 @@ impl RunState {
             last_change: ParamChange::Unchanged,
             shown: None,
             anim: (0, Instant::now()),
+            nodes,
         };
         run.pull();
         Ok(run)
@@ -162,8 +167,16 @@ impl RunState {
 
     /// A new run on `spec`, showing the latest.
     pub fn reset(&mut self, spec: RunSpec) {
+        let nodes = spec.world.node_count();
         self.engine.send(EngineCommand::Reset(Box::new(spec)));
         self.shown = None;
+        if nodes != self.nodes {
+            // Another grid: the old run's snapshots name nodes the new world does not
+            // have, so none is shown until the worker has published the new run.
+            self.history.clear();
+            self.restart_pending = Some(self.run_id);
+            self.nodes = nodes;
+        }
     }
 
     /// A new run on `spec` that goes on playing when this one was.

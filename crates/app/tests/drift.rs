@@ -447,15 +447,27 @@ fn record_the_flight_writes_the_flight_from_take_off_to_landing() {
     let mut decoder = options
         .read_info(std::fs::File::open(&path).expect("the GIF"))
         .expect("a GIF");
+    // Red-dominant pixels: the GIF's palette, made per frame, moves the intrusion's red
+    // a little; the scene's other reds (blocked nodes, the legend) are in every frame.
     let red = |buf: &[u8]| {
-        let [r, g, b] = iaca_render::palette::rgb(iaca_render::palette::INTRUSION);
         buf.chunks_exact(4)
-            .filter(|p| p[0].abs_diff(r) < 40 && p[1].abs_diff(g) < 40 && p[2].abs_diff(b) < 40)
+            .filter(|p| {
+                let (r, g, b) = (i32::from(p[0]), i32::from(p[1]), i32::from(p[2]));
+                r > 170 && r - g > 70 && r - b > 70
+            })
             .count()
     };
     let mut reds = Vec::new();
+    let mut last = Vec::new();
     while let Some(f) = decoder.read_next_frame().expect("a frame") {
         reds.push(red(&f.buffer));
+        last = f.buffer.to_vec();
+    }
+    if let Some(dir) = std::env::var_os("IACA_FLY_SHOTS") {
+        image::RgbaImage::from_raw(400, 250, last)
+            .expect("a frame")
+            .save(std::path::Path::new(&dir).join("flight-gif-last.png"))
+            .expect("write");
     }
     assert_eq!(reds.len(), want, "one frame per step of flight");
     assert!(

@@ -473,3 +473,32 @@ fn an_edit_during_a_load_keeps_the_edit() {
         h.state().message()
     );
 }
+
+/// Guards opening a scenario of another grid after a run: no frame draws the old run's
+/// tours on the new world (their nodes are not its nodes), and the new run shows.
+#[test]
+fn opening_another_grid_after_a_run_draws_only_the_new_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = paper_on_grid(dir.path(), 30);
+    let mut h = harness();
+    h.run_steps(2);
+    run_to_end(&mut h);
+    settle(&mut h);
+    h.state_mut()
+        .push(iaca_app::AppCommand::File(FileCommand::Open(path)));
+    for _ in 0..6 {
+        h.step();
+    }
+    settle(&mut h);
+    let app = h.state();
+    assert_eq!(app.doc.world.nx(), 30);
+    let n = app.doc.world.node_count();
+    if let Some(snap) = app.shown_snapshot() {
+        for t in &snap.tours {
+            assert!(
+                t.nodes.iter().all(|&v| (v as usize) < n),
+                "a node of the old grid"
+            );
+        }
+    }
+}

@@ -25,6 +25,7 @@
 pub mod algorithm;
 pub mod colony;
 pub mod dem;
+pub mod dem_import;
 pub mod error;
 pub mod export;
 pub mod fly;

@@ -88,9 +88,33 @@ pub const TERRAIN_MIN_SEGMENTS: u32 = 64;
 
 /// Terrain mesh resolution (segments) along x and y for a world, `refine` segments per
 /// grid cell, at least [`TERRAIN_MIN_SEGMENTS`] and at most [`TERRAIN_MAX_SEGMENTS`].
+/// Over a DEM, at full quality (`refine` ≥ 2), the DEM's own resolution: a segment per
+/// DEM sample the extent spans, if that is finer (still within the same bounds, the
+/// GPU's cap); a software renderer (`refine` 1) keeps the grid's resolution.
 pub fn terrain_segments(world: &World, refine: u32) -> [u32; 2] {
     let refine = refine.max(1);
-    [world.nx(), world.ny()].map(|n| (n * refine).clamp(TERRAIN_MIN_SEGMENTS, TERRAIN_MAX_SEGMENTS))
+    let dem = world
+        .terrain()
+        .dem
+        .as_ref()
+        .filter(|_| refine >= 2)
+        .map(|d| {
+            let w = d.window();
+            [w.c1.saturating_sub(w.c0), w.r1.saturating_sub(w.r0)]
+                .map(|n| u32::try_from(n).unwrap_or(u32::MAX))
+        })
+        .unwrap_or([0, 0]);
+    [world.nx(), world.ny()]
+        .into_iter()
+        .zip(dem)
+        .map(|(n, d)| {
+            (n * refine)
+                .max(d)
+                .clamp(TERRAIN_MIN_SEGMENTS, TERRAIN_MAX_SEGMENTS)
+        })
+        .collect::<Vec<_>>()
+        .try_into()
+        .unwrap_or([TERRAIN_MIN_SEGMENTS; 2])
 }
 
 /// The height field of eq. (1) (over a DEM's ground, where the scenario has one) over

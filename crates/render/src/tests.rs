@@ -1628,3 +1628,38 @@ fn the_terrain_mesh_follows_a_dem() {
     }
     assert!(inside > 1000, "{inside}");
 }
+
+/// Over a DEM at full quality the mesh has a segment per DEM sample the extent spans
+/// (when that is finer than four per grid cell), within the GPU's cap; a software
+/// renderer keeps the grid's resolution.
+#[test]
+fn the_terrain_mesh_takes_the_dems_resolution() {
+    use crate::mesh::{TERRAIN_MAX_SEGMENTS, TERRAIN_MIN_SEGMENTS, terrain_segments};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/dem/valley.toml");
+    let mut s = Scenario::load(&path).expect("the shipped DEM scenario");
+    // A coarse grid: the DEM is finer than four segments per cell.
+    s.space.grid = [20, 30];
+    let world = World::new(&s).expect("world");
+    let w = world.terrain().dem.as_ref().expect("a DEM").window();
+    let samples = [w.c1 - w.c0, w.r1 - w.r0].map(|n| n as u32);
+    assert!(samples[0] > 4 * 20 && samples[1] > 4 * 30, "{samples:?}");
+    let full = terrain_segments(&world, 4);
+    for a in 0..2 {
+        assert_eq!(
+            full[a],
+            samples[a].clamp(TERRAIN_MIN_SEGMENTS, TERRAIN_MAX_SEGMENTS),
+            "axis {a}"
+        );
+    }
+    assert_eq!(
+        terrain_segments(&world, 1),
+        [64, 64],
+        "software: the grid's (at least 64)"
+    );
+    // Without the DEM, four per cell as before.
+    let mut flat = s.clone();
+    flat.space.terrain = None;
+    let plain = World::new(&flat).expect("world");
+    assert_eq!(terrain_segments(&plain, 4), [80, 120]);
+}

@@ -27,6 +27,12 @@ pub fn menu_bar_ui(app: &IacaApp, sink: &mut CommandSink, ui: &mut Ui) {
                     "Ctrl+O",
                     AppCommand::File(FileCommand::OpenDialog),
                 );
+                item(
+                    ui,
+                    "Import DEM…",
+                    "",
+                    AppCommand::File(FileCommand::ImportDemDialog),
+                );
                 item(ui, "Save", "Ctrl+S", AppCommand::File(FileCommand::Save));
                 item(
                     ui,

@@ -41,6 +41,8 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
     if let Some(prompt) = &app.path_prompt {
         let (title, ok) = if prompt.saving {
             ("Save scenario as", "Save")
+        } else if prompt.dem {
+            ("Import DEM", "Import")
         } else {
             ("Open scenario", "Open")
         };
@@ -55,6 +57,8 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
                 sink.push(AppCommand::File(FileCommand::ClosePathPrompt));
                 sink.push(if prompt.saving {
                     AppCommand::File(FileCommand::SaveTo(path))
+                } else if prompt.dem {
+                    AppCommand::File(FileCommand::ImportDem(path))
                 } else {
                     AppCommand::File(FileCommand::Open(path))
                 });
