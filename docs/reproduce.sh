@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the reproduction study: docs/data/ (every `iaca sweep` as JSON, and
 # the random layouts it runs on), then docs/reproduction.md and docs/figures/*.png
-# from them with `iaca study report`. Release build; 6 to 7 minutes on 2 cores.
+# from them with `iaca study report` (which also runs the paper's protocol: 20 blocks of
+# 100 runs at each turn limit). Release build; about 6.5 minutes on 2 cores.
 #
 #   docs/reproduce.sh            # from anywhere in the repository
 #

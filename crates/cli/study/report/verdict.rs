@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use iaca::study::data::{ACA, FORMER, StudyData, TURN_KEY};
+use iaca::study::data::{ACA, FORMER, IACA, StudyData, TURN_KEY};
 use iaca::study::gains::{
     LayoutGains, PAPER_FORMER, PAPER_IACA, gain_pct, gains, layout_gains, mean_gain,
 };
@@ -55,6 +55,46 @@ pub(super) fn verdict_section(
         with_mean.len(),
         list(&with_mean.iter().collect::<Vec<_>>())
     );
+    // Seed by seed, with the 95 % interval: which cells tell the gain from noise.
+    let paired: Vec<(String, f64, f64, f64, u32)> = cells
+        .iter()
+        .filter_map(|(st, t, _)| {
+            let p = data.table1[st].paired(&[(TURN_KEY, *t)], FORMER, IACA)?;
+            Some((st.clone(), *t, p.gain_pct?, p.gain_ci95_pct?, p.n))
+        })
+        .collect();
+    if !paired.is_empty() {
+        let clear: Vec<String> = paired
+            .iter()
+            .filter(|c| c.2 - c.3 > 0.0)
+            .map(|(st, t, g, h, n)| format!("{t}° `{st}` ({g:+.2} ± {h:.2} %, n = {n})"))
+            .collect();
+        let unclear: Vec<String> = paired
+            .iter()
+            .filter(|c| c.2 - c.3 <= 0.0)
+            .map(|(st, t, g, h, n)| format!("{t}° `{st}` ({g:+.2} ± {h:.2} %, n = {n})"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "  Seed by seed (the paired gain with its 95 % interval), the gain is told from \
+             noise in {} of {} cells: {}{}.",
+            clear.len(),
+            paired.len(),
+            if clear.is_empty() {
+                "none".to_owned()
+            } else {
+                clear.join(", ")
+            },
+            if unclear.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; not in {}, whose interval reaches 0: there the sign is not established",
+                    unclear.join(", ")
+                )
+            }
+        );
+    }
     let above: Vec<_> = with_mean.iter().filter(|c| c.2 >= paper[0]).collect();
     let half: Vec<_> = with_mean
         .iter()
@@ -81,8 +121,11 @@ pub(super) fn verdict_section(
     if let Some((d, s, t, g)) = closest {
         let _ = writeln!(
             md,
-            "  {} the paper's three gains together (mean, max, min: {:.2}, {:.2}, {:.2} %): the \
-             closest cell, {t}° `{s}`, gives {:+.2}, {:+.2}, {:+.2} %, up to {d:.1} points off.",
+            "  {} the paper's three gains together (mean, max, min: {:.2}, {:.2}, {:.2} %) over \
+             its 1000 runs: the closest cell, {t}° `{s}`, gives {:+.2}, {:+.2}, {:+.2} %, up \
+             to {d:.1} points off. The max and the min of 1000 runs are not those of the \
+             paper's 100, though: the paper's protocol section places its table among 100-run \
+             tables.",
             if d <= 1.0 {
                 "One cell reproduces, within a point,"
             } else {
