@@ -126,11 +126,13 @@ pub(super) fn noise_paragraph(
     if let (false, Some((few, many))) = (parts.is_empty(), runs) {
         let _ = writeln!(
             md,
-            "**Sampling noise.** The paper's values are a point of every sweep above, run with \
+            "**Nested samples.** The paper's values are a point of every sweep above, run with \
              {few} runs (seeds 1..={few}), and of Table 1, run with {many} (seeds 1..={many}). \
-             The gains of the same settings differ by: {}. Differences of this size in the \
-             tables above are within the noise; the `last` statistic, whose lengths spread \
-             much wider (Table 1's max and min), is the noisier.\n",
+             The gains of the same settings differ by: {}. The {few} runs are part of the \
+             {many}, so these differences understate the noise; the noise itself is in the \
+             paired 95 % intervals (Table 1 and the error bars of the figure below) and in \
+             the spread of the paper's protocol's 100-run tables. The `last` statistic, whose \
+             lengths spread much wider (Table 1's max and min), is the noisier.\n",
             parts.join("; ")
         );
     }
