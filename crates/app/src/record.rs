@@ -433,16 +433,22 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
     let handle = std::thread::Builder::new()
         .name("iaca record".into())
         .spawn(move || {
-            let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
-            let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
-            let mut scene = render::SceneRenderer::new(&device, &queue, &world);
             // The flyable track of each frame's best path, looked up again only when
             // the best path changed.
             let mut track = None;
-            for ((snap, rival_best), caption) in snaps.iter().zip(rival_bests).zip(captions) {
-                if c.load(Ordering::Relaxed) {
-                    break;
-                }
+            let mut frames = snaps.iter().zip(rival_bests).zip(captions);
+            let gif = GifJob {
+                path: &p,
+                size,
+                frame_ms,
+                camera: &camera,
+                view: &view,
+                legend: &legend,
+                cancel: &c,
+                done: &d,
+            };
+            gif.write(&world, || {
+                let ((snap, rival_best), caption) = frames.next()?;
                 let mut overlays =
                     crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
                 frame_track(&mut overlays, &world, snap, layers, &mut track);
@@ -450,25 +456,65 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
                 overlays.best_rgb = colors.map(|c| c[0]);
                 overlays.rival_rgb = colors.map(|c| c[1]);
                 overlays.ghost.clone_from(&ghost);
-                let mut image = render::render_scene_on(
-                    &device, &queue, &mut scene, &overlays, &camera, &view, size,
-                )?;
-                render::annotate::annotate(
-                    &mut image,
-                    &Annotation {
-                        legend: legend.clone(),
-                        caption,
-                    },
-                );
-                gif.push(&image)?;
-                d.fetch_add(1, Ordering::Relaxed);
-            }
-            let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
-            gif.commit()
-                .with_context(|| format!("writing {}", p.display()))?;
-            Ok(frames)
+                Some((overlays, caption))
+            })
         });
     launch(app, (true, size), path, done, total, cancel, handle);
+}
+
+/// A GIF being written on the recording thread: where, how large, how fast, from
+/// where it is seen, its legend, and the cancel flag and frame count it shares with the
+/// app.
+struct GifJob<'a> {
+    path: &'a std::path::Path,
+    size: [u32; 2],
+    frame_ms: u32,
+    camera: &'a OrbitCamera,
+    view: &'a ViewSettings,
+    legend: &'a [render::annotate::LegendKey],
+    cancel: &'a AtomicBool,
+    done: &'a AtomicU32,
+}
+
+impl GifJob<'_> {
+    /// Draw each frame `next` gives (its overlays and caption) over `world`, headless,
+    /// until it gives none or the recording is cancelled; the frames written.
+    fn write(
+        &self,
+        world: &iaca::World,
+        mut next: impl FnMut() -> Option<(Overlays, String)>,
+    ) -> Result<u32> {
+        let mut gif = render::gif::GifWriter::create(self.path, self.size, self.frame_ms)?;
+        let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
+        let mut scene = render::SceneRenderer::new(&device, &queue, world);
+        while !self.cancel.load(Ordering::Relaxed) {
+            let Some((overlays, caption)) = next() else {
+                break;
+            };
+            let mut image = render::render_scene_on(
+                &device,
+                &queue,
+                &mut scene,
+                &overlays,
+                self.camera,
+                self.view,
+                self.size,
+            )?;
+            render::annotate::annotate(
+                &mut image,
+                &Annotation {
+                    legend: self.legend.to_vec(),
+                    caption,
+                },
+            );
+            gif.push(&image)?;
+            self.done.fetch_add(1, Ordering::Relaxed);
+        }
+        let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
+        gif.commit()
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        Ok(frames)
+    }
 }
 
 /// The most frames a flight's GIF has (a longer flight takes longer steps of time).
@@ -550,36 +596,26 @@ fn start_flight_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
     let handle = std::thread::Builder::new()
         .name("iaca record flight".into())
         .spawn(move || {
-            let mut gif = render::gif::GifWriter::create(&p, size, frame_ms)?;
-            let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
-            let mut scene = render::SceneRenderer::new(&device, &queue, &world);
-            for (&t, caption) in times.iter().zip(captions) {
-                if c.load(Ordering::Relaxed) {
-                    break;
-                }
+            let mut frames = times.iter().zip(captions);
+            let gif = GifJob {
+                path: &p,
+                size,
+                frame_ms,
+                camera: &camera,
+                view: &view,
+                legend: &legend,
+                cancel: &c,
+                done: &dn,
+            };
+            gif.write(&world, || {
+                let (&t, caption) = frames.next()?;
                 let base = Overlays {
                     aircraft: crate::fly::state_at(&d.track, t).map(|s| s.marker()),
                     best_rgb,
                     ..Overlays::default()
                 };
-                let overlays = d.overlays_at(&base, t, layers);
-                let mut image = render::render_scene_on(
-                    &device, &queue, &mut scene, &overlays, &camera, &view, size,
-                )?;
-                render::annotate::annotate(
-                    &mut image,
-                    &Annotation {
-                        legend: legend.clone(),
-                        caption,
-                    },
-                );
-                gif.push(&image)?;
-                dn.fetch_add(1, Ordering::Relaxed);
-            }
-            let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
-            gif.commit()
-                .with_context(|| format!("writing {}", p.display()))?;
-            Ok(frames)
+                Some((d.overlays_at(&base, t, layers), caption))
+            })
         });
     launch(app, (true, size), path, done, total, cancel, handle);
 }

@@ -400,29 +400,13 @@ pub fn top_view_ui(
             && app.state.layers.best
             && let Some(b) = &snap.best
         {
-            let pts = line(&b.nodes);
-            painter.add(Shape::line(
-                pts.clone(),
-                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
-            ));
-            painter.add(Shape::line(
-                pts,
-                Stroke::new(3.0, super::rival::colors(app)[1]),
-            ));
+            best_line(&painter, line(&b.nodes), super::rival::colors(app)[1]);
         }
         if pane == Pane::Main
             && app.state.layers.best
             && let Some(b) = &snap.best
         {
-            let pts = line(&b.nodes);
-            painter.add(Shape::line(
-                pts.clone(),
-                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
-            ));
-            painter.add(Shape::line(
-                pts,
-                Stroke::new(3.0, super::rival::colors(app)[0]),
-            ));
+            best_line(&painter, line(&b.nodes), super::rival::colors(app)[0]);
         }
     }
     let to_screen = |line: &[[f32; 3]]| -> Vec<Pos2> {
@@ -438,15 +422,7 @@ pub fn top_view_ui(
             ));
         }
         if let Some(b) = &overlays.best {
-            let pts = to_screen(b);
-            painter.add(Shape::line(
-                pts.clone(),
-                Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
-            ));
-            painter.add(Shape::line(
-                pts,
-                Stroke::new(3.0, super::rival::colors(app)[0]),
-            ));
+            best_line(&painter, to_screen(b), super::rival::colors(app)[0]);
         }
     }
     // The flyable track: thin, over the best path.
@@ -845,6 +821,15 @@ pub fn top_labels(ctx: &egui::Context, app: &IacaApp, tf: &TopTransform) -> TopL
 pub fn scale_bar(tf: &TopTransform) -> (Pos2, f64) {
     let ppk = tf.area.width() / tf.extent_km[0];
     (tf.pane.left_bottom() + vec2(12.0, -14.0), scale_bar_km(ppk))
+}
+
+/// A best path (screen points): a thick line in `color` over a dark halo.
+fn best_line(painter: &egui::Painter, pts: Vec<Pos2>, color: Color32) {
+    painter.add(Shape::line(
+        pts.clone(),
+        Stroke::new(5.0, palette::HALO.gamma_multiply(0.75)),
+    ));
+    painter.add(Shape::line(pts, Stroke::new(3.0, color)));
 }
 
 /// An arrow from `tail` to `tip` (screen), its head a fixed size on screen.

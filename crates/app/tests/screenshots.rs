@@ -32,21 +32,26 @@ fn save(h: &mut Harness<'static, IacaApp>, name: &str) {
     eprintln!("wrote assets/{name}");
 }
 
-#[test]
-#[ignore = "writes the README's screenshots into assets/"]
-fn readme_screenshots() {
+/// The real app at 1500 × 920 through wgpu, at full quality (4× MSAA, feathered
+/// shapes) on any adapter, its background work waited for.
+fn full_quality_harness() -> Harness<'static, IacaApp> {
     if let Err(e) = iaca_render::shared_headless_device() {
         panic!("{e}\nthe screenshots need a wgpu adapter: `mesa-vulkan-drivers libvulkan1`");
     }
-    let mut h = Harness::builder()
+    Harness::builder()
         .with_size(egui::vec2(1500.0, 920.0))
         .wgpu()
         .build_eframe(|cc| {
-            // The pictures show the full quality (4× MSAA, feathered shapes) on any adapter.
             IacaApp::new(cc, Scenario::paper(), None)
                 .with_quality(cc, iaca_render::Quality::FULL)
                 .with_blocking_background()
-        });
+        })
+}
+
+#[test]
+#[ignore = "writes the README's screenshots into assets/"]
+fn readme_screenshots() {
+    let mut h = full_quality_harness();
     h.run_steps(4);
     run_to_end(&mut h);
     settle(&mut h);
@@ -79,17 +84,7 @@ fn readme_screenshots() {
 #[test]
 #[ignore = "writes the README's flight screenshot into assets/"]
 fn readme_flight_screenshot() {
-    if let Err(e) = iaca_render::shared_headless_device() {
-        panic!("{e}\nthe screenshots need a wgpu adapter: `mesa-vulkan-drivers libvulkan1`");
-    }
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1500.0, 920.0))
-        .wgpu()
-        .build_eframe(|cc| {
-            IacaApp::new(cc, Scenario::paper(), None)
-                .with_quality(cc, iaca_render::Quality::FULL)
-                .with_blocking_background()
-        });
+    let mut h = full_quality_harness();
     h.run_steps(2);
     h.state_mut()
         .push(AppCommand::File(iaca_app::FileCommand::OpenBundled(
