@@ -132,7 +132,7 @@ pub enum FileCommand {
     Open(PathBuf),
     /// Ask for a DEM to import (dialog, or a path field without one).
     ImportDemDialog,
-    /// A new scenario over this DEM ([`crate::files::scenario_over_dem`]), as *New*
+    /// A new scenario over this DEM (`iaca::dem_import::suggest`), as *New*
     /// does (the unsaved-changes prompt first).
     ImportDem(PathBuf),
     /// Open a bundled scenario by name.

@@ -264,69 +264,30 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
             }
         }
         RecordCommand::CloseRecord => app.record.record = None,
-        RecordCommand::RecordDialog(settings) => match files::pick_save_file(
-            app.no_dialog.as_deref(),
-            "Record GIF",
-            "Animated GIF",
-            "gif",
-            &file_name(app, "gif"),
-        ) {
-            Picked::Path(p) => app
-                .commands
-                .push(AppCommand::Record(RecordCommand::RecordTo(p, settings))),
-            Picked::Cancelled => {}
-            Picked::Unavailable(why) => {
-                app.record.prompt = Some(Prompt {
-                    why,
-                    text: file_name(app, "gif"),
-                    target: Target::Gif(settings),
-                });
-            }
-        },
+        RecordCommand::RecordDialog(settings) => ask_where(
+            app,
+            ("Record GIF", "Animated GIF", "gif"),
+            file_name(app, "gif"),
+            Target::Gif(settings),
+        ),
         RecordCommand::ExportWindow => {
             app.record.export = Some(ExportFields {
                 width: EXPORT_SIZE[0].to_string(),
                 height: EXPORT_SIZE[1].to_string(),
             });
         }
-        RecordCommand::ExportDialog(size) => match files::pick_save_file(
-            app.no_dialog.as_deref(),
-            "Export image",
-            "PNG image",
-            "png",
-            &file_name(app, "png"),
-        ) {
-            Picked::Path(p) => app
-                .commands
-                .push(AppCommand::Record(RecordCommand::ExportTo(p, size))),
-            Picked::Cancelled => {}
-            Picked::Unavailable(why) => {
-                app.record.prompt = Some(Prompt {
-                    why,
-                    text: file_name(app, "png"),
-                    target: Target::Png(size),
-                });
-            }
-        },
-        RecordCommand::FlightDialog(settings) => match files::pick_save_file(
-            app.no_dialog.as_deref(),
-            "Record the flight",
-            "Animated GIF",
-            "gif",
-            &file_name(app, "flight.gif"),
-        ) {
-            Picked::Path(p) => app
-                .commands
-                .push(AppCommand::Record(RecordCommand::FlightTo(p, settings))),
-            Picked::Cancelled => {}
-            Picked::Unavailable(why) => {
-                app.record.prompt = Some(Prompt {
-                    why,
-                    text: file_name(app, "flight.gif"),
-                    target: Target::Flight(settings),
-                });
-            }
-        },
+        RecordCommand::ExportDialog(size) => ask_where(
+            app,
+            ("Export image", "PNG image", "png"),
+            file_name(app, "png"),
+            Target::Png(size),
+        ),
+        RecordCommand::FlightDialog(settings) => ask_where(
+            app,
+            ("Record the flight", "Animated GIF", "gif"),
+            file_name(app, "flight.gif"),
+            Target::Flight(settings),
+        ),
         RecordCommand::RecordTo(path, settings) => start_gif(app, path, settings),
         RecordCommand::FlightTo(path, settings) => start_flight_gif(app, path, settings),
         RecordCommand::ExportTo(path, size) => start_png(app, path, size),
@@ -347,6 +308,38 @@ pub fn apply(app: &mut IacaApp, cmd: RecordCommand) {
             }
         }
         RecordCommand::CloseExport => app.record.export = None,
+    }
+}
+
+/// Ask where to write `target` (a dialog of `title`, one filter of `kind` and `ext`,
+/// offering `name`), or open the path field where no dialog can be shown.
+fn ask_where(
+    app: &mut IacaApp,
+    (title, kind, ext): (&str, &str, &str),
+    name: String,
+    target: Target,
+) {
+    match files::pick_save_file(app.no_dialog.as_deref(), title, kind, ext, &name) {
+        Picked::Path(p) => app.commands.push(AppCommand::Record(target.to(p))),
+        Picked::Cancelled => {}
+        Picked::Unavailable(why) => {
+            app.record.prompt = Some(Prompt {
+                why,
+                text: name,
+                target,
+            });
+        }
+    }
+}
+
+impl Target {
+    /// The command that writes this to `path`.
+    fn to(self, path: PathBuf) -> RecordCommand {
+        match self {
+            Self::Png(size) => RecordCommand::ExportTo(path, size),
+            Self::Gif(settings) => RecordCommand::RecordTo(path, settings),
+            Self::Flight(settings) => RecordCommand::FlightTo(path, settings),
+        }
     }
 }
 
@@ -777,11 +770,7 @@ pub fn windows_ui(app: &IacaApp, sink: &mut CommandSink, ctx: &egui::Context) {
             }
             files::PathField::Confirmed(path) => {
                 sink.push(AppCommand::Record(RecordCommand::ClosePrompt));
-                sink.push(AppCommand::Record(match prompt.target {
-                    Target::Png(size) => RecordCommand::ExportTo(path, size),
-                    Target::Gif(settings) => RecordCommand::RecordTo(path, settings),
-                    Target::Flight(settings) => RecordCommand::FlightTo(path, settings),
-                }));
+                sink.push(AppCommand::Record(prompt.target.to(path)));
             }
             files::PathField::Cancelled => {
                 sink.push(AppCommand::Record(RecordCommand::ClosePrompt));
