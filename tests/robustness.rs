@@ -496,7 +496,7 @@ fn study_report_is_all_or_nothing() {
         .arg(&data)
         .arg("--out")
         .arg(&out)
-        .args(["--trace-runs", "2"])
+        .args(["--trace-runs", "2", "--protocol-blocks", "0"])
         .assert()
         .code(1)
         .stderr(predicate::str::contains("layouts.png is a folder"));

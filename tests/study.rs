@@ -45,7 +45,14 @@ fn layouts_sweeps_and_report() {
         .arg(&data)
         .arg("--out")
         .arg(&out)
-        .args(["--trace-runs", "2", "--base", &scenario("paper")])
+        .args([
+            "--trace-runs",
+            "2",
+            "--protocol-blocks",
+            "0",
+            "--base",
+            &scenario("paper"),
+        ])
         .assert()
         .success();
     let md = std::fs::read_to_string(out.join("reproduction.md")).expect("written");
