@@ -231,6 +231,13 @@ pub(super) fn aca_section(md: &mut String, data: &StudyData, stats: &[String], t
         }
         md.push('\n');
     }
+    let _ = writeln!(md, "\n{}\n", aca_statement(data, stats, turns));
+}
+
+/// The one wording of the conventional ACA's result, against the paper's "no feasible
+/// path": where it holds (no run found a path, under every statistic) and where it is
+/// nearly true (under 10 % of runs, under the first statistic).
+pub(super) fn aca_statement(data: &StudyData, stats: &[String], turns: &[f64]) -> String {
     let never: Vec<String> = turns
         .iter()
         .filter(|&&t| {
@@ -251,9 +258,8 @@ pub(super) fn aca_section(md: &mut String, data: &StudyData, stats: &[String], t
             (r.found > 0 && share < 10.0).then(|| format!("{t}° ({share:.1} % of runs)"))
         })
         .collect();
-    let _ = writeln!(
-        md,
-        "\nThe paper's statement holds here {}.{}\n",
+    format!(
+        "The paper's statement that the ACA finds no feasible path holds here {}.{}",
         if never.is_empty() {
             "at none of these turn limits".to_owned()
         } else {
@@ -268,5 +274,5 @@ pub(super) fn aca_section(md: &mut String, data: &StudyData, stats: &[String], t
                 rare.join(" and ")
             )
         }
-    );
+    )
 }

@@ -78,7 +78,9 @@ fn renders_the_fixture() {
     // A null row prints as a dash, and the ACA statement follows the data.
     assert!(md.contains("| 135° | 0/10 | — |"), "{md}");
     assert!(
-        md.contains("The paper's statement holds here only at 135°."),
+        md.contains(
+            "The paper's statement that the ACA finds no feasible path holds here only at 135°."
+        ),
         "{md}"
     );
     // The sensitivity table: w = 0.5 gives (150 − 142.5)/150 = 5.00 %.

@@ -228,10 +228,12 @@ pub(super) fn verdict_section(
     }
     for key in data.sensitivity_params() {
         let mut parts = Vec::new();
+        let mut runs = None;
         for s in stats {
             let Some(f) = data.sensitivity.get(&(key.clone(), s.clone())) else {
                 continue;
             };
+            runs = Some(f.runs);
             for &t in turns {
                 let g: Vec<f64> = f
                     .values(&key)
@@ -253,8 +255,10 @@ pub(super) fn verdict_section(
         if !parts.is_empty() {
             let _ = writeln!(
                 md,
-                "- **{}** over the tested values moves the gain: {}.",
+                "- **{}** over the tested values moves the gain ({} runs per algorithm and \
+                 point): {}.",
                 param_name(&key),
+                runs.unwrap_or(0),
                 parts.join(", ")
             );
         }
@@ -276,9 +280,11 @@ pub(super) fn verdict_section(
         }
         let _ = writeln!(
             md,
-            "- **Layouts.** Over {} random layouts the gain on the mean ranges {}. The shipped \
-             layout is one draw among many, and the paper's is unknown.",
+            "- **Layouts.** Over {} random layouts ({} runs per algorithm and point) the gain \
+             on the mean ranges {}. The shipped layout is one draw among many, and the \
+             paper's is unknown.",
             names.len(),
+            data.layouts.values().next().map_or(0, |f| f.runs),
             parts.join(", ")
         );
     }
@@ -294,10 +300,10 @@ pub(super) fn verdict_section(
         .collect();
     let _ = writeln!(
         md,
-        "- **The conventional ACA** finds a path in {} (`{}`): the paper's \"no feasible \
-         path\" fits only where that count is 0 or near it.",
+        "- **The conventional ACA** finds a path in {} (`{}`). {}",
         aca.join(", "),
-        stats[0]
+        stats[0],
+        super::table1::aca_statement(data, stats, turns)
     );
     md.push('\n');
 }
