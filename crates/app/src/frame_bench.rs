@@ -557,9 +557,14 @@ pub fn bench(args: &BenchConfig) -> Result<FrameReport> {
             .transpose()?;
 
         // Keep the colony playing: a finished run is reset, and played once it is new.
-        let it = app.iterations_done();
+        let mut it = app.iterations_done();
         if args.still && i + 1 == args.warmup.max(1) {
             app.push(AppCommand::Run(RunCommand::Pause));
+            // Paused now, and every iteration the worker had begun delivered before the
+            // measured frames (a slow iteration would otherwise arrive in one of them).
+            app.run.pause();
+            app.sync();
+            it = app.iterations_done();
         }
         if args.still
             && i + 1 == warmup
