@@ -418,96 +418,93 @@ fn start_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
             caption: captions.last().cloned().unwrap_or_default(),
         },
     );
-    let view = settings_of(app);
+    let spec = GifSpec {
+        path,
+        size,
+        frame_ms,
+        camera,
+        view: settings_of(app),
+        legend,
+    };
     let total = u32::try_from(snaps.len()).unwrap_or(u32::MAX);
-    let done = Arc::new(AtomicU32::new(0));
-    let cancel = Arc::new(AtomicBool::new(false));
-    let (d, c, p) = (done.clone(), cancel.clone(), path.clone());
-    let handle = std::thread::Builder::new()
-        .name("iaca record".into())
-        .spawn(move || {
-            // The flyable track of each frame's best path, looked up again only when
-            // the best path changed.
-            let mut track = None;
-            let mut frames = snaps.iter().zip(rival_bests).zip(captions);
-            let gif = GifJob {
-                path: &p,
-                size,
-                frame_ms,
-                camera: &camera,
-                view: &view,
-                legend: &legend,
-                cancel: &c,
-                done: &d,
-            };
-            gif.write(&world, || {
-                let ((snap, rival_best), caption) = frames.next()?;
-                let mut overlays =
-                    crate::snapshot_overlays(&world, snap, layers, optimum.as_deref());
-                frame_track(&mut overlays, &world, snap, layers, &mut track);
-                overlays.rival_best = rival_best;
-                overlays.best_rgb = colors.map(|c| c[0]);
-                overlays.rival_rgb = colors.map(|c| c[1]);
-                overlays.ghost.clone_from(&ghost);
-                Some((overlays, caption))
-            })
-        });
-    launch(app, (true, size), path, done, total, cancel, handle);
+    // The flyable track of each frame's best path, looked up again only when the best
+    // path changed.
+    let mut track = None;
+    let mut frames = snaps.into_iter().zip(rival_bests).zip(captions);
+    let scene_world = world.clone();
+    spawn_gif(app, "iaca record", spec, scene_world, total, move || {
+        let ((snap, rival_best), caption) = frames.next()?;
+        let mut overlays = crate::snapshot_overlays(&world, &snap, layers, optimum.as_deref());
+        frame_track(&mut overlays, &world, &snap, layers, &mut track);
+        overlays.rival_best = rival_best;
+        overlays.best_rgb = colors.map(|c| c[0]);
+        overlays.rival_rgb = colors.map(|c| c[1]);
+        overlays.ghost.clone_from(&ghost);
+        Some((overlays, caption))
+    });
 }
 
-/// A GIF being written on the recording thread: where, how large, how fast, from
-/// where it is seen, its legend, and the cancel flag and frame count it shares with the
-/// app.
-struct GifJob<'a> {
-    path: &'a std::path::Path,
+/// What a GIF recording writes besides its frames: where, how large, how fast, from
+/// where it is seen, and its legend.
+struct GifSpec {
+    path: PathBuf,
     size: [u32; 2],
     frame_ms: u32,
-    camera: &'a OrbitCamera,
-    view: &'a ViewSettings,
-    legend: &'a [render::annotate::LegendKey],
-    cancel: &'a AtomicBool,
-    done: &'a AtomicU32,
+    camera: OrbitCamera,
+    view: ViewSettings,
+    legend: Vec<render::annotate::LegendKey>,
 }
 
-impl GifJob<'_> {
-    /// Draw each frame `next` gives (its overlays and caption) over `world`, headless,
-    /// until it gives none or the recording is cancelled; the frames written.
-    fn write(
-        &self,
-        world: &iaca::World,
-        mut next: impl FnMut() -> Option<(Overlays, String)>,
-    ) -> Result<u32> {
-        let mut gif = render::gif::GifWriter::create(self.path, self.size, self.frame_ms)?;
-        let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
-        let mut scene = render::SceneRenderer::new(&device, &queue, world);
-        while !self.cancel.load(Ordering::Relaxed) {
-            let Some((overlays, caption)) = next() else {
-                break;
-            };
-            let mut image = render::render_scene_on(
-                &device,
-                &queue,
-                &mut scene,
-                &overlays,
-                self.camera,
-                self.view,
-                self.size,
-            )?;
-            render::annotate::annotate(
-                &mut image,
-                &Annotation {
-                    legend: self.legend.to_vec(),
-                    caption,
-                },
-            );
-            gif.push(&image)?;
-            self.done.fetch_add(1, Ordering::Relaxed);
-        }
-        let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
-        gif.commit()
-            .with_context(|| format!("writing {}", self.path.display()))?;
-        Ok(frames)
-    }
+/// Write a GIF of `spec` on a thread of its own: each frame `next` gives (its overlays
+/// and caption) drawn headless over `world`, until it gives none or the recording is
+/// cancelled; `total` frames are expected (the progress bar's end).
+fn spawn_gif(
+    app: &mut IacaApp,
+    thread_name: &str,
+    spec: GifSpec,
+    world: Arc<iaca::World>,
+    total: u32,
+    mut next: impl FnMut() -> Option<(Overlays, String)> + Send + 'static,
+) {
+    let done = Arc::new(AtomicU32::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (d, c) = (done.clone(), cancel.clone());
+    let (path, size) = (spec.path.clone(), spec.size);
+    let handle = std::thread::Builder::new()
+        .name(thread_name.into())
+        .spawn(move || {
+            let mut gif = render::gif::GifWriter::create(&spec.path, spec.size, spec.frame_ms)?;
+            let (device, queue, _) = render::headless_device().map_err(anyhow::Error::msg)?;
+            let mut scene = render::SceneRenderer::new(&device, &queue, &world);
+            while !c.load(Ordering::Relaxed) {
+                let Some((overlays, caption)) = next() else {
+                    break;
+                };
+                let mut image = render::render_scene_on(
+                    &device,
+                    &queue,
+                    &mut scene,
+                    &overlays,
+                    &spec.camera,
+                    &spec.view,
+                    spec.size,
+                )?;
+                render::annotate::annotate(
+                    &mut image,
+                    &Annotation {
+                        legend: spec.legend.clone(),
+                        caption,
+                    },
+                );
+                gif.push(&image)?;
+                d.fetch_add(1, Ordering::Relaxed);
+            }
+            let frames = u32::try_from(gif.frames()).unwrap_or(u32::MAX);
+            gif.commit()
+                .with_context(|| format!("writing {}", spec.path.display()))?;
+            Ok(frames)
+        });
+    launch(app, (true, size), path, done, total, cancel, handle);
 }
 
 /// The most frames a flight's GIF has (a longer flight takes longer steps of time).
@@ -581,36 +578,25 @@ fn start_flight_gif(app: &mut IacaApp, path: PathBuf, settings: GifSettings) {
     } else {
         camera_for(app, size, &annotation)
     };
-    let view = settings_of(app);
+    let spec = GifSpec {
+        path,
+        size,
+        frame_ms,
+        camera,
+        view: settings_of(app),
+        legend,
+    };
     let total = u32::try_from(times.len()).unwrap_or(u32::MAX);
-    let done = Arc::new(AtomicU32::new(0));
-    let cancel = Arc::new(AtomicBool::new(false));
-    let (dn, c, p) = (done.clone(), cancel.clone(), path.clone());
-    let handle = std::thread::Builder::new()
-        .name("iaca record flight".into())
-        .spawn(move || {
-            let mut frames = times.iter().zip(captions);
-            let gif = GifJob {
-                path: &p,
-                size,
-                frame_ms,
-                camera: &camera,
-                view: &view,
-                legend: &legend,
-                cancel: &c,
-                done: &dn,
-            };
-            gif.write(&world, || {
-                let (&t, caption) = frames.next()?;
-                let base = Overlays {
-                    aircraft: crate::fly::state_at(&d.track, t).map(|s| s.marker()),
-                    best_rgb,
-                    ..Overlays::default()
-                };
-                Some((d.overlays_at(&base, t, layers), caption))
-            })
-        });
-    launch(app, (true, size), path, done, total, cancel, handle);
+    let mut frames = times.into_iter().zip(captions);
+    spawn_gif(app, "iaca record flight", spec, world, total, move || {
+        let (t, caption) = frames.next()?;
+        let base = Overlays {
+            aircraft: crate::fly::state_at(&d.track, t).map(|s| s.marker()),
+            best_rgb,
+            ..Overlays::default()
+        };
+        Some((d.overlays_at(&base, t, layers), caption))
+    });
 }
 
 fn start_png(app: &mut IacaApp, path: PathBuf, size: [u32; 2]) {
