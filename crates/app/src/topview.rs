@@ -310,11 +310,7 @@ pub fn top_view_ui(
     let (overlays, _) = app.view.pane_overlays(pane);
     if app.state.layers.cylinders {
         for (i, w) in s.wind_shears.iter().enumerate() {
-            let center_km = overlays
-                .wind_shear_centers_km
-                .as_ref()
-                .and_then(|c| c.get(i))
-                .map_or(w.center_km, |c| c.map(f64::from));
+            let center_km = overlays.wind_shear_center_km(i, w.center_km);
             let c = tf.screen_from_km(center_km);
             painter.circle(
                 c,

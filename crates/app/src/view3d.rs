@@ -438,11 +438,7 @@ fn drift_arrows_ui(app: &IacaApp, ui: &Ui, rect: Rect, cam: &render::OrbitCamera
     let painter = ui.painter_at(rect);
     let (overlays, _) = app.view.pane_overlays(pane);
     for (i, w) in app.doc.scenario.wind_shears.iter().enumerate() {
-        let center_km = overlays
-            .wind_shear_centers_km
-            .as_ref()
-            .and_then(|c| c.get(i))
-            .map_or(w.center_km, |c| c.map(f64::from));
+        let center_km = overlays.wind_shear_center_km(i, w.center_km);
         if let Some([tail, tip]) = interact::drift_arrow_km(w, center_km)
             && let (Some(a), Some(b)) = (at(tail, w.height_km), at(tip, w.height_km))
         {

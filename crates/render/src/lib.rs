@@ -148,6 +148,17 @@ pub struct Overlays {
     pub intrusions: Vec<Vec<[f32; 3]>>,
 }
 
+impl Overlays {
+    /// Where wind-shear cylinder `i` (its own centre `own_km`) is drawn, km: at the
+    /// flight's centre for it ([`Overlays::wind_shear_centers_km`]), else at its own.
+    pub fn wind_shear_center_km(&self, i: usize, own_km: [f64; 2]) -> [f64; 2] {
+        self.wind_shear_centers_km
+            .as_ref()
+            .and_then(|c| c.get(i))
+            .map_or(own_km, |c| c.map(f64::from))
+    }
+}
+
 /// Where the aircraft flying the track is and where it points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AircraftMarker {
