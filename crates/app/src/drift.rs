@@ -33,6 +33,8 @@ pub struct DriftFlight {
     pub flight: Flight,
     /// The track flown (never empty).
     pub track: Track,
+    /// The track decimated for the chase camera ([`render::track_polyline`]), km.
+    pub polyline: Vec<[f32; 3]>,
     /// Whether it replanned in flight (`false`: the first plan flown as it is).
     pub replanning: bool,
     /// The planner's label (`iaca-plus`, `IACA`, …).
@@ -99,6 +101,7 @@ impl DriftFlight {
             .collect();
         Ok(Self {
             flight,
+            polyline: render::track_polyline(&track),
             track,
             replanning,
             planner: algorithm.short_label(),

@@ -184,18 +184,17 @@ fn chase_camera(app: &mut IacaApp) {
     let Some(at) = state_at(track, flight.t_s) else {
         return;
     };
-    let points: Vec<[f64; 3]> = if flight.over_drift {
-        track
-            .samples
-            .iter()
-            .map(|s| [s.x_km, s.y_km, s.z_km])
-            .collect()
+    // The decimated polyline the views draw (a few hundred points), not every sample.
+    let polyline = if flight.over_drift {
+        app.drift_flight().map(|d| d.polyline.as_slice())
     } else {
-        app.view
-            .track(Pane::Main)
-            .map(|t| t.polyline.iter().map(|p| p.map(f64::from)).collect())
-            .unwrap_or_default()
+        app.view.track(Pane::Main).map(|t| t.polyline.as_slice())
     };
+    let points: Vec<[f64; 3]> = polyline
+        .unwrap_or_default()
+        .iter()
+        .map(|p| p.map(f64::from))
+        .collect();
     if let Some(cam) =
         camera_presets::follow_camera(&app.doc.world, &points, at.s_km, app.state.exaggeration)
     {
