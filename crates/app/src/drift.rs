@@ -21,6 +21,11 @@ use super::{IacaApp, Message, MessageKind};
 /// (more only clutter the map: a colony's replans often move a few legs).
 pub const GHOSTS_SHOWN: usize = 3;
 
+/// A track sample's position as the renderer takes it, km.
+fn point(s: &iaca::track::TrackSample) -> [f32; 3] {
+    [s.x_km as f32, s.y_km as f32, s.z_km as f32]
+}
+
 /// Whether any wind-shear cell of `s` drifts: *Fly* then flies with [`iaca::fly`].
 pub fn drifts(s: &Scenario) -> bool {
     s.wind_shears.iter().any(iaca::scenario::WindShear::moves)
@@ -33,8 +38,14 @@ pub struct DriftFlight {
     pub flight: Flight,
     /// The track flown (never empty).
     pub track: Track,
-    /// The track decimated for the chase camera ([`render::track_polyline`]), km.
+    /// The track as drawn ([`render::track_drawn_samples`]: decimated), km: the flown
+    /// part's line and the chase camera's path.
     pub polyline: Vec<[f32; 3]>,
+    /// The flight time of each point of `polyline`, s.
+    polyline_t_s: Vec<f64>,
+    /// Each intrusion's samples of the track (every one: an intrusion may be short),
+    /// with their flight times.
+    intrusion_lines: Vec<Vec<(f64, [f32; 3])>>,
     /// Whether it replanned in flight (`false`: the first plan flown as it is).
     pub replanning: bool,
     /// The planner's label (`iaca-plus`, `IACA`, …).
@@ -86,6 +97,22 @@ impl DriftFlight {
                 .clone()
                 .unwrap_or_else(|| "the aircraft never left the start".into()));
         };
+        let drawn: Vec<iaca::track::TrackSample> = render::track_drawn_samples(&track)
+            .into_iter()
+            .copied()
+            .collect();
+        let intrusion_lines = flight
+            .intrusions
+            .iter()
+            .map(|i| {
+                track
+                    .samples
+                    .iter()
+                    .filter(|s| s.t_s >= i.from_s && s.t_s <= i.to_s)
+                    .map(|s| (s.t_s, point(s)))
+                    .collect()
+            })
+            .collect();
         let line = |nodes: &[NodeId]| render::path_polyline(world, nodes);
         let plans = flight.replans.iter().map(|r| line(&r.plan)).collect();
         let abandoned = flight
@@ -101,7 +128,9 @@ impl DriftFlight {
             .collect();
         Ok(Self {
             flight,
-            polyline: render::track_polyline(&track),
+            polyline: drawn.iter().map(point).collect(),
+            polyline_t_s: drawn.iter().map(|s| s.t_s).collect(),
+            intrusion_lines,
             track,
             replanning,
             planner: algorithm.short_label(),
@@ -153,29 +182,19 @@ impl DriftFlight {
     /// take-off and are left out.
     pub fn overlays_at(&self, base: &Overlays, t_s: f64, layers: crate::Layers) -> Overlays {
         let done = self.replans_by(t_s);
-        let flown: Vec<[f32; 3]> = self
-            .track
-            .samples
+        let upto = self.polyline_t_s.partition_point(|&t| t <= t_s);
+        let flown: Vec<[f32; 3]> = self.polyline[..upto]
             .iter()
-            .take_while(|s| s.t_s <= t_s)
-            .map(|s| [s.x_km as f32, s.y_km as f32, s.z_km as f32])
-            .chain(
-                self.track
-                    .sample_at(t_s)
-                    .map(|s| [s.x_km as f32, s.y_km as f32, s.z_km as f32]),
-            )
+            .copied()
+            .chain(self.track.sample_at(t_s).map(|s| point(&s)))
             .collect();
         let intrusions = self
-            .flight
-            .intrusions
+            .intrusion_lines
             .iter()
-            .filter(|i| i.from_s <= t_s)
-            .map(|i| {
-                self.track
-                    .samples
-                    .iter()
-                    .filter(|s| s.t_s >= i.from_s && s.t_s <= i.to_s.min(t_s))
-                    .map(|s| [s.x_km as f32, s.y_km as f32, s.z_km as f32])
+            .map(|l| {
+                l.iter()
+                    .take_while(|(t, _)| *t <= t_s)
+                    .map(|(_, p)| *p)
                     .collect::<Vec<_>>()
             })
             .filter(|l| l.len() >= 2)
