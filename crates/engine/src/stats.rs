@@ -331,9 +331,12 @@ pub fn t_975(df: u32) -> f64 {
 /// Half-width of the 95 % Student-t interval of the mean of `values`: `t(0.975, n −
 /// 1) · sd / √n` (`None` below two values).
 pub fn ci95_half_width(values: &[f64]) -> Option<f64> {
-    let sd = sample_sd(values)?;
-    let n = values.len();
-    Some(t_975(n as u32 - 1) * sd / (n as f64).sqrt())
+    Some(ci95_of_sd(sample_sd(values)?, values.len()))
+}
+
+/// [`ci95_half_width`] from the sample SD `sd` of `n` ≥ 2 values.
+fn ci95_of_sd(sd: f64, n: usize) -> f64 {
+    t_975(n as u32 - 1) * sd / (n as f64).sqrt()
 }
 
 /// The seed of the last of `runs` runs from `seed` (`seed + runs − 1`, for display;
@@ -410,6 +413,7 @@ pub fn summarize_runs(
     let lengths: Vec<f64> = runs.iter().filter_map(|r| r.length_km(statistic)).collect();
     let found = lengths.len() as u32;
     let mean_km = mean(&lengths);
+    let sd_km = sample_sd(&lengths);
     let walked: u64 = runs.iter().map(|r| r.ants_walked).sum();
     let reached: u64 = runs.iter().map(|r| r.ants_reached).sum();
     AlgorithmStats {
@@ -420,8 +424,8 @@ pub fn summarize_runs(
         mean_km,
         max_km: lengths.iter().copied().reduce(f64::max),
         min_km: lengths.iter().copied().reduce(f64::min),
-        sd_km: sample_sd(&lengths),
-        mean_ci95_km: ci95_half_width(&lengths),
+        sd_km,
+        mean_ci95_km: sd_km.map(|sd| ci95_of_sd(sd, lengths.len())),
         mean_ms: mean(&runs.iter().map(|r| r.elapsed_s * 1e3).collect::<Vec<_>>()).unwrap_or(0.0),
         ants_reached_pct: (algorithm != Algorithm::Optimal && walked > 0)
             .then(|| reached as f64 * 100.0 / walked as f64),
