@@ -374,7 +374,8 @@ impl ViewCache {
     }
 
     /// Rebuild the renderer's overlays when what they show changed (or the ants moved),
-    /// with the side-by-side rival's best path and the ghost from `extras`.
+    /// with the side-by-side rival's best path and the ghost from `extras`; not while a
+    /// flight over drifting cells is shown.
     pub fn refresh_overlays(
         &mut self,
         doc: &Document,
@@ -383,6 +384,11 @@ impl ViewCache {
         extras: &Extras,
     ) {
         run.advance_animation();
+        if self.flight_shown {
+            // A flight over drifting cells stands in for the colony's overlays (rebuilt
+            // once it ends: `set_flight`).
+            return;
+        }
         let Some(snap) = run.shown_snapshot().cloned() else {
             return;
         };
